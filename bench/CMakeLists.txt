@@ -1,0 +1,8 @@
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${bench_srcs})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE th_corpus th_audio th_vlmm th_gp benchmark::benchmark)
+  list(APPEND bench_targets ${name})
+endforeach()
+set(TALKHEAD_BENCH_TARGETS ${bench_targets} PARENT_SCOPE)

@@ -1,0 +1,18 @@
+// Audio features of one media file, frame-aligned with its video.
+#pragma once
+#include <filesystem>
+
+#include "audio/mfcc.hpp"
+
+namespace talkhead {
+
+// MFCC of `media`, one row per video frame (25 Hz video decoded for its frame count), or
+// ceil(duration/hop) rows for audio-only media. Throws InputError naming the file.
+FeatureMatrix mfcc_of_media(const std::filesystem::path& media, const Mfcc& mfcc);
+
+// Writes a feature matrix as CSV with a header row c0..cN-1, atomically.
+void write_feature_csv(const std::filesystem::path& path, const FeatureMatrix& features, const std::string& prefix);
+// Reads such a CSV; throws InputError on a ragged, non-numeric or non-finite table.
+FeatureMatrix read_feature_csv(const std::filesystem::path& path);
+
+}  // namespace talkhead

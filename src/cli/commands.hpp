@@ -1,0 +1,21 @@
+// Registration of the CLI's subcommands. Each add_* function adds its subcommands to `app`
+// and returns their actions; main() runs the action of the subcommand that was parsed.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <vector>
+
+namespace talkhead::cli {
+
+struct Action {
+  CLI::App* command;
+  std::function<int()> run;  // returns the exit code
+};
+using Actions = std::vector<Action>;
+
+void add_corpus_commands(CLI::App& app, Actions& actions);
+void add_audio_commands(CLI::App& app, Actions& actions);
+void add_vlmm_commands(CLI::App& app, Actions& actions);
+void add_demo_command(CLI::App& app, Actions& actions);
+
+}  // namespace talkhead::cli

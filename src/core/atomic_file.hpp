@@ -1,0 +1,42 @@
+// Safe writes: every output goes to a temporary file in the target's directory and is
+// renamed over the target only on commit(), so a reader never sees half a file.
+//
+// Guarantees: if commit() is not reached (exception, early return) the temporary is removed
+// by the destructor; if the process receives SIGINT or SIGTERM, install_signal_cleanup()
+// makes the handler remove every temporary still open before exiting with 128+signal.
+#pragma once
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace talkhead {
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path target);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  // The temporary path, for writers (such as FFmpeg's muxer) that open files themselves.
+  const std::filesystem::path& temp_path() const { return temp_; }
+  const std::filesystem::path& target() const { return target_; }
+  // Renames the temporary over the target. Throws InputError naming the target on failure.
+  void commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
+// Writes `contents` to `target` atomically.
+void write_file_atomic(const std::filesystem::path& target, const std::string& contents);
+
+// Reads a whole file; throws InputError naming it if it cannot be read.
+std::string read_file(const std::filesystem::path& path);
+
+// Installs SIGINT/SIGTERM handlers that delete open temporaries. Idempotent.
+void install_signal_cleanup();
+
+}  // namespace talkhead

@@ -1,0 +1,46 @@
+#include "core/progress.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace talkhead {
+namespace {
+std::atomic<bool> g_quiet{false};
+}
+
+void Progress::set_quiet(bool quiet) { g_quiet = quiet; }
+
+Progress::Progress(std::string label, std::size_t total)
+    : label_(std::move(label)), total_(total), enabled_(!g_quiet && ::isatty(STDERR_FILENO)),
+      start_(std::chrono::steady_clock::now()), last_draw_(start_) {}
+
+Progress::~Progress() {
+  if (enabled_) {
+    draw(done_.load());
+    std::fputc('\n', stderr);
+  }
+}
+
+void Progress::tick(std::size_t n) {
+  std::size_t done = done_ += n;
+  if (!enabled_) return;
+  auto now = std::chrono::steady_clock::now();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (now - last_draw_ < std::chrono::milliseconds(100) && done < total_) return;
+  last_draw_ = now;
+  draw(done);
+}
+
+void Progress::draw(std::size_t done) {
+  double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  double frac = total_ ? static_cast<double>(done) / total_ : 1.0;
+  double eta = done ? elapsed * (total_ - done) / done : 0.0;
+  constexpr int kWidth = 30;
+  int filled = static_cast<int>(frac * kWidth);
+  std::fprintf(stderr, "\r%s [%-*.*s] %zu/%zu  %.0fs elapsed, ETA %.0fs ", label_.c_str(), kWidth, filled,
+               "##############################", done, total_, elapsed, eta);
+  std::fflush(stderr);
+}
+
+}  // namespace talkhead

@@ -1,0 +1,31 @@
+// Progress reporting for long loops: a bar with rate and ETA on stderr when stderr is a
+// terminal; nothing at all when it is not, or when quiet. Thread-safe: tick() may be called
+// from any worker.
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <string>
+
+namespace talkhead {
+
+class Progress {
+ public:
+  Progress(std::string label, std::size_t total);
+  ~Progress();
+  void tick(std::size_t n = 1);
+  // Global switch for --quiet.
+  static void set_quiet(bool quiet);
+
+ private:
+  void draw(std::size_t done);
+  std::string label_;
+  std::size_t total_;
+  std::atomic<std::size_t> done_{0};
+  bool enabled_;
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point last_draw_;
+};
+
+}  // namespace talkhead

@@ -1,0 +1,172 @@
+// Audio and video decoding (libavformat/libavcodec, libswresample, libswscale).
+#include <cmath>
+
+#include "core/error.hpp"
+#include "media/ffmpeg_util.hpp"
+#include "media/media.hpp"
+
+namespace talkhead {
+using namespace ffmpeg;
+
+namespace {
+
+// Sends one packet (or nullptr to flush) and hands every decoded frame to `sink`.
+template <typename Sink>
+void decode_packet(AVCodecContext* dec, AVPacket* pkt, AVFrame* frame, const std::string& path, Sink&& sink) {
+  int err = avcodec_send_packet(dec, pkt);
+  if (err < 0 && err != AVERROR_EOF && err != AVERROR(EAGAIN))
+    throw InputError(path, "corrupt stream (" + error_text(err) + ")");
+  while (true) {
+    err = avcodec_receive_frame(dec, frame);
+    if (err == AVERROR(EAGAIN) || err == AVERROR_EOF) return;
+    if (err < 0) throw InputError(path, "corrupt stream (" + error_text(err) + ")");
+    sink(frame);
+    av_frame_unref(frame);
+  }
+}
+
+// Reads all packets of one stream through the decoder, then flushes it.
+template <typename Sink>
+void for_each_frame(AVFormatContext* fmt, AVCodecContext* dec, int stream, const std::string& path, Sink&& sink) {
+  PacketPtr pkt(av_packet_alloc());
+  FramePtr frame(av_frame_alloc());
+  int err;
+  while ((err = av_read_frame(fmt, pkt.get())) >= 0) {
+    if (pkt->stream_index == stream) decode_packet(dec, pkt.get(), frame.get(), path, sink);
+    av_packet_unref(pkt.get());
+  }
+  if (err != AVERROR_EOF) throw InputError(path, "truncated or corrupt file (" + error_text(err) + ")");
+  decode_packet(dec, nullptr, frame.get(), path, sink);
+}
+
+}  // namespace
+
+Audio decode_audio(const std::filesystem::path& file, int sample_rate) {
+  const std::string path = file.string();
+  if (sample_rate <= 0) throw InputError(path, "requested sample rate must be positive");
+  FormatPtr fmt = open_input(path);
+  int stream = -1;
+  CodecPtr dec = open_decoder(fmt.get(), AVMEDIA_TYPE_AUDIO, path, &stream);
+
+  AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
+  AVChannelLayout in_layout;
+  if (dec->ch_layout.order == AV_CHANNEL_ORDER_UNSPEC || dec->ch_layout.nb_channels == 0)
+    av_channel_layout_default(&in_layout, std::max(1, dec->ch_layout.nb_channels));
+  else
+    av_channel_layout_copy(&in_layout, &dec->ch_layout);
+  SwrContext* raw = nullptr;
+  int err = swr_alloc_set_opts2(&raw, &mono, AV_SAMPLE_FMT_FLT, sample_rate, &in_layout, dec->sample_fmt,
+                                dec->sample_rate, 0, nullptr);
+  av_channel_layout_uninit(&in_layout);
+  SwrPtr swr(raw);
+  if (err < 0 || swr_init(swr.get()) < 0) throw InputError(path, "unsupported audio format");
+
+  Audio audio;
+  audio.sample_rate = sample_rate;
+  auto convert = [&](const uint8_t** in, int in_count) {
+    int cap = swr_get_out_samples(swr.get(), in_count);
+    if (cap <= 0) return;
+    std::size_t at = audio.samples.size();
+    audio.samples.resize(at + cap);
+    uint8_t* out = reinterpret_cast<uint8_t*>(audio.samples.data() + at);
+    int got = swr_convert(swr.get(), &out, cap, in, in_count);
+    if (got < 0) throw InputError(path, "audio resampling failed");
+    audio.samples.resize(at + got);
+  };
+  for_each_frame(fmt.get(), dec.get(), stream, path,
+                 [&](AVFrame* f) { convert(const_cast<const uint8_t**>(f->extended_data), f->nb_samples); });
+  convert(nullptr, 0);  // drain the resampler
+  if (audio.samples.empty()) throw InputError(path, "audio stream holds no samples");
+  for (float& s : audio.samples)
+    if (!std::isfinite(s)) throw InputError(path, "audio decodes to non-finite samples");
+  return audio;
+}
+
+bool has_audio_stream(const std::filesystem::path& file) {
+  FormatPtr fmt = open_input(file.string());
+  return av_find_best_stream(fmt.get(), AVMEDIA_TYPE_AUDIO, -1, -1, nullptr, 0) >= 0;
+}
+
+namespace {
+
+struct DecodedFrame {
+  double time;
+  RgbImage image;
+};
+
+// Chooses which source frames make the output sequence at target_fps.
+std::vector<std::size_t> select_frames(const std::vector<double>& times, double source_fps, double target_fps) {
+  std::vector<std::size_t> keep;
+  if (times.empty()) return keep;
+  if (std::abs(source_fps - 2.0 * target_fps) < 0.01 * target_fps) {
+    for (std::size_t i = 0; i < times.size(); i += 2) keep.push_back(i);
+    return keep;
+  }
+  if (std::abs(source_fps - target_fps) < 0.01 * target_fps) {
+    for (std::size_t i = 0; i < times.size(); ++i) keep.push_back(i);
+    return keep;
+  }
+  double t0 = times.front();
+  double span = times.back() - t0 + 1.0 / source_fps;
+  std::size_t n = static_cast<std::size_t>(std::llround(span * target_fps));
+  std::size_t j = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    double t = t0 + k / target_fps;
+    while (j + 1 < times.size() && std::abs(times[j + 1] - t) <= std::abs(times[j] - t)) ++j;
+    keep.push_back(j);
+  }
+  return keep;
+}
+
+}  // namespace
+
+Video decode_video(const std::filesystem::path& file, const VideoDecodeOptions& options) {
+  const std::string path = file.string();
+  if (!(options.target_fps > 0)) throw InputError(path, "target frame rate must be positive");
+  FormatPtr fmt = open_input(path);
+  int stream = -1;
+  CodecPtr dec = open_decoder(fmt.get(), AVMEDIA_TYPE_VIDEO, path, &stream);
+  AVStream* st = fmt->streams[stream];
+  AVRational rate = st->avg_frame_rate.num ? st->avg_frame_rate : st->r_frame_rate;
+  Video video;
+  video.source_fps = rate.den ? av_q2d(rate) : options.target_fps;
+  video.fps = options.target_fps;
+  double tb = av_q2d(st->time_base);
+  double start = st->start_time != AV_NOPTS_VALUE ? st->start_time * tb : 0.0;
+
+  std::vector<DecodedFrame> decoded;
+  SwsPtr sws;
+  for_each_frame(fmt.get(), dec.get(), stream, path, [&](AVFrame* f) {
+    int64_t pts = f->best_effort_timestamp;
+    double t = pts != AV_NOPTS_VALUE ? pts * tb - start : decoded.size() / video.source_fps;
+    DecodedFrame out{t, {}};
+    if (options.pixels) {
+      out.image.width = f->width;
+      out.image.height = f->height;
+      out.image.data.resize(static_cast<std::size_t>(f->width) * f->height * 3);
+      sws.reset(sws_getCachedContext(sws.release(), f->width, f->height, static_cast<AVPixelFormat>(f->format),
+                                     f->width, f->height, AV_PIX_FMT_RGB24, SWS_BILINEAR, nullptr, nullptr,
+                                     nullptr));
+      if (!sws) throw InputError(path, "unsupported pixel format");
+      uint8_t* dst[1] = {out.image.data.data()};
+      int stride[1] = {f->width * 3};
+      sws_scale(sws.get(), f->data, f->linesize, 0, f->height, dst, stride);
+    }
+    video.width = f->width;
+    video.height = f->height;
+    decoded.push_back(std::move(out));
+  });
+  if (decoded.empty()) throw InputError(path, "video stream holds no frames");
+
+  std::vector<double> times;
+  for (auto& d : decoded) times.push_back(d.time);
+  for (std::size_t k : select_frames(times, video.source_fps, video.fps)) {
+    VideoFrame vf;
+    vf.time = decoded[k].time;
+    vf.image = decoded[k].image;  // copy: nearest-timestamp resampling may repeat a frame
+    video.frames.push_back(std::move(vf));
+  }
+  return video;
+}
+
+}  // namespace talkhead

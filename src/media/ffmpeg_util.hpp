@@ -1,0 +1,38 @@
+// RAII holders and error text for FFmpeg objects (internal to the media module).
+#pragma once
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/channel_layout.h>
+#include <libavutil/error.h>
+#include <libavutil/opt.h>
+#include <libswresample/swresample.h>
+#include <libswscale/swscale.h>
+}
+#include <memory>
+#include <string>
+
+namespace talkhead::ffmpeg {
+
+std::string error_text(int err);
+
+struct FormatCloser { void operator()(AVFormatContext* c) const { avformat_close_input(&c); } };
+struct CodecFreer { void operator()(AVCodecContext* c) const { avcodec_free_context(&c); } };
+struct FrameFreer { void operator()(AVFrame* f) const { av_frame_free(&f); } };
+struct PacketFreer { void operator()(AVPacket* p) const { av_packet_free(&p); } };
+struct SwrFreer { void operator()(SwrContext* s) const { swr_free(&s); } };
+struct SwsFreer { void operator()(SwsContext* s) const { sws_freeContext(s); } };
+
+using FormatPtr = std::unique_ptr<AVFormatContext, FormatCloser>;
+using CodecPtr = std::unique_ptr<AVCodecContext, CodecFreer>;
+using FramePtr = std::unique_ptr<AVFrame, FrameFreer>;
+using PacketPtr = std::unique_ptr<AVPacket, PacketFreer>;
+using SwrPtr = std::unique_ptr<SwrContext, SwrFreer>;
+using SwsPtr = std::unique_ptr<SwsContext, SwsFreer>;
+
+// Opens `path` and reads its stream info; throws InputError on failure.
+FormatPtr open_input(const std::string& path);
+// Finds the best stream of `type` and opens its decoder; throws InputError if absent.
+CodecPtr open_decoder(AVFormatContext* fmt, AVMediaType type, const std::string& path, int* stream_index);
+
+}  // namespace talkhead::ffmpeg

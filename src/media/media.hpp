@@ -1,0 +1,63 @@
+// Media I/O through FFmpeg's libraries: decode audio and video, write MP4.
+//
+// Contract: every function takes a path and either returns a fully decoded result or throws
+// InputError("PATH: problem") — missing file, not media, no such stream, corrupt data.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace talkhead {
+
+struct Audio {
+  int sample_rate = 16000;
+  std::vector<float> samples;  // mono, in [-1, 1]
+  double duration() const { return sample_rate ? static_cast<double>(samples.size()) / sample_rate : 0.0; }
+};
+
+// 8-bit RGB, row-major, 3 bytes per pixel, no padding.
+struct RgbImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> data;
+  std::uint8_t* pixel(int x, int y) { return &data[(static_cast<std::size_t>(y) * width + x) * 3]; }
+  const std::uint8_t* pixel(int x, int y) const { return &data[(static_cast<std::size_t>(y) * width + x) * 3]; }
+};
+
+struct VideoFrame {
+  double time = 0.0;  // presentation time in seconds from the stream's start
+  RgbImage image;
+};
+
+struct Video {
+  double source_fps = 0.0;  // the stream's own frame rate
+  double fps = 25.0;        // the rate of `frames`
+  int width = 0;
+  int height = 0;
+  std::vector<VideoFrame> frames;
+  double duration() const { return fps > 0 ? frames.size() / fps : 0.0; }
+};
+
+struct VideoDecodeOptions {
+  double target_fps = 25.0;
+  // When false, frames are counted and timed but carry no pixels (fast probing).
+  bool pixels = true;
+};
+
+// Decodes the first audio stream, downmixed to mono and resampled to `sample_rate`.
+Audio decode_audio(const std::filesystem::path& path, int sample_rate = 16000);
+
+// Decodes the first video stream to RGB frames at target_fps: a source at exactly twice the
+// target keeps every other frame (as the paper did for 50 fps); any other rate is resampled
+// by taking, for each output time k/target_fps, the source frame nearest in time.
+Video decode_video(const std::filesystem::path& path, const VideoDecodeOptions& options = {});
+
+// Writes an MP4 (H.264 video, yuv420p; AAC audio when `audio` is non-null) atomically.
+// All frames must have the same even-padded size; odd sizes are padded by one pixel.
+void write_mp4(const std::filesystem::path& path, const std::vector<RgbImage>& frames, double fps,
+               const Audio* audio);
+
+// True if the file has an audio stream (no decoding).
+bool has_audio_stream(const std::filesystem::path& path);
+
+}  // namespace talkhead

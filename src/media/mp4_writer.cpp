@@ -1,0 +1,161 @@
+// MP4 writing: H.264 (libx264 through libavcodec) + AAC, interleaved by time.
+#include <algorithm>
+#include <cmath>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "media/ffmpeg_util.hpp"
+#include "media/media.hpp"
+
+namespace talkhead {
+using namespace ffmpeg;
+
+namespace {
+
+struct Output {
+  AVFormatContext* fmt = nullptr;
+  ~Output() {
+    if (fmt) {
+      if (fmt->pb) avio_closep(&fmt->pb);
+      avformat_free_context(fmt);
+    }
+  }
+};
+
+void check(int err, const std::string& path, const char* what) {
+  if (err < 0) throw InputError(path, std::string(what) + " (" + error_text(err) + ")");
+}
+
+// Drains every packet the encoder has ready into the muxer.
+void drain(AVCodecContext* enc, AVStream* st, AVFormatContext* fmt, const std::string& path) {
+  PacketPtr pkt(av_packet_alloc());
+  while (true) {
+    int err = avcodec_receive_packet(enc, pkt.get());
+    if (err == AVERROR(EAGAIN) || err == AVERROR_EOF) return;
+    check(err, path, "encoding failed");
+    av_packet_rescale_ts(pkt.get(), enc->time_base, st->time_base);
+    pkt->stream_index = st->index;
+    check(av_interleaved_write_frame(fmt, pkt.get()), path, "writing failed");
+  }
+}
+
+CodecPtr make_encoder(AVCodecID id, const std::string& path) {
+  const AVCodec* codec = avcodec_find_encoder(id);
+  if (!codec) throw InputError(path, std::string("no encoder for ") + avcodec_get_name(id) + " in this FFmpeg");
+  return CodecPtr(avcodec_alloc_context3(codec));
+}
+
+}  // namespace
+
+void write_mp4(const std::filesystem::path& target, const std::vector<RgbImage>& frames, double fps,
+               const Audio* audio) {
+  const std::string tpath = target.string();
+  if (frames.empty()) throw InputError(tpath, "no frames to write");
+  if (!(fps > 0)) throw InputError(tpath, "frame rate must be positive");
+  const int w = frames[0].width, h = frames[0].height;
+  for (const auto& f : frames)
+    if (f.width != w || f.height != h || f.data.size() != static_cast<std::size_t>(w) * h * 3)
+      throw InputError(tpath, "frames differ in size");
+  const int ew = w + (w & 1), eh = h + (h & 1);  // yuv420p needs even sizes
+
+  AtomicFile file(target);
+  const std::string path = file.temp_path().string();
+  Output out;
+  check(avformat_alloc_output_context2(&out.fmt, nullptr, "mp4", path.c_str()), tpath, "cannot create MP4");
+
+  CodecPtr venc = make_encoder(AV_CODEC_ID_H264, tpath);
+  AVRational vtb = av_d2q(1.0 / fps, 100000);
+  venc->width = ew;
+  venc->height = eh;
+  venc->pix_fmt = AV_PIX_FMT_YUV420P;
+  venc->time_base = vtb;
+  venc->framerate = av_inv_q(vtb);
+  venc->gop_size = 25;
+  venc->thread_count = 1;  // deterministic output
+  if (out.fmt->oformat->flags & AVFMT_GLOBALHEADER) venc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  av_opt_set(venc->priv_data, "preset", "veryfast", 0);
+  av_opt_set(venc->priv_data, "crf", "20", 0);
+  check(avcodec_open2(venc.get(), venc->codec, nullptr), tpath, "cannot open H.264 encoder");
+  AVStream* vst = avformat_new_stream(out.fmt, nullptr);
+  vst->time_base = vtb;
+  avcodec_parameters_from_context(vst->codecpar, venc.get());
+
+  CodecPtr aenc;
+  AVStream* ast = nullptr;
+  if (audio) {
+    if (audio->samples.empty()) throw InputError(tpath, "audio track is empty");
+    aenc = make_encoder(AV_CODEC_ID_AAC, tpath);
+    aenc->sample_fmt = AV_SAMPLE_FMT_FLTP;
+    aenc->sample_rate = audio->sample_rate;
+    aenc->ch_layout = AV_CHANNEL_LAYOUT_MONO;
+    aenc->bit_rate = 64000;
+    aenc->time_base = {1, audio->sample_rate};
+    if (out.fmt->oformat->flags & AVFMT_GLOBALHEADER) aenc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    check(avcodec_open2(aenc.get(), aenc->codec, nullptr), tpath, "cannot open AAC encoder");
+    ast = avformat_new_stream(out.fmt, nullptr);
+    ast->time_base = aenc->time_base;
+    avcodec_parameters_from_context(ast->codecpar, aenc.get());
+  }
+
+  check(avio_open(&out.fmt->pb, path.c_str(), AVIO_FLAG_WRITE), tpath, "cannot open for writing");
+  check(avformat_write_header(out.fmt, nullptr), tpath, "cannot write MP4 header");
+
+  SwsPtr sws(sws_getContext(w, h, AV_PIX_FMT_RGB24, ew, eh, AV_PIX_FMT_YUV420P, SWS_BICUBIC, nullptr, nullptr,
+                            nullptr));
+  FramePtr vframe(av_frame_alloc());
+  vframe->format = AV_PIX_FMT_YUV420P;
+  vframe->width = ew;
+  vframe->height = eh;
+  check(av_frame_get_buffer(vframe.get(), 0), tpath, "out of memory");
+
+  FramePtr aframe;
+  int asize = 0;
+  if (aenc) {
+    asize = aenc->frame_size > 0 ? aenc->frame_size : 1024;
+    aframe.reset(av_frame_alloc());
+    aframe->format = AV_SAMPLE_FMT_FLTP;
+    aframe->sample_rate = audio->sample_rate;
+    aframe->nb_samples = asize;
+    av_channel_layout_copy(&aframe->ch_layout, &aenc->ch_layout);
+    check(av_frame_get_buffer(aframe.get(), 0), tpath, "out of memory");
+  }
+
+  std::size_t vi = 0, ai = 0;
+  const std::size_t nsamples = audio ? audio->samples.size() : 0;
+  while (vi < frames.size() || ai < nsamples) {
+    double vt = vi < frames.size() ? vi / fps : INFINITY;
+    double at = ai < nsamples ? static_cast<double>(ai) / audio->sample_rate : INFINITY;
+    if (vt <= at) {
+      check(av_frame_make_writable(vframe.get()), tpath, "out of memory");
+      const uint8_t* src[1] = {frames[vi].data.data()};
+      int stride[1] = {w * 3};
+      sws_scale(sws.get(), src, stride, 0, h, vframe->data, vframe->linesize);
+      vframe->pts = static_cast<int64_t>(vi);
+      check(avcodec_send_frame(venc.get(), vframe.get()), tpath, "encoding failed");
+      drain(venc.get(), vst, out.fmt, tpath);
+      ++vi;
+    } else {
+      check(av_frame_make_writable(aframe.get()), tpath, "out of memory");
+      int n = static_cast<int>(std::min<std::size_t>(asize, nsamples - ai));
+      float* dst = reinterpret_cast<float*>(aframe->data[0]);
+      std::copy_n(audio->samples.data() + ai, n, dst);
+      std::fill(dst + n, dst + asize, 0.0f);
+      aframe->nb_samples = n == asize ? asize : n;
+      aframe->pts = static_cast<int64_t>(ai);
+      check(avcodec_send_frame(aenc.get(), aframe.get()), tpath, "encoding failed");
+      drain(aenc.get(), ast, out.fmt, tpath);
+      ai += n;
+    }
+  }
+  check(avcodec_send_frame(venc.get(), nullptr), tpath, "encoding failed");
+  drain(venc.get(), vst, out.fmt, tpath);
+  if (aenc) {
+    check(avcodec_send_frame(aenc.get(), nullptr), tpath, "encoding failed");
+    drain(aenc.get(), ast, out.fmt, tpath);
+  }
+  check(av_write_trailer(out.fmt), tpath, "cannot finish MP4");
+  avio_closep(&out.fmt->pb);
+  file.commit();
+}
+
+}  // namespace talkhead
