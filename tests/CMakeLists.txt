@@ -4,7 +4,7 @@ include(GoogleTest)
 # One test executable per module, labelled with the module's name (ctest -L gp).
 function(talkhead_test module)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
-  add_executable(test_${module} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp)
+  add_executable(test_${module} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli_runner.cpp)
   target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest)
   target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_${module} PRIVATE

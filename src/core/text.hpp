@@ -21,7 +21,7 @@ std::vector<std::string> lines_of(const std::string& text);
 // True if every byte sequence is valid UTF-8.
 bool is_valid_utf8(std::string_view s);
 // 64-bit FNV-1a, for cache keys and file checksums.
-std::uint64_t fnv1a64(std::string_view data, std::uint64_t seed = 1469598103934665603ULL);
+std::uint64_t fnv1a64(std::string_view data, std::uint64_t seed = 0xcbf29ce484222325ULL);
 std::string hex64(std::uint64_t v);
 
 }  // namespace talkhead

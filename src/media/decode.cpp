@@ -1,4 +1,5 @@
 // Audio and video decoding (libavformat/libavcodec, libswresample, libswscale).
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -127,7 +128,7 @@ Video decode_video(const std::filesystem::path& file, const VideoDecodeOptions& 
   int stream = -1;
   CodecPtr dec = open_decoder(fmt.get(), AVMEDIA_TYPE_VIDEO, path, &stream);
   AVStream* st = fmt->streams[stream];
-  AVRational rate = st->avg_frame_rate.num ? st->avg_frame_rate : st->r_frame_rate;
+  AVRational rate = st->r_frame_rate.num ? st->r_frame_rate : st->avg_frame_rate;
   Video video;
   video.source_fps = rate.den ? av_q2d(rate) : options.target_fps;
   video.fps = options.target_fps;
@@ -136,21 +137,32 @@ Video decode_video(const std::filesystem::path& file, const VideoDecodeOptions& 
 
   std::vector<DecodedFrame> decoded;
   SwsPtr sws;
+  FramePtr rgb;
   for_each_frame(fmt.get(), dec.get(), stream, path, [&](AVFrame* f) {
     int64_t pts = f->best_effort_timestamp;
     double t = pts != AV_NOPTS_VALUE ? pts * tb - start : decoded.size() / video.source_fps;
     DecodedFrame out{t, {}};
     if (options.pixels) {
-      out.image.width = f->width;
-      out.image.height = f->height;
-      out.image.data.resize(static_cast<std::size_t>(f->width) * f->height * 3);
+      // swscale's SIMD paths write past a tightly packed row, so convert into a padded
+      // frame and copy the rows out.
+      if (!rgb || rgb->width != f->width || rgb->height != f->height) {
+        rgb.reset(av_frame_alloc());
+        rgb->format = AV_PIX_FMT_RGB24;
+        rgb->width = f->width;
+        rgb->height = f->height;
+        if (av_frame_get_buffer(rgb.get(), 64) < 0) throw InputError(path, "out of memory");
+      }
       sws.reset(sws_getCachedContext(sws.release(), f->width, f->height, static_cast<AVPixelFormat>(f->format),
                                      f->width, f->height, AV_PIX_FMT_RGB24, SWS_BILINEAR, nullptr, nullptr,
                                      nullptr));
       if (!sws) throw InputError(path, "unsupported pixel format");
-      uint8_t* dst[1] = {out.image.data.data()};
-      int stride[1] = {f->width * 3};
-      sws_scale(sws.get(), f->data, f->linesize, 0, f->height, dst, stride);
+      sws_scale(sws.get(), f->data, f->linesize, 0, f->height, rgb->data, rgb->linesize);
+      out.image.width = f->width;
+      out.image.height = f->height;
+      out.image.data.resize(static_cast<std::size_t>(f->width) * f->height * 3);
+      for (int y = 0; y < f->height; ++y)
+        std::copy_n(rgb->data[0] + static_cast<std::ptrdiff_t>(y) * rgb->linesize[0], f->width * 3,
+                    out.image.data.data() + static_cast<std::size_t>(y) * f->width * 3);
     }
     video.width = f->width;
     video.height = f->height;
@@ -160,10 +172,13 @@ Video decode_video(const std::filesystem::path& file, const VideoDecodeOptions& 
 
   std::vector<double> times;
   for (auto& d : decoded) times.push_back(d.time);
-  for (std::size_t k : select_frames(times, video.source_fps, video.fps)) {
+  auto keep = select_frames(times, video.source_fps, video.fps);
+  for (std::size_t i = 0; i < keep.size(); ++i) {
     VideoFrame vf;
-    vf.time = decoded[k].time;
-    vf.image = decoded[k].image;  // copy: nearest-timestamp resampling may repeat a frame
+    vf.time = decoded[keep[i]].time;
+    // nearest-timestamp resampling may repeat a frame: move only its last use
+    bool reused = i + 1 < keep.size() && keep[i + 1] == keep[i];
+    vf.image = reused ? decoded[keep[i]].image : std::move(decoded[keep[i]].image);
     video.frames.push_back(std::move(vf));
   }
   return video;

@@ -53,7 +53,7 @@ Audio decode_audio(const std::filesystem::path& path, int sample_rate = 16000);
 Video decode_video(const std::filesystem::path& path, const VideoDecodeOptions& options = {});
 
 // Writes an MP4 (H.264 video, yuv420p; AAC audio when `audio` is non-null) atomically.
-// All frames must have the same even-padded size; odd sizes are padded by one pixel.
+// All frames must have one size; an odd width or height is stretched by one pixel (yuv420p).
 void write_mp4(const std::filesystem::path& path, const std::vector<RgbImage>& frames, double fps,
                const Audio* audio);
 

@@ -78,6 +78,7 @@ void write_mp4(const std::filesystem::path& target, const std::vector<RgbImage>&
   check(avcodec_open2(venc.get(), venc->codec, nullptr), tpath, "cannot open H.264 encoder");
   AVStream* vst = avformat_new_stream(out.fmt, nullptr);
   vst->time_base = vtb;
+  vst->avg_frame_rate = venc->framerate;
   avcodec_parameters_from_context(vst->codecpar, venc.get());
 
   CodecPtr aenc;
@@ -108,6 +109,12 @@ void write_mp4(const std::filesystem::path& target, const std::vector<RgbImage>&
   vframe->height = eh;
   check(av_frame_get_buffer(vframe.get(), 0), tpath, "out of memory");
 
+  FramePtr rgb(av_frame_alloc());
+  rgb->format = AV_PIX_FMT_RGB24;
+  rgb->width = w;
+  rgb->height = h;
+  check(av_frame_get_buffer(rgb.get(), 64), tpath, "out of memory");
+
   FramePtr aframe;
   int asize = 0;
   if (aenc) {
@@ -127,9 +134,11 @@ void write_mp4(const std::filesystem::path& target, const std::vector<RgbImage>&
     double at = ai < nsamples ? static_cast<double>(ai) / audio->sample_rate : INFINITY;
     if (vt <= at) {
       check(av_frame_make_writable(vframe.get()), tpath, "out of memory");
-      const uint8_t* src[1] = {frames[vi].data.data()};
-      int stride[1] = {w * 3};
-      sws_scale(sws.get(), src, stride, 0, h, vframe->data, vframe->linesize);
+      // swscale reads past a tightly packed row: go through a padded RGB frame
+      for (int y = 0; y < h; ++y)
+        std::copy_n(frames[vi].data.data() + static_cast<std::size_t>(y) * w * 3, w * 3,
+                    rgb->data[0] + static_cast<std::ptrdiff_t>(y) * rgb->linesize[0]);
+      sws_scale(sws.get(), rgb->data, rgb->linesize, 0, h, vframe->data, vframe->linesize);
       vframe->pts = static_cast<int64_t>(vi);
       check(avcodec_send_frame(venc.get(), vframe.get()), tpath, "encoding failed");
       drain(venc.get(), vst, out.fmt, tpath);

@@ -1,0 +1,84 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "audio/features.hpp"
+#include "audio/mfcc.hpp"
+#include "core/error.hpp"
+#include "test_paths.hpp"
+
+using namespace talkhead;
+
+TEST(Mfcc, OneFramePerVideoFrameOnRealGridFiles) {
+  Mfcc mfcc;
+  FeatureMatrix f = mfcc_of_media(test::mini_video("bbaf3s"), mfcc);
+  EXPECT_EQ(f.rows(), 75);
+  EXPECT_EQ(f.cols(), 20);
+  EXPECT_TRUE(f.allFinite());
+  EXPECT_EQ(mfcc_of_media(test::mini_video("lrae3s"), mfcc).rows(), 74);
+}
+
+TEST(Mfcc, EnergyRisesFromLeadingSilenceToSpeech) {
+  // bbaf3s: silence until 0.71 s ("bin" starts at frame 17.75), speech after.
+  FeatureMatrix f = mfcc_of_media(test::mini_video("bbaf3s"), Mfcc());
+  double silence = f.block(2, 0, 10, 1).mean(), speech = f.block(20, 0, 20, 1).mean();
+  EXPECT_GT(speech, silence + 2.0);
+}
+
+TEST(Mfcc, PureToneMatchesMelFilterPosition) {
+  // A 1 kHz tone: c0 constant over frames; cepstra identical for all interior frames.
+  Audio a;
+  a.sample_rate = 16000;
+  for (int i = 0; i < 16000; ++i) a.samples.push_back(0.5f * std::sin(2 * M_PI * 1000.0 * i / 16000.0));
+  FeatureMatrix f = Mfcc().compute(a, 25, "tone");
+  ASSERT_EQ(f.rows(), 25);
+  for (int k = 2; k < 23; ++k) EXPECT_NEAR((f.row(k) - f.row(12)).norm(), 0.0, 1e-2) << k;
+}
+
+TEST(Mfcc, CepstralMeanNormalisationZeroesTheMean) {
+  MfccOptions o;
+  o.cepstral_mean_norm = true;
+  FeatureMatrix f = mfcc_of_media(test::mini_video("bbaf3s"), Mfcc(o));
+  EXPECT_LT(f.colwise().mean().cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(Mfcc, WithoutC0ReturnsC1Onwards) {
+  MfccOptions o;
+  o.include_c0 = false;
+  FeatureMatrix with = mfcc_of_media(test::mini_video("bbaf3s"), Mfcc());
+  FeatureMatrix without = mfcc_of_media(test::mini_video("bbaf3s"), Mfcc(o));
+  EXPECT_NEAR((with.block(0, 1, 75, 19) - without.block(0, 0, 75, 19)).norm(), 0.0, 1e-6);
+}
+
+TEST(Mfcc, BadInputsAreErrors) {
+  Audio silent;
+  silent.samples.assign(48000, 0.0f);
+  EXPECT_THROW(Mfcc().compute(silent, 75, "silent"), InputError);
+  Audio shorter;
+  shorter.samples.assign(8000, 0.1f);
+  EXPECT_THROW(Mfcc().compute(shorter, 75, "short"), InputError);
+  MfccOptions o;
+  o.num_ceps = 0;
+  EXPECT_THROW(Mfcc{o}, InputError);
+  o = {};
+  o.high_hz = 9000;
+  EXPECT_THROW(Mfcc{o}, InputError);
+}
+
+TEST(FeatureCsv, RoundTripAndBadTables) {
+  auto dir = test::temp_dir("audio");
+  FeatureMatrix f = FeatureMatrix::Random(5, 3);
+  write_feature_csv(dir / "f.csv", f, "c");
+  FeatureMatrix g = read_feature_csv(dir / "f.csv");
+  EXPECT_NEAR((f - g).norm(), 0.0, 1e-6);
+  auto put = [&](const std::string& text) {
+    std::ofstream(dir / "bad.csv") << text;
+    return dir / "bad.csv";
+  };
+  EXPECT_THROW(read_feature_csv(put("")), InputError);
+  EXPECT_THROW(read_feature_csv(put("c0,c1\n1,2\n3\n")), InputError);
+  EXPECT_THROW(read_feature_csv(put("1,2\n3,x\n")), InputError);
+  EXPECT_THROW(read_feature_csv(put("1,nan\n")), InputError);
+  EXPECT_THROW(read_feature_csv(put("c0,c1\n")), InputError);
+}

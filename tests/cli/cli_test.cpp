@@ -1,0 +1,122 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+#include "test_paths.hpp"
+
+using namespace talkhead::test;
+
+namespace {
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+void put(const std::filesystem::path& p, const std::string& text) {
+  std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
+}
+// Expect exit 1, exactly one line on stderr naming `file`.
+void expect_input_error(const RunResult& r, const std::string& file) {
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_FALSE(r.signaled);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+}
+}  // namespace
+
+TEST(Cli, HelpAndVersion) {
+  auto r = run_talkhead("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("corpus"), std::string::npos);
+  EXPECT_EQ(run_talkhead("corpus info --help").exit_code, 0);
+  EXPECT_EQ(run_talkhead("mfcc --help").exit_code, 0);
+  auto v = run_talkhead("--version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.out.find("talkhead"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(run_talkhead("").exit_code, 2);
+  EXPECT_EQ(run_talkhead("no-such-command").exit_code, 2);
+  EXPECT_EQ(run_talkhead("corpus info").exit_code, 2);
+  EXPECT_EQ(run_talkhead("mfcc x.mpg --ceps abc").exit_code, 2);
+}
+
+TEST(Cli, CorpusInfoOnEmbeddedCorpus) {
+  auto r = run_talkhead("corpus info " + quote(mini_corpus()) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["sentences"], 50);
+  EXPECT_EQ(j["fps"], 25.0);
+  EXPECT_EQ(j["frames"], 50 * 75 - 1);  // lrae3s has 74 frames
+  EXPECT_EQ(j["labels"]["align"], 50);
+  EXPECT_TRUE(j["unusable"].empty());
+  auto split = run_talkhead("corpus info " + quote(mini_corpus()) + " --split " +
+                            quote(mini_corpus() / "splits/test.txt") + " --json");
+  EXPECT_EQ(nlohmann::json::parse(split.out)["sentences"], 10);
+}
+
+TEST(Cli, CorpusInfoOnSharedCorpus) {
+  if (!std::filesystem::exists(shared_corpus() / "video")) GTEST_SKIP() << "no ../shared corpus";
+  auto r = run_talkhead("corpus info " + quote(shared_corpus()) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["sentences"], 300);
+}
+
+TEST(Cli, CorpusInfoReportsBadItemsAndExitsOneUnlessSkipBad) {
+  auto dir = temp_dir("cli") / "my corpus ü";  // spaces and non-ASCII in the path
+  std::filesystem::create_directories(dir / "video");
+  std::filesystem::copy(mini_video("bbaf3s"), dir / "video/good.mpg");
+  put(dir / "align/good.align", "0 74500 sil\n");
+  put(dir / "video/broken.mpg", "not a video");
+  std::filesystem::copy(mini_video("bbaf3s"), dir / "video/late.mpg");
+  put(dir / "align/late.align", "0 74500 sil\n74500 90000 bin\n");  // past the media's end
+  put(dir / "align/orphan.align", "0 1000 sil\n");
+  auto r = run_talkhead("corpus info " + quote(dir));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(lines(r.err), 3) << r.err;
+  EXPECT_NE(r.err.find("broken.mpg"), std::string::npos);
+  EXPECT_NE(r.err.find("late.align"), std::string::npos);
+  EXPECT_NE(r.err.find("past the end"), std::string::npos);
+  EXPECT_NE(r.err.find("orphan.align"), std::string::npos);
+  EXPECT_EQ(run_talkhead("corpus info --skip-bad " + quote(dir)).exit_code, 0);
+}
+
+TEST(Cli, CorpusInfoBadDirectoryAndSplit) {
+  auto dir = temp_dir("cli");
+  expect_input_error(run_talkhead("corpus info " + quote(dir / "missing")), (dir / "missing").string());
+  put(dir / "split.txt", "bbaf3s\nno_such_sentence\n");
+  expect_input_error(run_talkhead("corpus info " + quote(mini_corpus()) + " --split " + quote(dir / "split.txt")),
+                     (dir / "split.txt").string());
+}
+
+TEST(Cli, MfccWritesCsvAndLeavesNothingOnError) {
+  auto dir = temp_dir("cli");
+  auto r = run_talkhead("mfcc " + quote(mini_video("bbaf3s")) + " -o " + quote(dir / "f.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(dir / "f.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 19);
+  int rows = 0;
+  for (std::string l; std::getline(in, l);) ++rows;
+  EXPECT_EQ(rows, 75);
+
+  put(dir / "empty.mpg", "");
+  expect_input_error(run_talkhead("mfcc " + quote(dir / "empty.mpg") + " -o " + quote(dir / "g.csv")),
+                     (dir / "empty.mpg").string());
+  EXPECT_FALSE(std::filesystem::exists(dir / "g.csv"));
+  // output into a directory that does not exist
+  auto r2 = run_talkhead("mfcc " + quote(mini_video("bbaf3s")) + " -o " + quote(dir / "nodir/f.csv"));
+  EXPECT_EQ(r2.exit_code, 1);
+  EXPECT_EQ(lines(r2.err), 1);
+  // files left in dir: only what we put there and f.csv
+  for (auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST(Cli, DemoRunsOnEmbeddedCorpus) {
+  auto r = run_talkhead("demo");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("50 sentences"), std::string::npos);
+}

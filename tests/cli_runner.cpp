@@ -1,0 +1,47 @@
+#include "cli_runner.hpp"
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "test_paths.hpp"
+
+namespace talkhead::test {
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+RunResult run_talkhead(const std::string& args) {
+  auto dir = std::filesystem::temp_directory_path() / "talkhead-tests";
+  std::filesystem::create_directories(dir);
+  static int counter = 0;
+  std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  auto out = dir / ("out_" + tag), err = dir / ("err_" + tag);
+  std::string cmd = quote(TALKHEAD_BIN) + " " + args + " </dev/null >" + quote(out) + " 2>" + quote(err);
+  int status = std::system(cmd.c_str());
+  RunResult r;
+  if (WIFEXITED(status)) {
+    r.exit_code = WEXITSTATUS(status);
+    r.signaled = r.exit_code > 128;  // the shell reports a signalled child as 128+n
+  } else {
+    r.signaled = true;
+  }
+  auto slurp = [](const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  r.out = slurp(out);
+  r.err = slurp(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
+}
+
+}  // namespace talkhead::test

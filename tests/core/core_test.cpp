@@ -1,0 +1,78 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/text.hpp"
+#include "test_paths.hpp"
+
+using namespace talkhead;
+
+TEST(AtomicFile, CommitReplacesTargetAndLeavesNoTemporary) {
+  auto dir = test::temp_dir("core");
+  write_file_atomic(dir / "a.txt", "hello");
+  EXPECT_EQ(read_file(dir / "a.txt"), "hello");
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
+}
+
+TEST(AtomicFile, UncommittedWriteLeavesNothing) {
+  auto dir = test::temp_dir("core");
+  {
+    AtomicFile f(dir / "b.txt");
+    std::ofstream(f.temp_path()) << "partial";
+    EXPECT_TRUE(std::filesystem::exists(f.temp_path()));
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+TEST(AtomicFile, WriteIntoMissingDirectoryIsInputError) {
+  EXPECT_THROW(write_file_atomic("/nonexistent-dir/x.txt", "x"), InputError);
+}
+
+TEST(ReadFile, MissingAndDirectoryAreInputErrors) {
+  try {
+    read_file("/no/such/file");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "/no/such/file");
+  }
+  EXPECT_THROW(read_file("/"), InputError);
+}
+
+TEST(Text, ParseDoubleIsStrict) {
+  EXPECT_EQ(parse_double("1.5"), 1.5);
+  EXPECT_EQ(parse_double(" -2e3 "), -2000.0);
+  EXPECT_FALSE(parse_double("1.5x"));
+  EXPECT_FALSE(parse_double(""));
+  EXPECT_FALSE(parse_double("nan"));
+  EXPECT_FALSE(parse_double("inf"));
+  EXPECT_FALSE(parse_double("1e999"));
+  EXPECT_EQ(parse_int("42"), 42);
+  EXPECT_FALSE(parse_int("4.2"));
+}
+
+TEST(Text, SplitAndLines) {
+  EXPECT_EQ(split_ws("  a \t b  c "), (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(split("a,,b", ','), (std::vector<std::string>{"a", "", "b"}));
+  EXPECT_EQ(lines_of("x\r\ny\n"), (std::vector<std::string>{"x", "y"}));
+}
+
+TEST(Text, Utf8Validation) {
+  EXPECT_TRUE(is_valid_utf8("plain"));
+  EXPECT_TRUE(is_valid_utf8("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80"));
+  EXPECT_FALSE(is_valid_utf8("\xff\xfe"));
+  EXPECT_FALSE(is_valid_utf8("caf\xc3"));
+  EXPECT_FALSE(is_valid_utf8("\xe2\x82"));
+}
+
+TEST(Text, Fnv1aKnownValues) {
+  EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
+}
+
+TEST(Error, RequireFinite) {
+  EXPECT_NO_THROW(require_finite(1.0, "x", "y"));
+  EXPECT_THROW(require_finite(std::nan(""), "x", "y"), InputError);
+}

@@ -1,0 +1,143 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "media/media.hpp"
+#include "test_paths.hpp"
+
+using namespace talkhead;
+
+TEST(DecodeVideo, GridFileHas75FramesOf360x288) {
+  Video v = decode_video(test::mini_video("bbaf3s"));
+  EXPECT_EQ(v.frames.size(), 75u);
+  EXPECT_EQ(v.width, 360);
+  EXPECT_EQ(v.height, 288);
+  EXPECT_NEAR(v.source_fps, 25.0, 1e-6);
+  EXPECT_NEAR(v.frames[10].time, 0.4, 1e-3);
+  // frontal face on a blue background: the corner pixel is bluish
+  const auto* px = v.frames[0].image.pixel(5, 5);
+  EXPECT_GT(px[2], px[0]);
+}
+
+TEST(DecodeVideo, ShortGridFileHas74Frames) {
+  EXPECT_EQ(decode_video(test::mini_video("lrae3s"), {25.0, false}).frames.size(), 74u);
+}
+
+TEST(DecodeAudio, GridFileIsThreeSecondsMono16k) {
+  Audio a = decode_audio(test::mini_video("bbaf3s"));
+  EXPECT_EQ(a.sample_rate, 16000);
+  EXPECT_NEAR(a.duration(), 3.0, 0.03);
+  double energy = 0;
+  for (float s : a.samples) energy += s * s;
+  EXPECT_GT(energy / a.samples.size(), 1e-6);  // not silent
+}
+
+TEST(DecodeAudio, OtherRateIsHonoured) {
+  Audio a = decode_audio(test::mini_video("bbaf3s"), 8000);
+  EXPECT_NEAR(a.samples.size(), 24000.0, 300.0);
+}
+
+TEST(DecodeVideo, FiftyFpsKeepsEveryOtherFrameAndOtherRatesResample) {
+  // A 50 fps file made by writing each real frame twice: decoding at 25 fps gives them back once.
+  Video src = decode_video(test::mini_video("bbaf3s"));
+  std::vector<RgbImage> doubled;
+  for (int i = 0; i < 20; ++i) {
+    doubled.push_back(src.frames[i].image);
+    doubled.push_back(src.frames[i].image);
+  }
+  auto dir = test::temp_dir("media");
+  write_mp4(dir / "fifty.mp4", doubled, 50.0, nullptr);
+  Video v = decode_video(dir / "fifty.mp4", {25.0, false});
+  EXPECT_NEAR(v.source_fps, 50.0, 0.01);
+  EXPECT_EQ(v.frames.size(), 20u);
+  // 30 fps for 1 s resamples to 25 frames by nearest timestamp
+  std::vector<RgbImage> thirty(30, src.frames[0].image);
+  write_mp4(dir / "thirty.mp4", thirty, 30.0, nullptr);
+  EXPECT_EQ(decode_video(dir / "thirty.mp4", {25.0, false}).frames.size(), 25u);
+}
+
+TEST(WriteMp4, RoundTripKeepsFramesDurationAndAudio) {
+  Video src = decode_video(test::mini_video("bbaf3s"));
+  Audio audio = decode_audio(test::mini_video("bbaf3s"));
+  std::vector<RgbImage> frames;
+  for (auto& f : src.frames) frames.push_back(f.image);
+  auto dir = test::temp_dir("media");
+  auto out = dir / "out.mp4";
+  write_mp4(out, frames, 25.0, &audio);
+  Video back = decode_video(out);
+  EXPECT_EQ(back.frames.size(), 75u);
+  EXPECT_EQ(back.width, 360);
+  EXPECT_EQ(back.height, 288);
+  EXPECT_TRUE(has_audio_stream(out));
+  Audio a2 = decode_audio(out);
+  EXPECT_NEAR(a2.duration(), 3.0, 0.1);
+  // pixels survive lossy coding closely
+  double err = 0;
+  const auto& p = src.frames[30].image.data;
+  const auto& q = back.frames[30].image.data;
+  for (std::size_t i = 0; i < p.size(); ++i) err += std::abs(int(p[i]) - int(q[i]));
+  EXPECT_LT(err / p.size(), 6.0);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);  // no temporaries left
+}
+
+TEST(WriteMp4, OddSizesArePadded) {
+  RgbImage img{35, 21, std::vector<std::uint8_t>(35 * 21 * 3, 128)};
+  auto dir = test::temp_dir("media");
+  write_mp4(dir / "odd.mp4", {img, img, img}, 25.0, nullptr);
+  Video v = decode_video(dir / "odd.mp4");
+  EXPECT_EQ(v.frames.size(), 3u);
+  EXPECT_EQ(v.width, 36);
+}
+
+class BadMedia : public ::testing::Test {
+ protected:
+  std::filesystem::path dir = test::temp_dir("media");
+  std::filesystem::path make(const std::string& name, const std::string& bytes) {
+    std::ofstream(dir / name, std::ios::binary) << bytes;
+    return dir / name;
+  }
+  void expect_error(const std::filesystem::path& p) {
+    try {
+      decode_audio(p);
+      FAIL() << "no error for " << p;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), p.string());
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+    }
+  }
+};
+
+TEST_F(BadMedia, MissingEmptyAndGarbageFilesAreErrors) {
+  expect_error(dir / "missing.mpg");
+  expect_error(make("empty.mpg", ""));
+  expect_error(make("text.mp4", "this is not a video\n"));
+  expect_error(dir);
+}
+
+TEST_F(BadMedia, TruncatedFileIsErrorOrShorter) {
+  std::ifstream in(test::mini_video("bbaf3s"), std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  auto p = make("cut.mpg", bytes.substr(0, 2000));
+  // A cut MPEG stream either fails or decodes to far fewer frames; never a crash.
+  try {
+    Video v = decode_video(p);
+    EXPECT_LT(v.frames.size(), 75u);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), p.string());
+  }
+}
+
+TEST_F(BadMedia, VideoWithoutAudioIsAudioError) {
+  RgbImage img{16, 16, std::vector<std::uint8_t>(16 * 16 * 3, 10)};
+  auto p = dir / "silent.mp4";
+  write_mp4(p, {img, img}, 25.0, nullptr);
+  EXPECT_FALSE(has_audio_stream(p));
+  try {
+    decode_audio(p);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no decodable audio"), std::string::npos);
+  }
+}
