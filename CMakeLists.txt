@@ -58,7 +58,7 @@ talkhead_module(gp th_core Eigen3::Eigen)
 
 file(GLOB cli_srcs CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(talkhead ${cli_srcs})
-target_link_libraries(talkhead PRIVATE th_corpus th_audio th_vlmm th_gp CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(talkhead PRIVATE th_corpus th_vlmm th_audio th_vlmm th_gp CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 enable_testing()
 add_subdirectory(tests)

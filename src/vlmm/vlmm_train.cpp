@@ -137,7 +137,8 @@ Vlmm Vlmm::train(const std::vector<TokenSequence>& sequences, const VlmmOptions&
   }
   m.build_index();
   m.initial_.assign(m.contexts_.size(), 0.0);
-  for (const auto& s : seqs) m.initial_[m.transition(kStart, s[0])] += 1.0 / seqs.size();
+  for (const auto& s : seqs) m.initial_[m.transition(kStart, s[0])] += 1.0;
+  for (double& p : m.initial_) p /= seqs.size();
   return m;
 }
 
