@@ -1,1 +1,216 @@
-// placeholder
+// SGPDM training, initialisation and inference.
+#include "gp/sgpdm.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace talkhead::gp {
+namespace {
+
+// Top-d principal component scores of centred A, each scaled to unit variance.
+Matrix pca_scores(const Matrix& A, int d) {
+  Matrix C = A.transpose() * A / std::max<Eigen::Index>(1, A.rows() - 1);
+  Eigen::SelfAdjointEigenSolver<Matrix> eig(C);
+  Matrix S = Matrix::Zero(A.rows(), d);
+  const Eigen::Index D = A.cols();
+  for (int j = 0; j < d && j < D; ++j) {
+    Vector v = eig.eigenvectors().col(D - 1 - j);  // eigenvalues ascend
+    // a deterministic sign: the largest loading is positive
+    Eigen::Index imax;
+    v.cwiseAbs().maxCoeff(&imax);
+    if (v[imax] < 0) v = -v;
+    S.col(j) = A * v;
+    double sd = std::sqrt(S.col(j).squaredNorm() / std::max<Eigen::Index>(1, A.rows() - 1));
+    if (sd > 1e-12) S.col(j) /= sd;
+  }
+  return S;
+}
+
+Matrix inverse_sqrt(const Matrix& C) {
+  Eigen::SelfAdjointEigenSolver<Matrix> eig(C);
+  Vector ev = eig.eigenvalues().cwiseMax(1e-10 * std::max(1.0, eig.eigenvalues().maxCoeff()));
+  return eig.eigenvectors() * ev.cwiseInverse().cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
+}
+
+Matrix cca_scores(const Matrix& Y, const Matrix& Z, int d) {
+  const double n = std::max<Eigen::Index>(1, Y.rows() - 1);
+  Matrix Cyy = Y.transpose() * Y / n, Czz = Z.transpose() * Z / n, Cyz = Y.transpose() * Z / n;
+  Cyy.diagonal().array() += 1e-6 * Cyy.diagonal().mean();  // regularised for short sequences
+  Czz.diagonal().array() += 1e-6 * Czz.diagonal().mean();
+  Matrix Wy = inverse_sqrt(Cyy), Wz = inverse_sqrt(Czz);
+  Eigen::JacobiSVD<Matrix> svd(Wy * Cyz * Wz, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const int k = std::min<int>(d, static_cast<int>(svd.singularValues().size()));
+  Matrix S = Matrix::Zero(Y.rows(), d);
+  S.leftCols(k) = 0.5 * (Y * Wy * svd.matrixU().leftCols(k) + Z * Wz * svd.matrixV().leftCols(k));
+  return S;
+}
+
+void require_finite_matrix(const Matrix& M, const std::string& origin, const char* what) {
+  if (!M.allFinite()) throw InputError(origin, std::string("non-finite values in ") + what);
+}
+
+}  // namespace
+
+Matrix initial_latent(const Matrix& Y, const Matrix& Z, int d, LatentInit how) {
+  if (how == LatentInit::cca) return cca_scores(Y, Z, d);
+  Matrix Sy = pca_scores(Y, d), Sz = pca_scores(Z, d);
+  // PCA signs are arbitrary per space: align each visual component with its audio one
+  // before averaging, so that they do not cancel.
+  for (int j = 0; j < d; ++j)
+    if (Sy.col(j).dot(Sz.col(j)) < 0) Sz.col(j) = -Sz.col(j);
+  return 0.5 * (Sy + Sz);
+}
+
+Sgpdm Sgpdm::train(const Matrix& Y, const Matrix& Z, const std::vector<int>& lengths, const SgpdmOptions& options,
+                   const std::string& origin, TrainReport* report) {
+  if (Y.rows() != Z.rows()) throw InputError(origin, "audio and visual data have different numbers of frames");
+  if (Y.rows() < 2) throw InputError(origin, "an SGPDM needs at least 2 frames");
+  if (options.latent_dim < 1 || options.latent_dim > 64) throw InputError(origin, "latent dimension must be in 1..64");
+  if (!(options.dynamics_snr > 0)) throw InputError(origin, "dynamics signal-to-noise ratio must be positive");
+  int total = 0;
+  for (int l : lengths) {
+    if (l < 1) throw InputError(origin, "sequence lengths must be >= 1");
+    total += l;
+  }
+  if (total != Y.rows()) throw InputError(origin, "sequence lengths do not add up to the number of frames");
+  require_finite_matrix(Y, origin, "audio data");
+  require_finite_matrix(Z, origin, "visual data");
+
+  Sgpdm m;
+  m.options_ = options;
+  m.lengths_ = lengths;
+  m.y_mean_ = Y.colwise().mean();
+  m.z_mean_ = Z.colwise().mean();
+  m.Y_ = Y.rowwise() - m.y_mean_;
+  m.Z_ = Z.rowwise() - m.z_mean_;
+  const int d = options.latent_dim;
+  m.dyn_.enabled = options.dynamics;
+  m.dyn_.alpha = 1.0;
+  m.dyn_.gamma = options.dynamics_inv_width;
+  m.dyn_.noise = 1.0 / options.dynamics_snr;
+  m.dyn_.linear = options.dynamics_linear;
+  m.dyn_.first_point_var = options.first_point_var;
+
+  Matrix X0 = initial_latent(m.Y_, m.Z_, d, options.init);
+  auto init_params = [&](const Matrix& A) {
+    ObsParams p;
+    Vector sd = (A.colwise().squaredNorm() / std::max<Eigen::Index>(1, A.rows() - 1)).cwiseSqrt().transpose();
+    p.log_w = sd.cwiseMax(1e-8).cwiseInverse().array().log();  // scaled data has unit variance
+    p.log_alpha = 0.0;
+    p.log_gamma = std::log(1.0 / d);
+    p.log_beta = std::log(100.0);
+    return p;
+  };
+  SgpdmObjective objective(m.Y_, m.Z_, SequenceLayout(lengths), d, m.dyn_);
+  Vector p = objective.pack(X0, init_params(m.Y_), init_params(m.Z_));
+  Vector grad;
+  TrainReport r;
+  r.initial_objective = objective(p, grad);
+  if (!std::isfinite(r.initial_objective)) throw InputError(origin, "SGPDM objective is not finite at the initial point");
+  r.optimiser = minimise(options.optimiser, std::cref(objective), p, options.optimise);
+  r.final_objective = r.optimiser.f;
+  r.jitter_events = objective.jitter_events();
+  if (!p.allFinite() || !std::isfinite(r.final_objective)) throw InputError(origin, "SGPDM training diverged (non-finite parameters)");
+  objective.unpack(p, m.X_, m.py_, m.pz_);
+  m.build_predictors();
+  if (report) *report = r;
+  return m;
+}
+
+void Sgpdm::build_predictors() {
+  auto make = [&](const Matrix& A, const ObsParams& p) {
+    Matrix scaled = A * p.log_w.array().exp().matrix().asDiagonal();
+    return GpPredictor(X_, scaled, std::exp(p.log_alpha), std::exp(p.log_gamma), std::exp(-p.log_beta));
+  };
+  audio_ = make(Y_, py_);
+  visual_ = make(Z_, pz_);
+  dynamics_.reset();
+  SequenceLayout layout(lengths_);
+  if (dyn_.enabled && !layout.in_rows.empty()) {
+    Matrix Xin(layout.in_rows.size(), X_.cols()), Xout(layout.in_rows.size(), X_.cols());
+    for (std::size_t i = 0; i < layout.in_rows.size(); ++i) {
+      Xin.row(i) = X_.row(layout.in_rows[i]);
+      Xout.row(i) = X_.row(layout.out_rows[i]);
+    }
+    dynamics_.emplace(Xin, Xout, dyn_.alpha, dyn_.gamma, dyn_.noise, dyn_.linear);
+  }
+}
+
+Eigen::VectorXd Sgpdm::nearest_latent(const Eigen::VectorXd& y) const {
+  Eigen::RowVectorXd w = py_.log_w.array().exp().transpose();
+  Eigen::RowVectorXd target = (y.transpose() - y_mean_).cwiseProduct(w);
+  Eigen::Index best;
+  ((Y_ * w.asDiagonal()).rowwise() - target).rowwise().squaredNorm().minCoeff(&best);
+  return X_.row(best).transpose();
+}
+
+double Sgpdm::audio_nll(const Eigen::VectorXd& x, const Eigen::VectorXd& y, Eigen::VectorXd* gx) const {
+  Eigen::VectorXd t = (y - y_mean_.transpose()).cwiseProduct(py_.log_w.array().exp().matrix());
+  return audio_.nll(x, t, gx, nullptr);
+}
+
+double Sgpdm::visual_nll(const Eigen::VectorXd& x, const Eigen::VectorXd& z, Eigen::VectorXd* gx) const {
+  Eigen::VectorXd t = (z - z_mean_.transpose()).cwiseProduct(pz_.log_w.array().exp().matrix());
+  return visual_.nll(x, t, gx, nullptr);
+}
+
+double Sgpdm::dynamics_nll(const Eigen::VectorXd& prev, const Eigen::VectorXd& next, Eigen::VectorXd* gprev,
+                           Eigen::VectorXd* gnext) const {
+  if (!dynamics_) return 0.0;
+  return dynamics_->nll(prev, next, gprev, gnext);
+}
+
+Eigen::VectorXd Sgpdm::optimise_point(const Eigen::VectorXd& y, const Eigen::VectorXd& x0,
+                                      const VisualConstraint* c) const {
+  Objective f = [&](const Vector& x, Vector& g) {
+    g.setZero(x.size());
+    double v = audio_nll(x, y, &g);
+    if (c) v += visual_nll(x, c->z, &g);
+    return v;
+  };
+  Vector x = x0;
+  minimise(options_.optimiser, f, x, options_.inference);
+  return x;
+}
+
+Matrix Sgpdm::optimise_sequence(const Matrix& Y, const Matrix& X0, const VisualConstraint* c) const {
+  const Eigen::Index T = Y.rows(), d = X_.cols();
+  Objective f = [&](const Vector& p, Vector& g) {
+    g.setZero(p.size());
+    double v = 0.0;
+    for (Eigen::Index t = 0; t < T; ++t) {
+      Vector gx = Vector::Zero(d);
+      v += audio_nll(p.segment(t * d, d), Y.row(t).transpose(), &gx);
+      if (c && c->at == t) v += visual_nll(p.segment(t * d, d), c->z, &gx);
+      g.segment(t * d, d) += gx;
+      if (t > 0 && dynamics_) {
+        Vector gp = Vector::Zero(d), gn = Vector::Zero(d);
+        v += dynamics_nll(p.segment((t - 1) * d, d), p.segment(t * d, d), &gp, &gn);
+        g.segment((t - 1) * d, d) += gp;
+        g.segment(t * d, d) += gn;
+      }
+    }
+    return v;
+  };
+  Vector p(T * d);
+  for (Eigen::Index t = 0; t < T; ++t) p.segment(t * d, d) = X0.row(t).transpose();
+  minimise(options_.optimiser, f, p, options_.inference);
+  Matrix X(T, d);
+  for (Eigen::Index t = 0; t < T; ++t) X.row(t) = p.segment(t * d, d).transpose();
+  return X;
+}
+
+Eigen::VectorXd Sgpdm::predict_visual(const Eigen::VectorXd& x) const {
+  return visual_.mean(x).cwiseQuotient(pz_.log_w.array().exp().matrix()) + z_mean_.transpose();
+}
+
+Eigen::VectorXd Sgpdm::predict_audio(const Eigen::VectorXd& x) const {
+  return audio_.mean(x).cwiseQuotient(py_.log_w.array().exp().matrix()) + y_mean_.transpose();
+}
+
+Eigen::VectorXd Sgpdm::predict_next(const Eigen::VectorXd& x) const { return dynamics_ ? dynamics_->mean(x) : x; }
+
+}  // namespace talkhead::gp

@@ -1,0 +1,78 @@
+// The SGPDM training objective: the negative log of eq. (4),
+//   -log P(Y|X) - log P(Z|X) - log P(X|dynamics),
+// with eq. (5) for each observation space (RBF + white noise kernel, diagonal scaling W) and
+// eq. (7) for the autoregressive dynamics over several sequences, plus an isotropic Gaussian
+// prior on each sequence's first point.
+//
+// The parameter vector is [X row-major (N*d); for Y: log alpha, log gamma, log beta,
+// log w (D_Y); the same for Z]. Dynamics hyperparameters are fixed (signal-to-noise ratio).
+// Each term is computed from one Cholesky factor of its kernel matrix; the inverse is formed
+// from the factor only because the gradient's trace term needs it.
+#pragma once
+#include <Eigen/Core>
+#include <atomic>
+#include <vector>
+
+namespace talkhead::gp {
+
+using Matrix = Eigen::MatrixXd;
+using Vector = Eigen::VectorXd;
+
+struct ObsParams {
+  double log_alpha = 0.0;  // RBF variance
+  double log_gamma = 0.0;  // RBF inverse width
+  double log_beta = 0.0;   // noise precision
+  Vector log_w;            // per-dimension scaling W
+};
+
+struct DynamicsParams {
+  bool enabled = true;
+  double alpha = 1.0;          // RBF variance
+  double gamma = 1.0;          // RBF inverse width
+  double linear = 0.0;         // variance of an added linear kernel (0 = none)
+  double noise = 0.01;         // noise variance = alpha / signal-to-noise ratio
+  double first_point_var = 1.0;  // isotropic prior on each sequence's first point
+};
+
+// Which rows feed the dynamics: pairs (t-1, t) inside each sequence, never across.
+struct SequenceLayout {
+  std::vector<int> lengths;
+  std::vector<int> in_rows, out_rows, first_rows;
+  explicit SequenceLayout(std::vector<int> lengths);
+  int total() const;
+};
+
+class SgpdmObjective {
+ public:
+  // Y, Z: centred data, rows aligned; layout.total() == rows.
+  SgpdmObjective(const Matrix& Y, const Matrix& Z, SequenceLayout layout, int latent_dim, DynamicsParams dynamics);
+
+  Eigen::Index size() const;
+  Vector pack(const Matrix& X, const ObsParams& y, const ObsParams& z) const;
+  void unpack(const Vector& p, Matrix& X, ObsParams& y, ObsParams& z) const;
+  // Negative log likelihood; writes its gradient into `grad`.
+  double operator()(const Vector& p, Vector& grad) const;
+  // How many factorisations needed added jitter so far (reported by training).
+  int jitter_events() const { return jitter_events_.load(); }
+
+  const SequenceLayout& layout() const { return layout_; }
+  int latent_dim() const { return d_; }
+
+ private:
+  const Matrix& Y_;
+  const Matrix& Z_;
+  SequenceLayout layout_;
+  int d_;
+  DynamicsParams dyn_;
+  mutable std::atomic<int> jitter_events_{0};
+};
+
+// Squared Euclidean distances between the rows of A and of B.
+Matrix squared_distances(const Matrix& A, const Matrix& B);
+
+// Cholesky factor of K (lower), adding jitter in escalating steps (1e-8 .. 1e-2 of the mean
+// diagonal) only when a factorisation fails; *jitter_added receives the amount (0 if none).
+// Returns false if even the largest jitter fails.
+bool robust_cholesky(const Matrix& K, Matrix& L, double* jitter_added);
+
+}  // namespace talkhead::gp

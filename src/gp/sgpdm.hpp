@@ -1,0 +1,108 @@
+// Shared Gaussian process dynamical model (SGPDM), section 2.1.1 of the SSGPDM-VLMM paper:
+// audio Y (N x D_Y) and visual Z (N x D_Z) generated from one latent X (N x d) by GPs with
+// RBF kernels, and GP autoregressive dynamics on X over several sequences.
+//
+// Requires of train(): Y and Z with the same rows, finite; sequence lengths >= 1 summing to
+// the rows. Guarantees: the trained model's latent points, hyperparameters and predictors
+// are finite, or InputError is thrown naming `origin`.
+#pragma once
+#include <Eigen/Core>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gp/objective.hpp"
+#include "gp/optimise.hpp"
+#include "gp/predictor.hpp"
+
+namespace talkhead::gp {
+
+enum class LatentInit { pca, cca };
+
+struct SgpdmOptions {
+  int latent_dim = 6;
+  bool dynamics = true;
+  double dynamics_snr = 100.0;   // signal : noise variance of the dynamics GP (paper: 100:1)
+  double dynamics_inv_width = 1.0;
+  double dynamics_linear = 0.0;  // > 0 adds a linear kernel of this variance to the dynamics
+  double first_point_var = 1.0;
+  LatentInit init = LatentInit::pca;
+  Optimiser optimiser = Optimiser::lbfgs;
+  OptimiseOptions optimise{200, 1e-6, 1e-8};
+  // Inference (point and sequence optimisation of latent points for new audio).
+  OptimiseOptions inference{50, 1e-6, 1e-8};
+};
+
+struct TrainReport {
+  double initial_objective = 0, final_objective = 0;
+  OptimiseResult optimiser;
+  int jitter_events = 0;
+};
+
+// A visual vector to be explained at one latent point of an inference problem (the
+// smoothness term across state switches, section 4.2.3).
+struct VisualConstraint {
+  Eigen::VectorXd z;  // in the visual data's original units
+  int at = 0;         // index of the latent point it constrains
+};
+
+class Sgpdm {
+ public:
+  static Sgpdm train(const Matrix& Y, const Matrix& Z, const std::vector<int>& lengths, const SgpdmOptions& options,
+                     const std::string& origin, TrainReport* report = nullptr);
+
+  int latent_dim() const { return static_cast<int>(X_.cols()); }
+  Eigen::Index size() const { return X_.rows(); }
+  const Matrix& latent() const { return X_; }
+  const ObsParams& audio_params() const { return py_; }
+  const ObsParams& visual_params() const { return pz_; }
+  const SgpdmOptions& options() const { return options_; }
+  const std::vector<int>& lengths() const { return lengths_; }
+
+  // Training latent point whose audio is nearest to y (scaled space), for initialisation.
+  Eigen::VectorXd nearest_latent(const Eigen::VectorXd& y) const;
+  // -log p(y | x) and -log p(z | x) under the observation GPs (constant dropped); add gradients.
+  double audio_nll(const Eigen::VectorXd& x, const Eigen::VectorXd& y, Eigen::VectorXd* gx) const;
+  double visual_nll(const Eigen::VectorXd& x, const Eigen::VectorXd& z, Eigen::VectorXd* gx) const;
+  // -log p(x_next | x_prev) under the dynamics GP; adds gradients for both points.
+  double dynamics_nll(const Eigen::VectorXd& prev, const Eigen::VectorXd& next, Eigen::VectorXd* gprev,
+                      Eigen::VectorXd* gnext) const;
+
+  // Point optimisation: argmax_x p(y | x) [ * p(c.z | x) ], started at x0.
+  Eigen::VectorXd optimise_point(const Eigen::VectorXd& y, const Eigen::VectorXd& x0,
+                                 const VisualConstraint* c = nullptr) const;
+  // Sequence optimisation: argmax over x_1..x_T of prod p(y_t | x_t) prod p(x_t | x_t-1)
+  // [ * p(c.z | x_c.at) ], rows of Y are audio frames, rows of X0 the start.
+  Matrix optimise_sequence(const Matrix& Y, const Matrix& X0, const VisualConstraint* c = nullptr) const;
+
+  // Eq. (14): visual mean prediction at x, in the original units.
+  Eigen::VectorXd predict_visual(const Eigen::VectorXd& x) const;
+  Eigen::VectorXd predict_audio(const Eigen::VectorXd& x) const;
+  // The dynamics mean: the next latent point after x (x itself when dynamics are off).
+  Eigen::VectorXd predict_next(const Eigen::VectorXd& x) const;
+
+  // Versioned, checksummed binary persistence.
+  void write(std::string& out) const;
+  static Sgpdm read(const std::string& in, std::size_t& pos, const std::string& origin);
+  void save(const std::filesystem::path& path) const;
+  static Sgpdm load(const std::filesystem::path& path);
+
+ private:
+  void build_predictors();
+  SgpdmOptions options_;
+  std::vector<int> lengths_;
+  Matrix Y_, Z_;                    // centred data
+  Eigen::RowVectorXd y_mean_, z_mean_;
+  Matrix X_;
+  ObsParams py_, pz_;
+  DynamicsParams dyn_;
+  GpPredictor audio_, visual_;
+  std::optional<GpPredictor> dynamics_;
+};
+
+// Initial latent space: PCA of Y and of Z to d dimensions each (unit variance per
+// dimension), averaged (the paper's choice); or CCA's first d canonical variates.
+Matrix initial_latent(const Matrix& Y, const Matrix& Z, int d, LatentInit how);
+
+}  // namespace talkhead::gp

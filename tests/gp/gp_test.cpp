@@ -1,0 +1,265 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/error.hpp"
+#include "gp/objective.hpp"
+#include "gp/optimise.hpp"
+#include "gp/predictor.hpp"
+#include "gp/sgpdm.hpp"
+#include "test_paths.hpp"
+
+using namespace talkhead;
+using namespace talkhead::gp;
+
+namespace {
+
+Matrix random_matrix(std::mt19937& rng, int r, int c, double scale = 1.0) {
+  std::normal_distribution<double> n(0.0, scale);
+  Matrix m(r, c);
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < c; ++j) m(i, j) = n(rng);
+  return m;
+}
+
+// Largest relative error of the analytic gradient against central differences over the
+// index range [from, to).
+double gradient_error(const Objective& f, const Vector& p, Eigen::Index from, Eigen::Index to) {
+  Vector g;
+  f(p, g);
+  double worst = 0;
+  for (Eigen::Index i = from; i < to; ++i) {
+    double h = 1e-5 * std::max(1.0, std::abs(p[i]));
+    Vector a = p, b = p, tmp;
+    a[i] += h;
+    b[i] -= h;
+    double num = (f(a, tmp) - f(b, tmp)) / (2 * h);
+    worst = std::max(worst, std::abs(num - g[i]) / std::max(1.0, std::abs(num)));
+  }
+  return worst;
+}
+
+struct Problem {
+  Matrix Y, Z, X;
+  ObsParams py, pz;
+};
+
+Problem random_problem(std::mt19937& rng, int N, int d) {
+  Problem p;
+  p.Y = random_matrix(rng, N, 4);
+  p.Z = random_matrix(rng, N, 3);
+  p.X = random_matrix(rng, N, d, 0.7);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  for (ObsParams* o : {&p.py, &p.pz}) {
+    o->log_alpha = u(rng);
+    o->log_gamma = u(rng);
+    o->log_beta = 2.0 + u(rng);
+  }
+  p.py.log_w = Vector::Constant(4, 0.1);
+  p.pz.log_w = Vector::Constant(3, -0.2);
+  p.py.log_w[1] = 0.3;
+  return p;
+}
+
+}  // namespace
+
+class SgpdmGradient : public ::testing::TestWithParam<std::tuple<bool, std::vector<int>, double>> {};
+
+TEST_P(SgpdmGradient, MatchesFiniteDifferencesForEveryParameterGroup) {
+  auto [dynamics, lengths, linear] = GetParam();
+  std::mt19937 rng(42);
+  int N = 0;
+  for (int l : lengths) N += l;
+  const int d = 3;
+  Problem pr = random_problem(rng, N, d);
+  DynamicsParams dyn;
+  dyn.enabled = dynamics;
+  dyn.linear = linear;
+  dyn.noise = 0.05;
+  SgpdmObjective obj(pr.Y, pr.Z, SequenceLayout(lengths), d, dyn);
+  Vector p = obj.pack(pr.X, pr.py, pr.pz);
+  Objective f = std::cref(obj);
+  const Eigen::Index nx = N * d;
+  EXPECT_LT(gradient_error(f, p, 0, nx), 1e-5) << "latent X";
+  EXPECT_LT(gradient_error(f, p, nx, nx + 3), 1e-5) << "audio kernel";
+  EXPECT_LT(gradient_error(f, p, nx + 3, nx + 7), 1e-5) << "audio scales W";
+  EXPECT_LT(gradient_error(f, p, nx + 7, nx + 10), 1e-5) << "visual kernel";
+  EXPECT_LT(gradient_error(f, p, nx + 10, nx + 13), 1e-5) << "visual scales W";
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, SgpdmGradient,
+                         ::testing::Values(std::make_tuple(false, std::vector<int>{12}, 0.0),
+                                           std::make_tuple(true, std::vector<int>{12}, 0.0),
+                                           std::make_tuple(true, std::vector<int>{5, 4, 1, 6}, 0.0),
+                                           std::make_tuple(true, std::vector<int>{7, 8}, 0.3)));
+
+TEST(GpPredictor, NllGradientMatchesFiniteDifferences) {
+  std::mt19937 rng(5);
+  Matrix X = random_matrix(rng, 15, 3), T = random_matrix(rng, 15, 4);
+  for (double linear : {0.0, 0.2}) {
+    GpPredictor gp(X, T, 1.3, 0.8, 0.05, linear);
+    Vector target = random_matrix(rng, 4, 1);
+    Objective fx = [&](const Vector& x, Vector& g) {
+      g.setZero(3);
+      return gp.nll(x, target, &g, nullptr);
+    };
+    Vector x0 = random_matrix(rng, 3, 1, 0.5);
+    EXPECT_LT(gradient_error(fx, x0, 0, 3), 1e-5);
+    Objective ft = [&](const Vector& t, Vector& g) {
+      g.setZero(4);
+      return gp.nll(x0, t, nullptr, &g);
+    };
+    EXPECT_LT(gradient_error(ft, target, 0, 4), 1e-5);
+  }
+}
+
+TEST(GpPredictor, InterpolatesTrainingTargetsWithLowNoise) {
+  std::mt19937 rng(9);
+  Matrix X = random_matrix(rng, 20, 2, 3.0), T = random_matrix(rng, 20, 3);  // well separated
+  GpPredictor gp(X, T, 1.0, 1.0, 1e-6);
+  for (int i = 0; i < 20; i += 5) {
+    EXPECT_LT((gp.mean(X.row(i).transpose()) - T.row(i).transpose()).norm(), 1e-3);
+    EXPECT_LT(gp.variance(X.row(i).transpose()), 1e-4);
+  }
+}
+
+TEST(Optimisers, BothMinimiseTheRosenbrockFunction) {
+  Objective rosen = [](const Vector& x, Vector& g) {
+    g.resize(2);
+    g[0] = -400 * x[0] * (x[1] - x[0] * x[0]) - 2 * (1 - x[0]);
+    g[1] = 200 * (x[1] - x[0] * x[0]);
+    return 100 * std::pow(x[1] - x[0] * x[0], 2) + std::pow(1 - x[0], 2);
+  };
+  for (Optimiser o : {Optimiser::scg, Optimiser::lbfgs}) {
+    Vector x(2);
+    x << -1.2, 1.0;
+    OptimiseResult r = minimise(o, rosen, x, {2000, 1e-14, 1e-12});
+    EXPECT_NEAR(x[0], 1.0, 1e-3);
+    EXPECT_NEAR(x[1], 1.0, 2e-3);
+    EXPECT_LT(r.f, 1e-6);
+  }
+}
+
+TEST(RobustCholesky, AddsJitterOnlyWhenNeeded) {
+  Matrix L;
+  double jitter;
+  EXPECT_TRUE(robust_cholesky(Matrix::Identity(3, 3), L, &jitter));
+  EXPECT_EQ(jitter, 0.0);
+  Matrix singular = Matrix::Ones(4, 4);
+  EXPECT_TRUE(robust_cholesky(singular, L, &jitter));
+  EXPECT_GT(jitter, 0.0);
+  Matrix negative = -Matrix::Identity(2, 2);
+  EXPECT_FALSE(robust_cholesky(negative, L, &jitter));
+}
+
+// A smooth 2-D latent trajectory mapped by fixed random nonlinear functions to 20 and 30
+// dimensions; several sequences. The model must predict held-out visual vectors from audio.
+struct Synthetic {
+  Matrix Y, Z;
+  std::vector<int> lengths;
+};
+
+Synthetic make_synthetic(int sequences, int length, unsigned seed, const Matrix& Ay, const Matrix& Az) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> phase(0, 2 * M_PI), rate(0.12, 0.2);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  Synthetic s;
+  s.Y.resize(sequences * length, 20);
+  s.Z.resize(sequences * length, 30);
+  for (int q = 0; q < sequences; ++q) {
+    double ph = phase(rng), w = rate(rng);
+    for (int t = 0; t < length; ++t) {
+      Eigen::Vector3d h(std::cos(ph + w * t), std::sin(2 * (ph + w * t)) * 0.6, 1.0);
+      int row = q * length + t;
+      for (int j = 0; j < 20; ++j) s.Y(row, j) = std::tanh(Ay.row(j).dot(h)) + noise(rng);
+      for (int j = 0; j < 30; ++j) s.Z(row, j) = std::sin(Az.row(j).dot(h)) + noise(rng);
+    }
+    s.lengths.push_back(length);
+  }
+  return s;
+}
+
+double mean_correlation(const Matrix& A, const Matrix& B) {
+  double sum = 0;
+  for (Eigen::Index j = 0; j < A.cols(); ++j) {
+    Vector a = A.col(j).array() - A.col(j).mean(), b = B.col(j).array() - B.col(j).mean();
+    double den = a.norm() * b.norm();
+    sum += den > 0 ? a.dot(b) / den : 0.0;
+  }
+  return sum / A.cols();
+}
+
+TEST(Sgpdm, PredictsHeldOutVisualFromAudioOnSyntheticData) {
+  std::mt19937 rng(1234);
+  Matrix Ay = random_matrix(rng, 20, 3, 1.2), Az = random_matrix(rng, 30, 3, 1.2);
+  Synthetic train = make_synthetic(5, 30, 1, Ay, Az);
+  Synthetic test = make_synthetic(3, 30, 2, Ay, Az);
+  SgpdmOptions o;
+  o.latent_dim = 2;
+  o.optimise.max_iterations = 300;
+  TrainReport report;
+  Sgpdm m = Sgpdm::train(train.Y, train.Z, train.lengths, o, "synthetic", &report);
+  EXPECT_LT(report.final_objective, report.initial_objective);
+  for (int q = 0; q < 3; ++q) {
+    Matrix Yq = test.Y.middleRows(q * 30, 30), Zq = test.Z.middleRows(q * 30, 30);
+    Matrix X0(30, 2);
+    for (int t = 0; t < 30; ++t) X0.row(t) = m.nearest_latent(Yq.row(t).transpose()).transpose();
+    Matrix X = m.optimise_sequence(Yq, X0);
+    Matrix Zhat(30, 30);
+    for (int t = 0; t < 30; ++t) Zhat.row(t) = m.predict_visual(X.row(t).transpose()).transpose();
+    EXPECT_GE(mean_correlation(Zhat, Zq), 0.9) << "sequence " << q;
+  }
+}
+
+TEST(Sgpdm, SaveLoadRoundTripAndDamagedFiles) {
+  std::mt19937 rng(77);
+  Matrix Ay = random_matrix(rng, 20, 3), Az = random_matrix(rng, 30, 3);
+  Synthetic s = make_synthetic(2, 15, 3, Ay, Az);
+  SgpdmOptions o;
+  o.latent_dim = 2;
+  o.optimise.max_iterations = 20;
+  Sgpdm m = Sgpdm::train(s.Y, s.Z, s.lengths, o, "x");
+  auto dir = test::temp_dir("gp");
+  m.save(dir / "m.sgpdm");
+  Sgpdm back = Sgpdm::load(dir / "m.sgpdm");
+  Vector x = m.latent().row(3).transpose();
+  EXPECT_EQ((back.predict_visual(x) - m.predict_visual(x)).norm(), 0.0);
+  std::string bytes;
+  m.write(bytes);
+  for (std::size_t cut : {0ul, 5ul, 30ul, bytes.size() / 2, bytes.size() - 1}) {
+    std::size_t pos = 0;
+    EXPECT_THROW(Sgpdm::read(bytes.substr(0, cut), pos, "cut"), InputError) << cut;
+  }
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x40;
+  std::size_t pos = 0;
+  EXPECT_THROW(Sgpdm::read(flipped, pos, "flipped"), InputError);
+  std::string v2 = bytes;
+  v2[8] = 2;
+  pos = 0;
+  EXPECT_THROW(Sgpdm::read(v2, pos, "v2"), InputError);
+}
+
+TEST(Sgpdm, BadTrainingInputsAreErrors) {
+  Matrix Y = Matrix::Random(10, 3), Z = Matrix::Random(10, 2);
+  SgpdmOptions o;
+  o.latent_dim = 2;
+  EXPECT_THROW(Sgpdm::train(Y, Z.topRows(9), {10}, o, "x"), InputError);
+  EXPECT_THROW(Sgpdm::train(Y, Z, {4, 4}, o, "x"), InputError);
+  Y(2, 1) = std::nan("");
+  EXPECT_THROW(Sgpdm::train(Y, Z, {10}, o, "x"), InputError);
+}
+
+TEST(Sgpdm, InitialisationPcaAndCca) {
+  std::mt19937 rng(3);
+  Matrix Ay = random_matrix(rng, 20, 3), Az = random_matrix(rng, 30, 3);
+  Synthetic s = make_synthetic(2, 20, 4, Ay, Az);
+  Matrix Yc = s.Y.rowwise() - s.Y.colwise().mean(), Zc = s.Z.rowwise() - s.Z.colwise().mean();
+  for (LatentInit how : {LatentInit::pca, LatentInit::cca}) {
+    Matrix X = initial_latent(Yc, Zc, 2, how);
+    EXPECT_EQ(X.rows(), 40);
+    EXPECT_TRUE(X.allFinite());
+    EXPECT_GT(X.col(0).norm(), 1e-3);
+  }
+}
