@@ -17,7 +17,16 @@ if(TALKHEAD_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+option(TALKHEAD_NATIVE "Optimise for this machine's instruction set (-march=native)" ON)
+if(TALKHEAD_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
 find_package(PkgConfig REQUIRED)
+# OpenBLAS: LAPACK's Cholesky and inverse-from-factor for the GP core, and Eigen's large
+# products routed to it (EIGEN_USE_BLAS), multi-threaded.
+find_library(OPENBLAS_LIBRARY NAMES openblas REQUIRED)
+add_compile_definitions(EIGEN_USE_BLAS)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -49,7 +58,7 @@ function(talkhead_module name)
   target_link_libraries(th_${name} PUBLIC ${ARGN})
 endfunction()
 
-talkhead_module(core spdlog::spdlog fmt::fmt OpenMP::OpenMP_CXX)
+talkhead_module(core spdlog::spdlog fmt::fmt OpenMP::OpenMP_CXX ${OPENBLAS_LIBRARY})
 talkhead_module(media th_core PkgConfig::FFMPEG)
 talkhead_module(corpus th_media)
 talkhead_module(audio th_media sphinx Eigen3::Eigen)

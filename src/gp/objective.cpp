@@ -1,5 +1,7 @@
 #include "gp/objective.hpp"
 
+#include "gp/lapack.hpp"
+
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
@@ -15,7 +17,7 @@ Matrix gather_rows(const Matrix& X, const std::vector<int>& rows) {
   return out;
 }
 
-// Log-determinant and inverse of K from its Cholesky factor.
+// Log-determinant and inverse of K, from its Cholesky factor (LAPACK).
 struct Factored {
   bool ok = false;
   double logdet = 0;
@@ -24,15 +26,9 @@ struct Factored {
 
 Factored factor(const Matrix& K, std::atomic<int>& jitter_events) {
   Factored f;
-  Matrix L;
   double jitter = 0;
-  if (!robust_cholesky(K, L, &jitter)) return f;
+  f.ok = inverse_spd(K, f.inverse, &f.logdet, &jitter);
   if (jitter > 0) ++jitter_events;
-  f.logdet = 2.0 * L.diagonal().array().log().sum();
-  // K^-1 = L^-T L^-1, from the factor (the gradient's trace term needs it whole)
-  Matrix Linv = L.triangularView<Eigen::Lower>().solve(Matrix::Identity(K.rows(), K.cols()));
-  f.inverse.noalias() = Linv.transpose() * Linv;
-  f.ok = true;
   return f;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "gp/lapack.hpp"
 #include "gp/objective.hpp"
 
 namespace talkhead::gp {
@@ -13,11 +14,8 @@ GpPredictor::GpPredictor(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T, dou
   Matrix K = (alpha * (-0.5 * gamma * squared_distances(X, X)).array().exp()).matrix();
   if (linear > 0) K.noalias() += linear * X * X.transpose();
   K.diagonal().array() += noise;
-  Matrix L;
-  double jitter = 0;
-  if (!robust_cholesky(K, L, &jitter)) throw std::runtime_error("GP kernel matrix is not positive definite");
-  Matrix Linv = L.triangularView<Eigen::Lower>().solve(Matrix::Identity(K.rows(), K.cols()));
-  Kinv_.noalias() = Linv.transpose() * Linv;
+  double jitter = 0, logdet = 0;
+  if (!inverse_spd(K, Kinv_, &logdet, &jitter)) throw std::runtime_error("GP kernel matrix is not positive definite");
   KinvT_.noalias() = Kinv_ * T;
 }
 
@@ -50,7 +48,8 @@ double GpPredictor::nll(const Eigen::VectorXd& x, const Eigen::VectorXd& target,
   if (gt) *gt += r / s2;
   if (gx) {
     // J = dk/dx (N x d): -gamma krbf_j (x - x_j) + linear x_j
-    Eigen::MatrixXd J = (-gamma_ * krbf).asDiagonal() * (X_.rowwise() - x.transpose()) * -1.0;
+    Eigen::MatrixXd diff = (-X_).rowwise() + x.transpose();  // row j: x - x_j
+    Eigen::MatrixXd J = (-gamma_ * krbf).asDiagonal() * diff;
     if (linear_ > 0) J += linear_ * X_;
     Eigen::VectorXd ds2 = -2.0 * J.transpose() * Kinvk;
     if (linear_ > 0) ds2 += 2.0 * linear_ * x;

@@ -1,0 +1,76 @@
+// SGPDM objective-and-gradient cost against N (d = 6, D_Y = 20, D_Z = 30), and the SCG
+// against L-BFGS comparison on the same training problems.
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "gp/objective.hpp"
+#include "gp/optimise.hpp"
+#include "gp/sgpdm.hpp"
+
+using namespace talkhead::gp;
+
+namespace {
+
+struct Problem {
+  Matrix Y, Z;
+  std::vector<int> lengths;
+};
+
+// Smooth latent trajectories mapped nonlinearly to 20 and 30 dimensions, sequences of 50.
+Problem make_problem(int N) {
+  std::mt19937 rng(N);
+  std::normal_distribution<double> n(0, 1);
+  Matrix Ay(20, 3), Az(30, 3);
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 3; ++j) Ay(i, j) = n(rng);
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 3; ++j) Az(i, j) = n(rng);
+  Problem p;
+  p.Y.resize(N, 20);
+  p.Z.resize(N, 30);
+  for (int t = 0; t < N; ++t) {
+    double s = 0.15 * t + (t / 50) * 1.7;
+    Eigen::Vector3d h(std::cos(s), std::sin(2 * s), 1.0);
+    for (int j = 0; j < 20; ++j) p.Y(t, j) = std::tanh(Ay.row(j).dot(h)) + 0.05 * n(rng);
+    for (int j = 0; j < 30; ++j) p.Z(t, j) = std::sin(Az.row(j).dot(h)) + 0.05 * n(rng);
+  }
+  for (int left = N; left > 0; left -= 50) p.lengths.push_back(std::min(50, left));
+  p.Y.rowwise() -= p.Y.colwise().mean();
+  p.Z.rowwise() -= p.Z.colwise().mean();
+  return p;
+}
+
+void BM_SgpdmObjectiveGradient(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  Problem pr = make_problem(N);
+  SgpdmObjective obj(pr.Y, pr.Z, SequenceLayout(pr.lengths), 6, DynamicsParams{});
+  ObsParams py{0, std::log(1.0 / 6), std::log(100.0), Vector::Zero(20)};
+  ObsParams pz{0, std::log(1.0 / 6), std::log(100.0), Vector::Zero(30)};
+  Vector p = obj.pack(initial_latent(pr.Y, pr.Z, 6, LatentInit::pca), py, pz), g;
+  for (auto _ : state) benchmark::DoNotOptimize(obj(p, g));
+  state.SetComplexityN(N);
+}
+BENCHMARK(BM_SgpdmObjectiveGradient)->Arg(100)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)
+    ->Unit(benchmark::kMillisecond)->Complexity();
+
+// Training a 300-frame model to the optimiser's tolerance; counters give iterations and the
+// final objective so the two optimisers can be compared at equal objective.
+void BM_SgpdmTrain(benchmark::State& state) {
+  Problem pr = make_problem(300);
+  SgpdmOptions o;
+  o.optimiser = state.range(0) == 0 ? Optimiser::scg : Optimiser::lbfgs;
+  o.optimise = {static_cast<int>(state.range(1)), 1e-7, 1e-8};
+  TrainReport r;
+  for (auto _ : state) Sgpdm::train(pr.Y, pr.Z, pr.lengths, o, "bench", &r);
+  state.counters["iterations"] = r.optimiser.iterations;
+  state.counters["evaluations"] = r.optimiser.evaluations;
+  state.counters["objective"] = r.final_objective;
+  state.SetLabel(state.range(0) == 0 ? "scg" : "lbfgs");
+}
+BENCHMARK(BM_SgpdmTrain)->Args({0, 100})->Args({1, 100})->Args({0, 300})->Args({1, 300})
+    ->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
