@@ -49,7 +49,7 @@ double observation_term(const Matrix& X, const Matrix& D2, const Matrix& Y, cons
                         std::atomic<int>& jitter_events) {
   const double alpha = std::exp(p.log_alpha), gamma = std::exp(p.log_gamma), beta = std::exp(p.log_beta);
   const Eigen::Index N = Y.rows(), D = Y.cols();
-  Matrix Krbf = (alpha * (-0.5 * gamma * D2).array().exp()).matrix();
+  Matrix Krbf = rbf_from_distances(D2, alpha, gamma);
   Matrix K = Krbf;
   K.diagonal().array() += 1.0 / beta;
   Factored f = factor(K, jitter_events);
@@ -82,7 +82,7 @@ double dynamics_term(const Matrix& X, const SequenceLayout& layout, const Dynami
   Matrix Xin = gather_rows(X, layout.in_rows), Xout = gather_rows(X, layout.out_rows);
   const Eigen::Index n = Xin.rows();
   Matrix D2 = squared_distances(Xin, Xin);
-  Matrix Krbf = (dyn.alpha * (-0.5 * dyn.gamma * D2).array().exp()).matrix();
+  Matrix Krbf = rbf_from_distances(D2, dyn.alpha, dyn.gamma);
   Matrix K = Krbf;
   if (dyn.linear > 0) K.noalias() += dyn.linear * Xin * Xin.transpose();
   K.diagonal().array() += dyn.noise;
@@ -120,6 +120,16 @@ int SequenceLayout::total() const {
   int n = 0;
   for (int l : lengths) n += l;
   return n;
+}
+
+Matrix rbf_from_distances(const Matrix& D2, double alpha, double gamma) {
+  const Eigen::Index n = D2.rows();
+  Matrix K(n, n);
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index j = 0; j < n; ++j)
+    K.col(j).tail(n - j) = alpha * (-0.5 * gamma * D2.col(j).tail(n - j)).array().exp();
+  K.triangularView<Eigen::StrictlyUpper>() = K.transpose();
+  return K;
 }
 
 Matrix squared_distances(const Matrix& A, const Matrix& B) {

@@ -67,6 +67,10 @@ class SgpdmObjective {
   mutable std::atomic<int> jitter_events_{0};
 };
 
+// RBF kernel alpha * exp(-gamma/2 * D2) of a symmetric squared-distance matrix: exp is the
+// costliest elementwise step, so only the lower triangle is evaluated, in parallel, and mirrored.
+Matrix rbf_from_distances(const Matrix& D2, double alpha, double gamma);
+
 // Squared Euclidean distances between the rows of A and of B.
 Matrix squared_distances(const Matrix& A, const Matrix& B);
 

@@ -11,7 +11,7 @@ namespace talkhead::gp {
 GpPredictor::GpPredictor(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T, double alpha, double gamma,
                          double noise, double linear)
     : X_(X), alpha_(alpha), gamma_(gamma), noise_(noise), linear_(linear) {
-  Matrix K = (alpha * (-0.5 * gamma * squared_distances(X, X)).array().exp()).matrix();
+  Matrix K = rbf_from_distances(squared_distances(X, X), alpha, gamma);
   if (linear > 0) K.noalias() += linear * X * X.transpose();
   K.diagonal().array() += noise;
   double jitter = 0, logdet = 0;
