@@ -20,6 +20,8 @@ endif()
 option(TALKHEAD_NATIVE "Optimise for this machine's instruction set (-march=native)" ON)
 if(TALKHEAD_NATIVE)
   add_compile_options(-march=native)
+  # GCC 12's own AVX/AVX-512 intrinsic headers trip -Wmaybe-uninitialized (GCC bug 105593)
+  add_compile_options(-Wno-maybe-uninitialized)
 endif()
 
 find_package(PkgConfig REQUIRED)
