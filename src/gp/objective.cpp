@@ -2,7 +2,6 @@
 
 #include "gp/lapack.hpp"
 
-#include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
 
@@ -137,27 +136,6 @@ Matrix squared_distances(const Matrix& A, const Matrix& B) {
   D.colwise() += A.rowwise().squaredNorm();
   D.rowwise() += B.rowwise().squaredNorm().transpose();
   return D.cwiseMax(0.0);
-}
-
-bool robust_cholesky(const Matrix& K, Matrix& L, double* jitter_added) {
-  *jitter_added = 0.0;
-  Eigen::LLT<Matrix> llt(K);
-  if (llt.info() == Eigen::Success) {
-    L = llt.matrixL();
-    return true;
-  }
-  const double scale = K.diagonal().mean();
-  for (double rel = 1e-8; rel <= 1e-2; rel *= 10) {
-    Matrix Kj = K;
-    Kj.diagonal().array() += rel * scale;
-    llt.compute(Kj);
-    if (llt.info() == Eigen::Success) {
-      L = llt.matrixL();
-      *jitter_added = rel * scale;
-      return true;
-    }
-  }
-  return false;
 }
 
 SgpdmObjective::SgpdmObjective(const Matrix& Y, const Matrix& Z, SequenceLayout layout, int latent_dim,

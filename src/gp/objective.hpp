@@ -74,9 +74,4 @@ Matrix rbf_from_distances(const Matrix& D2, double alpha, double gamma);
 // Squared Euclidean distances between the rows of A and of B.
 Matrix squared_distances(const Matrix& A, const Matrix& B);
 
-// Cholesky factor of K (lower), adding jitter in escalating steps (1e-8 .. 1e-2 of the mean
-// diagonal) only when a factorisation fails; *jitter_added receives the amount (0 if none).
-// Returns false if even the largest jitter fails.
-bool robust_cholesky(const Matrix& K, Matrix& L, double* jitter_added);
-
 }  // namespace talkhead::gp

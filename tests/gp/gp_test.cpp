@@ -4,6 +4,7 @@
 #include <random>
 
 #include "core/error.hpp"
+#include "gp/lapack.hpp"
 #include "gp/objective.hpp"
 #include "gp/optimise.hpp"
 #include "gp/predictor.hpp"
@@ -141,16 +142,18 @@ TEST(Optimisers, BothMinimiseTheRosenbrockFunction) {
   }
 }
 
-TEST(RobustCholesky, AddsJitterOnlyWhenNeeded) {
-  Matrix L;
-  double jitter;
-  EXPECT_TRUE(robust_cholesky(Matrix::Identity(3, 3), L, &jitter));
+TEST(InverseSpd, AddsJitterOnlyWhenNeededAndInverts) {
+  Matrix inv;
+  double logdet, jitter;
+  Matrix K(2, 2);
+  K << 4, 1, 1, 3;
+  ASSERT_TRUE(inverse_spd(K, inv, &logdet, &jitter));
   EXPECT_EQ(jitter, 0.0);
-  Matrix singular = Matrix::Ones(4, 4);
-  EXPECT_TRUE(robust_cholesky(singular, L, &jitter));
+  EXPECT_NEAR(logdet, std::log(11.0), 1e-12);
+  EXPECT_LT((K * inv - Matrix::Identity(2, 2)).norm(), 1e-12);
+  EXPECT_TRUE(inverse_spd(Matrix::Ones(4, 4), inv, &logdet, &jitter));
   EXPECT_GT(jitter, 0.0);
-  Matrix negative = -Matrix::Identity(2, 2);
-  EXPECT_FALSE(robust_cholesky(negative, L, &jitter));
+  EXPECT_FALSE(inverse_spd(-Matrix::Identity(2, 2), inv, &logdet, &jitter));
 }
 
 // A smooth 2-D latent trajectory mapped by fixed random nonlinear functions to 20 and 30
