@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "gp/lapack.hpp"
 #include "gp/objective.hpp"
 #include "gp/optimise.hpp"
 #include "gp/sgpdm.hpp"
@@ -70,6 +71,35 @@ void BM_SgpdmTrain(benchmark::State& state) {
 }
 BENCHMARK(BM_SgpdmTrain)->Args({0, 100})->Args({1, 100})->Args({0, 300})->Args({1, 300})
     ->Unit(benchmark::kSecond)->Iterations(1);
+
+
+// The floating-point rates the README quotes: dgemm (the machine's practical peak through
+// OpenBLAS) and the factor + inverse-from-factor of one N x N kernel matrix.
+void BM_Dgemm(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  Matrix A = Matrix::Random(n, n), B = Matrix::Random(n, n), C(n, n);
+  for (auto _ : state) {
+    C.noalias() = A * B;
+    benchmark::DoNotOptimize(C.data());
+  }
+  state.counters["GFLOPs"] = benchmark::Counter(2.0 * n * n * n, benchmark::Counter::kIsIterationInvariantRate,
+                                                benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_Dgemm)->Arg(2000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_InverseSpd(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  Matrix A = Matrix::Random(n, n);
+  Matrix K = A * A.transpose();
+  K.diagonal().array() += n;
+  Matrix inv;
+  double logdet, jitter;
+  for (auto _ : state) benchmark::DoNotOptimize(inverse_spd(K, inv, &logdet, &jitter));
+  // dpotrf n^3/3 + dpotri 2n^3/3
+  state.counters["GFLOPs"] = benchmark::Counter(1.0 * n * n * n, benchmark::Counter::kIsIterationInvariantRate,
+                                                benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_InverseSpd)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

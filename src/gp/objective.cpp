@@ -31,9 +31,8 @@ Factored factor(const Matrix& K, std::atomic<int>& jitter_events) {
   return f;
 }
 
-// Gradient of a kernel term with respect to its inputs: dL/dX for dL/dK = G, K_rbf = Krbf.
-void rbf_input_gradient(const Matrix& G, const Matrix& Krbf, double gamma, const Matrix& X, Matrix& dX) {
-  Matrix A = G.cwiseProduct(Krbf);
+// Gradient of a kernel term with respect to its inputs, given A = dL/dK o K_rbf.
+void rbf_input_gradient(const Matrix& A, double gamma, const Matrix& X, Matrix& dX) {
   dX.noalias() = -2.0 * gamma * (A.rowwise().sum().asDiagonal() * X - A * X);
 }
 
@@ -60,11 +59,12 @@ double observation_term(const Matrix& X, const Matrix& D2, const Matrix& Y, cons
   double value = 0.5 * D * f.logdet + 0.5 * quad.sum() - N * p.log_w.sum() + 0.5 * N * D * kLog2Pi;
   Matrix G = 0.5 * D * f.inverse;
   G.noalias() -= 0.5 * KinvY * KinvY.transpose();  // dL/dK
-  g.d_log_alpha = G.cwiseProduct(Krbf).sum();
-  g.d_log_gamma = -0.5 * gamma * G.cwiseProduct(Krbf).cwiseProduct(D2).sum();
+  const Matrix A = G.cwiseProduct(Krbf);  // shared by the alpha, gamma and X gradients
+  g.d_log_alpha = A.sum();
+  g.d_log_gamma = -0.5 * gamma * A.cwiseProduct(D2).sum();
   g.d_log_beta = -G.trace() / beta;
   g.d_log_w = quad.array() - static_cast<double>(N);
-  rbf_input_gradient(G, Krbf, gamma, X, g.dX);
+  rbf_input_gradient(A, gamma, X, g.dX);
   return value;
 }
 
@@ -92,7 +92,7 @@ double dynamics_term(const Matrix& X, const SequenceLayout& layout, const Dynami
   Matrix G = 0.5 * d * f.inverse;
   G.noalias() -= 0.5 * KinvX * KinvX.transpose();
   Matrix dXin;
-  rbf_input_gradient(G, Krbf, dyn.gamma, Xin, dXin);
+  rbf_input_gradient(G.cwiseProduct(Krbf), dyn.gamma, Xin, dXin);
   if (dyn.linear > 0) dXin.noalias() += 2.0 * dyn.linear * G * Xin;
   for (Eigen::Index i = 0; i < n; ++i) {
     dX.row(layout.in_rows[i]) += dXin.row(i);
