@@ -64,13 +64,14 @@ talkhead_module(core spdlog::spdlog fmt::fmt OpenMP::OpenMP_CXX ${OPENBLAS_LIBRA
 talkhead_module(media th_core PkgConfig::FFMPEG)
 talkhead_module(corpus th_media)
 talkhead_module(audio th_media sphinx Eigen3::Eigen)
+talkhead_module(phonetics th_corpus sphinx)
 talkhead_module(vlmm th_core nlohmann_json::nlohmann_json)
 find_package(dlib REQUIRED)
 talkhead_module(gp th_core Eigen3::Eigen dlib::dlib)
 
 file(GLOB cli_srcs CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(talkhead ${cli_srcs})
-target_link_libraries(talkhead PRIVATE th_corpus th_vlmm th_audio th_vlmm th_gp CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(talkhead PRIVATE th_corpus th_vlmm th_audio th_phonetics th_gp CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 enable_testing()
 add_subdirectory(tests)

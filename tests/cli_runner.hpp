@@ -1,5 +1,6 @@
 // Runs the talkhead binary as a user would, capturing exit status and both streams.
 #pragma once
+#include <filesystem>
 #include <string>
 
 namespace talkhead::test {
@@ -11,4 +12,10 @@ struct RunResult {
 // `args` is appended to the binary's path and run by /bin/sh; quote paths yourself.
 RunResult run_talkhead(const std::string& args);
 std::string quote(const std::string& s);
+
+int lines(const std::string& s);
+// Writes `text` to `p`, creating its directory.
+void put(const std::filesystem::path& p, const std::string& text);
+// Expects exit 1, not a signal, and exactly one line on stderr naming `file`.
+void expect_input_error(const RunResult& r, const std::string& file);
 }  // namespace talkhead::test

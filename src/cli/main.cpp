@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   cli::Actions actions;
   cli::add_corpus_commands(app, actions);
   cli::add_audio_commands(app, actions);
+  cli::add_label_command(app, actions);
   cli::add_vlmm_commands(app, actions);
   cli::add_demo_command(app, actions);
 

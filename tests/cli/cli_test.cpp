@@ -9,20 +9,6 @@
 
 using namespace talkhead::test;
 
-namespace {
-int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-void put(const std::filesystem::path& p, const std::string& text) {
-  std::filesystem::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << text;
-}
-// Expect exit 1, exactly one line on stderr naming `file`.
-void expect_input_error(const RunResult& r, const std::string& file) {
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_FALSE(r.signaled);
-  EXPECT_EQ(lines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
-}
-}  // namespace
 
 TEST(Cli, HelpAndVersion) {
   auto r = run_talkhead("--help");

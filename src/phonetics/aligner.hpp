@@ -1,0 +1,103 @@
+// Phone labels from speech: forced alignment (PocketSphinx) against word timings or a
+// transcript, and phone recognition when there is no text at all.
+//
+// Contract: every function returns phone segments in seconds that are sorted, contiguous
+// where the speech is, and labelled with normalised phones (phones.hpp); silence is "SIL" with
+// word "sil". A PhoneAligner or PhoneRecognizer holds one decoder and is not thread-safe: use
+// one per thread (construction loads the acoustic model, ~0.2 s).
+#pragma once
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "corpus/labels.hpp"
+#include "media/media.hpp"
+#include "phonetics/dictionary.hpp"
+
+namespace talkhead {
+
+namespace detail { class SphinxDecoder; }
+
+struct PhoneSegment {
+  double start = 0.0;  // seconds
+  double end = 0.0;    // seconds, exclusive
+  std::string phone;   // ARPAbet or SIL
+  std::string word;    // the word the phone belongs to; "sil" for silence; "-" if unknown
+};
+using PhoneAlignment = std::vector<PhoneSegment>;
+
+struct AlignerOptions {
+  std::filesystem::path acoustic_model;  // empty: the installed en-us model
+  // Frames added on each side of a word's span when its first decoding fails (100 Hz frames).
+  int retry_margin_frames = 5;
+};
+
+// What happened while aligning, summed over calls.
+struct AlignStats {
+  std::size_t words = 0;
+  std::size_t retried = 0;   // decoded only with a widened span
+  std::size_t uniform = 0;   // no decoding fitted: phones spread evenly over the span
+};
+
+class PhoneAligner {
+ public:
+  PhoneAligner(std::shared_ptr<const PronouncingDictionary> dictionary, AlignerOptions options = {});
+  ~PhoneAligner();
+
+  // Aligns each word of `words` (GRID .align or any word-level segments; "sil"/"sp" are
+  // silence) inside its own span, so the phones of a word never leave it. The grammar of a
+  // word is its pronunciation variants with optional silence before and after.
+  // Throws InputError(origin, ...) for a word missing from the dictionary, words past the end
+  // of the audio, or silent audio.
+  PhoneAlignment align_words(const Audio& audio, const Segments& words, const std::string& origin);
+  // Aligns a transcript over the whole utterance: the words in order, each as its variants,
+  // optional silence between them.
+  PhoneAlignment align_transcript(const Audio& audio, const std::vector<std::string>& words,
+                                  const std::string& origin);
+
+  const AlignStats& stats() const { return stats_; }
+
+ private:
+  std::shared_ptr<const PronouncingDictionary> dictionary_;
+  AlignerOptions options_;
+  std::unique_ptr<detail::SphinxDecoder> decoder_;
+  AlignStats stats_;
+};
+
+struct RecognizerOptions {
+  std::filesystem::path acoustic_model;  // empty: the installed en-us model
+  std::filesystem::path phone_lm;        // empty: the model's en-us-phone.lm.bin
+  bool context_independent = false;      // CI phones only: faster, less accurate
+};
+
+class PhoneRecognizer {
+ public:
+  explicit PhoneRecognizer(RecognizerOptions options = {});
+  ~PhoneRecognizer();
+  // Phones with word "-"; fillers (noise, breath) become SIL.
+  PhoneAlignment recognize(const Audio& audio, const std::string& origin);
+
+ private:
+  std::unique_ptr<detail::SphinxDecoder> decoder_;
+};
+
+// The pronunciation the phones of each word form, word by word (silence excluded).
+std::vector<std::pair<std::string, Pronunciation>> words_and_phones(const PhoneAlignment& alignment);
+
+// One (phone, word) per frame at `fps` for `frame_count` frames, by majority overlap
+// (labels_per_frame); frames no phone covers are SIL/sil.
+struct FrameLabel {
+  std::string phone;
+  std::string word;
+};
+std::vector<FrameLabel> frame_labels(const PhoneAlignment& alignment, std::size_t frame_count, double fps = 25.0);
+
+// Phone segments of an already phone-level label file (HTK .lab or TextGrid with a phone tier),
+// words from a TextGrid "words" tier when present, "-" otherwise.
+PhoneAlignment phones_from_label_file(const std::filesystem::path& path);
+
+// Phone segments as plain Segments (for HTK .lab output).
+Segments to_segments(const PhoneAlignment& alignment);
+
+}  // namespace talkhead

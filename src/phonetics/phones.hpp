@@ -1,0 +1,27 @@
+// The phone set and the viseme map shared by every later stage.
+//
+// Phones are the 39 ARPAbet phones of CMUdict (stress removed) plus "SIL". Visemes group
+// phones that look alike on the lips: the 13 classes of Neti et al. (2000), "Audio-visual
+// speech recognition", final report of the JHU CLSP workshop, table 3 — four vowel groups,
+// eight consonant groups by place of articulation, and silence.
+#pragma once
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace talkhead {
+
+// The 40 phone labels, "SIL" last.
+std::span<const std::string_view> phone_set();
+bool is_phone(std::string_view label);
+
+struct Viseme {
+  std::string_view name;         // e.g. "bilabial"
+  std::string_view phones;       // space-separated members
+};
+// The 13 viseme classes, in a fixed order (index = viseme id).
+std::span<const Viseme> viseme_classes();
+// Viseme id of a phone (normalised ARPAbet or SIL); throws std::invalid_argument otherwise.
+int viseme_of(std::string_view phone);
+
+}  // namespace talkhead

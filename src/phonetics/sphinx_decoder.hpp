@@ -1,0 +1,53 @@
+// Internal: one PocketSphinx decoder (not thread-safe: one per thread), configured for
+// phone-level work with the en-us acoustic model. Used by PhoneAligner and PhoneRecognizer.
+#pragma once
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "media/media.hpp"
+
+struct ps_decoder_s;
+
+namespace talkhead::detail {
+
+// Sphinx cepstra of a whole utterance at 100 frames/s, mean-normalised over the utterance.
+using Cepstra = std::vector<std::vector<float>>;
+
+struct DecodedSegment {
+  int first_frame = 0;  // 100 Hz frames, inclusive
+  int last_frame = 0;   // inclusive
+  std::string word;     // phone-word, "sil", or a filler such as "<sil>" / "+NSN+"
+};
+
+class SphinxDecoder {
+ public:
+  // model_dir: PocketSphinx acoustic model; phone_lm: if not empty, an allphone search over
+  // this phone language model replaces grammars.
+  SphinxDecoder(const std::filesystem::path& model_dir, const std::filesystem::path& phone_lm, bool ci_phones);
+  ~SphinxDecoder();
+  SphinxDecoder(const SphinxDecoder&) = delete;
+  SphinxDecoder& operator=(const SphinxDecoder&) = delete;
+
+  // 16 kHz mono audio -> cepstra with the model's own front end; CMN over the whole utterance,
+  // so that a part of it can be decoded with the statistics of the whole.
+  Cepstra cepstra(const Audio& audio);
+  // Decodes frames [begin, end) against the JSGF grammar (phone-words "aa".."zh", "sil").
+  // Returns an empty vector when no path reaches the grammar's end.
+  std::vector<DecodedSegment> decode_grammar(const Cepstra& ceps, int begin, int end, const std::string& jsgf);
+  // Allphone decoding of frames [begin, end).
+  std::vector<DecodedSegment> decode_phones(const Cepstra& ceps, int begin, int end);
+
+ private:
+  std::vector<DecodedSegment> run(const Cepstra& ceps, int begin, int end);
+  ps_decoder_s* ps_ = nullptr;
+  int ncep_ = 13;
+};
+
+// The PocketSphinx en-us acoustic model directory ($TALKHEAD_SPHINX_MODEL overrides);
+// throws InputError if it is not installed.
+std::filesystem::path default_acoustic_model();
+std::filesystem::path default_phone_lm();
+
+}  // namespace talkhead::detail

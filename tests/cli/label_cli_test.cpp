@@ -1,0 +1,61 @@
+#include <gtest/gtest.h>
+
+#include "cli_runner.hpp"
+#include "media/media.hpp"
+#include "test_paths.hpp"
+
+using namespace talkhead::test;
+
+namespace {
+std::string video(const std::string& name) { return quote(mini_video(name).string()); }
+std::string align(const std::string& name) { return quote((mini_corpus() / "align" / (name + ".align")).string()); }
+}  // namespace
+
+TEST(CliLabel, FramesFromAlignOneLinePerVideoFrame) {
+  auto r = run_talkhead("label " + video("bbaf3s") + " --align " + align("bbaf3s") + " --frames");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(lines(r.out), 75);
+  EXPECT_EQ(r.out.substr(0, 8), "0\tSIL\tsi");
+  // GRID: "bin" 0.71-0.90 s, so frame 19 [0.76, 0.80) is inside it.
+  auto line19 = r.out.substr(r.out.find("\n19\t") + 1);
+  line19 = line19.substr(0, line19.find('\n'));
+  EXPECT_EQ(line19.substr(line19.rfind('\t') + 1), "bin");
+}
+
+TEST(CliLabel, WritesHtkLabAndReadsItBack) {
+  auto dir = temp_dir("cli-label");
+  auto lab = (dir / "out.lab").string();
+  auto r = run_talkhead("label " + video("bbaf3s") + " --transcript 'bin blue at f three soon' -o " + quote(lab));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto back = run_talkhead("label " + video("bbaf3s") + " --lab " + quote(lab) + " --frames");
+  ASSERT_EQ(back.exit_code, 0) << back.err;
+  EXPECT_EQ(lines(back.out), 75);
+  EXPECT_NE(back.out.find("\tB\t-"), std::string::npos);  // .lab has no words
+}
+
+TEST(CliLabel, RecognizeNeedsNoText) {
+  auto r = run_talkhead("label " + video("bbaf3s") + " --recognize --ci-phones --frames");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(lines(r.out), 75);
+  EXPECT_NE(r.out.find("\t-\n"), std::string::npos);
+}
+
+TEST(CliLabel, UsageAndInputErrors) {
+  EXPECT_EQ(run_talkhead("label " + video("bbaf3s")).exit_code, 2);
+  EXPECT_EQ(run_talkhead("label " + video("bbaf3s") + " --recognize --transcript 'bin'").exit_code, 2);
+  auto dir = temp_dir("cli-label-bad");
+  put(dir / "unknown.align", "0 17750 sil\n17750 22500 blorptastic\n22500 30000 sil\n");
+  auto r = run_talkhead("label " + video("bbaf3s") + " --align " + quote((dir / "unknown.align").string()));
+  expect_input_error(r, "unknown.align");
+  EXPECT_NE(r.err.find("blorptastic"), std::string::npos);
+  // Video without an audio track.
+  talkhead::RgbImage img{16, 16, std::vector<std::uint8_t>(16 * 16 * 3, 128)};
+  talkhead::write_mp4(dir / "mute.mp4", {img, img, img}, 25.0, nullptr);
+  expect_input_error(run_talkhead("label " + quote((dir / "mute.mp4").string()) + " --recognize"), "mute.mp4");
+  // Output directory missing: error, nothing written.
+  auto out = dir / "no" / "such" / "x.lab";
+  expect_input_error(run_talkhead("label " + video("bbaf3s") + " --align " + align("bbaf3s") + " -o " +
+                                  quote(out.string())),
+                     "x.lab");
+  EXPECT_FALSE(std::filesystem::exists(out));
+}

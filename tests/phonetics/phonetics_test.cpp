@@ -1,0 +1,190 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+
+#include "core/error.hpp"
+#include "core/text.hpp"
+#include "corpus/labels.hpp"
+#include "phonetics/labeler.hpp"
+#include "phonetics/phones.hpp"
+#include "test_paths.hpp"
+
+using namespace talkhead;
+
+namespace {
+
+std::filesystem::path mini_align(const std::string& name) {
+  return test::mini_corpus() / "align" / (name + ".align");
+}
+
+Pronunciation speech_of(const PhoneAlignment& a) {
+  Pronunciation p;
+  for (const auto& s : a)
+    if (s.phone != "SIL") p.push_back(s.phone);
+  return p;
+}
+
+void expect_tidy(const PhoneAlignment& a) {
+  ASSERT_FALSE(a.empty());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_LT(a[i].start, a[i].end);
+    EXPECT_TRUE(is_phone(a[i].phone)) << a[i].phone;
+    if (i) EXPECT_GE(a[i].start, a[i - 1].end - 1e-9);
+    if (a[i].phone == "SIL") EXPECT_EQ(a[i].word, "sil");
+  }
+}
+
+}  // namespace
+
+TEST(Visemes, ThirteenClassesCoverEveryPhoneOnce) {
+  ASSERT_EQ(viseme_classes().size(), 13u);
+  std::multiset<std::string> members;
+  for (const auto& v : viseme_classes())
+    for (const auto& p : split_ws(std::string(v.phones))) members.insert(p);
+  EXPECT_EQ(members.size(), phone_set().size());
+  for (auto p : phone_set()) EXPECT_EQ(members.count(std::string(p)), 1u) << p;
+  EXPECT_EQ(viseme_of("P"), viseme_of("M"));
+  EXPECT_NE(viseme_of("P"), viseme_of("F"));
+  EXPECT_EQ(std::string(viseme_classes()[viseme_of("SIL")].name), "silence");
+  EXPECT_THROW(viseme_of("XX"), std::invalid_argument);
+}
+
+TEST(Dictionary, CmudictVariantsAndLetterNames) {
+  auto dict = shared_dictionary();
+  EXPECT_GT(dict->size(), 100000u);
+  auto with = dict->pronunciations("With");
+  ASSERT_EQ(with.size(), 2u);
+  EXPECT_EQ(with[0], (Pronunciation{"W", "IH", "DH"}));
+  EXPECT_EQ(with[1], (Pronunciation{"W", "IH", "TH"}));
+  EXPECT_EQ(dict->pronunciations("a").front(), (Pronunciation{"EY"}));  // the letter, before "AH"
+  EXPECT_EQ(dict->pronunciations("a").size(), 2u);
+  EXPECT_EQ(dict->pronunciations("w").front(), (Pronunciation{"D", "AH", "B", "AH", "L", "Y", "UW"}));
+  EXPECT_TRUE(dict->pronunciations("qzxvbnm").empty());
+}
+
+TEST(Dictionary, RejectsBadFiles) {
+  auto dir = test::temp_dir("dict");
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  };
+  EXPECT_THROW(PronouncingDictionary::load(write("empty.dict", "")), InputError);
+  EXPECT_THROW(PronouncingDictionary::load(write("nophones.dict", "hello\n")), InputError);
+  try {
+    PronouncingDictionary::load(write("badphone.dict", "hello HH EH L Q OW\n"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("badphone.dict: line 1"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(PronouncingDictionary::load(dir / "missing.dict"), InputError);
+  auto ok = PronouncingDictionary::load(write("ok.dict", "hello HH AH0 L OW1\nhello(2) HH EH0 L OW1\n"));
+  EXPECT_EQ(ok.pronunciations("HELLO").size(), 2u);
+}
+
+TEST(FrameLabels, WordMajorityThenItsPhone) {
+  // Frames of 40 ms. Frame 1 [0.04, 0.08): word "at" covers 30 ms of it (AE 10 + T 20), "bin"'s
+  // N 10 ms: the frame belongs to "at", and takes T, at's larger phone in it.
+  PhoneAlignment a = {{0.00, 0.05, "N", "bin"}, {0.05, 0.06, "AE", "at"}, {0.06, 0.08, "T", "at"},
+                      {0.08, 0.20, "SIL", "sil"}};
+  auto f = frame_labels(a, 6);
+  ASSERT_EQ(f.size(), 6u);
+  EXPECT_EQ(f[0].phone, "N");
+  EXPECT_EQ(f[1].word, "at");
+  EXPECT_EQ(f[1].phone, "T");
+  EXPECT_EQ(f[2].phone, "SIL");
+  EXPECT_EQ(f[5].word, "sil");  // past every phone: silence
+}
+
+TEST(PhoneAligner, GridWordsStayInsideTheirSpans) {
+  Labeler labeler;
+  Audio audio = decode_audio(test::mini_video("bbaf3s"), 16000);
+  auto phones = labeler.label(audio, LabelSource::from_file(mini_align("bbaf3s")), "bbaf3s.mpg");
+  expect_tidy(phones);
+  auto dict = shared_dictionary();
+  Segments words = read_grid_align(mini_align("bbaf3s"));
+  for (const auto& p : phones) {
+    if (p.phone == "SIL") continue;
+    bool inside = false;
+    for (const auto& w : words)
+      inside |= w.label == p.word && p.start >= w.start - 1e-9 && p.end <= w.end + 1e-9;
+    EXPECT_TRUE(inside) << p.phone << " of " << p.word << " at " << p.start;
+  }
+  auto spoken = words_and_phones(phones);
+  ASSERT_EQ(spoken.size(), 6u);  // bin blue at f three soon
+  for (const auto& [word, pron] : spoken) {
+    auto v = dict->pronunciations(word);
+    EXPECT_NE(std::find(v.begin(), v.end(), pron), v.end()) << word;
+  }
+  EXPECT_EQ(spoken[3].second, (Pronunciation{"EH", "F"}));  // the letter f, by its name
+  EXPECT_EQ(speech_of(phones), (Pronunciation{"B", "IH", "N", "B", "L", "UW", "AE", "T", "EH", "F", "TH", "R",
+                                              "IY", "S", "UW", "N"}));
+}
+
+TEST(PhoneAligner, TranscriptFindsTheWordsNearGridTimings) {
+  Labeler labeler;
+  Audio audio = decode_audio(test::mini_video("bbaf3s"), 16000);
+  auto phones = labeler.label(audio, {LabelSource::Kind::transcript, "Bin blue at F three soon."}, "bbaf3s.mpg");
+  expect_tidy(phones);
+  auto spoken = words_and_phones(phones);
+  ASSERT_EQ(spoken.size(), 6u);
+  EXPECT_EQ(spoken[0].first, "bin");
+  EXPECT_EQ(spoken[5].first, "soon");
+  // GRID puts "bin" at 0.71-0.90 s; the unconstrained alignment must find it within 50 ms.
+  EXPECT_NEAR(phones[1].start, 0.71, 0.05);
+  EXPECT_EQ(phones[1].word, "bin");
+}
+
+TEST(PhoneRecognizer, RecognisesPhonesWithoutText) {
+  RecognizerOptions o;
+  o.context_independent = true;
+  PhoneRecognizer r(o);
+  auto phones = r.recognize(decode_audio(test::mini_video("bbaf3s"), 16000), "bbaf3s.mpg");
+  expect_tidy(phones);
+  EXPECT_EQ(phones.front().phone, "SIL");  // GRID sentences start in silence
+  EXPECT_GE(speech_of(phones).size(), 8u);
+  for (const auto& p : phones)
+    if (p.phone != "SIL") EXPECT_EQ(p.word, "-");
+}
+
+TEST(PhoneAligner, BadInputsNameTheFileAndProblem) {
+  Labeler labeler;
+  Audio audio = decode_audio(test::mini_video("bbaf3s"), 16000);
+  auto dir = test::temp_dir("align-bad");
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  };
+  auto message = [&](const LabelSource& s, const Audio& a) {
+    try {
+      labeler.label(a, s, "media.mpg");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  auto unknown = write("unknown.align", "0 17750 sil\n17750 22500 blorptastic\n22500 30000 sil\n");
+  EXPECT_NE(message(LabelSource::from_file(unknown), audio).find("unknown.align: word 'blorptastic'"),
+            std::string::npos);
+  auto late = write("late.align", "0 17750 sil\n17750 90000 bin\n");
+  EXPECT_NE(message(LabelSource::from_file(late), audio).find("after the audio's end"), std::string::npos);
+  Audio silent = audio;
+  std::fill(silent.samples.begin(), silent.samples.end(), 0.0f);
+  EXPECT_NE(message(LabelSource::from_file(mini_align("bbaf3s")), silent).find("silent"), std::string::npos);
+  EXPECT_NE(message({LabelSource::Kind::transcript, "   "}, audio).find("empty transcript"), std::string::npos);
+  EXPECT_NE(message({LabelSource::Kind::transcript, "zzyzx qwertyuiop"}, audio).find("zzyzx"), std::string::npos);
+  auto lab = write("odd.lab", "0 1000000 sil\n1000000 2000000 xyz\n");
+  EXPECT_NE(message(LabelSource::from_file(lab), audio).find("not an ARPAbet phone"), std::string::npos);
+  EXPECT_THROW(LabelSource::from_file(dir / "words.txt"), InputError);
+}
+
+TEST(PhoneLabels, LabFileIsReadAsPhones) {
+  auto dir = test::temp_dir("lab");
+  write_htk_lab(dir / "x.lab", {{0.0, 0.5, "sil"}, {0.5, 0.6, "b"}, {0.6, 0.8, "ih1"}, {0.8, 1.0, "sp"}});
+  auto phones = phones_from_label_file(dir / "x.lab");
+  ASSERT_EQ(phones.size(), 4u);
+  EXPECT_EQ(phones[1].phone, "B");
+  EXPECT_EQ(phones[2].phone, "IH");
+  EXPECT_EQ(phones[2].word, "-");
+  EXPECT_EQ(phones[3].phone, "SIL");
+}
