@@ -156,11 +156,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::string recognize, split, from = "align";
+  double lw = RecognizerOptions{}.language_weight, pip = RecognizerOptions{}.insertion_penalty;
   for (int i = 2; i + 1 < argc; i += 2) {
     std::string a = argv[i];
     if (a == "--recognize") recognize = argv[i + 1];
     else if (a == "--split") split = argv[i + 1];
     else if (a == "--from") from = argv[i + 1];
+    else if (a == "--lw") lw = std::stod(argv[i + 1]);
+    else if (a == "--pip") pip = std::stod(argv[i + 1]);
     else { std::cerr << "align_report: unknown option " << a << "\n"; return 2; }
   }
   try {
@@ -178,6 +181,8 @@ int main(int argc, char** argv) {
       if (!recognize.empty()) {
         RecognizerOptions ro;
         ro.context_independent = recognize == "ci";
+        ro.language_weight = lw;
+        ro.insertion_penalty = pip;
         recognizer = std::make_unique<PhoneRecognizer>(ro);
       }
 #pragma omp for schedule(dynamic)

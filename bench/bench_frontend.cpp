@@ -2,6 +2,7 @@
 #include <benchmark/benchmark.h>
 
 #include "audio/mfcc.hpp"
+#include "phonetics/labeler.hpp"
 #include "corpus/corpus.hpp"
 #include "corpus/frame_labels.hpp"
 #include "media/media.hpp"
@@ -40,6 +41,28 @@ void BM_VlmmTrain(benchmark::State& state) {
   state.counters["tokens"] = static_cast<double>(tokens);
 }
 BENCHMARK(BM_VlmmTrain)->Unit(benchmark::kMillisecond);
+
+// Forced alignment of one 3 s GRID sentence from its word timings, on one core: cepstra of the
+// whole utterance and one grammar decoding per word (the acoustic model is loaded once).
+void BM_ForcedAlign(benchmark::State& state) {
+  Labeler labeler;
+  Audio audio = decode_audio(kCorpus + "/video/bbaf3s.mpg", 16000);
+  auto source = LabelSource::from_file(kCorpus + "/align/bbaf3s.align");
+  for (auto _ : state) benchmark::DoNotOptimize(labeler.label(audio, source, "bbaf3s"));
+  state.counters["x_realtime"] = benchmark::Counter(audio.duration(), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_ForcedAlign)->Unit(benchmark::kMillisecond);
+
+// Phone recognition (allphone search) of the same sentence; arg 1 = context-independent phones.
+void BM_PhoneRecognition(benchmark::State& state) {
+  RecognizerOptions o;
+  o.context_independent = state.range(0) == 1;
+  PhoneRecognizer recognizer(o);
+  Audio audio = decode_audio(kCorpus + "/video/bbaf3s.mpg", 16000);
+  for (auto _ : state) benchmark::DoNotOptimize(recognizer.recognize(audio, "bbaf3s"));
+  state.counters["x_realtime"] = benchmark::Counter(audio.duration(), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_PhoneRecognition)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -15,7 +15,7 @@ namespace {
 
 struct LabelCommand {
   std::string media, align, lab, textgrid, transcript, output, dictionary;
-  bool recognize = false, frames = false, ci_phones = false;
+  bool recognize = false, frames = false, triphones = false;
 };
 
 LabelSource source_of(const LabelCommand& c) {
@@ -46,7 +46,7 @@ int run_label(const LabelCommand& c) {
   Audio audio = decode_audio(c.media, 16000);
   LabelerOptions options;
   options.dictionary = c.dictionary;
-  options.recognizer.context_independent = c.ci_phones;
+  options.recognizer.context_independent = !c.triphones;
   Labeler labeler(options);
   PhoneAlignment phones = labeler.label(audio, source, c.media);
   if (!c.output.empty()) write_htk_lab(c.output, to_segments(phones));
@@ -78,7 +78,7 @@ void add_label_command(CLI::App& app, Actions& actions) {
   cmd->add_option("-o,--output", c->output, "HTK .lab file to write (100 ns units)");
   cmd->add_flag("--frames", c->frames, "Print one line per 25 Hz frame: INDEX<TAB>PHONE<TAB>WORD");
   cmd->add_option("--dict", c->dictionary, "CMUdict-format pronouncing dictionary (default: pocketsphinx-en-us's)");
-  cmd->add_flag("--ci-phones", c->ci_phones, "Recognition with context-independent phones (faster, less accurate)");
+  cmd->add_flag("--triphones", c->triphones, "Recognition with triphones (40x slower; not more accurate on GRID)");
   actions.push_back({cmd, [c] { return run_label(*c); }});
 }
 

@@ -88,6 +88,11 @@ bool has_audio_stream(const std::filesystem::path& file) {
   return av_find_best_stream(fmt.get(), AVMEDIA_TYPE_AUDIO, -1, -1, nullptr, 0) >= 0;
 }
 
+bool has_video_stream(const std::filesystem::path& file) {
+  FormatPtr fmt = open_input(file.string());
+  return av_find_best_stream(fmt.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0) >= 0;
+}
+
 namespace {
 
 struct DecodedFrame {

@@ -59,5 +59,6 @@ void write_mp4(const std::filesystem::path& path, const std::vector<RgbImage>& f
 
 // True if the file has an audio stream (no decoding).
 bool has_audio_stream(const std::filesystem::path& path);
+bool has_video_stream(const std::filesystem::path& path);
 
 }  // namespace talkhead

@@ -103,7 +103,7 @@ PhoneAlignment tidy(PhoneAlignment in) {
 PhoneAligner::PhoneAligner(std::shared_ptr<const PronouncingDictionary> dictionary, AlignerOptions options)
     : dictionary_(std::move(dictionary)), options_(std::move(options)) {
   auto model = options_.acoustic_model.empty() ? detail::default_acoustic_model() : options_.acoustic_model;
-  decoder_ = std::make_unique<detail::SphinxDecoder>(model, std::filesystem::path{}, false);
+  decoder_ = std::make_unique<detail::SphinxDecoder>(model, detail::SphinxDecoder::PhoneSearch{});
 }
 
 PhoneAligner::~PhoneAligner() = default;
@@ -219,7 +219,9 @@ PhoneAlignment PhoneAligner::align_transcript(const Audio& audio, const std::vec
 PhoneRecognizer::PhoneRecognizer(RecognizerOptions options) {
   auto model = options.acoustic_model.empty() ? detail::default_acoustic_model() : options.acoustic_model;
   auto lm = options.phone_lm.empty() ? model.parent_path() / "en-us-phone.lm.bin" : options.phone_lm;
-  decoder_ = std::make_unique<detail::SphinxDecoder>(model, lm, options.context_independent);
+  decoder_ = std::make_unique<detail::SphinxDecoder>(
+      model, detail::SphinxDecoder::PhoneSearch{lm, options.context_independent, options.language_weight,
+                                                options.insertion_penalty});
 }
 
 PhoneRecognizer::~PhoneRecognizer() = default;

@@ -68,7 +68,9 @@ class PhoneAligner {
 struct RecognizerOptions {
   std::filesystem::path acoustic_model;  // empty: the installed en-us model
   std::filesystem::path phone_lm;        // empty: the model's en-us-phone.lm.bin
-  bool context_independent = false;      // CI phones only: faster, less accurate
+  bool context_independent = true;       // CI phones: 40x faster than triphones (see README)
+  double language_weight = 5.0;          // chosen on GRID validation.txt (README)
+  double insertion_penalty = 1.0;        // phone insertion probability (PocketSphinx -pip)
 };
 
 class PhoneRecognizer {

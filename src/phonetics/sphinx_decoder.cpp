@@ -42,8 +42,8 @@ std::filesystem::path default_phone_lm() {
   return default_acoustic_model().parent_path() / "en-us-phone.lm.bin";
 }
 
-SphinxDecoder::SphinxDecoder(const std::filesystem::path& model_dir, const std::filesystem::path& phone_lm,
-                             bool ci_phones) {
+SphinxDecoder::SphinxDecoder(const std::filesystem::path& model_dir, const PhoneSearch& search) {
+  const auto& phone_lm = search.lm;
   silence_sphinx_logging();
   if (!std::filesystem::exists(model_dir / "mdef"))
     throw InputError(model_dir.string(), "PocketSphinx acoustic model not found (install pocketsphinx-en-us, "
@@ -59,9 +59,10 @@ SphinxDecoder::SphinxDecoder(const std::filesystem::path& model_dir, const std::
     if (!std::filesystem::exists(phone_lm))
       throw InputError(phone_lm.string(), "PocketSphinx phone language model not found");
     const std::string lm = phone_lm.string();
-    // Settings of the CMU phoneme-recognition tutorial: wide beams, language weight 2.
+    const std::string lw = std::to_string(search.language_weight), pip = std::to_string(search.insertion_penalty);
+    // Wide beams as in the CMU phoneme-recognition tutorial; the language weight is an option.
     config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", "/dev/null", "-allphone", lm.c_str(),
-                         "-allphone_ci", ci_phones ? "yes" : "no", "-lw", "2.0", "-beam", "1e-20", "-pbeam", "1e-20",
+                         "-allphone_ci", search.ci_phones ? "yes" : "no", "-lw", lw.c_str(), "-pip", pip.c_str(), "-beam", "1e-20", "-pbeam", "1e-20",
                          "-bestpath", "no", "-remove_silence", "no", "-dither", "no", nullptr);
   }
   if (!config) throw InputError(hmm, "PocketSphinx rejected the decoder configuration");

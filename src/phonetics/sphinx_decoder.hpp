@@ -23,9 +23,14 @@ struct DecodedSegment {
 
 class SphinxDecoder {
  public:
-  // model_dir: PocketSphinx acoustic model; phone_lm: if not empty, an allphone search over
+  // model_dir: PocketSphinx acoustic model; phones.lm: if not empty, an allphone search over
   // this phone language model replaces grammars.
-  SphinxDecoder(const std::filesystem::path& model_dir, const std::filesystem::path& phone_lm, bool ci_phones);
+  struct PhoneSearch {
+    std::filesystem::path lm;  // empty: grammar decoding only
+    bool ci_phones = true;
+    double language_weight = 5.0, insertion_penalty = 1.0;
+  };
+  SphinxDecoder(const std::filesystem::path& model_dir, const PhoneSearch& phones);
   ~SphinxDecoder();
   SphinxDecoder(const SphinxDecoder&) = delete;
   SphinxDecoder& operator=(const SphinxDecoder&) = delete;

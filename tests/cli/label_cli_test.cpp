@@ -34,7 +34,7 @@ TEST(CliLabel, WritesHtkLabAndReadsItBack) {
 }
 
 TEST(CliLabel, RecognizeNeedsNoText) {
-  auto r = run_talkhead("label " + video("bbaf3s") + " --recognize --ci-phones --frames");
+  auto r = run_talkhead("label " + video("bbaf3s") + " --recognize --frames");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(lines(r.out), 75);
   EXPECT_NE(r.out.find("\t-\n"), std::string::npos);

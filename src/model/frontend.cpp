@@ -1,0 +1,161 @@
+#include "model/frontend.hpp"
+
+#include <cmath>
+#include <exception>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/progress.hpp"
+#include "core/text.hpp"
+#include "media/media.hpp"
+
+namespace talkhead {
+namespace {
+
+constexpr const char* kFormat = "talkhead-sentence 1";
+
+std::size_t video_frames(const std::filesystem::path& media, const Audio& audio) {
+  if (has_video_stream(media)) {
+    auto v = decode_video(media, {25.0, false});
+    if (v.frames.empty()) throw InputError(media.string(), "video stream has no frames");
+    return v.frames.size();
+  }
+  return static_cast<std::size_t>(std::ceil(audio.duration() * 25.0 - 1e-9));
+}
+
+const char* kind_name(LabelSource::Kind k) {
+  static const char* names[] = {"align", "lab", "textgrid", "transcript", "recognize"};
+  return names[static_cast<int>(k)];
+}
+
+}  // namespace
+
+std::optional<LabelSource> label_source_of(const SentenceFiles& s, bool recognize_unlabelled) {
+  if (s.lab) return LabelSource{LabelSource::Kind::lab, s.lab->string()};
+  if (s.textgrid) return LabelSource{LabelSource::Kind::textgrid, s.textgrid->string()};
+  if (s.align) return LabelSource{LabelSource::Kind::align, s.align->string()};
+  if (s.transcript) {
+    std::string text;
+    for (const auto& w : read_transcript(*s.transcript)) text += w + " ";
+    return LabelSource{LabelSource::Kind::transcript, text};
+  }
+  if (recognize_unlabelled) return LabelSource{LabelSource::Kind::recognize, ""};
+  return std::nullopt;
+}
+
+FrontEnd::FrontEnd(FrontEndOptions options, Cache cache)
+    : options_(std::move(options)), cache_(std::move(cache)), labeler_(options_.labeler) {}
+
+std::string FrontEnd::key_of(const SentenceFiles& s, const LabelSource& source) const {
+  const auto& l = options_.labeler;
+  return std::string("sentence1|") + file_checksum(s.media) + "|" + source.describe() + "|" +
+         Mfcc(options_.mfcc).settings_key() + "|" + l.dictionary.string() + "|" + l.aligner.acoustic_model.string() +
+         "|" + std::to_string(l.aligner.retry_margin_frames) + "|" + l.recognizer.phone_lm.string() +
+         (l.recognizer.context_independent ? "|ci" : "|cd");
+}
+
+SentenceData FrontEnd::compute(const std::filesystem::path& media, const LabelSource& source, const std::string& name) {
+  SentenceData d;
+  d.name = name;
+  d.label_source = kind_name(source.kind);
+  Audio audio = decode_audio(media, options_.mfcc.sample_rate);
+  d.frames = video_frames(media, audio);
+  d.audio = Mfcc(options_.mfcc).compute(audio, d.frames, media.string());
+  Audio speech = options_.mfcc.sample_rate == 16000 ? audio : decode_audio(media, 16000);
+  d.labels = frame_labels(labeler_.label(speech, source, media.string()), d.frames);
+  return d;
+}
+
+SentenceData FrontEnd::sentence(const SentenceFiles& s) {
+  auto source = label_source_of(s, options_.recognize_unlabelled);
+  if (!source) throw InputError(s.media.string(), "no label file, and recognition of unlabelled sentences is off");
+  const std::string key = key_of(s, *source);
+  if (auto bytes = cache_.get(key)) {
+    try {
+      SentenceData d = deserialise(*bytes, s.media.string());
+      ++hits_;
+      return d;
+    } catch (const InputError&) {
+      // an entry of an older layout: recompute and overwrite
+    }
+  }
+  SentenceData d = compute(s.media, *source, s.name);
+  cache_.put(key, serialise(d));
+  return d;
+}
+
+SentenceData FrontEnd::media(const std::filesystem::path& media, const LabelSource& source) {
+  return compute(media, source, media.stem().string());
+}
+
+std::string serialise(const SentenceData& d) {
+  std::ostringstream out;
+  out.precision(17);
+  out << kFormat << '\n' << d.name << '\n' << d.frames << ' ' << d.audio.cols() << ' ' << d.label_source << '\n';
+  for (Eigen::Index r = 0; r < d.audio.rows(); ++r) {
+    for (Eigen::Index c = 0; c < d.audio.cols(); ++c) out << (c ? " " : "") << d.audio(r, c);
+    out << '\n';
+  }
+  for (const auto& l : d.labels) out << l.phone << ' ' << l.word << '\n';
+  return out.str();
+}
+
+SentenceData deserialise(const std::string& bytes, const std::string& origin) {
+  auto bad = [&](const std::string& what) { return InputError(origin, "cache entry " + what); };
+  std::istringstream in(bytes);
+  std::string format;
+  std::getline(in, format);
+  if (format != kFormat) throw bad("has another format");
+  SentenceData d;
+  std::getline(in, d.name);
+  long long cols = 0, frames = 0;
+  in >> frames >> cols >> d.label_source;
+  if (!in || frames <= 0 || cols <= 0 || frames > 10'000'000 || cols > 1000) throw bad("has a bad header");
+  d.frames = static_cast<std::size_t>(frames);
+  d.audio.resize(frames, cols);
+  for (Eigen::Index r = 0; r < frames; ++r)
+    for (Eigen::Index c = 0; c < cols; ++c) in >> d.audio(r, c);
+  d.labels.resize(d.frames);
+  for (auto& l : d.labels) in >> l.phone >> l.word;
+  if (!in || !d.audio.allFinite()) throw bad("is truncated or not finite");
+  return d;
+}
+
+PrepareReport prepare(const std::vector<SentenceFiles>& sentences, const FrontEndOptions& options, const Cache& cache,
+                      bool skip_bad) {
+  std::vector<std::optional<SentenceData>> done(sentences.size());
+  std::vector<std::exception_ptr> errors(sentences.size());
+  std::size_t hits = 0;
+  Progress progress("features+labels", sentences.size());
+#pragma omp parallel reduction(+ : hits)
+  {
+    FrontEnd frontend(options, cache);
+#pragma omp for schedule(dynamic)
+    for (std::size_t i = 0; i < sentences.size(); ++i) {
+      try {
+        done[i] = frontend.sentence(sentences[i]);
+      } catch (const InputError&) {
+        errors[i] = std::current_exception();
+      }
+      progress.tick();
+    }
+    hits += frontend.cache_hits();
+  }
+  PrepareReport report;
+  report.cache_hits = hits;
+  for (std::size_t i = 0; i < sentences.size(); ++i) {
+    if (errors[i]) {
+      if (!skip_bad) std::rethrow_exception(errors[i]);
+      try {
+        std::rethrow_exception(errors[i]);
+      } catch (const InputError& e) {
+        report.skipped.push_back(e.what());
+      }
+    } else {
+      report.sentences.push_back(std::move(*done[i]));
+    }
+  }
+  return report;
+}
+
+}  // namespace talkhead

@@ -1,0 +1,72 @@
+// The per-sentence inputs of every later stage: MFCC rows and phone labels, one per 25 Hz
+// video frame, computed once and cached.
+//
+// Contract: sentence() returns features with exactly `frames` rows and `frames` labels, or
+// throws InputError naming the offending file. The cache key covers the media file's bytes,
+// the label source's kind and bytes, and every setting, so a changed input or setting is
+// recomputed. prepare() runs sentences in parallel (one Labeler per thread); its results do
+// not depend on the thread count.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "audio/mfcc.hpp"
+#include "core/cache.hpp"
+#include "corpus/corpus.hpp"
+#include "phonetics/labeler.hpp"
+
+namespace talkhead {
+
+struct SentenceData {
+  std::string name;
+  std::size_t frames = 0;        // 25 Hz video frames
+  FeatureMatrix audio;           // frames x MFCC coefficients
+  std::vector<FrameLabel> labels;  // frames
+  std::string label_source;      // "align", "lab", "textgrid", "transcript" or "recognize"
+};
+
+struct FrontEndOptions {
+  MfccOptions mfcc;
+  LabelerOptions labeler;
+  bool recognize_unlabelled = true;  // sentences with no label file: phone recognition
+};
+
+// The label source a sentence of a corpus has, best first: .lab, .TextGrid, .align,
+// transcript, else recognition (or nullopt when recognize_unlabelled is off).
+std::optional<LabelSource> label_source_of(const SentenceFiles& s, bool recognize_unlabelled);
+
+class FrontEnd {
+ public:
+  FrontEnd(FrontEndOptions options, Cache cache);
+  // One sentence (uses this thread's Labeler; not thread-safe on one FrontEnd).
+  SentenceData sentence(const SentenceFiles& s);
+  // From media plus an explicit label source (synthesis input); not cached.
+  SentenceData media(const std::filesystem::path& media, const LabelSource& source);
+
+  std::size_t cache_hits() const { return hits_; }
+
+ private:
+  std::string key_of(const SentenceFiles& s, const LabelSource& source) const;
+  SentenceData compute(const std::filesystem::path& media, const LabelSource& source, const std::string& name);
+  FrontEndOptions options_;
+  Cache cache_;
+  Labeler labeler_;
+  std::size_t hits_ = 0;
+};
+
+struct PrepareReport {
+  std::vector<SentenceData> sentences;  // in input order, bad ones left out
+  std::vector<std::string> skipped;     // "FILE: problem" per sentence left out
+  std::size_t cache_hits = 0;
+};
+
+// All sentences, in parallel, with a progress bar. A bad sentence throws its InputError
+// unless skip_bad, which records it in `skipped` instead.
+PrepareReport prepare(const std::vector<SentenceFiles>& sentences, const FrontEndOptions& options,
+                      const Cache& cache, bool skip_bad);
+
+// Cache serialisation (exposed for tests).
+std::string serialise(const SentenceData& d);
+SentenceData deserialise(const std::string& bytes, const std::string& origin);
+
+}  // namespace talkhead

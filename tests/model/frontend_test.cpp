@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/error.hpp"
+#include "model/frontend.hpp"
+#include "test_paths.hpp"
+
+using namespace talkhead;
+
+namespace {
+SentenceFiles mini(const std::string& name) {
+  Corpus c = scan_corpus(test::mini_corpus());
+  return *c.find(name);
+}
+}  // namespace
+
+TEST(FrontEnd, OneFeatureRowAndLabelPerVideoFrame) {
+  FrontEnd fe({}, Cache());
+  auto d = fe.sentence(mini("lrae3s"));
+  EXPECT_EQ(d.frames, 74u);
+  EXPECT_EQ(d.audio.rows(), 74);
+  EXPECT_EQ(d.audio.cols(), 20);
+  ASSERT_EQ(d.labels.size(), 74u);
+  EXPECT_EQ(d.label_source, "align");
+  EXPECT_EQ(d.labels.front().phone, "SIL");
+  bool speech = false;
+  for (const auto& l : d.labels) speech |= l.phone != "SIL";
+  EXPECT_TRUE(speech);
+}
+
+TEST(FrontEnd, SecondRunComesFromTheCacheUnchanged) {
+  Cache cache(test::temp_dir("frontend-cache"));
+  FrontEnd first({}, cache);
+  auto a = first.sentence(mini("bbaf3s"));
+  EXPECT_EQ(first.cache_hits(), 0u);
+  FrontEnd second({}, cache);
+  auto b = second.sentence(mini("bbaf3s"));
+  EXPECT_EQ(second.cache_hits(), 1u);
+  EXPECT_EQ(a.audio, b.audio);  // bit for bit
+  ASSERT_EQ(a.labels.size(), b.labels.size());
+  for (std::size_t k = 0; k < a.labels.size(); ++k) EXPECT_EQ(a.labels[k].phone, b.labels[k].phone);
+  // Other settings are another entry.
+  FrontEndOptions o;
+  o.mfcc.num_ceps = 13;
+  FrontEnd third(o, cache);
+  EXPECT_EQ(third.sentence(mini("bbaf3s")).audio.cols(), 13);
+  EXPECT_EQ(third.cache_hits(), 0u);
+}
+
+TEST(FrontEnd, SerialisationRejectsDamage) {
+  FrontEnd fe({}, Cache());
+  auto text = serialise(fe.sentence(mini("bbaf3s")));
+  EXPECT_EQ(serialise(deserialise(text, "x")), text);
+  EXPECT_THROW(deserialise(text.substr(0, text.size() / 2), "x"), InputError);
+  EXPECT_THROW(deserialise("garbage", "x"), InputError);
+}
+
+TEST(FrontEnd, PrepareSkipsBadSentencesOnlyWhenAsked) {
+  auto dir = test::temp_dir("frontend-bad");
+  std::filesystem::create_directories(dir / "video");
+  std::filesystem::create_directories(dir / "align");
+  std::filesystem::copy_file(test::mini_video("bbaf3s"), dir / "video" / "good.mpg");
+  std::filesystem::copy_file(test::mini_corpus() / "align" / "bbaf3s.align", dir / "align" / "good.align");
+  std::filesystem::copy_file(test::mini_video("bbaf3s"), dir / "video" / "bad.mpg");
+  std::ofstream(dir / "align" / "bad.align") << "0 17750 sil\n17750 22500 blorptastic\n";
+  Corpus c = scan_corpus(dir);
+  EXPECT_THROW(prepare(c.sentences, {}, Cache(), false), InputError);
+  auto report = prepare(c.sentences, {}, Cache(), true);
+  ASSERT_EQ(report.sentences.size(), 1u);
+  EXPECT_EQ(report.sentences[0].name, "good");
+  ASSERT_EQ(report.skipped.size(), 1u);
+  EXPECT_NE(report.skipped[0].find("blorptastic"), std::string::npos);
+}
