@@ -60,7 +60,7 @@ function(talkhead_module name)
   target_link_libraries(th_${name} PUBLIC ${ARGN})
 endfunction()
 
-talkhead_module(core spdlog::spdlog fmt::fmt OpenMP::OpenMP_CXX ${OPENBLAS_LIBRARY})
+talkhead_module(core spdlog::spdlog fmt::fmt OpenMP::OpenMP_CXX Eigen3::Eigen ${OPENBLAS_LIBRARY})
 talkhead_module(media th_core PkgConfig::FFMPEG)
 talkhead_module(corpus th_media)
 talkhead_module(audio th_media sphinx Eigen3::Eigen)

@@ -1,0 +1,67 @@
+// Little-endian binary records for talkhead's model files.
+//
+// A record is: 8-byte magic, u32 version, u64 payload size, payload, u64 FNV-1a of the
+// payload. Records nest and follow each other in one file. Readers check every size against
+// the bytes left and every number for finiteness, so a damaged or hostile file gives an
+// InputError naming it, never a crash or a huge allocation.
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <string_view>
+
+namespace talkhead {
+
+class BinaryWriter {
+ public:
+  template <typename T>
+  void put(T v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void put_string(std::string_view s);
+  void put_matrix(const Eigen::MatrixXd& m);
+  void put_bytes(std::string_view s) { out_.append(s); }
+  const std::string& bytes() const { return out_; }
+
+ private:
+  std::string out_;
+};
+
+class BinaryReader {
+ public:
+  // Reads [pos, end) of `data`; errors name `origin` and say they concern `what` ("AAM data").
+  BinaryReader(const std::string& data, std::size_t pos, std::size_t end, std::string origin, std::string what);
+  template <typename T>
+  T get() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    if (end_ - pos_ < sizeof(T)) fail("truncated");
+    T v;
+    std::memcpy(&v, data_.data() + pos_, sizeof v);
+    pos_ += sizeof v;
+    return v;
+  }
+  double real();                      // finite double
+  std::uint64_t count(std::uint64_t max);  // u64 no larger than max
+  std::string string();
+  Eigen::MatrixXd matrix();
+  std::size_t pos() const { return pos_; }
+  bool at_end() const { return pos_ == end_; }
+  [[noreturn]] void fail(const std::string& problem) const;
+
+ private:
+  const std::string& data_;
+  std::size_t pos_, end_;
+  std::string origin_, what_;
+};
+
+// Appends a record with `payload` to `out`.
+void write_record(std::string& out, const char (&magic)[8], std::uint32_t version, const std::string& payload);
+
+// Checks the record at `pos` (magic, version, size, checksum) and returns a reader over its
+// payload; `pos` moves past the record. `kind` names the record in errors ("SGPDM model").
+BinaryReader read_record(const std::string& in, std::size_t& pos, const char (&magic)[8], std::uint32_t version,
+                         const std::string& origin, const std::string& kind);
+
+}  // namespace talkhead
