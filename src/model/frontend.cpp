@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "core/text.hpp"
 #include "media/media.hpp"
@@ -127,6 +128,7 @@ PrepareReport prepare(const std::vector<SentenceFiles>& sentences, const FrontEn
   std::vector<std::exception_ptr> errors(sentences.size());
   std::size_t hits = 0;
   Progress progress("features+labels", sentences.size());
+  SerialBlas serial;
 #pragma omp parallel reduction(+ : hits)
   {
     FrontEnd frontend(options, cache);

@@ -1,0 +1,167 @@
+#include "model/visual.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/progress.hpp"
+
+namespace talkhead {
+
+std::vector<FrameRef> select_prototypes(const std::vector<SentenceData>& sentences, const PrototypeOptions& options) {
+  std::map<std::string, std::vector<FrameRef>> by_phone;
+  std::vector<FrameRef> all;
+  for (std::size_t s = 0; s < sentences.size(); ++s)
+    for (std::size_t f = 0; f < sentences[s].frames; ++f) {
+      all.push_back({s, f});
+      if (f < sentences[s].labels.size()) by_phone[sentences[s].labels[f].phone].push_back({s, f});
+    }
+  // std::mt19937_64 with std::shuffle's implementation-defined use is avoided: draw indices
+  // with a fixed-width generator and partial Fisher-Yates, identical on every platform.
+  std::mt19937_64 rng(options.seed);
+  auto draw = [&](std::vector<FrameRef> pool, int n, std::vector<FrameRef>& out) {
+    for (int i = 0; i < n && i < static_cast<int>(pool.size()); ++i) {
+      std::size_t j = i + rng() % (pool.size() - i);
+      std::swap(pool[i], pool[j]);
+      out.push_back(pool[i]);
+    }
+  };
+  std::vector<FrameRef> out;
+  bool labelled = false;
+  for (const auto& s : sentences) labelled |= !s.labels.empty();
+  if (!labelled) {
+    draw(all, options.unlabelled, out);
+    return out;
+  }
+  for (const auto& [phone, frames] : by_phone) draw(frames, phone == "SIL" ? options.silence : options.per_phone, out);
+  return out;
+}
+
+AppearanceModel build_appearance_model(const std::vector<std::filesystem::path>& media,
+                                       const std::vector<FrameRef>& prototypes, const AamOptions& options,
+                                       AamBuildReport* report) {
+  std::map<std::size_t, std::vector<std::size_t>> wanted;  // sentence -> prototype indices
+  for (std::size_t p = 0; p < prototypes.size(); ++p) wanted[prototypes[p].sentence].push_back(p);
+  std::vector<std::pair<std::size_t, std::vector<std::size_t>>> jobs(wanted.begin(), wanted.end());
+  std::vector<std::optional<std::pair<RgbImage, Shape>>> found(prototypes.size());
+  std::exception_ptr error;
+  Progress progress("AAM prototypes", jobs.size());
+  SerialBlas serial;
+#pragma omp parallel
+  {
+    LandmarkDetector detector;
+#pragma omp for schedule(dynamic)
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      try {
+        Video v = decode_video(media.at(jobs[j].first), {25.0, true});
+        for (std::size_t p : jobs[j].second) {
+          const auto f = prototypes[p].frame;
+          if (f >= v.frames.size()) continue;
+          if (auto shape = detector.detect(v.frames[f].image)) found[p] = std::make_pair(v.frames[f].image, *shape);
+        }
+      } catch (...) {
+#pragma omp critical
+        if (!error) error = std::current_exception();
+      }
+      progress.tick();
+    }
+  }
+  if (error) std::rethrow_exception(error);
+  std::vector<RgbImage> images;
+  std::vector<Shape> shapes;
+  for (auto& f : found)
+    if (f) {
+      images.push_back(std::move(f->first));
+      shapes.push_back(std::move(f->second));
+    }
+  if (report) {
+    report->prototypes = images.size();
+    report->no_face = prototypes.size() - images.size();
+  }
+  return AppearanceModel::build(images, shapes, options);
+}
+
+SentenceFit fit_sentence(const AppearanceModel& aam, const std::filesystem::path& media, LandmarkDetector& detector) {
+  Video v = decode_video(media, {25.0, true});
+  std::vector<RgbImage> frames;
+  frames.reserve(v.frames.size());
+  for (auto& f : v.frames) frames.push_back(std::move(f.image));
+  return fit_frames(aam, frames, detector, media.string());
+}
+
+SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& frames, LandmarkDetector& detector,
+                       const std::string& origin) {
+  const std::size_t n = frames.size();
+  if (n == 0) throw InputError(origin, "no video frames");
+  SentenceFit out;
+  out.params.resize(n, aam.params());
+  out.poses.resize(n);
+  out.landmarks68.resize(n);
+  out.failed.assign(n, true);
+  const auto& set = aam.points().indices;
+  std::optional<Shape> previous;
+  double rmse_sum = 0, psnr_sum = 0;
+  std::size_t fitted = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    std::optional<Shape> marks;
+    if (previous) {
+      marks = detector.track(frames[k], *previous);
+    } else {
+      marks = detector.detect(frames[k]);
+      ++out.detections;
+    }
+    if (!marks) continue;
+    AamFit fit = aam.search(frames[k], aam.project(frames[k], aam.points().select(*marks)));
+    // A tracked box can slide off the face; a texture error far above the model's usual one
+    // means it has: detect afresh.
+    if (previous && fit.texture_rms > 40) {
+      ++out.detections;
+      marks = detector.detect(frames[k]);
+      if (!marks) {
+        previous.reset();
+        continue;
+      }
+      fit = aam.search(frames[k], aam.project(frames[k], aam.points().select(*marks)));
+    }
+    Shape detected = aam.points().select(*marks);
+    rmse_sum += std::sqrt((fit.shape - detected).rowwise().squaredNorm().mean());
+    psnr_sum += aam.psnr(frames[k], fit);
+    ++fitted;
+    out.params.row(k) = fit.c.transpose();
+    out.poses[k] = fit.pose;
+    Shape full = *marks;
+    for (std::size_t i = 0; i < set.size(); ++i) full.row(set[i]) = fit.shape.row(i);
+    out.landmarks68[k] = full;
+    out.failed[k] = false;
+    previous = *marks;
+  }
+  if (fitted == 0) throw InputError(origin, "no face found in any frame");
+  // Fill faceless frames from the nearest fitted frame (earlier one on ties).
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!out.failed[k]) continue;
+    for (std::size_t d = 1; d < n; ++d) {
+      std::size_t src = n;
+      if (k >= d && !out.failed[k - d]) src = k - d;
+      else if (k + d < n && !out.failed[k + d]) src = k + d;
+      if (src == n) continue;
+      out.params.row(k) = out.params.row(src);
+      out.poses[k] = out.poses[src];
+      out.landmarks68[k] = out.landmarks68[src];
+      break;
+    }
+  }
+  out.landmark_rmse = rmse_sum / fitted;
+  out.psnr_db = psnr_sum / fitted;
+  return out;
+}
+
+Eigen::RowVectorXd normalise_pose(Eigen::MatrixXd& params) {
+  Eigen::RowVectorXd mean = params.colwise().mean();
+  params.rowwise() -= mean;
+  return mean;
+}
+
+}  // namespace talkhead

@@ -1,0 +1,65 @@
+// The visual side of a corpus: prototype selection, AAM building on automatic markup, and the
+// AAM fit of every frame of a sentence.
+//
+// Contract: select_prototypes is deterministic for a seed. fit_sentence tracks the face
+// (dlib detection on the first frame where one is found, then the shape predictor inside the
+// previous frame's box, re-detecting when the fit degrades), refines each frame by AAM search,
+// and fills frames with no face from their nearest fitted neighbour (flagged in `failed`).
+// A sentence with no face in any frame throws InputError naming the media file.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "corpus/corpus.hpp"
+#include "face/aam.hpp"
+#include "face/landmarks.hpp"
+#include "model/frontend.hpp"
+
+namespace talkhead {
+
+struct FrameRef {
+  std::size_t sentence = 0;  // index into the sentence list
+  std::size_t frame = 0;
+  bool operator==(const FrameRef&) const = default;
+};
+
+struct PrototypeOptions {
+  int per_phone = 4;        // frames drawn per phone class
+  int silence = 4;          // frames drawn from silence
+  std::uint64_t seed = 1;
+  int unlabelled = 184;     // frames drawn at random when there are no labels
+};
+
+// Draws prototype frames: `per_phone` of each phone seen in the labels (fewer if a phone has
+// fewer frames), `silence` of SIL; with no labels at all, `unlabelled` frames at random.
+std::vector<FrameRef> select_prototypes(const std::vector<SentenceData>& sentences, const PrototypeOptions& options);
+
+struct AamBuildReport {
+  std::size_t prototypes = 0;
+  std::size_t no_face = 0;  // prototype frames skipped: the detector found no face
+};
+
+// Builds the AAM from the prototype frames of `media[i]` (parallel over sentences).
+AppearanceModel build_appearance_model(const std::vector<std::filesystem::path>& media,
+                                       const std::vector<FrameRef>& prototypes, const AamOptions& options,
+                                       AamBuildReport* report = nullptr);
+
+struct SentenceFit {
+  Eigen::MatrixXd params;            // frames x combined parameters (not pose-normalised)
+  std::vector<Similarity> poses;     // per frame
+  std::vector<Shape> landmarks68;    // per frame: fitted points in dlib numbering (others from the detector)
+  std::vector<bool> failed;          // frames with no face, filled from a neighbour
+  double landmark_rmse = 0;          // px, fitted points vs detector, over frames with a face
+  double psnr_db = 0;                // mean reconstruction PSNR inside the face
+  std::size_t detections = 0;        // frames where the detector (not tracking) ran
+};
+
+SentenceFit fit_sentence(const AppearanceModel& aam, const std::filesystem::path& media, LandmarkDetector& detector);
+SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& frames, LandmarkDetector& detector,
+                       const std::string& origin);
+
+// Per-sentence pose normalisation (section 3.2): subtracts each parameter's sequence mean;
+// returns the mean, which renders the sequence back.
+Eigen::RowVectorXd normalise_pose(Eigen::MatrixXd& params);
+
+}  // namespace talkhead
