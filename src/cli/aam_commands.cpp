@@ -11,12 +11,13 @@
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "model/visual.hpp"
+#include "render/render.hpp"
 
 namespace talkhead::cli {
 namespace {
 
 struct AamCommand {
-  std::string corpus, split, output, model, params, audio, background, points = "lower-face";
+  std::string corpus, split, output, model, params, audio, background, png_dir, points = "lower-face";
   bool json = false;
   AamOptions aam;
   PrototypeOptions prototypes;
@@ -139,6 +140,50 @@ int fit(const AamCommand& c) {
   return bad.empty() || c.frontend.skip_bad ? 0 : 1;
 }
 
+
+// Parameters from a params.csv (c0..; pose columns optional) drawn onto a background frame.
+int render(const AamCommand& c) {
+  AppearanceModel aam = AppearanceModel::load(c.model);
+  CsvTable table = read_csv(c.params);
+  const int first = table.column("c0");
+  if (first < 0 || table.values.cols() < first + aam.params())
+    throw InputError(c.params, "needs columns c0..c" + std::to_string(aam.params() - 1) + " for this model");
+  Eigen::MatrixXd params = table.values.middleCols(first, aam.params());
+  const std::string background_media = !c.background.empty() ? c.background : c.audio;
+  if (background_media.empty()) throw UsageError("give --background (or --audio with video) for the frame to draw on");
+  Video bg = decode_video(background_media, {25.0, true});
+  if (bg.frames.empty()) throw InputError(background_media, "no video frames for a background");
+  const RgbImage& background = bg.frames.front().image;
+  std::vector<Similarity> poses;
+  const int pa = table.column("pose_a");
+  if (pa >= 0 && table.values.cols() >= pa + 4) {
+    for (Eigen::Index k = 0; k < table.values.rows(); ++k)
+      poses.push_back({table.values(k, pa), table.values(k, pa + 1), table.values(k, pa + 2), table.values(k, pa + 3)});
+  } else {
+    LandmarkDetector detector;
+    auto marks = detector.detect(background);
+    if (!marks) throw InputError(background_media, "no face in the first frame to place the rendering");
+    poses.push_back(aam.project(background, aam.points().select(*marks)).pose);
+  }
+  auto frames = render_faces(aam, params, poses, background);
+  std::vector<RgbImage> images;
+  for (auto& f : frames) images.push_back(std::move(f));
+  if (!c.png_dir.empty()) {
+    std::filesystem::create_directories(c.png_dir);
+    char name[32];
+    for (std::size_t k = 0; k < images.size(); ++k) {
+      std::snprintf(name, sizeof name, "frame%05zu.png", k);
+      write_png(std::filesystem::path(c.png_dir) / name, images[k]);
+    }
+  }
+  if (c.output.empty()) return 0;
+  std::optional<Audio> audio;
+  if (!c.audio.empty()) audio = decode_audio(c.audio, 16000);
+  write_mp4(c.output, images, 25.0, audio ? &*audio : nullptr);
+  std::cerr << "aam render: " << images.size() << " frames -> " << c.output << "\n";
+  return 0;
+}
+
 }  // namespace
 
 void add_aam_commands(CLI::App& app, Actions& actions) {
@@ -170,6 +215,16 @@ void add_aam_commands(CLI::App& app, Actions& actions) {
   f->add_flag("--json", c->json, "Print a JSON summary");
   c->frontend.add_to(f);
   actions.push_back({f, [c] { return fit(*c); }});
+
+  auto* r = aam->add_subcommand("render", "Render AAM parameters as video on a background frame");
+  r->add_option("--model", c->model, "AAM file")->required();
+  r->add_option("--params", c->params, "CSV with columns c0.. (and pose_a, pose_b, pose_tx, pose_ty)")->required();
+  r->add_option("--audio", c->audio, "Media whose audio track goes into the video (and whose first frame is "
+                                     "the background unless --background)");
+  r->add_option("--background", c->background, "Media whose first frame is drawn on");
+  r->add_option("-o,--output", c->output, "MP4 file to write");
+  r->add_option("--png-dir", c->png_dir, "Also write each frame as DIR/frameNNNNN.png");
+  actions.push_back({r, [c] { return render(*c); }});
 }
 
 }  // namespace talkhead::cli

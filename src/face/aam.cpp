@@ -59,7 +59,7 @@ AamFit AppearanceModel::project(const RgbImage& image, const Shape& points) cons
   Eigen::VectorXd bg = texture_.project(warp_.sample(image, points));
   f.c = combine(bs, bg);
   f.shape = f.pose.apply(shape_of(f.c));
-  f.texture_rms = std::sqrt(residual(image, f.c, f.pose).squaredNorm() / warp_.texture_size());
+  f.texture_rms = -1;  // not evaluated: search() computes it, and projection is its start
   return f;
 }
 
@@ -96,7 +96,8 @@ AamFit AppearanceModel::search(const RgbImage& image, const AamFit& start) const
 }
 
 double AppearanceModel::psnr(const RgbImage& image, const AamFit& fit) const {
-  double mse = residual(image, fit.c, fit.pose).squaredNorm() / warp_.texture_size();
+  double mse = fit.texture_rms >= 0 ? fit.texture_rms * fit.texture_rms
+                                    : residual(image, fit.c, fit.pose).squaredNorm() / warp_.texture_size();
   return 10.0 * std::log10(255.0 * 255.0 / std::max(mse, 1e-12));
 }
 

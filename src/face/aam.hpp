@@ -25,7 +25,9 @@ namespace talkhead {
 struct AamOptions {
   PointSet points = PointSet::lower_face();
   double variance_kept = 0.99;   // for shape, texture and combined PCA alike
-  double texture_scale = 1.0;    // reference frame size relative to the prototypes' mean size
+  // Reference frame size relative to the prototypes' mean face size. 0.7 halves the texture
+  // (3.9k instead of 8k pixels on GRID) for faster fitting at equal PSNR (README).
+  double texture_scale = 0.7;
   int search_iterations = 10;
 };
 
@@ -33,7 +35,7 @@ struct AamFit {
   Eigen::VectorXd c;        // combined parameters
   Similarity pose;          // reference frame -> image
   Shape shape;              // fitted points in image pixels (the model's point set)
-  double texture_rms = 0;   // RMS of the texture residual, grey levels
+  double texture_rms = -1;  // RMS of the texture residual in grey levels; -1 = not evaluated
   int iterations = 0;
 };
 
@@ -58,7 +60,8 @@ class AppearanceModel {
   // Procrustes, shape and texture projected.
   AamFit project(const RgbImage& image, const Shape& points) const;
   AamFit search(const RgbImage& image, const AamFit& start) const;
-  // Reconstruction PSNR (dB) of a fit over the face's pixels in the reference frame.
+  // Reconstruction PSNR (dB) of a fit over the face's pixels in the reference frame (from
+  // fit.texture_rms when the fit carries it).
   double psnr(const RgbImage& image, const AamFit& fit) const;
   // Paints the face of parameters c at `pose` into `canvas`.
   void render(const Eigen::VectorXd& c, const Similarity& pose, RgbImage& canvas) const;

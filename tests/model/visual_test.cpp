@@ -1,0 +1,153 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/error.hpp"
+#include "model/visual.hpp"
+#include "test_paths.hpp"
+
+using namespace talkhead;
+
+namespace {
+
+// One AAM for the whole suite: built on 12 embedded training sentences, 2 frames per phone.
+struct MiniAam {
+  AppearanceModel aam;
+  std::vector<SentenceData> data;
+  AamBuildReport report;
+};
+
+const MiniAam& mini_aam() {
+  static const MiniAam m = [] {
+    MiniAam out;
+    Corpus c = scan_corpus(test::mini_corpus());
+    std::vector<SentenceFiles> train(c.sentences.begin(), c.sentences.begin() + 12);
+    out.data = prepare(train, {}, Cache(), false).sentences;
+    std::vector<std::filesystem::path> media;
+    for (const auto& s : train) media.push_back(s.media);
+    PrototypeOptions po;
+    po.per_phone = 2;
+    out.aam = build_appearance_model(media, select_prototypes(out.data, po), {}, &out.report);
+    return out;
+  }();
+  return m;
+}
+
+}  // namespace
+
+TEST(Prototypes, FourPerPhoneDeterministicForASeed) {
+  Corpus c = scan_corpus(test::mini_corpus());
+  std::vector<SentenceFiles> some(c.sentences.begin(), c.sentences.begin() + 5);
+  auto data = prepare(some, {}, Cache(), false).sentences;
+  auto a = select_prototypes(data, {});
+  EXPECT_EQ(a, select_prototypes(data, {}));
+  PrototypeOptions other;
+  other.seed = 2;
+  EXPECT_NE(a, select_prototypes(data, other));
+  std::map<std::string, int> per_phone;
+  for (const auto& f : a) per_phone[data[f.sentence].labels[f.frame].phone]++;
+  for (const auto& [phone, n] : per_phone) EXPECT_LE(n, 4) << phone;
+  EXPECT_EQ(per_phone["SIL"], 4);
+  for (auto& d : data) d.labels.clear();
+  EXPECT_EQ(select_prototypes(data, {}).size(), 184u);  // no labels: random frames
+}
+
+TEST(AppearanceModel, BuildsFitsAndReconstructsGridFrames) {
+  const auto& m = mini_aam();
+  EXPECT_GE(m.report.prototypes, 40u);
+  EXPECT_EQ(m.report.no_face, 0u);
+  EXPECT_GT(m.aam.params(), 5);
+  EXPECT_LT(m.aam.params(), static_cast<Eigen::Index>(m.report.prototypes));
+  // A sentence the model has not seen.
+  LandmarkDetector detector;
+  SentenceFit fit = fit_sentence(m.aam, test::mini_video("lrae3s"), detector);
+  EXPECT_EQ(fit.params.rows(), 74);
+  EXPECT_EQ(std::count(fit.failed.begin(), fit.failed.end(), true), 0);
+  EXPECT_LT(fit.landmark_rmse, 2.5);
+  EXPECT_GT(fit.psnr_db, 26.0);
+  EXPECT_TRUE(fit.params.allFinite());
+  ASSERT_EQ(fit.landmarks68[0].rows(), 68);
+}
+
+TEST(AppearanceModel, SearchNeverWorsensTheProjection) {
+  const auto& m = mini_aam();
+  LandmarkDetector detector;
+  Video v = decode_video(test::mini_video("lrae3s"), {25.0, true});
+  for (int k : {10, 40}) {
+    const auto& im = v.frames[k].image;
+    auto marks = detector.detect(im);
+    ASSERT_TRUE(marks);
+    AamFit start = m.aam.project(im, m.aam.points().select(*marks));
+    // Knock the start off by a few pixels: the search must bring the residual back down.
+    start.pose.tx += 3;
+    start.pose.ty -= 2;
+    AamFit fitted = m.aam.search(im, start);
+    EXPECT_GE(fitted.iterations, 1);
+    start.texture_rms = -1;
+    EXPECT_LT(m.aam.psnr(im, start), m.aam.psnr(im, fitted));
+  }
+}
+
+TEST(AppearanceModel, SaveLoadRoundTripAndDamagedFiles) {
+  const auto& m = mini_aam();
+  auto dir = test::temp_dir("aam-file");
+  m.aam.save(dir / "face.aam");
+  AppearanceModel back = AppearanceModel::load(dir / "face.aam");
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(m.aam.params());
+  c[0] = m.aam.param_sd()[0];
+  EXPECT_EQ(back.texture_of(c), m.aam.texture_of(c));
+  EXPECT_EQ(back.shape_of(c), m.aam.shape_of(c));
+  std::string bytes;
+  {
+    std::ifstream in(dir / "face.aam", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  auto expect_bad = [&](const std::string& name, const std::string& content, const std::string& what) {
+    std::ofstream(dir / name, std::ios::binary) << content;
+    try {
+      AppearanceModel::load(dir / name);
+      ADD_FAILURE() << name << " loaded";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  expect_bad("empty.aam", "", "bad magic");
+  expect_bad("half.aam", bytes.substr(0, bytes.size() / 2), "truncated");
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x40;
+  expect_bad("flipped.aam", flipped, "checksum");
+  expect_bad("text.aam", "this is not a model at all, just text", "bad magic");
+}
+
+TEST(AppearanceModel, FacelessFramesAreFilledAndAFacelessSentenceIsAnError) {
+  const auto& m = mini_aam();
+  LandmarkDetector detector;
+  Video v = decode_video(test::mini_video("lrae3s"), {25.0, true});
+  std::vector<RgbImage> frames;
+  for (int k = 0; k < 6; ++k) frames.push_back(v.frames[k].image);
+  RgbImage blank = frames[0];
+  std::fill(blank.data.begin(), blank.data.end(), 40);
+  frames[0] = blank;  // no face before the first detection
+  frames[3] = blank;  // tracking would follow a blank: detection must notice
+  SentenceFit fit = fit_frames(m.aam, frames, detector, "six-frames");
+  EXPECT_TRUE(fit.failed[0]);
+  EXPECT_FALSE(fit.failed[1]);
+  EXPECT_TRUE(fit.failed[3]);
+  EXPECT_EQ(fit.params.row(0), fit.params.row(1));  // filled from the nearest fitted frame
+  EXPECT_EQ(fit.params.row(3), fit.params.row(2));
+  std::vector<RgbImage> none(3, blank);
+  try {
+    fit_frames(m.aam, none, detector, "blank.mp4");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("blank.mp4: no face"), std::string::npos);
+  }
+}
+
+TEST(PoseNormalisation, SubtractsTheSequenceMean) {
+  Eigen::MatrixXd p(3, 2);
+  p << 1, 10, 2, 20, 3, 30;
+  Eigen::RowVectorXd mean = normalise_pose(p);
+  EXPECT_EQ(mean, Eigen::RowVector2d(2, 20));
+  EXPECT_NEAR(p.colwise().sum().norm(), 0, 1e-12);
+}
