@@ -19,6 +19,7 @@ void add_vlmm_commands(CLI::App& app, Actions& actions);
 void add_label_command(CLI::App& app, Actions& actions);
 void add_prepare_command(CLI::App& app, Actions& actions);
 void add_aam_commands(CLI::App& app, Actions& actions);
+void add_model_commands(CLI::App& app, Actions& actions);
 void add_demo_command(CLI::App& app, Actions& actions);
 
 }  // namespace talkhead::cli

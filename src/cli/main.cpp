@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   cli::add_label_command(app, actions);
   cli::add_prepare_command(app, actions);
   cli::add_aam_commands(app, actions);
+  cli::add_model_commands(app, actions);
   cli::add_vlmm_commands(app, actions);
   cli::add_demo_command(app, actions);
 

@@ -1,0 +1,234 @@
+// talkhead train | synth | eval
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "cli/frontend_options.hpp"
+#include "cli/model_io.hpp"
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "model/evaluate.hpp"
+#include "render/render.hpp"
+
+namespace talkhead::cli {
+namespace {
+
+struct TrainCommand {
+  std::string corpus, split, output, switching = "vlmm";
+  TrainOptions options;
+  FrontEndArgs frontend;
+};
+
+int run_train(TrainCommand& c) {
+  if (c.switching == "phoneme") c.options.switching = Switching::phoneme;
+  else if (c.switching != "vlmm") throw UsageError("--switching must be vlmm or phoneme");
+  auto data = prepare_corpus(c.corpus, c.split, c.frontend);
+  TrainReport report;
+  auto model = TalkingHeadModel::train(data.sentences, data.media, c.options, c.frontend.cache(), &report);
+  model.save(c.output);
+  std::cerr << "train: " << report.sentences << " sentences, " << report.frames << " frames, " << report.states
+            << " states (" << report.trained << " trained, " << report.fallen_back << " use a suffix state's model), "
+            << model.aam().params() << " AAM parameters, " << std::fixed << std::setprecision(1) << report.seconds
+            << " s -> " << c.output << "\n";
+  return 0;
+}
+
+struct SynthCommand {
+  std::string model, media, align, lab, textgrid, transcript, output, method = "optimise";
+  bool recognize = false, no_smoothness = false;
+  SynthesisOptions options;
+  FrontEndArgs frontend;
+};
+
+LabelSource source_of(const SynthCommand& c) {
+  int given = !c.align.empty() + !c.lab.empty() + !c.textgrid.empty() + !c.transcript.empty() + c.recognize;
+  if (given > 1) throw UsageError("give at most one of --align, --lab, --textgrid, --transcript, --recognize");
+  if (!c.transcript.empty()) return {LabelSource::Kind::transcript, c.transcript};
+  if (!c.align.empty()) return {LabelSource::Kind::align, c.align};
+  if (!c.lab.empty()) return {LabelSource::Kind::lab, c.lab};
+  if (!c.textgrid.empty()) return {LabelSource::Kind::textgrid, c.textgrid};
+  return {LabelSource::Kind::recognize, ""};
+}
+
+Eigen::MatrixXd landmark_rows(const AppearanceModel& aam, const Eigen::MatrixXd& params,
+                              const std::vector<Similarity>& poses) {
+  const auto& set = aam.points().indices;
+  Eigen::MatrixXd t(params.rows() * set.size(), 4);
+  for (Eigen::Index k = 0; k < params.rows(); ++k) {
+    Shape s = poses[poses.size() == 1 ? 0 : k].apply(aam.shape_of(params.row(k).transpose()));
+    for (std::size_t i = 0; i < set.size(); ++i) t.row(k * set.size() + i) << k, set[i], s(i, 0), s(i, 1);
+  }
+  return t;
+}
+
+int run_synth(const SynthCommand& c) {
+  SynthesisOptions o = c.options;
+  if (c.method == "predict") o.method = SynthesisMethod::predict;
+  else if (c.method != "optimise") throw UsageError("--method must be optimise or predict");
+  o.smoothness = !c.no_smoothness;
+  const LabelSource source = source_of(c);
+  const std::filesystem::path out = c.output;
+  if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
+    throw InputError(c.output, "exists and is not a directory");
+  TalkingHeadModel model = TalkingHeadModel::load(c.model);
+  FrontEnd frontend(c.frontend.options(), Cache());
+  SentenceData input = frontend.media(c.media, source);
+  SynthesisResult r = model.synthesize(input.audio, input.labels, o);
+  if (r.unseen_phone_frames)
+    std::cerr << "talkhead: warning: " << r.unseen_phone_frames
+              << " frames have phones the model never saw; they use the start state's model\n";
+  const auto& aam = model.aam();
+
+  // Placement: the input's own video (its fitted poses and face offset) when it has one.
+  std::optional<SentenceFit> truth;
+  std::vector<RgbImage> originals;
+  if (has_video_stream(c.media)) {
+    Video v = decode_video(c.media, {25.0, true});
+    for (auto& f : v.frames) originals.push_back(std::move(f.image));
+    LandmarkDetector detector;
+    truth = fit_frames(aam, originals, detector, c.media);
+    if (originals.size() != static_cast<std::size_t>(r.params.rows())) truth.reset();
+  }
+  Eigen::RowVectorXd offset = truth ? Eigen::RowVectorXd(truth->params.colwise().mean()) : model.mean_offset();
+  Eigen::MatrixXd params = r.params.rowwise() + offset;
+  std::vector<Similarity> poses = truth ? truth->poses : std::vector<Similarity>{model.background_pose()};
+  std::vector<RgbImage> video;
+  if (truth) {
+    video = originals;
+#pragma omp parallel for schedule(static)
+    for (Eigen::Index k = 0; k < params.rows(); ++k) aam.render(params.row(k).transpose(), poses[k], video[k]);
+  } else {
+    video = render_faces(aam, params, poses, model.background());
+  }
+
+  std::filesystem::create_directories(out);
+  std::vector<std::string> header = numbered_columns("c", aam.params());
+  for (const char* h : {"pose_a", "pose_b", "pose_tx", "pose_ty", "state"}) header.push_back(h);
+  Eigen::MatrixXd table(params.rows(), params.cols() + 5);
+  table.leftCols(params.cols()) = params;
+  for (Eigen::Index k = 0; k < params.rows(); ++k) {
+    const auto& p = poses[poses.size() == 1 ? 0 : k];
+    table.row(k).tail(5) << p.a, p.b, p.tx, p.ty, r.frame_state[k];
+  }
+  write_csv(out / "params.csv", header, table, true);
+  write_csv(out / "landmarks.csv", {"frame", "point", "x", "y"}, landmark_rows(aam, params, poses));
+  Audio audio = decode_audio(c.media, 16000);
+  write_mp4(out / "video.mp4", video, 25.0, &audio);
+  nlohmann::json summary = {{"frames", params.rows()}, {"method", c.method}, {"unseen_phone_frames", r.unseen_phone_frames}};
+  if (truth) {
+    std::vector<RgbImage> both;
+    for (std::size_t k = 0; k < video.size(); ++k) both.push_back(side_by_side(originals[k], video[k]));
+    write_mp4(out / "compare.mp4", both, 25.0, &audio);
+    write_png(out / "params.png", plot_series(r.features, model.ground_truth(*truth), 3, "synthesis", "ground truth"));
+    SentenceScore s = score(model, *truth, r.features);
+    summary["mse"] = s.mse;
+    summary["cc"] = s.cc;
+    summary["lip_rmse_px"] = s.lip_rmse_px;
+  }
+  std::cout << summary.dump(2) << "\n";
+  std::cerr << "synth: wrote " << (out / "video.mp4").string() << (truth ? " and compare.mp4" : "") << "\n";
+  return 0;
+}
+
+struct EvalCommand {
+  std::vector<std::string> models;
+  std::string corpus, split, methods;
+  bool json = false, recognize = false, no_smoothness = false;
+  SynthesisOptions options;
+  FrontEndArgs frontend;
+};
+
+int run_eval(const EvalCommand& c) {
+  std::vector<TalkingHeadModel> loaded;
+  for (const auto& m : c.models) loaded.push_back(TalkingHeadModel::load(m));
+  std::vector<const TalkingHeadModel*> models;
+  for (const auto& m : loaded) models.push_back(&m);
+  auto data = prepare_corpus(c.corpus, c.split, c.frontend, c.recognize);
+  SynthesisOptions o = c.options;
+  o.smoothness = !c.no_smoothness;
+  std::vector<std::string> methods;
+  if (!c.methods.empty())
+    for (auto& m : split(c.methods, ',')) methods.push_back(trim(m));
+  Evaluation e = evaluate(models, data.sentences, data.media, methods, o, c.frontend.cache());
+  if (c.json) {
+    nlohmann::json j = {{"corpus", c.corpus}, {"split", c.split}, {"sentences", e.sentences},
+                        {"labels", c.recognize ? "recognized" : "corpus"}};
+    j["methods"] = nlohmann::json::array();
+    for (const auto& m : e.methods)
+      j["methods"].push_back({{"name", m.name}, {"amse", m.amse}, {"amse_sd", m.amse_sd}, {"acc", m.acc},
+                              {"acc_sd", m.acc_sd}, {"nmse", m.nmse}, {"lip_rmse_px", m.lip_rmse_px},
+                              {"synthesis_s_per_sentence", m.synthesis_seconds / std::max<std::size_t>(1, m.sentences)}});
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << e.sentences << " test sentences" << (c.recognize ? " (labels by phone recognition)" : "") << "\n";
+  std::cout << std::left << std::setw(26) << "method" << std::right << std::setw(22) << "AMSE" << std::setw(20)
+            << "ACC" << std::setw(9) << "NMSE" << std::setw(11) << "lip px" << "\n";
+  std::cout << std::fixed;
+  for (const auto& m : e.methods)
+    std::cout << std::left << std::setw(26) << m.name << std::right << std::setprecision(5) << std::setw(10) << m.amse
+              << " +- " << std::setw(8) << m.amse_sd << std::setprecision(4) << std::setw(9) << m.acc << " +- "
+              << std::setw(7) << m.acc_sd << std::setw(9) << m.nmse << std::setprecision(2) << std::setw(11)
+              << m.lip_rmse_px << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_model_commands(CLI::App& app, Actions& actions) {
+  auto t = std::make_shared<TrainCommand>();
+  auto* train = app.add_subcommand("train", "Train a talking head (AAM, VLMM, one SGPDM per state) on a corpus");
+  train->add_option("CORPUS", t->corpus, "Corpus directory")->required();
+  train->add_option("--split", t->split, "Training sentences (e.g. splits/train.txt)");
+  train->add_option("-o,--output", t->output, "Model file to write")->required();
+  train->add_option("--switching", t->switching, "Switching states: vlmm, or phoneme (the paper's comparison)")
+      ->capture_default_str();
+  train->add_option("--max-frames", t->options.max_frames_per_state, "Frames per state model (cap)")
+      ->capture_default_str();
+  train->add_option("--min-frames", t->options.min_frames_per_state, "Frames a state needs for its own model")
+      ->capture_default_str();
+  train->add_option("--max-memory", t->options.vlmm.max_memory, "VLMM maximum memory")->capture_default_str();
+  train->add_option("--threshold", t->options.vlmm.threshold, "VLMM pruning threshold")->capture_default_str();
+  train->add_option("--latent-dim", t->options.sgpdm.latent_dim, "SGPDM latent dimension")->capture_default_str();
+  train->add_option("--seed", t->options.seed, "Seed of the per-state sampling")->capture_default_str();
+  train->add_flag("!--no-pose-normalise", t->options.pose_normalise, "Keep per-sentence parameter means");
+  t->frontend.add_to(train);
+  actions.push_back({train, [t] { return run_train(*t); }});
+
+  auto s = std::make_shared<SynthCommand>();
+  auto* synth = app.add_subcommand("synth", "Animate the trained face for new speech");
+  synth->add_option("--model", s->model, "Model file from 'talkhead train'")->required();
+  synth->add_option("MEDIA", s->media, "Audio or video file of the speech")->required();
+  synth->add_option("--align", s->align, "GRID word alignment of the speech");
+  synth->add_option("--lab", s->lab, "HTK phone labels");
+  synth->add_option("--textgrid", s->textgrid, "TextGrid with a phone tier");
+  synth->add_option("--transcript", s->transcript, "The words spoken");
+  synth->add_flag("--recognize", s->recognize, "No text: phone recognition (the default)");
+  synth->add_option("--method", s->method, "optimise (Algorithm 1) or predict (Algorithm 2)")->capture_default_str();
+  synth->add_option("--lowpass", s->options.lowpass_hz, "Zero-phase low-pass cutoff in Hz (0 = off)")
+      ->capture_default_str();
+  synth->add_flag("--no-smoothness", s->no_smoothness, "Drop the smoothness term across state switches");
+  synth->add_option("-o,--output", s->output, "Output directory")->required();
+  s->frontend.add_to(synth);
+  actions.push_back({synth, [s] { return run_synth(*s); }});
+
+  auto e = std::make_shared<EvalCommand>();
+  auto* ev = app.add_subcommand("eval", "AMSE and ACC (the paper's Table 1) of synthesis against fitted video");
+  ev->add_option("--model", e->models, "Model file; repeat for several")
+      ->required()
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  ev->add_option("CORPUS", e->corpus, "Corpus directory")->required();
+  ev->add_option("--split", e->split, "Test sentences (e.g. splits/test.txt)");
+  ev->add_option("--methods", e->methods, "Comma-separated method names (default: all the models provide)");
+  ev->add_flag("--json", e->json, "Print JSON");
+  ev->add_flag("--recognize", e->recognize, "Label test sentences by phone recognition instead of their files");
+  ev->add_option("--lowpass", e->options.lowpass_hz, "Zero-phase low-pass cutoff in Hz (0 = off)")
+      ->capture_default_str();
+  ev->add_flag("--no-smoothness", e->no_smoothness, "Drop the smoothness term across state switches");
+  e->frontend.add_to(ev);
+  actions.push_back({ev, [e] { return run_eval(*e); }});
+}
+
+}  // namespace talkhead::cli

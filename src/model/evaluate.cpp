@@ -1,0 +1,107 @@
+#include "model/evaluate.hpp"
+
+#include <chrono>
+#include <map>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/progress.hpp"
+
+namespace talkhead {
+
+std::vector<std::string> methods_of(const TalkingHeadModel& model) {
+  const std::string kind = model.switching() == Switching::vlmm ? "vlmm" : "phoneme";
+  return {"ssgpdm-" + kind + "-optimise", "ssgpdm-" + kind + "-predict"};
+}
+
+SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const Eigen::MatrixXd& features) {
+  const Eigen::MatrixXd truth = model.ground_truth(fit);
+  SentenceScore s;
+  s.mse = mse(features, truth);
+  s.cc = mean_correlation(features, truth);
+  s.nmse = normalised_mse(features, truth);
+  // Lip points of the synthesised shape, placed with the fit's pose and sentence offset.
+  const auto& aam = model.aam();
+  Eigen::RowVectorXd offset = fit.params.colwise().mean();
+  const Eigen::MatrixXd params = model.to_params(features);
+  const auto& set = aam.points().indices;
+  double sq = 0;
+  std::size_t n = 0;
+  for (Eigen::Index k = 0; k < params.rows(); ++k) {
+    if (fit.failed[k]) continue;
+    Eigen::VectorXd c = (params.row(k) + offset).transpose();
+    Shape shape = fit.poses[k].apply(aam.shape_of(c));
+    for (std::size_t i = 0; i < set.size(); ++i)
+      if (set[i] >= 48) {
+        sq += (shape.row(i) - fit.landmarks68[k].row(set[i])).squaredNorm();
+        ++n;
+      }
+  }
+  s.lip_rmse_px = n ? std::sqrt(sq / n) : 0.0;
+  return s;
+}
+
+Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const std::vector<SentenceData>& test,
+                    const std::vector<std::filesystem::path>& media, std::vector<std::string> methods,
+                    const SynthesisOptions& base, const Cache& cache) {
+  struct Method {
+    std::string name;
+    const TalkingHeadModel* model;
+    std::size_t model_index;
+    SynthesisOptions options;
+  };
+  std::vector<Method> chosen;
+  if (methods.empty())
+    for (const auto* m : models)
+      for (const auto& name : methods_of(*m)) methods.push_back(name);
+  for (const auto& name : methods) {
+    bool found = false;
+    for (std::size_t i = 0; i < models.size() && !found; ++i)
+      for (const auto& offered : methods_of(*models[i]))
+        if (offered == name) {
+          SynthesisOptions o = base;
+          o.method = name.ends_with("predict") ? SynthesisMethod::predict : SynthesisMethod::optimise;
+          chosen.push_back({name, models[i], i, o});
+          found = true;
+        }
+    if (!found) throw InputError(name, "no given model provides this method");
+  }
+  // Ground truth per model (each has its own AAM).
+  std::vector<std::vector<SentenceFit>> fits;
+  for (const auto* m : models) fits.push_back(fit_sentences(m->aam(), media, cache));
+  std::vector<std::vector<SentenceScore>> scores(chosen.size(), std::vector<SentenceScore>(test.size()));
+  std::vector<std::vector<double>> seconds(chosen.size(), std::vector<double>(test.size()));
+  std::vector<std::exception_ptr> errors(chosen.size() * test.size());
+  Progress progress("synthesis", chosen.size() * test.size());
+  SerialBlas serial;
+#pragma omp parallel for collapse(2) schedule(dynamic)
+  for (std::size_t j = 0; j < chosen.size(); ++j)
+    for (std::size_t i = 0; i < test.size(); ++i) {
+      try {
+        const auto t0 = std::chrono::steady_clock::now();
+        auto r = chosen[j].model->synthesize(test[i].audio, test[i].labels, chosen[j].options);
+        seconds[j][i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        scores[j][i] = score(*chosen[j].model, fits[chosen[j].model_index][i], r.features);
+      } catch (...) {
+        errors[j * test.size() + i] = std::current_exception();
+      }
+      progress.tick();
+    }
+  for (std::size_t e = 0; e < errors.size(); ++e)
+    if (errors[e]) {
+      try {
+        std::rethrow_exception(errors[e]);
+      } catch (const InputError& x) {
+        throw InputError(media[e % test.size()].string(), x.problem());
+      }
+    }
+  Evaluation e;
+  e.sentences = test.size();
+  for (std::size_t j = 0; j < chosen.size(); ++j) {
+    e.methods.push_back(summarise(chosen[j].name, scores[j]));
+    for (double s : seconds[j]) e.methods.back().synthesis_seconds += s;
+  }
+  return e;
+}
+
+}  // namespace talkhead

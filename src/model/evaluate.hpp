@@ -1,0 +1,31 @@
+// Evaluation of synthesis methods on held-out sentences (section 5, Table 1).
+//
+// Contract: ground truth is each model's own AAM fitted to the sentence's video (cached) and
+// pose-normalised; every method synthesises from the sentence's audio features and labels.
+// Methods are named "ssgpdm-<vlmm|phoneme>-<optimise|predict>"; requesting one no given model
+// provides is an InputError. Sentences run in parallel; results do not depend on threads.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "eval/metrics.hpp"
+#include "model/talking_head.hpp"
+
+namespace talkhead {
+
+// The method names a model provides.
+std::vector<std::string> methods_of(const TalkingHeadModel& model);
+
+struct Evaluation {
+  std::vector<MethodSummary> methods;
+  std::size_t sentences = 0;
+};
+
+Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const std::vector<SentenceData>& test,
+                    const std::vector<std::filesystem::path>& media, std::vector<std::string> methods,
+                    const SynthesisOptions& base, const Cache& cache);
+
+// Scores of one synthesis against a fit (exposed for tests and the synth command).
+SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const Eigen::MatrixXd& features);
+
+}  // namespace talkhead

@@ -1,0 +1,91 @@
+// AAM fits of whole sentences, cached by media and model content.
+#include "core/binary.hpp"
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/progress.hpp"
+#include "core/text.hpp"
+#include "model/talking_head.hpp"
+
+namespace talkhead {
+namespace {
+
+constexpr char kMagic[8] = {'T', 'H', 'F', 'I', 'T', '\0', '\0', '\0'};
+
+std::string serialise_fit(const SentenceFit& f) {
+  BinaryWriter w;
+  w.put_matrix(f.params);
+  w.put<std::uint64_t>(f.poses.size());
+  for (std::size_t k = 0; k < f.poses.size(); ++k) {
+    for (double v : {f.poses[k].a, f.poses[k].b, f.poses[k].tx, f.poses[k].ty}) w.put<double>(v);
+    w.put<std::uint8_t>(f.failed[k]);
+    w.put_matrix(f.landmarks68[k]);
+  }
+  w.put<double>(f.landmark_rmse);
+  w.put<double>(f.psnr_db);
+  w.put<std::uint64_t>(f.detections);
+  std::string out;
+  write_record(out, kMagic, 1, w.bytes());
+  return out;
+}
+
+SentenceFit deserialise_fit(const std::string& bytes, const std::string& origin) {
+  std::size_t pos = 0;
+  BinaryReader r = read_record(bytes, pos, kMagic, 1, origin, "cached fit");
+  SentenceFit f;
+  f.params = r.matrix();
+  auto n = r.count(1u << 24);
+  if (n != static_cast<std::uint64_t>(f.params.rows())) r.fail("is inconsistent");
+  for (std::uint64_t k = 0; k < n; ++k) {
+    f.poses.push_back({r.real(), r.real(), r.real(), r.real()});
+    f.failed.push_back(r.get<std::uint8_t>() != 0);
+    f.landmarks68.push_back(r.matrix());
+  }
+  f.landmark_rmse = r.real();
+  f.psnr_db = r.real();
+  f.detections = r.get<std::uint64_t>();
+  return f;
+}
+
+}  // namespace
+
+std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::vector<std::filesystem::path>& media,
+                                       const Cache& cache) {
+  std::string model_bytes;
+  aam.write(model_bytes);
+  const std::string model_sum = hex64(fnv1a64(model_bytes));
+  std::vector<SentenceFit> out(media.size());
+  std::vector<std::exception_ptr> errors(media.size());
+  Progress progress("AAM fit", media.size());
+  SerialBlas serial;
+#pragma omp parallel
+  {
+    std::unique_ptr<LandmarkDetector> detector;  // only when a fit is not cached
+#pragma omp for schedule(dynamic)
+    for (std::size_t i = 0; i < media.size(); ++i) {
+      try {
+        const std::string key = "fit1|" + file_checksum(media[i]) + "|" + model_sum;
+        std::optional<SentenceFit> fit;
+        if (auto bytes = cache.get(key)) {
+          try {
+            fit = deserialise_fit(*bytes, media[i].string());
+          } catch (const InputError&) {
+          }
+        }
+        if (!fit) {
+          if (!detector) detector = std::make_unique<LandmarkDetector>();
+          fit = fit_sentence(aam, media[i], *detector);
+          cache.put(key, serialise_fit(*fit));
+        }
+        out[i] = std::move(*fit);
+      } catch (const InputError&) {
+        errors[i] = std::current_exception();
+      }
+      progress.tick();
+    }
+  }
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  return out;
+}
+
+}  // namespace talkhead

@@ -1,0 +1,96 @@
+// Talking-head model file: one binary record (core/binary.hpp), magic "THMODEL\0", version 1.
+// Payload: switching kind, pose-normalisation flag, audio mean and sd, visual scale, mean
+// offset, background frame (width, height, RGB bytes) and its pose, the VLMM as JSON text,
+// the AAM record, per state its fallback and (if trained) an SGPDM record.
+#include "core/atomic_file.hpp"
+#include "core/binary.hpp"
+#include "core/error.hpp"
+#include "model/talking_head.hpp"
+
+namespace talkhead {
+namespace {
+constexpr char kMagic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
+constexpr std::uint32_t kVersion = 1;
+}  // namespace
+
+void TalkingHeadModel::save(const std::filesystem::path& path) const {
+  BinaryWriter w;
+  w.put<std::uint8_t>(switching_ == Switching::vlmm ? 0 : 1);
+  w.put<std::uint8_t>(pose_normalise_);
+  w.put_matrix(audio_mean_);
+  w.put_matrix(audio_sd_);
+  w.put<double>(visual_scale_);
+  w.put_matrix(mean_offset_);
+  w.put<std::int32_t>(background_.width);
+  w.put<std::int32_t>(background_.height);
+  w.put_string(std::string(background_.data.begin(), background_.data.end()));
+  for (double v : {background_pose_.a, background_pose_.b, background_pose_.tx, background_pose_.ty}) w.put<double>(v);
+  w.put_string(vlmm_.to_json());
+  std::string records;
+  aam_.write(records);
+  w.put_string(records);
+  w.put<std::uint64_t>(models_.size());
+  for (std::size_t s = 0; s < models_.size(); ++s) {
+    w.put<std::int32_t>(fallback_[s]);
+    std::string gp;
+    if (models_[s]) models_[s]->write(gp);
+    w.put_string(gp);
+  }
+  std::string out;
+  write_record(out, kMagic, kVersion, w.bytes());
+  write_file_atomic(path, out);
+}
+
+TalkingHeadModel TalkingHeadModel::load(const std::filesystem::path& path) {
+  const std::string origin = path.string();
+  std::string in = read_file(path);
+  std::size_t pos = 0;
+  BinaryReader r = read_record(in, pos, kMagic, kVersion, origin, "talkhead model");
+  TalkingHeadModel m;
+  auto kind = r.get<std::uint8_t>();
+  if (kind > 1) r.fail("has an unknown switching kind");
+  m.switching_ = kind == 0 ? Switching::vlmm : Switching::phoneme;
+  m.pose_normalise_ = r.get<std::uint8_t>() != 0;
+  m.audio_mean_ = r.matrix();
+  m.audio_sd_ = r.matrix();
+  m.visual_scale_ = r.real();
+  m.mean_offset_ = r.matrix();
+  m.background_.width = r.get<std::int32_t>();
+  m.background_.height = r.get<std::int32_t>();
+  std::string pixels = r.string();
+  if (m.background_.width <= 0 || m.background_.height <= 0 || m.background_.width > 8192 ||
+      m.background_.height > 8192 ||
+      pixels.size() != static_cast<std::size_t>(m.background_.width) * m.background_.height * 3)
+    r.fail("has a bad background frame");
+  m.background_.data.assign(pixels.begin(), pixels.end());
+  m.background_pose_ = {r.real(), r.real(), r.real(), r.real()};
+  m.vlmm_ = Vlmm::from_json(r.string(), origin);
+  std::string aam = r.string();
+  std::size_t apos = 0;
+  m.aam_ = AppearanceModel::read(aam, apos, origin);
+  auto states = r.count(1u << 24);
+  if (states != m.vlmm_.state_count()) r.fail("has a state count that does not match its VLMM");
+  for (std::uint64_t s = 0; s < states; ++s) {
+    int f = r.get<std::int32_t>();
+    if (f < 0 || static_cast<std::uint64_t>(f) >= states) r.fail("has a bad fallback state");
+    m.fallback_.push_back(f);
+    std::string gp = r.string();
+    if (gp.empty()) {
+      m.models_.emplace_back();
+    } else {
+      std::size_t gpos = 0;
+      m.models_.push_back(gp::Sgpdm::read(gp, gpos, origin));
+    }
+  }
+  for (std::uint64_t s = 0; s < states; ++s)
+    if (!m.models_[m.fallback_[s]]) r.fail("has a state whose fallback has no model");
+  const auto k = m.aam_.params();
+  if (m.audio_mean_.size() != m.audio_sd_.size() || m.mean_offset_.size() != k || !(m.visual_scale_ > 0) ||
+      (m.audio_sd_.array() <= 0).any())
+    r.fail("has inconsistent normalisations");
+  for (const auto& g : m.models_)
+    if (g && (g->visual_params().log_w.size() != k)) r.fail("has a state model of another visual size");
+  return m;
+}
+
+}  // namespace talkhead

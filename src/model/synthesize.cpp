@@ -1,0 +1,100 @@
+// Synthesis (section 4.2): VLMM states, nearest-neighbour initial latent points, Algorithm 1
+// (sequential optimisation) or Algorithm 2 (sequential prediction), the smoothness term, the
+// visual mean prediction (eq. 14) and the zero-phase low-pass filter.
+//
+// The smoothness term, as read here: when the latent points of a run of frames of state pi_t
+// are inferred, the visual features z_{t-1} already synthesised for the frame before the run
+// (from the previous state's model, eq. 14) are added as an observation of the run's first
+// latent point under pi_t's visual GP, i.e. the objective gains -log p(z_{t-1} | x_first,
+// Z_pi_t, X_pi_t). This pulls the new state's first frame towards the previous frame's face,
+// which is the continuity the paper asks of it (its formula names the previous state's GP and
+// point, which would make the factor a constant of the optimisation).
+#include "core/error.hpp"
+#include "model/filter.hpp"
+#include "model/talking_head.hpp"
+
+namespace talkhead {
+
+Eigen::MatrixXd TalkingHeadModel::normalise_audio(const FeatureMatrix& audio) const {
+  if (audio.cols() != audio_mean_.size())
+    throw InputError("audio features", "have " + std::to_string(audio.cols()) + " coefficients, the model " +
+                                           std::to_string(audio_mean_.size()));
+  Eigen::MatrixXd y = audio;
+  y.rowwise() -= audio_mean_;
+  return y.array().rowwise() / audio_sd_.array();
+}
+
+std::vector<int> TalkingHeadModel::frame_states(const std::vector<FrameLabel>& labels, std::size_t* unseen) const {
+  TokenSequence tokens;
+  for (const auto& l : labels) tokens.push_back(l.phone);
+  std::vector<int> state(tokens.size(), Vlmm::kStart);
+  *unseen = 0;
+  for (const auto& t : tokens) *unseen += vlmm_.token_id(t) < 0;
+  if (switching_ == Switching::phoneme) {
+    for (std::size_t k = 0; k < tokens.size(); ++k) {
+      int id = vlmm_.token_id(tokens[k]);
+      int s = id < 0 ? -1 : vlmm_.find_state({id});
+      state[k] = s < 0 ? Vlmm::kStart : s;
+    }
+    return state;
+  }
+  for (const auto& o : vlmm_.segment(tokens))
+    for (std::size_t k = o.start; k < o.end; ++k) state[k] = o.state;
+  return state;
+}
+
+SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels,
+                                             const SynthesisOptions& options) const {
+  const std::size_t T = labels.size();
+  if (T == 0 || static_cast<std::size_t>(audio.rows()) != T)
+    throw InputError("synthesis input", "needs one label per audio frame (" + std::to_string(audio.rows()) +
+                                            " frames, " + std::to_string(T) + " labels)");
+  bool speech = false;
+  for (const auto& l : labels) speech |= l.phone != "SIL";
+  if (!speech) throw InputError("synthesis input", "no speech: every frame is silence");
+  SynthesisResult r;
+  r.frame_state = frame_states(labels, &r.unseen_phone_frames);
+  r.model_state.resize(T);
+  for (std::size_t k = 0; k < T; ++k) r.model_state[k] = fallback_[r.frame_state[k]];
+  const Eigen::MatrixXd Y = normalise_audio(audio);
+  Eigen::MatrixXd Z(T, aam_.params());
+
+  // Runs of frames sharing one model: each is one point or sequence problem.
+  for (std::size_t a = 0; a < T;) {
+    std::size_t b = a + 1;
+    while (b < T && r.frame_state[b] == r.frame_state[a]) ++b;
+    const gp::Sgpdm& gp = sgpdm(r.frame_state[a]);
+    std::optional<gp::VisualConstraint> smooth;
+    if (options.smoothness && a > 0) smooth = gp::VisualConstraint{Z.row(a - 1).transpose(), 0};
+    const gp::VisualConstraint* c = smooth ? &*smooth : nullptr;
+    gp::Matrix X(b - a, gp.latent_dim());
+    if (options.method == SynthesisMethod::optimise) {
+      if (b - a == 1) {
+        X.row(0) = gp.optimise_point(Y.row(a).transpose(), gp.nearest_latent(Y.row(a).transpose()), c).transpose();
+      } else {
+        gp::Matrix X0(b - a, gp.latent_dim());
+        for (std::size_t t = a; t < b; ++t) X0.row(t - a) = gp.nearest_latent(Y.row(t).transpose()).transpose();
+        X = gp.optimise_sequence(Y.middleRows(a, b - a), X0, c);
+      }
+    } else {
+      X.row(0) = gp.optimise_point(Y.row(a).transpose(), gp.nearest_latent(Y.row(a).transpose()), c).transpose();
+      for (std::size_t t = a + 1; t < b; ++t) X.row(t - a) = gp.predict_next(X.row(t - a - 1).transpose()).transpose();
+    }
+    for (std::size_t t = a; t < b; ++t) Z.row(t) = gp.predict_visual(X.row(t - a).transpose()).transpose();
+    a = b;
+  }
+  r.features = zero_phase_lowpass(Z, options.lowpass_hz, 25.0);
+  if (!r.features.allFinite()) throw std::runtime_error("synthesis produced non-finite features");
+  r.params = to_params(r.features);
+  return r;
+}
+
+Eigen::MatrixXd TalkingHeadModel::to_params(const Eigen::MatrixXd& features) const { return features * visual_scale_; }
+
+Eigen::MatrixXd TalkingHeadModel::ground_truth(const SentenceFit& fit) const {
+  Eigen::MatrixXd p = fit.params;
+  if (pose_normalise_) normalise_pose(p);
+  return p / visual_scale_;
+}
+
+}  // namespace talkhead

@@ -1,0 +1,113 @@
+// The talking head of the paper (sections 4 and 5): a VLMM over per-frame phone labels whose
+// states each own a shared GPDM of audio (MFCC) and visual (pose-normalised AAM) features,
+// trained from a corpus, and synthesis of visual features for new speech.
+//
+// Contract: a TalkingHeadModel holds everything synthesis needs (AAM, VLMM, one SGPDM per
+// trained state, normalisations, a background frame) and is immutable after train() or
+// load(); synthesize() is const and may run concurrently. Every state without a model of
+// its own uses its longest trained suffix state's (ultimately the start state's, trained on a
+// sample of all frames), so synthesis never lacks a model. Results do not depend on the
+// number of threads.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "face/aam.hpp"
+#include "gp/sgpdm.hpp"
+#include "model/frontend.hpp"
+#include "model/visual.hpp"
+#include "vlmm/vlmm.hpp"
+
+namespace talkhead {
+
+enum class Switching { vlmm, phoneme };
+enum class SynthesisMethod { optimise, predict };
+
+struct TrainOptions {
+  Switching switching = Switching::vlmm;
+  VlmmOptions vlmm;
+  gp::SgpdmOptions sgpdm;
+  AamOptions aam;
+  PrototypeOptions prototypes;
+  // Frames per state model: whole sub-sequences are drawn (fixed seed) up to this many frames.
+  int max_frames_per_state = 200;
+  // A state needs this many frames (and two sub-sequences) for a model of its own.
+  int min_frames_per_state = 12;
+  std::uint64_t seed = 1;
+  bool pose_normalise = true;
+};
+
+struct SynthesisOptions {
+  SynthesisMethod method = SynthesisMethod::optimise;
+  bool smoothness = true;       // section 4.2.3's term across state switches
+  double lowpass_hz = 4.0;      // zero-phase low-pass cutoff; 0 = off
+};
+
+struct TrainReport {
+  std::size_t sentences = 0, frames = 0, states = 0, trained = 0, fallen_back = 0, no_face_frames = 0;
+  double seconds = 0;
+};
+
+struct SynthesisResult {
+  std::vector<int> frame_state;         // per frame: the state whose model synthesised it
+  std::vector<int> model_state;         // per frame: the state whose SGPDM was used (after fallback)
+  Eigen::MatrixXd features;             // frames x params, normalised units (as ground truth)
+  Eigen::MatrixXd params;               // frames x params, AAM combined parameters (pose-normalised)
+  std::size_t unseen_phone_frames = 0;  // frames whose phone the model never saw
+};
+
+class TalkingHeadModel {
+ public:
+  // `sentences`: prepared training data; `media`: their media files (same order).
+  static TalkingHeadModel train(const std::vector<SentenceData>& sentences,
+                                const std::vector<std::filesystem::path>& media, const TrainOptions& options,
+                                const Cache& cache, TrainReport* report = nullptr);
+
+  SynthesisResult synthesize(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels,
+                             const SynthesisOptions& options) const;
+
+  // Ground truth of a sentence in the model's units: AAM fit, pose-normalised, scaled.
+  // `fit` returns the raw fit too (for rendering and landmarks).
+  Eigen::MatrixXd ground_truth(const SentenceFit& fit) const;
+  // AAM parameters (pose-normalised) of normalised features.
+  Eigen::MatrixXd to_params(const Eigen::MatrixXd& features) const;
+
+  const AppearanceModel& aam() const { return aam_; }
+  const Vlmm& vlmm() const { return vlmm_; }
+  Switching switching() const { return switching_; }
+  std::size_t state_count() const { return models_.size(); }
+  // The state whose SGPDM serves state s (s itself when it has one).
+  int model_of(int state) const { return fallback_[state]; }
+  const gp::Sgpdm& sgpdm(int state) const { return models_[fallback_[state]].value(); }
+  // Mean of the training sentences' pose means: the face offset for speech without video.
+  const Eigen::RowVectorXd& mean_offset() const { return mean_offset_; }
+  const RgbImage& background() const { return background_; }
+  const Similarity& background_pose() const { return background_pose_; }
+
+  void save(const std::filesystem::path& path) const;
+  static TalkingHeadModel load(const std::filesystem::path& path);
+
+ private:
+  std::vector<int> frame_states(const std::vector<FrameLabel>& labels, std::size_t* unseen) const;
+  Eigen::MatrixXd normalise_audio(const FeatureMatrix& audio) const;
+
+  Switching switching_ = Switching::vlmm;
+  Vlmm vlmm_;
+  AppearanceModel aam_;
+  std::vector<std::optional<gp::Sgpdm>> models_;  // per state
+  std::vector<int> fallback_;                     // per state
+  Eigen::RowVectorXd audio_mean_, audio_sd_;
+  double visual_scale_ = 1;                       // AAM params / scale = features
+  Eigen::RowVectorXd mean_offset_;
+  bool pose_normalise_ = true;
+  RgbImage background_;
+  Similarity background_pose_;
+};
+
+// Fits (cached by media and model bytes) of sentences, in parallel with a progress bar.
+std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::vector<std::filesystem::path>& media,
+                                       const Cache& cache);
+
+}  // namespace talkhead

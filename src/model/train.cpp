@@ -1,0 +1,195 @@
+// Training of the talking head: AAM, fits, VLMM, per-state SGPDMs.
+#include <chrono>
+#include <map>
+#include <random>
+
+#include "core/binary.hpp"
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/progress.hpp"
+#include "core/text.hpp"
+#include "model/talking_head.hpp"
+#include "spdlog/spdlog.h"
+
+namespace talkhead {
+namespace {
+
+std::vector<TokenSequence> tokens_of(const std::vector<SentenceData>& sentences) {
+  std::vector<TokenSequence> out;
+  for (const auto& s : sentences) {
+    TokenSequence t;
+    for (const auto& l : s.labels) t.push_back(l.phone);
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+// Phoneme switching: every maximal run of one phone is a sub-sequence of that phone's state.
+std::vector<std::vector<SubSequence>> phone_runs(const Vlmm& vlmm, const std::vector<TokenSequence>& seqs) {
+  std::vector<std::vector<SubSequence>> out(vlmm.state_count());
+  for (std::size_t s = 0; s < seqs.size(); ++s)
+    for (std::size_t a = 0; a < seqs[s].size();) {
+      std::size_t b = a;
+      while (b < seqs[s].size() && seqs[s][b] == seqs[s][a]) ++b;
+      int state = vlmm.find_state({vlmm.token_id(seqs[s][a])});
+      if (state > 0) out[state].push_back({s, a, b});
+      a = b;
+    }
+  return out;
+}
+
+// Whole sub-sequences in a seeded random order until `cap` frames.
+std::vector<SubSequence> capped(std::vector<SubSequence> subs, int cap, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  for (std::size_t i = 0; i + 1 < subs.size(); ++i) std::swap(subs[i], subs[i + rng() % (subs.size() - i)]);
+  std::vector<SubSequence> out;
+  int frames = 0;
+  for (const auto& s : subs) {
+    int len = static_cast<int>(s.end - s.start);
+    if (frames + len > cap) continue;
+    out.push_back(s);
+    frames += len;
+  }
+  return out;
+}
+
+int frames_of(const std::vector<SubSequence>& subs) {
+  int n = 0;
+  for (const auto& s : subs) n += static_cast<int>(s.end - s.start);
+  return n;
+}
+
+}  // namespace
+
+TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& sentences,
+                                         const std::vector<std::filesystem::path>& media,
+                                         const TrainOptions& options, const Cache& cache, TrainReport* report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (sentences.size() < 2) throw InputError("training data", "at least 2 training sentences are needed");
+  TalkingHeadModel m;
+  m.switching_ = options.switching;
+  m.pose_normalise_ = options.pose_normalise;
+
+  // 1. AAM on prototype frames, then fits of every training frame.
+  spdlog::info("building the appearance model");
+  AamBuildReport aam_report;
+  m.aam_ = build_appearance_model(media, select_prototypes(sentences, options.prototypes), options.aam, &aam_report);
+  spdlog::info("AAM: {} prototypes, {} parameters; fitting {} sentences", aam_report.prototypes, m.aam_.params(),
+               media.size());
+  std::vector<SentenceFit> fits = fit_sentences(m.aam_, media, cache);
+
+  // 2. Normalisations: audio per coefficient; visual by the first mode's sd; poses per sentence.
+  m.visual_scale_ = m.aam_.param_sd()[0];
+  std::vector<Eigen::MatrixXd> visual(sentences.size());
+  m.mean_offset_ = Eigen::RowVectorXd::Zero(m.aam_.params());
+  std::size_t frames = 0, no_face = 0;
+  Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(sentences[0].audio.cols());
+  Eigen::RowVectorXd sq = sum;
+  for (std::size_t i = 0; i < sentences.size(); ++i) {
+    if (static_cast<std::size_t>(fits[i].params.rows()) != sentences[i].frames)
+      throw InputError(media[i].string(), "video has " + std::to_string(fits[i].params.rows()) +
+                                              " frames but its features have " + std::to_string(sentences[i].frames));
+    Eigen::MatrixXd p = fits[i].params;
+    Eigen::RowVectorXd mean = options.pose_normalise ? normalise_pose(p) : Eigen::RowVectorXd::Zero(p.cols());
+    m.mean_offset_ += mean / static_cast<double>(sentences.size());
+    visual[i] = p / m.visual_scale_;
+    frames += sentences[i].frames;
+    no_face += std::count(fits[i].failed.begin(), fits[i].failed.end(), true);
+    sum += sentences[i].audio.colwise().sum();
+    sq += sentences[i].audio.array().square().matrix().colwise().sum();
+  }
+  m.audio_mean_ = sum / static_cast<double>(frames);
+  m.audio_sd_ = ((sq / static_cast<double>(frames)).array() - m.audio_mean_.array().square()).sqrt().max(1e-6);
+  m.background_ = decode_video(media[0], {25.0, true}).frames.at(0).image;
+  m.background_pose_ = fits[0].poses[0];
+
+  // 3. Switching states and their training sub-sequences.
+  auto tokens = tokens_of(sentences);
+  std::vector<std::vector<SubSequence>> subs;
+  if (options.switching == Switching::vlmm) {
+    m.vlmm_ = Vlmm::train(tokens, options.vlmm);
+    subs = m.vlmm_.training_subsequences(tokens);
+  } else {
+    VlmmOptions phones;  // every phone a state of memory 1, nothing pruned
+    phones.max_memory = 1;
+    phones.threshold = 0;
+    phones.min_count = 1;
+    m.vlmm_ = Vlmm::train(tokens, phones);
+    subs = phone_runs(m.vlmm_, tokens);
+  }
+  const std::size_t S = m.vlmm_.state_count();
+  // The start state serves unseen phones and states with no trained suffix: all data.
+  std::vector<SubSequence> everything;
+  for (const auto& v : subs) everything.insert(everything.end(), v.begin(), v.end());
+  subs[Vlmm::kStart] = everything;
+
+  // 4. One SGPDM per state with enough data, in parallel across states.
+  std::vector<std::size_t> todo;
+  for (std::size_t s = 0; s < S; ++s)
+    if (frames_of(subs[s]) >= options.min_frames_per_state && subs[s].size() >= 2) todo.push_back(s);
+  m.models_.assign(S, std::nullopt);
+  std::vector<std::exception_ptr> errors(S);
+  spdlog::info("training {} state models ({} states)", todo.size(), S);
+  Progress progress("SGPDM states", todo.size());
+  {
+    SerialBlas serial;
+#pragma omp parallel for schedule(dynamic)
+    for (std::size_t j = 0; j < todo.size(); ++j) {
+      const std::size_t s = todo[j];
+      try {
+        auto chosen = capped(subs[s], options.max_frames_per_state, options.seed * 1000003 + s);
+        const int n = frames_of(chosen);
+        gp::Matrix Y(n, sentences[0].audio.cols()), Z(n, m.aam_.params());
+        std::vector<int> lengths;
+        int row = 0;
+        for (const auto& sub : chosen) {
+          for (std::size_t t = sub.start; t < sub.end; ++t, ++row) {
+            Y.row(row) = (sentences[sub.sequence].audio.row(t) - m.audio_mean_).cwiseQuotient(m.audio_sd_);
+            Z.row(row) = visual[sub.sequence].row(t);
+          }
+          lengths.push_back(static_cast<int>(sub.end - sub.start));
+        }
+        m.models_[s] = gp::Sgpdm::train(Y, Z, lengths, options.sgpdm, "state " + m.vlmm_.context_text(s));
+      } catch (const InputError&) {
+        errors[s] = std::current_exception();  // too degenerate to model: falls back
+      }
+      progress.tick();
+    }
+  }
+  if (!m.models_[Vlmm::kStart]) {
+    if (errors[Vlmm::kStart]) std::rethrow_exception(errors[Vlmm::kStart]);
+    throw InputError("training data", "too little data to train the start state's model");
+  }
+
+  // 5. Fallback: the longest proper suffix of a state's context that has a model.
+  m.fallback_.assign(S, Vlmm::kStart);
+  std::size_t fallen = 0;
+  for (std::size_t s = 0; s < S; ++s) {
+    if (m.models_[s]) {
+      m.fallback_[s] = static_cast<int>(s);
+      continue;
+    }
+    std::vector<int> ctx = m.vlmm_.context(s);
+    while (!ctx.empty()) {
+      ctx.erase(ctx.begin());
+      int t = m.vlmm_.find_state(ctx);
+      if (t >= 0 && m.models_[t]) {
+        m.fallback_[s] = t;
+        break;
+      }
+    }
+    ++fallen;
+  }
+  if (report) {
+    report->sentences = sentences.size();
+    report->frames = frames;
+    report->states = S;
+    report->trained = S - fallen;
+    report->fallen_back = fallen;
+    report->no_face_frames = no_face;
+    report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return m;
+}
+
+}  // namespace talkhead
