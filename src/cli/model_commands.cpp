@@ -68,12 +68,21 @@ int run_synth(const SynthCommand& c) {
   else if (c.method != "optimise") throw UsageError("--method must be optimise or predict");
   o.smoothness = !c.no_smoothness;
   const LabelSource source = source_of(c);
-  const std::filesystem::path out = c.output;
-  if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
-    throw InputError(c.output, "exists and is not a directory");
   TalkingHeadModel model = TalkingHeadModel::load(c.model);
-  FrontEnd frontend(c.frontend.options(), Cache());
-  SentenceData input = frontend.media(c.media, source);
+  auto summary = synthesize_to_directory(model, c.media, source, o, c.output, c.frontend);
+  std::cout << summary.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+nlohmann::json synthesize_to_directory(const TalkingHeadModel& model, const std::filesystem::path& media,
+                                       const LabelSource& source, const SynthesisOptions& o,
+                                       const std::filesystem::path& out, const FrontEndArgs& args) {
+  if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
+    throw InputError(out.string(), "exists and is not a directory");
+  FrontEnd frontend(args.options(), Cache());
+  SentenceData input = frontend.media(media, source);
   SynthesisResult r = model.synthesize(input.audio, input.labels, o);
   if (r.unseen_phone_frames)
     std::cerr << "talkhead: warning: " << r.unseen_phone_frames
@@ -83,11 +92,11 @@ int run_synth(const SynthCommand& c) {
   // Placement: the input's own video (its fitted poses and face offset) when it has one.
   std::optional<SentenceFit> truth;
   std::vector<RgbImage> originals;
-  if (has_video_stream(c.media)) {
-    Video v = decode_video(c.media, {25.0, true});
+  if (has_video_stream(media)) {
+    Video v = decode_video(media, {25.0, true});
     for (auto& f : v.frames) originals.push_back(std::move(f.image));
     LandmarkDetector detector;
-    truth = fit_frames(aam, originals, detector, c.media);
+    truth = fit_frames(aam, originals, detector, media.string());
     if (originals.size() != static_cast<std::size_t>(r.params.rows())) truth.reset();
   }
   Eigen::RowVectorXd offset = truth ? Eigen::RowVectorXd(truth->params.colwise().mean()) : model.mean_offset();
@@ -113,23 +122,40 @@ int run_synth(const SynthCommand& c) {
   }
   write_csv(out / "params.csv", header, table, true);
   write_csv(out / "landmarks.csv", {"frame", "point", "x", "y"}, landmark_rows(aam, params, poses));
-  Audio audio = decode_audio(c.media, 16000);
+  Audio audio = decode_audio(media, 16000);
   write_mp4(out / "video.mp4", video, 25.0, &audio);
-  nlohmann::json summary = {{"frames", params.rows()}, {"method", c.method}, {"unseen_phone_frames", r.unseen_phone_frames}};
+  nlohmann::json summary = {{"frames", params.rows()},
+                            {"method", o.method == SynthesisMethod::optimise ? "optimise" : "predict"},
+                            {"unseen_phone_frames", r.unseen_phone_frames},
+                            {"video", (out / "video.mp4").string()}};
   if (truth) {
     std::vector<RgbImage> both;
     for (std::size_t k = 0; k < video.size(); ++k) both.push_back(side_by_side(originals[k], video[k]));
     write_mp4(out / "compare.mp4", both, 25.0, &audio);
     write_png(out / "params.png", plot_series(r.features, model.ground_truth(*truth), 3, "synthesis", "ground truth"));
-    SentenceScore s = score(model, *truth, r.features);
-    summary["mse"] = s.mse;
-    summary["cc"] = s.cc;
-    summary["lip_rmse_px"] = s.lip_rmse_px;
+    write_png(out / "compare.png", both[both.size() / 2]);
+    SentenceScore sc = score(model, *truth, r.features);
+    summary["mse"] = sc.mse;
+    summary["cc"] = sc.cc;
+    summary["lip_rmse_px"] = sc.lip_rmse_px;
+    summary["compare"] = (out / "compare.mp4").string();
   }
-  std::cout << summary.dump(2) << "\n";
-  std::cerr << "synth: wrote " << (out / "video.mp4").string() << (truth ? " and compare.mp4" : "") << "\n";
-  return 0;
+  return summary;
 }
+
+void print_evaluation(const Evaluation& e, bool recognized) {
+  std::cout << e.sentences << " test sentences" << (recognized ? " (labels by phone recognition)" : "") << "\n";
+  std::cout << std::left << std::setw(26) << "method" << std::right << std::setw(22) << "AMSE" << std::setw(20)
+            << "ACC" << std::setw(9) << "NMSE" << std::setw(11) << "lip px" << "\n";
+  std::cout << std::fixed;
+  for (const auto& m : e.methods)
+    std::cout << std::left << std::setw(26) << m.name << std::right << std::setprecision(5) << std::setw(10) << m.amse
+              << " +- " << std::setw(8) << m.amse_sd << std::setprecision(4) << std::setw(9) << m.acc << " +- "
+              << std::setw(7) << m.acc_sd << std::setw(9) << m.nmse << std::setprecision(2) << std::setw(11)
+              << m.lip_rmse_px << "\n";
+}
+
+namespace {
 
 struct EvalCommand {
   std::vector<std::string> models;
@@ -162,15 +188,7 @@ int run_eval(const EvalCommand& c) {
     std::cout << j.dump(2) << "\n";
     return 0;
   }
-  std::cout << e.sentences << " test sentences" << (c.recognize ? " (labels by phone recognition)" : "") << "\n";
-  std::cout << std::left << std::setw(26) << "method" << std::right << std::setw(22) << "AMSE" << std::setw(20)
-            << "ACC" << std::setw(9) << "NMSE" << std::setw(11) << "lip px" << "\n";
-  std::cout << std::fixed;
-  for (const auto& m : e.methods)
-    std::cout << std::left << std::setw(26) << m.name << std::right << std::setprecision(5) << std::setw(10) << m.amse
-              << " +- " << std::setw(8) << m.amse_sd << std::setprecision(4) << std::setw(9) << m.acc << " +- "
-              << std::setw(7) << m.acc_sd << std::setw(9) << m.nmse << std::setprecision(2) << std::setw(11)
-              << m.lip_rmse_px << "\n";
+  print_evaluation(e, c.recognize);
   return 0;
 }
 

@@ -7,6 +7,8 @@
 #include "cli/frontend_options.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
+#include "model/evaluate.hpp"
+#include <nlohmann/json.hpp>
 
 namespace talkhead::cli {
 
@@ -33,5 +35,14 @@ inline PreparedCorpus prepare_corpus(const std::string& dir, const std::string& 
   }
   return out;
 }
+
+// Synthesis of one media file into `out`: params.csv, landmarks.csv, video.mp4 and, when the
+// media has video, compare.mp4, compare.png and params.png. Returns a JSON summary.
+nlohmann::json synthesize_to_directory(const TalkingHeadModel& model, const std::filesystem::path& media,
+                                       const LabelSource& source, const SynthesisOptions& options,
+                                       const std::filesystem::path& out, const FrontEndArgs& args);
+
+// The Table 1 text table.
+void print_evaluation(const Evaluation& e, bool recognized);
 
 }  // namespace talkhead::cli

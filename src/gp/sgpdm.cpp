@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace talkhead::gp {
 namespace {
@@ -121,6 +122,9 @@ Sgpdm Sgpdm::train(const Matrix& Y, const Matrix& Z, const std::vector<int>& len
 }
 
 void Sgpdm::build_predictors() {
+  // Serial BLAS: the factorisations come out bit-identical wherever the model is built or
+  // loaded (threaded BLAS sums in another order), so synthesis is reproducible.
+  SerialBlas serial;
   auto make = [&](const Matrix& A, const ObsParams& p) {
     Matrix scaled = A * p.log_w.array().exp().matrix().asDiagonal();
     return GpPredictor(X_, scaled, std::exp(p.log_alpha), std::exp(p.log_gamma), std::exp(-p.log_beta));

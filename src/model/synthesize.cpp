@@ -10,6 +10,7 @@
 // which is the continuity the paper asks of it (its formula names the previous state's GP and
 // point, which would make the factor a constant of the optimisation).
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "model/filter.hpp"
 #include "model/talking_head.hpp"
 
@@ -52,6 +53,7 @@ SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const s
   bool speech = false;
   for (const auto& l : labels) speech |= l.phone != "SIL";
   if (!speech) throw InputError("synthesis input", "no speech: every frame is silence");
+  SerialBlas serial;  // products here are small: BLAS threads would only add overhead
   SynthesisResult r;
   r.frame_state = frame_states(labels, &r.unseen_phone_frames);
   r.model_state.resize(T);

@@ -1,0 +1,160 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/error.hpp"
+#include "model/evaluate.hpp"
+#include "model/filter.hpp"
+#include "model/talking_head.hpp"
+#include "test_paths.hpp"
+
+using namespace talkhead;
+
+namespace {
+
+// A small model trained once for the suite: 10 embedded sentences, small state models.
+struct Tiny {
+  TalkingHeadModel model;
+  TrainReport report;
+  std::vector<SentenceData> test;
+  std::vector<std::filesystem::path> test_media;
+};
+
+const Tiny& tiny() {
+  static const Tiny t = [] {
+    Tiny x;
+    Corpus c = scan_corpus(test::mini_corpus());
+    auto train = read_split(test::mini_corpus() / "splits/train.txt", c);
+    train.resize(10);
+    auto test = read_split(test::mini_corpus() / "splits/test.txt", c);
+    test.resize(2);
+    auto data = prepare(train, {}, Cache(), false).sentences;
+    std::vector<std::filesystem::path> media;
+    for (const auto& s : train) media.push_back(s.media);
+    TrainOptions o;
+    o.max_frames_per_state = 40;
+    o.sgpdm.optimise.max_iterations = 30;
+    o.prototypes.per_phone = 2;
+    x.model = TalkingHeadModel::train(data, media, o, Cache(), &x.report);
+    x.test = prepare(test, {}, Cache(), false).sentences;
+    for (const auto& s : test) x.test_media.push_back(s.media);
+    return x;
+  }();
+  return t;
+}
+
+}  // namespace
+
+TEST(LowPass, PassesDcRemovesNyquistAndHasNoDelay) {
+  Eigen::MatrixXd x(100, 2);
+  for (int k = 0; k < 100; ++k) {
+    x(k, 0) = 3.0 + ((k % 2) ? 1.0 : -1.0);  // DC plus a Nyquist-rate wiggle
+    x(k, 1) = std::sin(2 * M_PI * 1.0 * k / 25.0);  // 1 Hz, far below the cutoff
+  }
+  Eigen::MatrixXd y = zero_phase_lowpass(x, 4.0, 25.0);
+  for (int k = 10; k < 90; ++k) EXPECT_NEAR(y(k, 0), 3.0, 0.02);
+  // Zero phase: the 1 Hz sine keeps its peaks where they were.
+  for (int k = 10; k < 90; ++k) EXPECT_NEAR(y(k, 1), x(k, 1), 0.03);
+  EXPECT_EQ(zero_phase_lowpass(x, 0.0, 25.0), x);
+}
+
+TEST(TalkingHead, TrainsSynthesisesAndBeatsAConstant) {
+  const auto& t = tiny();
+  EXPECT_EQ(t.report.sentences, 10u);
+  EXPECT_GT(t.report.trained, 1u);
+  EXPECT_EQ(t.report.trained + t.report.fallen_back, t.report.states);
+  LandmarkDetector detector;
+  for (std::size_t i = 0; i < t.test.size(); ++i) {
+    const auto& d = t.test[i];
+    for (auto method : {SynthesisMethod::optimise, SynthesisMethod::predict}) {
+      SynthesisOptions o;
+      o.method = method;
+      SynthesisResult r = t.model.synthesize(d.audio, d.labels, o);
+      ASSERT_EQ(r.features.rows(), static_cast<Eigen::Index>(d.frames));
+      ASSERT_EQ(r.features.cols(), t.model.aam().params());
+      EXPECT_TRUE(r.features.allFinite());
+      EXPECT_TRUE(r.params.allFinite());
+      for (int s : r.model_state) EXPECT_TRUE(t.model.sgpdm(s).size() > 0);
+      SentenceFit fit = fit_sentence(t.model.aam(), t.test_media[i], detector);
+      SentenceScore score_synth = score(t.model, fit, r.features);
+      Eigen::MatrixXd constant = Eigen::MatrixXd::Zero(r.features.rows(), r.features.cols());
+      SentenceScore score_const = score(t.model, fit, constant);
+      EXPECT_EQ(score_const.cc, 0.0);
+      EXPECT_GT(score_synth.cc, score_const.cc + 0.05) << "sentence " << i;
+    }
+  }
+}
+
+TEST(TalkingHead, EvaluationReportsBothMethods) {
+  const auto& t = tiny();
+  Evaluation e = evaluate({&t.model}, t.test, t.test_media, {}, {}, Cache());
+  ASSERT_EQ(e.methods.size(), 2u);
+  EXPECT_EQ(e.methods[0].name, "ssgpdm-vlmm-optimise");
+  EXPECT_EQ(e.methods[1].name, "ssgpdm-vlmm-predict");
+  for (const auto& m : e.methods) {
+    EXPECT_TRUE(std::isfinite(m.amse) && std::isfinite(m.acc) && std::isfinite(m.nmse));
+    EXPECT_GT(m.acc, 0.0);
+  }
+  EXPECT_THROW(evaluate({&t.model}, t.test, t.test_media, {"ssgpdm-phoneme-optimise"}, {}, Cache()), InputError);
+}
+
+TEST(TalkingHead, ModelFileRoundTripGivesIdenticalSynthesis) {
+  const auto& t = tiny();
+  auto dir = test::temp_dir("thm");
+  t.model.save(dir / "m.thm");
+  TalkingHeadModel back = TalkingHeadModel::load(dir / "m.thm");
+  const auto& d = t.test[0];
+  EXPECT_EQ(back.synthesize(d.audio, d.labels, {}).features, t.model.synthesize(d.audio, d.labels, {}).features);
+  std::string bytes;
+  {
+    std::ifstream in(dir / "m.thm", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  auto expect_bad = [&](const std::string& name, std::string content, const std::string& what) {
+    std::ofstream(dir / name, std::ios::binary) << content;
+    try {
+      TalkingHeadModel::load(dir / name);
+      ADD_FAILURE() << name;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  std::string damaged = bytes;
+  damaged[damaged.size() / 3] ^= 1;
+  expect_bad("damaged.thm", damaged, "checksum");
+  std::string version = bytes;
+  version[8] = 9;  // u32 version after the magic
+  expect_bad("version.thm", version, "version 9");
+  expect_bad("truncated.thm", bytes.substr(0, 100), "truncated");
+  expect_bad("aam.thm", "THAAM\0\0\0" + std::string(40, 'x'), "bad magic");
+}
+
+TEST(TalkingHead, BadSynthesisInputs) {
+  const auto& t = tiny();
+  const auto& d = t.test[0];
+  // Labels and audio of different lengths.
+  auto fewer = d.labels;
+  fewer.resize(fewer.size() / 2);
+  EXPECT_THROW(t.model.synthesize(d.audio, fewer, {}), InputError);
+  // No speech at all.
+  std::vector<FrameLabel> silence(d.labels.size(), {"SIL", "sil"});
+  try {
+    t.model.synthesize(d.audio, silence, {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no speech"), std::string::npos);
+  }
+  // A phone never seen in training: synthesis goes on with the start state's model.
+  auto odd = d.labels;
+  odd[30].phone = "ZH";
+  odd[31].phone = "ZH";
+  SynthesisResult r = t.model.synthesize(d.audio, odd, {});
+  EXPECT_TRUE(r.features.allFinite());
+  if (t.model.vlmm().token_id("ZH") < 0) {
+    EXPECT_EQ(r.unseen_phone_frames, 2u);
+    EXPECT_EQ(r.frame_state[30], Vlmm::kStart);
+  }
+  // Audio with other coefficients than the model's.
+  FeatureMatrix narrow = d.audio.leftCols(13);
+  EXPECT_THROW(t.model.synthesize(narrow, d.labels, {}), InputError);
+}
