@@ -38,7 +38,7 @@ int run_demo(const DemoOptions& o) {
   print_evaluation(e, false);
 
   Corpus corpus = scan_corpus(o.corpus);
-  const auto& first = read_split(splits + "test.txt", corpus).front();
+  const SentenceFiles first = read_split(splits + "test.txt", corpus).front();
   auto summary = synthesize_to_directory(model, first.media, LabelSource::from_file(*first.align), {},
                                          out / first.name, o.frontend);
   std::cout << "\n" << first.name << ": synthesis " << (out / first.name / "video.mp4").string() << "\n"

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/model_io.hpp"
 #include "core/error.hpp"
 #include "corpus/frame_labels.hpp"
 #include "vlmm/vlmm.hpp"
@@ -16,14 +17,19 @@ struct VlmmCommand {
   VlmmOptions options;
 };
 
-// LABELS: label files, or one corpus directory (all sentences, or --split).
+// LABELS: label files, or a corpus directory (all sentences, or --split), whose sentences
+// get phone labels per frame from the front end (forced alignment of GRID word timings,
+// cached) — the tokens the talking head is trained on.
 std::vector<TokenSequence> read_sequences(const std::vector<std::string>& inputs, const std::string& split) {
   std::vector<TokenSequence> out;
   for (const auto& in : inputs) {
     if (std::filesystem::is_directory(in)) {
-      Corpus c = scan_corpus(in);
-      auto sentences = split.empty() ? c.sentences : read_split(split, c);
-      for (const auto& s : sentences) out.push_back(frame_tokens(read_label_file(best_label_file(s))));
+      FrontEndArgs args;
+      for (const auto& d : prepare_corpus(in, split, args).sentences) {
+        TokenSequence t;
+        for (const auto& l : d.labels) t.push_back(l.phone);
+        out.push_back(std::move(t));
+      }
     } else {
       out.push_back(frame_tokens(read_label_file(in)));
     }

@@ -16,7 +16,7 @@
 namespace talkhead {
 
 struct VlmmOptions {
-  int max_memory = 6;       // longest context, in frames (chosen by held-out log-loss; README)
+  int max_memory = 4;       // longest context, in frames (chosen by held-out log-loss on phones; README)
   double threshold = 1e-4;  // eq. (13) gain below which a context is pruned (nats, weighted)
   int min_count = 3;        // contexts seen fewer times are dropped
   double min_prob = 1e-3;   // smoothing floor gamma_min of every next-token probability

@@ -1,0 +1,56 @@
+// Synthesis speed on one core. The model is trained at start-up on the embedded corpus' 40
+// training sentences with the default options (about a minute), or read from
+// $TALKHEAD_BENCH_MODEL when set (a file from `talkhead train`).
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+
+#include "corpus/corpus.hpp"
+#include "model/talking_head.hpp"
+
+using namespace talkhead;
+
+namespace {
+const std::string kCorpus = TALKHEAD_SOURCE_DIR "/data/grid-s1-mini";
+
+struct Fixture {
+  TalkingHeadModel model;
+  SentenceData sentence;
+};
+
+const Fixture& fixture() {
+  static const Fixture f = [] {
+    Fixture x;
+    Corpus c = scan_corpus(kCorpus);
+    if (const char* path = std::getenv("TALKHEAD_BENCH_MODEL"); path && *path) {
+      x.model = TalkingHeadModel::load(path);
+    } else {
+      auto train = read_split(kCorpus + "/splits/train.txt", c);
+      auto data = prepare(train, {}, Cache(), false).sentences;
+      std::vector<std::filesystem::path> media;
+      for (const auto& s : train) media.push_back(s.media);
+      x.model = TalkingHeadModel::train(data, media, {}, Cache());
+    }
+    auto test = read_split(kCorpus + "/splits/test.txt", c);
+    FrontEnd fe({}, Cache());
+    x.sentence = fe.sentence(test.front());
+    return x;
+  }();
+  return f;
+}
+
+// One 3 s test sentence (75 frames) from audio features and labels to visual features.
+void BM_Synthesize(benchmark::State& state) {
+  const auto& f = fixture();
+  SynthesisOptions o;
+  o.method = state.range(0) == 0 ? SynthesisMethod::optimise : SynthesisMethod::predict;
+  for (auto _ : state) benchmark::DoNotOptimize(f.model.synthesize(f.sentence.audio, f.sentence.labels, o));
+  state.counters["x_realtime"] =
+      benchmark::Counter(f.sentence.frames / 25.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.SetLabel(state.range(0) == 0 ? "optimise" : "predict");
+}
+BENCHMARK(BM_Synthesize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
