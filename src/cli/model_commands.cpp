@@ -15,7 +15,7 @@ namespace talkhead::cli {
 namespace {
 
 struct TrainCommand {
-  std::string corpus, split, output, switching = "vlmm";
+  std::string corpus, split, validation, output, switching = "vlmm";
   TrainOptions options;
   FrontEndArgs frontend;
 };
@@ -24,12 +24,17 @@ int run_train(TrainCommand& c) {
   if (c.switching == "phoneme") c.options.switching = Switching::phoneme;
   else if (c.switching != "vlmm") throw UsageError("--switching must be vlmm or phoneme");
   auto data = prepare_corpus(c.corpus, c.split, c.frontend);
+  PreparedCorpus validation;
+  if (!c.validation.empty()) validation = prepare_corpus(c.corpus, c.validation, c.frontend);
   TrainReport report;
-  auto model = TalkingHeadModel::train(data.sentences, data.media, c.options, c.frontend.cache(), &report);
+  auto model = TalkingHeadModel::train(data.sentences, data.media, c.options, c.frontend.cache(), &report,
+                                       validation.sentences, validation.media);
   model.save(c.output);
   std::cerr << "train: " << report.sentences << " sentences, " << report.frames << " frames, " << report.states
             << " states (" << report.trained << " trained, " << report.fallen_back << " use a suffix state's model), "
-            << model.aam().params() << " AAM parameters, " << std::fixed << std::setprecision(1) << report.seconds
+            << model.aam().params() << " AAM parameters, baselines";
+  for (const auto& b : model.baselines()) std::cerr << " " << b->name() << " (" << b->settings() << ")";
+  std::cerr << ", " << std::fixed << std::setprecision(1) << report.seconds
             << " s -> " << c.output << "\n";
   return 0;
 }
@@ -199,6 +204,7 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   auto* train = app.add_subcommand("train", "Train a talking head (AAM, VLMM, one SGPDM per state) on a corpus");
   train->add_option("CORPUS", t->corpus, "Corpus directory")->required();
   train->add_option("--split", t->split, "Training sentences (e.g. splits/train.txt)");
+  train->add_option("--validation", t->validation, "Sentences choosing the baselines' settings (splits/validation.txt)");
   train->add_option("-o,--output", t->output, "Model file to write")->required();
   train->add_option("--switching", t->switching, "Switching states: vlmm, or phoneme (the paper's comparison)")
       ->capture_default_str();

@@ -11,7 +11,9 @@ namespace talkhead {
 
 std::vector<std::string> methods_of(const TalkingHeadModel& model) {
   const std::string kind = model.switching() == Switching::vlmm ? "vlmm" : "phoneme";
-  return {"ssgpdm-" + kind + "-optimise", "ssgpdm-" + kind + "-predict"};
+  std::vector<std::string> out = {"ssgpdm-" + kind + "-optimise", "ssgpdm-" + kind + "-predict"};
+  for (const auto& b : model.baselines()) out.push_back(b->name());
+  return out;
 }
 
 SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const Eigen::MatrixXd& features) {
@@ -66,6 +68,14 @@ Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const st
         }
     if (!found) throw InputError(name, "no given model provides this method");
   }
+  // A baseline offered by several models is evaluated once, with the first model's.
+  std::vector<Method> unique;
+  for (auto& m : chosen) {
+    bool dup = false;
+    for (auto& u : unique) dup |= u.name == m.name;
+    if (!dup) unique.push_back(m);
+  }
+  chosen = unique;
   // Ground truth per model (each has its own AAM).
   std::vector<std::vector<SentenceFit>> fits;
   for (const auto* m : models) fits.push_back(fit_sentences(m->aam(), media, cache));
@@ -79,9 +89,15 @@ Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const st
     for (std::size_t i = 0; i < test.size(); ++i) {
       try {
         const auto t0 = std::chrono::steady_clock::now();
-        auto r = chosen[j].model->synthesize(test[i].audio, test[i].labels, chosen[j].options);
+        const auto& model = *chosen[j].model;
+        Eigen::MatrixXd features;
+        const Baseline* baseline = nullptr;
+        for (const auto& b : model.baselines())
+          if (b->name() == chosen[j].name) baseline = b.get();
+        if (baseline) features = model.predict_baseline(*baseline, test[i].audio, test[i].labels);
+        else features = model.synthesize(test[i].audio, test[i].labels, chosen[j].options).features;
         seconds[j][i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        scores[j][i] = score(*chosen[j].model, fits[chosen[j].model_index][i], r.features);
+        scores[j][i] = score(model, fits[chosen[j].model_index][i], features);
       } catch (...) {
         errors[j * test.size() + i] = std::current_exception();
       }

@@ -1,7 +1,8 @@
 // Talking-head model file: one binary record (core/binary.hpp), magic "THMODEL\0", version 1.
 // Payload: switching kind, pose-normalisation flag, audio mean and sd, visual scale, mean
 // offset, background frame (width, height, RGB bytes) and its pose, the VLMM as JSON text,
-// the AAM record, per state its fallback and (if trained) an SGPDM record.
+// the AAM record, per state its fallback and (if trained) an SGPDM record, then the baselines
+// (name and parameters each).
 #include "core/atomic_file.hpp"
 #include "core/binary.hpp"
 #include "core/error.hpp"
@@ -36,6 +37,8 @@ void TalkingHeadModel::save(const std::filesystem::path& path) const {
     if (models_[s]) models_[s]->write(gp);
     w.put_string(gp);
   }
+  w.put<std::uint64_t>(baselines_.size());
+  for (const auto& b : baselines_) b->write(w);
   std::string out;
   write_record(out, kMagic, kVersion, w.bytes());
   write_file_atomic(path, out);
@@ -84,6 +87,8 @@ TalkingHeadModel TalkingHeadModel::load(const std::filesystem::path& path) {
   }
   for (std::uint64_t s = 0; s < states; ++s)
     if (!m.models_[m.fallback_[s]]) r.fail("has a state whose fallback has no model");
+  auto nb = r.count(64);
+  for (std::uint64_t b = 0; b < nb; ++b) m.baselines_.push_back(read_baseline(r));
   const auto k = m.aam_.params();
   if (m.audio_mean_.size() != m.audio_sd_.size() || m.mean_offset_.size() != k || !(m.visual_scale_ > 0) ||
       (m.audio_sd_.array() <= 0).any())

@@ -91,6 +91,15 @@ SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const s
   return r;
 }
 
+Eigen::MatrixXd TalkingHeadModel::predict_baseline(const Baseline& b, const FeatureMatrix& audio,
+                                                  const std::vector<FrameLabel>& labels) const {
+  std::vector<std::string> phones;
+  for (const auto& l : labels) phones.push_back(l.phone);
+  if (phones.size() != static_cast<std::size_t>(audio.rows()))
+    throw InputError("synthesis input", "needs one label per audio frame");
+  return b.predict(normalise_audio(audio), phones);
+}
+
 Eigen::MatrixXd TalkingHeadModel::to_params(const Eigen::MatrixXd& features) const { return features * visual_scale_; }
 
 Eigen::MatrixXd TalkingHeadModel::ground_truth(const SentenceFit& fit) const {

@@ -16,6 +16,7 @@
 
 #include "face/aam.hpp"
 #include "gp/sgpdm.hpp"
+#include "model/baselines.hpp"
 #include "model/frontend.hpp"
 #include "model/visual.hpp"
 #include "vlmm/vlmm.hpp"
@@ -61,9 +62,12 @@ struct SynthesisResult {
 class TalkingHeadModel {
  public:
   // `sentences`: prepared training data; `media`: their media files (same order).
+  // `validation` (may be empty) chooses the baselines' settings.
   static TalkingHeadModel train(const std::vector<SentenceData>& sentences,
                                 const std::vector<std::filesystem::path>& media, const TrainOptions& options,
-                                const Cache& cache, TrainReport* report = nullptr);
+                                const Cache& cache, TrainReport* report = nullptr,
+                                const std::vector<SentenceData>& validation = {},
+                                const std::vector<std::filesystem::path>& validation_media = {});
 
   SynthesisResult synthesize(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels,
                              const SynthesisOptions& options) const;
@@ -84,6 +88,10 @@ class TalkingHeadModel {
   // Mean of the training sentences' pose means: the face offset for speech without video.
   const Eigen::RowVectorXd& mean_offset() const { return mean_offset_; }
   const RgbImage& background() const { return background_; }
+  const std::vector<BaselinePtr>& baselines() const { return baselines_; }
+  // A baseline's features for a sentence (audio as the front end gives it).
+  Eigen::MatrixXd predict_baseline(const Baseline& b, const FeatureMatrix& audio,
+                                   const std::vector<FrameLabel>& labels) const;
   const Similarity& background_pose() const { return background_pose_; }
 
   void save(const std::filesystem::path& path) const;
@@ -104,6 +112,7 @@ class TalkingHeadModel {
   bool pose_normalise_ = true;
   RgbImage background_;
   Similarity background_pose_;
+  std::vector<BaselinePtr> baselines_;
 };
 
 // Fits (cached by media and model bytes) of sentences, in parallel with a progress bar.

@@ -63,7 +63,9 @@ int frames_of(const std::vector<SubSequence>& subs) {
 
 TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& sentences,
                                          const std::vector<std::filesystem::path>& media,
-                                         const TrainOptions& options, const Cache& cache, TrainReport* report) {
+                                         const TrainOptions& options, const Cache& cache, TrainReport* report,
+                                         const std::vector<SentenceData>& validation,
+                                         const std::vector<std::filesystem::path>& validation_media) {
   const auto t0 = std::chrono::steady_clock::now();
   if (sentences.size() < 2) throw InputError("training data", "at least 2 training sentences are needed");
   TalkingHeadModel m;
@@ -102,6 +104,23 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   m.audio_sd_ = ((sq / static_cast<double>(frames)).array() - m.audio_mean_.array().square()).sqrt().max(1e-6);
   m.background_ = decode_video(media[0], {25.0, true}).frames.at(0).image;
   m.background_pose_ = fits[0].poses[0];
+
+  // Baselines on the same features (issue 8), settings chosen on the validation sentences.
+  BaselineData btrain, bval;
+  for (std::size_t i = 0; i < sentences.size(); ++i) {
+    btrain.audio.push_back(m.normalise_audio(sentences[i].audio));
+    btrain.visual.push_back(visual[i]);
+    btrain.phones.push_back(tokens_of({sentences[i]})[0]);
+  }
+  if (!validation.empty()) {
+    auto vfits = fit_sentences(m.aam_, validation_media, cache);
+    for (std::size_t i = 0; i < validation.size(); ++i) {
+      bval.audio.push_back(m.normalise_audio(validation[i].audio));
+      bval.visual.push_back(m.ground_truth(vfits[i]));
+      bval.phones.push_back(tokens_of({validation[i]})[0]);
+    }
+  }
+  m.baselines_ = train_baselines(btrain, bval);
 
   // 3. Switching states and their training sub-sequences.
   auto tokens = tokens_of(sentences);

@@ -88,13 +88,19 @@ TEST(TalkingHead, TrainsSynthesisesAndBeatsAConstant) {
 TEST(TalkingHead, EvaluationReportsBothMethods) {
   const auto& t = tiny();
   Evaluation e = evaluate({&t.model}, t.test, t.test_media, {}, {}, Cache());
-  ASSERT_EQ(e.methods.size(), 2u);
+  ASSERT_EQ(e.methods.size(), 5u);
   EXPECT_EQ(e.methods[0].name, "ssgpdm-vlmm-optimise");
   EXPECT_EQ(e.methods[1].name, "ssgpdm-vlmm-predict");
+  EXPECT_EQ(e.methods[2].name, "mean-face");
+  EXPECT_EQ(e.methods[3].name, "window-regression");
+  EXPECT_EQ(e.methods[4].name, "phone-regression");
   for (const auto& m : e.methods) {
-    EXPECT_TRUE(std::isfinite(m.amse) && std::isfinite(m.acc) && std::isfinite(m.nmse));
-    EXPECT_GT(m.acc, 0.0);
+    EXPECT_TRUE(std::isfinite(m.amse) && std::isfinite(m.acc) && std::isfinite(m.nmse)) << m.name;
+    if (m.name != "mean-face") {
+      EXPECT_GT(m.acc, 0.0) << m.name;
+    }
   }
+  EXPECT_EQ(e.methods[2].acc, 0.0);  // a constant prediction
   EXPECT_THROW(evaluate({&t.model}, t.test, t.test_media, {"ssgpdm-phoneme-optimise"}, {}, Cache()), InputError);
 }
 

@@ -1,0 +1,175 @@
+#include "model/baselines.hpp"
+
+#include <Eigen/Cholesky>
+#include <limits>
+#include <map>
+
+#include "core/error.hpp"
+#include "eval/metrics.hpp"
+
+namespace talkhead {
+namespace {
+
+Eigen::MatrixXd stack(const std::vector<Eigen::MatrixXd>& parts) {
+  Eigen::Index rows = 0;
+  for (const auto& p : parts) rows += p.rows();
+  Eigen::MatrixXd out(rows, parts.empty() ? 0 : parts[0].cols());
+  Eigen::Index r = 0;
+  for (const auto& p : parts) {
+    out.middleRows(r, p.rows()) = p;
+    r += p.rows();
+  }
+  return out;
+}
+
+// Rows t: [f(t-k), ..., f(t+k)], indices clamped at the ends.
+Eigen::MatrixXd window(const Eigen::MatrixXd& f, int k) {
+  const Eigen::Index T = f.rows(), D = f.cols();
+  Eigen::MatrixXd out(T, D * (2 * k + 1));
+  for (Eigen::Index t = 0; t < T; ++t)
+    for (int j = -k; j <= k; ++j) {
+      Eigen::Index s = std::clamp<Eigen::Index>(t + j, 0, T - 1);
+      out.block(t, D * (j + k), 1, D) = f.row(s);
+    }
+  return out;
+}
+
+Eigen::MatrixXd apply(const Eigen::MatrixXd& W, const Eigen::MatrixXd& X) {
+  if (W.rows() != X.cols() + 1) throw InputError("regression baseline", "input width does not match the model");
+  return (X * W.bottomRows(W.rows() - 1)).rowwise() + W.row(0);
+}
+
+class MeanFace : public Baseline {
+ public:
+  explicit MeanFace(Eigen::RowVectorXd mean) : mean_(std::move(mean)) {}
+  std::string name() const override { return "mean-face"; }
+  std::string settings() const override { return "-"; }
+  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>&) const override {
+    return mean_.replicate(audio.rows(), 1);
+  }
+  void write(BinaryWriter& w) const override {
+    w.put_string(name());
+    w.put_matrix(mean_);
+  }
+
+ private:
+  Eigen::RowVectorXd mean_;
+};
+
+// A ridge regressor over windows of per-frame inputs; the subclass turns a sentence into its
+// per-frame input rows.
+class WindowRegression : public Baseline {
+ public:
+  WindowRegression(std::string name, std::vector<std::string> alphabet, int k, double lambda, Eigen::MatrixXd W)
+      : name_(std::move(name)), alphabet_(std::move(alphabet)), k_(k), lambda_(lambda), W_(std::move(W)) {}
+  std::string name() const override { return name_; }
+  std::string settings() const override { return "k=" + std::to_string(k_) + " lambda=" + std::to_string(lambda_); }
+  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones) const override {
+    return apply(W_, window(inputs(audio, phones, alphabet_, uses_phones()), k_));
+  }
+  void write(BinaryWriter& w) const override {
+    w.put_string(name_);
+    w.put<std::uint64_t>(alphabet_.size());
+    for (const auto& a : alphabet_) w.put_string(a);
+    w.put<std::int32_t>(k_);
+    w.put<double>(lambda_);
+    w.put_matrix(W_);
+  }
+  bool uses_phones() const { return name_ == "phone-regression"; }
+
+  // Per-frame inputs: the audio row, or the phone's one-hot row (last column: unseen phone).
+  static Eigen::MatrixXd inputs(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
+                                const std::vector<std::string>& alphabet, bool one_hot) {
+    if (!one_hot) return audio;
+    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(phones.size(), alphabet.size() + 1);
+    for (std::size_t t = 0; t < phones.size(); ++t) {
+      auto it = std::find(alphabet.begin(), alphabet.end(), phones[t]);
+      h(t, it == alphabet.end() ? alphabet.size() : it - alphabet.begin()) = 1;
+    }
+    return h;
+  }
+
+ private:
+  std::string name_;
+  std::vector<std::string> alphabet_;
+  int k_;
+  double lambda_;
+  Eigen::MatrixXd W_;
+};
+
+BaselinePtr train_regression(const std::string& name, const BaselineData& train, const BaselineData& validation) {
+  const bool one_hot = name == "phone-regression";
+  std::vector<std::string> alphabet;
+  if (one_hot) {
+    std::map<std::string, int> seen;
+    for (const auto& s : train.phones)
+      for (const auto& p : s) seen[p]++;
+    for (const auto& [p, n] : seen) alphabet.push_back(p);
+  }
+  auto design = [&](const BaselineData& d, int k) {
+    std::vector<Eigen::MatrixXd> rows;
+    for (std::size_t i = 0; i < d.audio.size(); ++i)
+      rows.push_back(window(WindowRegression::inputs(d.audio[i], d.phones[i], alphabet, one_hot), k));
+    return stack(rows);
+  };
+  const Eigen::MatrixXd Z = stack(train.visual);
+  int best_k = 3;
+  double best_lambda = 10, best = std::numeric_limits<double>::infinity();
+  if (!validation.audio.empty()) {
+    const Eigen::MatrixXd Zv = stack(validation.visual);
+    for (int k : {0, 1, 2, 3, 4, 6, 8}) {
+      const Eigen::MatrixXd X = design(train, k), Xv = design(validation, k);
+      for (double lambda : {0.01, 0.1, 1.0, 10.0, 100.0, 1000.0}) {
+        double e = mse(apply(ridge(X, Z, lambda), Xv), Zv);
+        if (e < best) {
+          best = e;
+          best_k = k;
+          best_lambda = lambda;
+        }
+      }
+    }
+  }
+  Eigen::MatrixXd W = ridge(design(train, best_k), Z, best_lambda);
+  return std::make_shared<WindowRegression>(name, alphabet, best_k, best_lambda, std::move(W));
+}
+
+}  // namespace
+
+Eigen::MatrixXd ridge(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double lambda) {
+  if (X.rows() != Z.rows() || X.rows() == 0) throw std::invalid_argument("ridge: inputs and targets differ");
+  // Centre to leave the intercept unpenalised; solve (Xc'Xc + lambda I) W = Xc'Zc.
+  const Eigen::RowVectorXd mx = X.colwise().mean(), mz = Z.colwise().mean();
+  const Eigen::MatrixXd Xc = X.rowwise() - mx, Zc = Z.rowwise() - mz;
+  Eigen::MatrixXd A = Xc.transpose() * Xc;
+  A.diagonal().array() += lambda;
+  Eigen::MatrixXd Wx = A.ldlt().solve(Xc.transpose() * Zc);
+  Eigen::MatrixXd W(X.cols() + 1, Z.cols());
+  W.row(0) = mz - mx * Wx;
+  W.bottomRows(X.cols()) = Wx;
+  return W;
+}
+
+std::vector<BaselinePtr> train_baselines(const BaselineData& train, const BaselineData& validation) {
+  std::vector<BaselinePtr> out;
+  out.push_back(std::make_shared<MeanFace>(stack(train.visual).colwise().mean()));
+  out.push_back(train_regression("window-regression", train, validation));
+  out.push_back(train_regression("phone-regression", train, validation));
+  return out;
+}
+
+BaselinePtr read_baseline(BinaryReader& r) {
+  const std::string name = r.string();
+  if (name == "mean-face") return std::make_shared<MeanFace>(r.matrix());
+  if (name == "window-regression" || name == "phone-regression") {
+    std::vector<std::string> alphabet(r.count(10000));
+    for (auto& a : alphabet) a = r.string();
+    int k = r.get<std::int32_t>();
+    double lambda = r.real();
+    Eigen::MatrixXd W = r.matrix();
+    if (k < 0 || k > 100) r.fail("has a bad regression window");
+    return std::make_shared<WindowRegression>(name, std::move(alphabet), k, lambda, std::move(W));
+  }
+  r.fail("names an unknown baseline '" + name + "'");
+}
+
+}  // namespace talkhead

@@ -1,0 +1,46 @@
+// Baseline synthesis methods trained on the same data as the SSGPDM (issue 8):
+//   mean-face          the training mean of the visual features, every frame;
+//   window-regression  ridge regression from +-k MFCC frames to the visual features;
+//   phone-regression   the same from +-k one-hot phone labels.
+// Window half-width k and ridge penalty are chosen on validation sentences (the lowest MSE
+// over a grid), then the regression is refitted on all training sentences.
+//
+// Contract: predict() returns frames x visual-parameter features in the talking head's
+// normalised units, for audio already normalised by the model. Baselines are immutable after
+// training and safe to share across threads.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/binary.hpp"
+#include "model/frontend.hpp"
+
+namespace talkhead {
+
+// What a baseline learns from: per sentence, normalised audio, visual features, phones.
+struct BaselineData {
+  std::vector<Eigen::MatrixXd> audio, visual;
+  std::vector<std::vector<std::string>> phones;
+};
+
+class Baseline {
+ public:
+  virtual ~Baseline() = default;
+  virtual std::string name() const = 0;
+  virtual Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones) const = 0;
+  virtual void write(BinaryWriter& w) const = 0;
+  // A short description of the chosen settings, e.g. "k=4 lambda=10".
+  virtual std::string settings() const = 0;
+};
+
+using BaselinePtr = std::shared_ptr<const Baseline>;
+
+// Trains every baseline; `validation` picks the settings (may be empty: defaults are kept).
+std::vector<BaselinePtr> train_baselines(const BaselineData& train, const BaselineData& validation);
+BaselinePtr read_baseline(BinaryReader& r);
+
+// Ridge regression with an unpenalised intercept: W minimising |[1 X] W - Z|^2 + lambda |W_x|^2.
+Eigen::MatrixXd ridge(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double lambda);
+
+}  // namespace talkhead

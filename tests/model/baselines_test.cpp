@@ -1,0 +1,68 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include "model/baselines.hpp"
+
+using namespace talkhead;
+
+TEST(Ridge, MatchesTheClosedFormWithAnUnpenalisedIntercept) {
+  // Small hand case: z = 2 + 3 x exactly; lambda = 0 recovers it, lambda > 0 shrinks only the
+  // slope: slope = Sxz / (Sxx + lambda) with centred sums, intercept = mean(z) - slope mean(x).
+  Eigen::MatrixXd X(4, 1), Z(4, 1);
+  X << 0, 1, 2, 3;
+  Z << 2, 5, 8, 11;
+  Eigen::MatrixXd W = ridge(X, Z, 0.0);
+  EXPECT_NEAR(W(0, 0), 2.0, 1e-12);
+  EXPECT_NEAR(W(1, 0), 3.0, 1e-12);
+  const double sxx = 5.0, sxz = 15.0;  // centred: x = -1.5..1.5, z = -4.5..4.5
+  Eigen::MatrixXd W2 = ridge(X, Z, 1.0);
+  EXPECT_NEAR(W2(1, 0), sxz / (sxx + 1.0), 1e-12);
+  EXPECT_NEAR(W2(0, 0), 6.5 - W2(1, 0) * 1.5, 1e-12);
+  // Against the normal equations on a random multi-output case.
+  std::srand(7);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Random(30, 3), B = Eigen::MatrixXd::Random(30, 2);
+  Eigen::MatrixXd Wr = ridge(A, B, 0.5);
+  Eigen::MatrixXd Ac = A.rowwise() - A.colwise().mean(), Bc = B.rowwise() - B.colwise().mean();
+  Eigen::MatrixXd expect = (Ac.transpose() * Ac + 0.5 * Eigen::MatrixXd::Identity(3, 3)).inverse() * Ac.transpose() * Bc;
+  EXPECT_NEAR((Wr.bottomRows(3) - expect).norm(), 0, 1e-10);
+}
+
+TEST(Baselines, TrainPredictAndPersist) {
+  // Visual = a lagged copy of audio plus a phone-dependent offset: both regressions must fit
+  // well, and the mean face is the mean.
+  BaselineData train, val;
+  std::srand(11);
+  for (int s = 0; s < 6; ++s) {
+    Eigen::MatrixXd a = Eigen::MatrixXd::Random(50, 2);
+    std::vector<std::string> ph(50);
+    Eigen::MatrixXd v(50, 1);
+    for (int t = 0; t < 50; ++t) {
+      ph[t] = (t / 5) % 2 ? "AA" : "M";
+      v(t, 0) = a(std::max(0, t - 1), 0) + (ph[t] == "AA" ? 1.0 : 0.0);
+    }
+    (s < 4 ? train : val).audio.push_back(a);
+    (s < 4 ? train : val).visual.push_back(v);
+    (s < 4 ? train : val).phones.push_back(ph);
+  }
+  auto models = train_baselines(train, val);
+  ASSERT_EQ(models.size(), 3u);
+  EXPECT_EQ(models[0]->name(), "mean-face");
+  EXPECT_EQ(models[1]->name(), "window-regression");
+  EXPECT_EQ(models[2]->name(), "phone-regression");
+  auto mf = models[0]->predict(val.audio[0], val.phones[0]);
+  EXPECT_NEAR(mf(0, 0), mf(49, 0), 1e-15);
+  auto wr = models[1]->predict(val.audio[0], val.phones[0]);
+  auto pr = models[2]->predict(val.audio[0], val.phones[0]);
+  EXPECT_LT((wr - val.visual[0]).squaredNorm() / 50, 0.35);  // the lagged audio part (phones: 0.25 var)
+  EXPECT_LT((pr - val.visual[0]).squaredNorm() / 50, 0.40);  // the phone part
+  BinaryWriter w;
+  for (const auto& m : models) m->write(w);
+  const std::string bytes = w.bytes();
+  BinaryReader r(bytes, 0, bytes.size(), "mem", "baselines");
+  for (const auto& m : models) {
+    auto back = read_baseline(r);
+    EXPECT_EQ(back->name(), m->name());
+    EXPECT_EQ(back->predict(val.audio[1], val.phones[1]), m->predict(val.audio[1], val.phones[1]));
+  }
+}
