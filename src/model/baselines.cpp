@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "eval/metrics.hpp"
+#include "model/voice_puppetry.hpp"
 
 namespace talkhead {
 namespace {
@@ -117,9 +118,9 @@ BaselinePtr train_regression(const std::string& name, const BaselineData& train,
   double best_lambda = 10, best = std::numeric_limits<double>::infinity();
   if (!validation.audio.empty()) {
     const Eigen::MatrixXd Zv = stack(validation.visual);
-    for (int k : {0, 1, 2, 3, 4, 6, 8}) {
+    for (int k : {0, 1, 2, 3, 4, 6, 8, 10, 12}) {
       const Eigen::MatrixXd X = design(train, k), Xv = design(validation, k);
-      for (double lambda : {0.01, 0.1, 1.0, 10.0, 100.0, 1000.0}) {
+      for (double lambda : {0.01, 0.1, 1.0, 10.0, 100.0, 1000.0, 1e4, 1e5}) {
         double e = mse(apply(ridge(X, Z, lambda), Xv), Zv);
         if (e < best) {
           best = e;
@@ -154,6 +155,7 @@ std::vector<BaselinePtr> train_baselines(const BaselineData& train, const Baseli
   out.push_back(std::make_shared<MeanFace>(stack(train.visual).colwise().mean()));
   out.push_back(train_regression("window-regression", train, validation));
   out.push_back(train_regression("phone-regression", train, validation));
+  out.push_back(train_voice_puppetry(train, validation));
   return out;
 }
 
@@ -169,6 +171,7 @@ BaselinePtr read_baseline(BinaryReader& r) {
     if (k < 0 || k > 100) r.fail("has a bad regression window");
     return std::make_shared<WindowRegression>(name, std::move(alphabet), k, lambda, std::move(W));
   }
+  if (name == "voice-puppetry") return read_voice_puppetry(r);
   r.fail("names an unknown baseline '" + name + "'");
 }
 

@@ -46,10 +46,12 @@ TEST(Baselines, TrainPredictAndPersist) {
     (s < 4 ? train : val).phones.push_back(ph);
   }
   auto models = train_baselines(train, val);
-  ASSERT_EQ(models.size(), 3u);
+  ASSERT_EQ(models.size(), 4u);
   EXPECT_EQ(models[0]->name(), "mean-face");
   EXPECT_EQ(models[1]->name(), "window-regression");
   EXPECT_EQ(models[2]->name(), "phone-regression");
+  EXPECT_EQ(models[3]->name(), "voice-puppetry");
+  EXPECT_TRUE(models[3]->predict(val.audio[0], val.phones[0]).allFinite());
   auto mf = models[0]->predict(val.audio[0], val.phones[0]);
   EXPECT_NEAR(mf(0, 0), mf(49, 0), 1e-15);
   auto wr = models[1]->predict(val.audio[0], val.phones[0]);

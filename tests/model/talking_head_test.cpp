@@ -88,12 +88,13 @@ TEST(TalkingHead, TrainsSynthesisesAndBeatsAConstant) {
 TEST(TalkingHead, EvaluationReportsBothMethods) {
   const auto& t = tiny();
   Evaluation e = evaluate({&t.model}, t.test, t.test_media, {}, {}, Cache());
-  ASSERT_EQ(e.methods.size(), 5u);
+  ASSERT_EQ(e.methods.size(), 6u);
   EXPECT_EQ(e.methods[0].name, "ssgpdm-vlmm-optimise");
   EXPECT_EQ(e.methods[1].name, "ssgpdm-vlmm-predict");
   EXPECT_EQ(e.methods[2].name, "mean-face");
   EXPECT_EQ(e.methods[3].name, "window-regression");
   EXPECT_EQ(e.methods[4].name, "phone-regression");
+  EXPECT_EQ(e.methods[5].name, "voice-puppetry");
   for (const auto& m : e.methods) {
     EXPECT_TRUE(std::isfinite(m.amse) && std::isfinite(m.acc) && std::isfinite(m.nmse)) << m.name;
     if (m.name != "mean-face") {

@@ -30,8 +30,12 @@ void expect_tidy(const PhoneAlignment& a) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_LT(a[i].start, a[i].end);
     EXPECT_TRUE(is_phone(a[i].phone)) << a[i].phone;
-    if (i) EXPECT_GE(a[i].start, a[i - 1].end - 1e-9);
-    if (a[i].phone == "SIL") EXPECT_EQ(a[i].word, "sil");
+    if (i) {
+      EXPECT_GE(a[i].start, a[i - 1].end - 1e-9);
+    }
+    if (a[i].phone == "SIL") {
+      EXPECT_EQ(a[i].word, "sil");
+    }
   }
 }
 
@@ -143,8 +147,11 @@ TEST(PhoneRecognizer, RecognisesPhonesWithoutText) {
   expect_tidy(phones);
   EXPECT_EQ(phones.front().phone, "SIL");  // GRID sentences start in silence
   EXPECT_GE(speech_of(phones).size(), 8u);
-  for (const auto& p : phones)
-    if (p.phone != "SIL") EXPECT_EQ(p.word, "-");
+  for (const auto& p : phones) {
+    if (p.phone != "SIL") {
+      EXPECT_EQ(p.word, "-");
+    }
+  }
 }
 
 TEST(PhoneAligner, BadInputsNameTheFileAndProblem) {
