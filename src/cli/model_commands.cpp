@@ -233,6 +233,8 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   synth->add_option("--lowpass", s->options.lowpass_hz, "Zero-phase low-pass cutoff in Hz (0 = off)")
       ->capture_default_str();
   synth->add_flag("--no-smoothness", s->no_smoothness, "Drop the smoothness term across state switches");
+  synth->add_option("--iterations", s->options.iterations, "Optimiser iterations per run (0 = the model's)")
+      ->capture_default_str();
   synth->add_option("-o,--output", s->output, "Output directory")->required();
   s->frontend.add_to(synth);
   actions.push_back({synth, [s] { return run_synth(*s); }});
@@ -251,6 +253,8 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   ev->add_option("--lowpass", e->options.lowpass_hz, "Zero-phase low-pass cutoff in Hz (0 = off)")
       ->capture_default_str();
   ev->add_flag("--no-smoothness", e->no_smoothness, "Drop the smoothness term across state switches");
+  ev->add_option("--iterations", e->options.iterations, "Optimiser iterations per run (0 = the model's)")
+      ->capture_default_str();
   e->frontend.add_to(ev);
   actions.push_back({ev, [e] { return run_eval(*e); }});
 }

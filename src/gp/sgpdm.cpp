@@ -167,8 +167,15 @@ double Sgpdm::dynamics_nll(const Eigen::VectorXd& prev, const Eigen::VectorXd& n
   return dynamics_->nll(prev, next, gprev, gnext);
 }
 
+namespace {
+OptimiseOptions with_iterations(OptimiseOptions o, int iterations) {
+  if (iterations > 0) o.max_iterations = iterations;
+  return o;
+}
+}  // namespace
+
 Eigen::VectorXd Sgpdm::optimise_point(const Eigen::VectorXd& y, const Eigen::VectorXd& x0,
-                                      const VisualConstraint* c) const {
+                                      const VisualConstraint* c, int iterations) const {
   Objective f = [&](const Vector& x, Vector& g) {
     g.setZero(x.size());
     double v = audio_nll(x, y, &g);
@@ -176,11 +183,12 @@ Eigen::VectorXd Sgpdm::optimise_point(const Eigen::VectorXd& y, const Eigen::Vec
     return v;
   };
   Vector x = x0;
-  minimise(options_.optimiser, f, x, options_.inference);
+  minimise(options_.optimiser, f, x, with_iterations(options_.inference, iterations));
   return x;
 }
 
-Matrix Sgpdm::optimise_sequence(const Matrix& Y, const Matrix& X0, const VisualConstraint* c) const {
+Matrix Sgpdm::optimise_sequence(const Matrix& Y, const Matrix& X0, const VisualConstraint* c,
+                                int iterations) const {
   const Eigen::Index T = Y.rows(), d = X_.cols();
   Objective f = [&](const Vector& p, Vector& g) {
     g.setZero(p.size());
@@ -201,7 +209,7 @@ Matrix Sgpdm::optimise_sequence(const Matrix& Y, const Matrix& X0, const VisualC
   };
   Vector p(T * d);
   for (Eigen::Index t = 0; t < T; ++t) p.segment(t * d, d) = X0.row(t).transpose();
-  minimise(options_.optimiser, f, p, options_.inference);
+  minimise(options_.optimiser, f, p, with_iterations(options_.inference, iterations));
   Matrix X(T, d);
   for (Eigen::Index t = 0; t < T; ++t) X.row(t) = p.segment(t * d, d).transpose();
   return X;

@@ -31,7 +31,7 @@ struct SgpdmOptions {
   Optimiser optimiser = Optimiser::lbfgs;
   OptimiseOptions optimise{200, 1e-6, 1e-8};
   // Inference (point and sequence optimisation of latent points for new audio).
-  OptimiseOptions inference{50, 1e-6, 1e-8};
+  OptimiseOptions inference{10, 1e-6, 1e-8};  // 50, 20, 10 gave equal validation ACC (README)
 };
 
 struct TrainReport {
@@ -70,11 +70,13 @@ class Sgpdm {
                       Eigen::VectorXd* gnext) const;
 
   // Point optimisation: argmax_x p(y | x) [ * p(c.z | x) ], started at x0.
+  // `iterations` > 0 overrides options().inference.max_iterations.
   Eigen::VectorXd optimise_point(const Eigen::VectorXd& y, const Eigen::VectorXd& x0,
-                                 const VisualConstraint* c = nullptr) const;
+                                 const VisualConstraint* c = nullptr, int iterations = 0) const;
   // Sequence optimisation: argmax over x_1..x_T of prod p(y_t | x_t) prod p(x_t | x_t-1)
   // [ * p(c.z | x_c.at) ], rows of Y are audio frames, rows of X0 the start.
-  Matrix optimise_sequence(const Matrix& Y, const Matrix& X0, const VisualConstraint* c = nullptr) const;
+  Matrix optimise_sequence(const Matrix& Y, const Matrix& X0, const VisualConstraint* c = nullptr,
+                           int iterations = 0) const;
 
   // Eq. (14): visual mean prediction at x, in the original units.
   Eigen::VectorXd predict_visual(const Eigen::VectorXd& x) const;

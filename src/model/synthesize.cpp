@@ -72,14 +72,14 @@ SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const s
     gp::Matrix X(b - a, gp.latent_dim());
     if (options.method == SynthesisMethod::optimise) {
       if (b - a == 1) {
-        X.row(0) = gp.optimise_point(Y.row(a).transpose(), gp.nearest_latent(Y.row(a).transpose()), c).transpose();
+        X.row(0) = gp.optimise_point(Y.row(a).transpose(), gp.nearest_latent(Y.row(a).transpose()), c, options.iterations).transpose();
       } else {
         gp::Matrix X0(b - a, gp.latent_dim());
         for (std::size_t t = a; t < b; ++t) X0.row(t - a) = gp.nearest_latent(Y.row(t).transpose()).transpose();
-        X = gp.optimise_sequence(Y.middleRows(a, b - a), X0, c);
+        X = gp.optimise_sequence(Y.middleRows(a, b - a), X0, c, options.iterations);
       }
     } else {
-      X.row(0) = gp.optimise_point(Y.row(a).transpose(), gp.nearest_latent(Y.row(a).transpose()), c).transpose();
+      X.row(0) = gp.optimise_point(Y.row(a).transpose(), gp.nearest_latent(Y.row(a).transpose()), c, options.iterations).transpose();
       for (std::size_t t = a + 1; t < b; ++t) X.row(t - a) = gp.predict_next(X.row(t - a - 1).transpose()).transpose();
     }
     for (std::size_t t = a; t < b; ++t) Z.row(t) = gp.predict_visual(X.row(t - a).transpose()).transpose();

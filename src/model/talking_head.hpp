@@ -44,6 +44,7 @@ struct SynthesisOptions {
   SynthesisMethod method = SynthesisMethod::optimise;
   bool smoothness = true;       // section 4.2.3's term across state switches
   double lowpass_hz = 4.0;      // zero-phase low-pass cutoff; 0 = off
+  int iterations = 0;           // optimiser iterations per point/sequence; 0 = the model's (50)
 };
 
 struct TrainReport {
