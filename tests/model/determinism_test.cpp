@@ -1,0 +1,49 @@
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <fstream>
+
+#include "model/talking_head.hpp"
+#include "test_paths.hpp"
+
+using namespace talkhead;
+
+namespace {
+std::string bytes_of(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+}  // namespace
+
+// Training and synthesis give bit-identical results with one thread and with two (and on a
+// second run): every parallel loop writes per-item results combined in a fixed order, and
+// BLAS runs serially inside them.
+TEST(Determinism, SameModelFileAndSynthesisForAnyThreadCount) {
+  Corpus c = scan_corpus(test::mini_corpus());
+  auto train = read_split(test::mini_corpus() / "splits/train.txt", c);
+  train.resize(6);
+  auto data = prepare(train, {}, Cache(), false).sentences;
+  std::vector<std::filesystem::path> media;
+  for (const auto& s : train) media.push_back(s.media);
+  TrainOptions o;
+  o.max_frames_per_state = 30;
+  o.sgpdm.optimise.max_iterations = 15;
+  o.prototypes.per_phone = 2;
+  auto dir = test::temp_dir("determinism");
+  const int threads = omp_get_max_threads();
+  std::vector<std::string> files;
+  std::vector<Eigen::MatrixXd> outputs;
+  for (int n : {1, 2, 2}) {
+    omp_set_num_threads(n);
+    TalkingHeadModel m = TalkingHeadModel::train(data, media, o, Cache());
+    const auto path = dir / std::string("m").append(std::to_string(files.size())).append(".thm");
+    m.save(path);
+    files.push_back(bytes_of(path));
+    outputs.push_back(m.synthesize(data[0].audio, data[0].labels, {}).features);
+  }
+  omp_set_num_threads(threads);
+  EXPECT_TRUE(files[0] == files[1]) << "1 vs 2 threads: model files differ";
+  EXPECT_TRUE(files[1] == files[2]) << "two runs: model files differ";
+  EXPECT_EQ(outputs[0], outputs[1]);
+  EXPECT_EQ(outputs[1], outputs[2]);
+}
