@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
+#include "model/talking_head.hpp"
 #include "model/visual.hpp"
 #include "render/render.hpp"
 
@@ -84,26 +85,14 @@ int fit(const AamCommand& c) {
   auto sentences = sentences_of(c);
   AppearanceModel aam = AppearanceModel::load(c.model);
   if (!c.output.empty()) std::filesystem::create_directories(c.output);
-  Cache cache = c.frontend.cache();
-  const std::string model_sum = file_checksum(c.model);
+  std::vector<std::filesystem::path> media;
+  for (const auto& s : sentences) media.push_back(s.media);
+  // Fits are cached by media and model bytes; a sentence without a face fails on its own.
+  std::vector<std::string> errors;
+  auto all = fit_sentences(aam, media, c.frontend.cache(), &errors);
   std::vector<std::optional<SentenceFit>> fits(sentences.size());
-  std::vector<std::string> errors(sentences.size());
-  Progress progress("AAM fit", sentences.size());
-  SerialBlas serial;
-#pragma omp parallel
-  {
-    LandmarkDetector detector;
-#pragma omp for schedule(dynamic)
-    for (std::size_t i = 0; i < sentences.size(); ++i) {
-      try {
-        fits[i] = fit_sentence(aam, sentences[i].media, detector);
-      } catch (const InputError& e) {
-        errors[i] = e.what();
-      }
-      progress.tick();
-    }
-  }
-  (void)model_sum;
+  for (std::size_t i = 0; i < sentences.size(); ++i)
+    if (errors[i].empty()) fits[i] = std::move(all[i]);
   std::size_t frames = 0, failed = 0, ok = 0;
   double rmse = 0, psnr = 0;
   nlohmann::json bad = nlohmann::json::array();

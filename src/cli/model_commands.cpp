@@ -34,8 +34,10 @@ int run_train(TrainCommand& c) {
             << " states (" << report.trained << " trained, " << report.fallen_back << " use a suffix state's model), "
             << model.aam().params() << " AAM parameters, baselines";
   for (const auto& b : model.baselines()) std::cerr << " " << b->name() << " (" << b->settings() << ")";
-  std::cerr << ", " << std::fixed << std::setprecision(1) << report.seconds
-            << " s -> " << c.output << "\n";
+  std::cerr << std::fixed << std::setprecision(1) << "; " << report.seconds << " s (AAM and fits "
+            << report.frontend_seconds << " s, SGPDMs " << report.sgpdm_seconds << " s";
+  for (const auto& [name, sec] : report.baseline_seconds) std::cerr << ", " << name << " " << sec << " s";
+  std::cerr << ") -> " << c.output << "\n";
   return 0;
 }
 

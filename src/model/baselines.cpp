@@ -1,6 +1,7 @@
 #include "model/baselines.hpp"
 
 #include <Eigen/Cholesky>
+#include <chrono>
 #include <limits>
 #include <map>
 
@@ -150,12 +151,20 @@ Eigen::MatrixXd ridge(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double
   return W;
 }
 
-std::vector<BaselinePtr> train_baselines(const BaselineData& train, const BaselineData& validation) {
+std::vector<BaselinePtr> train_baselines(const BaselineData& train, const BaselineData& validation,
+                                         std::vector<std::pair<std::string, double>>* seconds) {
   std::vector<BaselinePtr> out;
-  out.push_back(std::make_shared<MeanFace>(stack(train.visual).colwise().mean()));
-  out.push_back(train_regression("window-regression", train, validation));
-  out.push_back(train_regression("phone-regression", train, validation));
-  out.push_back(train_voice_puppetry(train, validation));
+  auto timed = [&](auto make) {
+    const auto t0 = std::chrono::steady_clock::now();
+    out.push_back(make());
+    if (seconds)
+      seconds->emplace_back(out.back()->name(),
+                            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  };
+  timed([&] { return std::make_shared<MeanFace>(stack(train.visual).colwise().mean()); });
+  timed([&] { return train_regression("window-regression", train, validation); });
+  timed([&] { return train_regression("phone-regression", train, validation); });
+  timed([&] { return train_voice_puppetry(train, validation); });
   return out;
 }
 

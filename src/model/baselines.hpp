@@ -37,7 +37,9 @@ class Baseline {
 using BaselinePtr = std::shared_ptr<const Baseline>;
 
 // Trains every baseline; `validation` picks the settings (may be empty: defaults are kept).
-std::vector<BaselinePtr> train_baselines(const BaselineData& train, const BaselineData& validation);
+// `seconds`, if given, receives each baseline's training time (validation search included).
+std::vector<BaselinePtr> train_baselines(const BaselineData& train, const BaselineData& validation,
+                                         std::vector<std::pair<std::string, double>>* seconds = nullptr);
 BaselinePtr read_baseline(BinaryReader& r);
 
 // Ridge regression with an unpenalised intercept: W minimising |[1 X] W - Z|^2 + lambda |W_x|^2.

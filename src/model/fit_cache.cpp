@@ -49,7 +49,7 @@ SentenceFit deserialise_fit(const std::string& bytes, const std::string& origin)
 }  // namespace
 
 std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::vector<std::filesystem::path>& media,
-                                       const Cache& cache) {
+                                       const Cache& cache, std::vector<std::string>* messages) {
   std::string model_bytes;
   aam.write(model_bytes);
   const std::string model_sum = hex64(fnv1a64(model_bytes));
@@ -83,8 +83,16 @@ std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::ve
       progress.tick();
     }
   }
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  if (messages) messages->assign(media.size(), "");
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    if (!errors[i]) continue;
+    if (!messages) std::rethrow_exception(errors[i]);
+    try {
+      std::rethrow_exception(errors[i]);
+    } catch (const InputError& e) {
+      (*messages)[i] = e.what();
+    }
+  }
   return out;
 }
 

@@ -49,7 +49,10 @@ struct SynthesisOptions {
 
 struct TrainReport {
   std::size_t sentences = 0, frames = 0, states = 0, trained = 0, fallen_back = 0, no_face_frames = 0;
-  double seconds = 0;
+  double seconds = 0;             // everything
+  double frontend_seconds = 0;    // AAM build and fits (cached fits are fast)
+  double sgpdm_seconds = 0;       // the per-state SGPDMs
+  std::vector<std::pair<std::string, double>> baseline_seconds;
 };
 
 struct SynthesisResult {
@@ -116,8 +119,10 @@ class TalkingHeadModel {
   std::vector<BaselinePtr> baselines_;
 };
 
-// Fits (cached by media and model bytes) of sentences, in parallel with a progress bar.
+// Fits (cached by media and model bytes) of sentences, in parallel with a progress bar. A
+// sentence that cannot be fitted throws, or with `errors` leaves an empty fit (no rows) and
+// its "FILE: problem" in errors[i].
 std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::vector<std::filesystem::path>& media,
-                                       const Cache& cache);
+                                       const Cache& cache, std::vector<std::string>* errors = nullptr);
 
 }  // namespace talkhead

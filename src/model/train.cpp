@@ -79,6 +79,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   spdlog::info("AAM: {} prototypes, {} parameters; fitting {} sentences", aam_report.prototypes, m.aam_.params(),
                media.size());
   std::vector<SentenceFit> fits = fit_sentences(m.aam_, media, cache);
+  const double frontend_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // 2. Normalisations: audio per coefficient; visual by the first mode's sd; poses per sentence.
   m.visual_scale_ = m.aam_.param_sd()[0];
@@ -120,7 +121,8 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
       bval.phones.push_back(tokens_of({validation[i]})[0]);
     }
   }
-  m.baselines_ = train_baselines(btrain, bval);
+  std::vector<std::pair<std::string, double>> baseline_seconds;
+  m.baselines_ = train_baselines(btrain, bval, &baseline_seconds);
 
   // 3. Switching states and their training sub-sequences.
   auto tokens = tokens_of(sentences);
@@ -150,6 +152,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   std::vector<std::exception_ptr> errors(S);
   spdlog::info("training {} state models ({} states)", todo.size(), S);
   Progress progress("SGPDM states", todo.size());
+  const auto t_states = std::chrono::steady_clock::now();
   {
     SerialBlas serial;
 #pragma omp parallel for schedule(dynamic)
@@ -175,6 +178,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
       progress.tick();
     }
   }
+  const double sgpdm_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_states).count();
   if (!m.models_[Vlmm::kStart]) {
     if (errors[Vlmm::kStart]) std::rethrow_exception(errors[Vlmm::kStart]);
     throw InputError("training data", "too little data to train the start state's model");
@@ -207,6 +211,9 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     report->fallen_back = fallen;
     report->no_face_frames = no_face;
     report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    report->frontend_seconds = frontend_seconds;
+    report->sgpdm_seconds = sgpdm_seconds;
+    report->baseline_seconds = baseline_seconds;
   }
   return m;
 }
