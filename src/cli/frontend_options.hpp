@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "core/error.hpp"
 #include "model/frontend.hpp"
 
 namespace talkhead::cli {
@@ -27,6 +28,32 @@ struct FrontEndArgs {
   Cache cache() const {
     if (no_cache) return Cache();
     return Cache(cache_dir.empty() ? Cache::default_dir() : std::filesystem::path(cache_dir));
+  }
+};
+
+// The label-source options of `label` and `synth`: at most one of them; `label` needs one,
+// `synth` falls back to phone recognition.
+struct LabelArgs {
+  std::string align, lab, textgrid, transcript;
+  bool recognize = false;
+
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("--align", align, "GRID word alignment: align each word's phones inside its span");
+    cmd->add_option("--lab", lab, "HTK phone label file (read as is)");
+    cmd->add_option("--textgrid", textgrid, "TextGrid with a phone tier (read as is)");
+    cmd->add_option("--transcript", transcript, "Text spoken: forced alignment over the whole utterance");
+    cmd->add_flag("--recognize", recognize, "No text: PocketSphinx phone recognition");
+  }
+  LabelSource source(bool required) const {
+    int given = !align.empty() + !lab.empty() + !textgrid.empty() + !transcript.empty() + recognize;
+    if (given > 1 || (required && given == 0))
+      throw UsageError(std::string("give ") + (required ? "exactly" : "at most") +
+                       " one of --align, --lab, --textgrid, --transcript, --recognize");
+    if (!transcript.empty()) return {LabelSource::Kind::transcript, transcript};
+    if (!align.empty()) return {LabelSource::Kind::align, align};
+    if (!lab.empty()) return {LabelSource::Kind::lab, lab};
+    if (!textgrid.empty()) return {LabelSource::Kind::textgrid, textgrid};
+    return {LabelSource::Kind::recognize, ""};
   }
 };
 

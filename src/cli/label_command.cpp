@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/frontend_options.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "media/media.hpp"
@@ -14,19 +15,10 @@ namespace talkhead::cli {
 namespace {
 
 struct LabelCommand {
-  std::string media, align, lab, textgrid, transcript, output, dictionary;
-  bool recognize = false, frames = false, triphones = false;
+  std::string media, output, dictionary;
+  bool frames = false, triphones = false;
+  LabelArgs labels;
 };
-
-LabelSource source_of(const LabelCommand& c) {
-  int given = !c.align.empty() + !c.lab.empty() + !c.textgrid.empty() + !c.transcript.empty() + c.recognize;
-  if (given != 1) throw UsageError("give exactly one of --align, --lab, --textgrid, --transcript, --recognize");
-  if (c.recognize) return {LabelSource::Kind::recognize, ""};
-  if (!c.transcript.empty()) return {LabelSource::Kind::transcript, c.transcript};
-  if (!c.align.empty()) return {LabelSource::Kind::align, c.align};
-  if (!c.lab.empty()) return {LabelSource::Kind::lab, c.lab};
-  return {LabelSource::Kind::textgrid, c.textgrid};
-}
 
 // Video frames at 25 Hz when the media has video, else ceil(duration * 25).
 std::size_t frame_count(const std::string& media, const Audio& audio) {
@@ -40,7 +32,7 @@ std::size_t frame_count(const std::string& media, const Audio& audio) {
 }
 
 int run_label(const LabelCommand& c) {
-  LabelSource source = source_of(c);
+  LabelSource source = c.labels.source(true);
   if (!c.output.empty() && !std::filesystem::is_directory(std::filesystem::absolute(c.output).parent_path()))
     throw InputError(c.output, "output directory does not exist");
   Audio audio = decode_audio(c.media, 16000);
@@ -70,11 +62,7 @@ void add_label_command(CLI::App& app, Actions& actions) {
   auto c = std::make_shared<LabelCommand>();
   auto* cmd = app.add_subcommand("label", "Phone labels of a media file: forced alignment or phone recognition");
   cmd->add_option("MEDIA", c->media, "Audio or video file")->required();
-  cmd->add_option("--align", c->align, "GRID word alignment: align each word's phones inside its span");
-  cmd->add_option("--lab", c->lab, "HTK phone label file (read as is)");
-  cmd->add_option("--textgrid", c->textgrid, "TextGrid with a phone tier (read as is)");
-  cmd->add_option("--transcript", c->transcript, "Text spoken: forced alignment over the whole utterance");
-  cmd->add_flag("--recognize", c->recognize, "No text: PocketSphinx phone recognition");
+  c->labels.add_to(cmd);
   cmd->add_option("-o,--output", c->output, "HTK .lab file to write (100 ns units)");
   cmd->add_flag("--frames", c->frames, "Print one line per 25 Hz frame: INDEX<TAB>PHONE<TAB>WORD");
   cmd->add_option("--dict", c->dictionary, "CMUdict-format pronouncing dictionary (default: pocketsphinx-en-us's)");

@@ -42,21 +42,12 @@ int run_train(TrainCommand& c) {
 }
 
 struct SynthCommand {
-  std::string model, media, align, lab, textgrid, transcript, output, method = "optimise";
-  bool recognize = false, no_smoothness = false;
+  std::string model, media, output, method = "optimise";
+  bool no_smoothness = false;
+  LabelArgs labels;
   SynthesisOptions options;
   FrontEndArgs frontend;
 };
-
-LabelSource source_of(const SynthCommand& c) {
-  int given = !c.align.empty() + !c.lab.empty() + !c.textgrid.empty() + !c.transcript.empty() + c.recognize;
-  if (given > 1) throw UsageError("give at most one of --align, --lab, --textgrid, --transcript, --recognize");
-  if (!c.transcript.empty()) return {LabelSource::Kind::transcript, c.transcript};
-  if (!c.align.empty()) return {LabelSource::Kind::align, c.align};
-  if (!c.lab.empty()) return {LabelSource::Kind::lab, c.lab};
-  if (!c.textgrid.empty()) return {LabelSource::Kind::textgrid, c.textgrid};
-  return {LabelSource::Kind::recognize, ""};
-}
 
 Eigen::MatrixXd landmark_rows(const AppearanceModel& aam, const Eigen::MatrixXd& params,
                               const std::vector<Similarity>& poses) {
@@ -74,7 +65,7 @@ int run_synth(const SynthCommand& c) {
   if (c.method == "predict") o.method = SynthesisMethod::predict;
   else if (c.method != "optimise") throw UsageError("--method must be optimise or predict");
   o.smoothness = !c.no_smoothness;
-  const LabelSource source = source_of(c);
+  const LabelSource source = c.labels.source(false);
   TalkingHeadModel model = TalkingHeadModel::load(c.model);
   auto summary = synthesize_to_directory(model, c.media, source, o, c.output, c.frontend);
   std::cout << summary.dump(2) << "\n";
@@ -226,11 +217,7 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   auto* synth = app.add_subcommand("synth", "Animate the trained face for new speech");
   synth->add_option("--model", s->model, "Model file from 'talkhead train'")->required();
   synth->add_option("MEDIA", s->media, "Audio or video file of the speech")->required();
-  synth->add_option("--align", s->align, "GRID word alignment of the speech");
-  synth->add_option("--lab", s->lab, "HTK phone labels");
-  synth->add_option("--textgrid", s->textgrid, "TextGrid with a phone tier");
-  synth->add_option("--transcript", s->transcript, "The words spoken");
-  synth->add_flag("--recognize", s->recognize, "No text: phone recognition (the default)");
+  s->labels.add_to(synth);  // none given: phone recognition
   synth->add_option("--method", s->method, "optimise (Algorithm 1) or predict (Algorithm 2)")->capture_default_str();
   synth->add_option("--lowpass", s->options.lowpass_hz, "Zero-phase low-pass cutoff in Hz (0 = off)")
       ->capture_default_str();

@@ -125,6 +125,7 @@ void Sgpdm::build_predictors() {
   // Serial BLAS: the factorisations come out bit-identical wherever the model is built or
   // loaded (threaded BLAS sums in another order), so synthesis is reproducible.
   SerialBlas serial;
+  Y_scaled_ = Y_ * py_.log_w.array().exp().matrix().asDiagonal();
   auto make = [&](const Matrix& A, const ObsParams& p) {
     Matrix scaled = A * p.log_w.array().exp().matrix().asDiagonal();
     return GpPredictor(X_, scaled, std::exp(p.log_alpha), std::exp(p.log_gamma), std::exp(-p.log_beta));
@@ -147,7 +148,7 @@ Eigen::VectorXd Sgpdm::nearest_latent(const Eigen::VectorXd& y) const {
   Eigen::RowVectorXd w = py_.log_w.array().exp().transpose();
   Eigen::RowVectorXd target = (y.transpose() - y_mean_).cwiseProduct(w);
   Eigen::Index best;
-  ((Y_ * w.asDiagonal()).rowwise() - target).rowwise().squaredNorm().minCoeff(&best);
+  (Y_scaled_.rowwise() - target).rowwise().squaredNorm().minCoeff(&best);
   return X_.row(best).transpose();
 }
 

@@ -95,6 +95,7 @@ class Sgpdm {
   SgpdmOptions options_;
   std::vector<int> lengths_;
   Matrix Y_, Z_;                    // centred data
+  Matrix Y_scaled_;                 // Y_ times the audio scaling W (nearest_latent's space)
   Eigen::RowVectorXd y_mean_, z_mean_;
   Matrix X_;
   ObsParams py_, pz_;
