@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test demo bench test-sanitize fuzz clean
+.PHONY: all deps configure build test demo bench sanitize-build test-sanitize fuzz clean
 
 all: build
 
@@ -27,17 +27,26 @@ demo: build
 bench: build
 	@for b in $(BUILD)/bin/bench_*; do echo "== $$b"; $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true || exit 1; done
 
-# libFuzzer harnesses (clang + ASan + UBSan), each run for FUZZ_SECONDS on a seed corpus.
+# One instrumented build (clang, AddressSanitizer + UBSan, libFuzzer coverage) serves both
+# the sanitized test suite and the fuzzers, so CI compiles the project twice, not three times.
+SANITIZE_BUILD ?= build-sanitize
 FUZZ_SECONDS ?= 60
-fuzz: deps
-	CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTALKHEAD_FUZZ=ON -DTALKHEAD_BENCH=OFF
-	cmake --build build-fuzz -j $(JOBS) --target fuzz_labels fuzz_text_formats fuzz_model_files
-	scripts/run-fuzzers build-fuzz $(FUZZ_SECONDS)
+SANITIZE_ENV = LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
 
-test-sanitize: deps
-	cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTALKHEAD_SANITIZE=ON -DTALKHEAD_BENCH=OFF
-	cmake --build build-sanitize -j $(JOBS)
-	cd build-sanitize && LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp ctest --output-on-failure -j $(JOBS)
+$(SANITIZE_BUILD)/CMakeCache.txt:
+	CC=clang CXX=clang++ cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DTALKHEAD_SANITIZE=ON -DTALKHEAD_FUZZ=ON -DTALKHEAD_BENCH=OFF
+
+sanitize-build: deps $(SANITIZE_BUILD)/CMakeCache.txt
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+
+test-sanitize: sanitize-build
+	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
+
+# Each libFuzzer harness for FUZZ_SECONDS on a seed corpus from the embedded data.
+fuzz: sanitize-build
+	$(SANITIZE_ENV) scripts/run-fuzzers $(SANITIZE_BUILD) $(FUZZ_SECONDS)
 
 clean:
-	rm -rf $(BUILD) build-sanitize
+	rm -rf $(BUILD) $(SANITIZE_BUILD) build-fuzz

@@ -1,9 +1,12 @@
 #include "core/atomic_file.hpp"
 
+#include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
-#include <csignal>
+#include <cerrno>
 #include <cstring>
 #include <mutex>
 #include <random>
@@ -18,28 +21,66 @@ namespace {
 constexpr int kMaxOpen = 256;
 char g_open[kMaxOpen][4096];
 std::atomic<bool> g_used[kMaxOpen];
-std::mutex g_mutex;
+std::mutex g_mutex;  // taken only with the exit signals blocked
+// A temporary is created and entered in the table as one step that the handler waits for, so
+// no temporary can appear on disk after the handler has swept the table.
+std::atomic<bool> g_exiting{false};
+std::atomic<int> g_creating{0};
 
-int register_temp(const std::string& path) {
+// Blocks SIGINT/SIGTERM in this thread while alive: the handler then runs on another thread
+// and can wait for this one's creation to finish.
+class BlockExitSignals {
+ public:
+  BlockExitSignals() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set, &old_);
+  }
+  ~BlockExitSignals() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+
+ private:
+  sigset_t old_;
+};
+
+// Creates the temporary and registers it; returns the slot. Throws InputError on failure.
+int create_temp(const std::filesystem::path& target, const std::string& path) {
+  BlockExitSignals blocked;
+  g_creating.fetch_add(1);
+  if (g_exiting.load()) {
+    g_creating.fetch_sub(1);
+    for (;;) ::pause();  // the process is exiting; _exit ends this thread
+  }
   std::lock_guard<std::mutex> lock(g_mutex);
-  for (int i = 0; i < kMaxOpen; ++i) {
-    if (!g_used[i].load()) {
+  const int fd = ::open(path.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0666);
+  const int err = errno;
+  int slot = -1;
+  if (fd >= 0) {
+    ::close(fd);
+    for (int i = 0; i < kMaxOpen && slot < 0; ++i) {
+      if (g_used[i].load()) continue;
       std::strncpy(g_open[i], path.c_str(), sizeof g_open[i] - 1);
       g_open[i][sizeof g_open[i] - 1] = '\0';
       g_used[i].store(true);
-      return i;
+      slot = i;
     }
   }
-  return -1;
+  g_creating.fetch_sub(1);
+  if (fd < 0) throw InputError(target.string(), std::string("cannot open for writing: ") + std::strerror(err));
+  return slot;
 }
 
-void unregister_temp(const std::string& path) {
-  std::lock_guard<std::mutex> lock(g_mutex);
-  for (int i = 0; i < kMaxOpen; ++i)
-    if (g_used[i].load() && path == g_open[i]) g_used[i].store(false);
+// No lock: the slot belongs to its AtomicFile, and a lock held here could be held by the
+// thread the signal handler interrupts, which a thread in create_temp would then wait for.
+void unregister_temp(int slot) {
+  if (slot >= 0) g_used[slot].store(false);
 }
 
 extern "C" void on_fatal_signal(int sig) {
+  g_exiting.store(true);
+  while (g_creating.load() > 0) {
+  }  // another thread is between open() and registration; it takes microseconds
   for (int i = 0; i < kMaxOpen; ++i)
     if (g_used[i].load()) ::unlink(g_open[i]);
   ::_exit(128 + sig);
@@ -57,7 +98,7 @@ std::string unique_suffix() {
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
   temp_ = target_;
   temp_ += unique_suffix();
-  register_temp(temp_.string());
+  slot_ = create_temp(target_, temp_.string());
 }
 
 AtomicFile::~AtomicFile() {
@@ -65,7 +106,7 @@ AtomicFile::~AtomicFile() {
     std::error_code ec;
     std::filesystem::remove(temp_, ec);
   }
-  unregister_temp(temp_.string());
+  unregister_temp(slot_);
 }
 
 void AtomicFile::commit() {
@@ -102,8 +143,13 @@ std::string read_file(const std::filesystem::path& path) {
 void install_signal_cleanup() {
   static std::once_flag once;
   std::call_once(once, [] {
-    std::signal(SIGINT, on_fatal_signal);
-    std::signal(SIGTERM, on_fatal_signal);
+    struct sigaction action {};
+    action.sa_handler = on_fatal_signal;
+    sigemptyset(&action.sa_mask);
+    sigaddset(&action.sa_mask, SIGINT);  // one sweep, not one interrupted by the other signal
+    sigaddset(&action.sa_mask, SIGTERM);
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
   });
 }
 

@@ -13,6 +13,7 @@ namespace talkhead {
 
 class AtomicFile {
  public:
+  // Creates the (empty) temporary. Throws InputError naming `target` if it cannot.
   explicit AtomicFile(std::filesystem::path target);
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
@@ -27,6 +28,7 @@ class AtomicFile {
  private:
   std::filesystem::path target_;
   std::filesystem::path temp_;
+  int slot_ = -1;  // entry in the signal handler's table of temporaries
   bool committed_ = false;
 };
 

@@ -1,9 +1,13 @@
 #include "core/cache.hpp"
 
+#include <signal.h>
+
+#include <cerrno>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <vector>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -18,7 +22,44 @@ std::string one_line(std::string key) {
     if (c == '\n' || c == '\r') c = ' ';
   return key;
 }
+
+// An entry is: magic, key, payload size, payload checksum (one per line), then the payload.
+// Returns the payload if the framing and checksum hold (and the key, if given, matches).
+std::optional<std::string> parse_entry(const std::string& text, std::string* key_out) {
+  std::istringstream header(text);
+  std::string magic, stored_key, size_line, sum;
+  std::getline(header, magic);
+  std::getline(header, stored_key);
+  std::getline(header, size_line);
+  std::getline(header, sum);
+  if (!header || magic != kMagic) return std::nullopt;
+  const auto body_at = static_cast<std::size_t>(header.tellg());
+  std::string body = text.substr(body_at);
+  if (size_line != std::to_string(body.size()) || sum != hex64(fnv1a64(body))) return std::nullopt;
+  if (key_out) *key_out = stored_key;
+  return body;
 }
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::ostringstream all;
+  all << in.rdbuf();
+  return all.str();
+}
+
+// Temporaries are named TARGET.tmp.PID.N by AtomicFile.
+bool is_temporary(const std::filesystem::path& p) { return p.filename().string().find(".entry.tmp.") != std::string::npos; }
+
+// A temporary whose writer is still running is work in progress, not debris.
+bool writer_alive(const std::filesystem::path& temp) {
+  const std::string name = temp.filename().string();
+  const auto at = name.find(".tmp.") + 5;
+  const long pid = std::strtol(name.c_str() + at, nullptr, 10);
+  return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
+}
+bool is_entry(const std::filesystem::path& p) { return p.extension() == ".entry"; }
+}  // namespace
 
 Cache::Cache(std::filesystem::path dir) : dir_(std::move(dir)) {
   if (dir_.empty()) return;
@@ -43,28 +84,12 @@ std::optional<std::string> Cache::get(const std::string& raw_key) const {
   if (!enabled()) return std::nullopt;
   const std::string key = one_line(raw_key);
   const auto path = entry_path(key);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream all;
-  all << in.rdbuf();
-  const std::string text = all.str();
-  // Header: magic, key, payload size, payload checksum, one per line.
-  std::istringstream header(text);
-  std::string magic, stored_key, size_line, sum;
-  std::getline(header, magic);
-  std::getline(header, stored_key);
-  std::getline(header, size_line);
-  std::getline(header, sum);
-  const auto body_at = static_cast<std::size_t>(header.tellg());
-  bool ok = header && magic == kMagic && stored_key == key;
-  std::string body;
-  if (ok) {
-    body = text.substr(body_at);
-    ok = size_line == std::to_string(body.size()) && sum == hex64(fnv1a64(body));
-  }
-  if (!ok) {
-    std::error_code ec;
-    std::filesystem::remove(path, ec);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return std::nullopt;
+  std::string stored_key;
+  auto body = parse_entry(slurp(path), &stored_key);
+  if (!body || stored_key != key) {
+    std::filesystem::remove(path, ec);  // torn or tampered: recompute, never use
     return std::nullopt;
   }
   return body;
@@ -76,6 +101,45 @@ void Cache::put(const std::string& raw_key, const std::string& bytes) const {
   std::string text = std::string(kMagic) + "\n" + key + "\n" + std::to_string(bytes.size()) + "\n" +
                      hex64(fnv1a64(bytes)) + "\n" + bytes;
   write_file_atomic(entry_path(key), text);
+}
+
+CacheReport Cache::check(bool repair) const {
+  CacheReport report;
+  std::error_code ec;
+  for (const auto& item : std::filesystem::directory_iterator(dir_, ec)) {
+    const auto& p = item.path();
+    bool bad = false;
+    if (is_temporary(p)) {
+      if (writer_alive(p)) continue;
+      ++report.temporaries;
+      bad = true;
+    } else if (is_entry(p)) {
+      std::string key;
+      const std::string text = slurp(p);
+      if (parse_entry(text, &key) && p.filename() == entry_path(key).filename()) {
+        ++report.entries;
+        report.bytes += text.size();
+      } else {
+        ++report.damaged;
+        bad = true;
+      }
+    }
+    if (bad && repair) std::filesystem::remove(p, ec);
+  }
+  if (ec) throw InputError(dir_.string(), "cannot list the cache directory: " + ec.message());
+  return report;
+}
+
+std::size_t Cache::clear() const {
+  std::size_t removed = 0;
+  std::error_code ec;
+  std::vector<std::filesystem::path> doomed;
+  for (const auto& item : std::filesystem::directory_iterator(dir_, ec))
+    if (is_entry(item.path()) || (is_temporary(item.path()) && !writer_alive(item.path())))
+      doomed.push_back(item.path());
+  if (ec) throw InputError(dir_.string(), "cannot list the cache directory: " + ec.message());
+  for (const auto& p : doomed) removed += std::filesystem::remove(p, ec) ? 1 : 0;
+  return removed;
 }
 
 std::string file_checksum(const std::filesystem::path& path) { return hex64(fnv1a64(read_file(path))); }

@@ -13,6 +13,14 @@
 
 namespace talkhead {
 
+// What check() found in a cache directory.
+struct CacheReport {
+  std::size_t entries = 0;      // whole entries whose size and checksum match
+  std::size_t bytes = 0;        // their total size on disk
+  std::size_t damaged = 0;      // entries that get() would reject (torn, tampered, misnamed)
+  std::size_t temporaries = 0;  // leftover temporaries of writers that are no longer running
+};
+
 class Cache {
  public:
   Cache() = default;
@@ -24,6 +32,12 @@ class Cache {
   const std::filesystem::path& dir() const { return dir_; }
   std::optional<std::string> get(const std::string& key) const;
   void put(const std::string& key, const std::string& bytes) const;
+  // Reads every entry without knowing its key. With `repair`, damaged entries and stray
+  // temporaries are deleted (get() would delete a damaged entry too, on its next miss).
+  // Requires: enabled().
+  CacheReport check(bool repair = false) const;
+  // Deletes every entry and stray temporary; returns how many files were removed.
+  std::size_t clear() const;
 
  private:
   std::filesystem::path entry_path(const std::string& key) const;

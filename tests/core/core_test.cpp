@@ -1,7 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <fstream>
+#include <thread>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -29,6 +34,34 @@ TEST(AtomicFile, UncommittedWriteLeavesNothing) {
 
 TEST(AtomicFile, WriteIntoMissingDirectoryIsInputError) {
   EXPECT_THROW(write_file_atomic("/nonexistent-dir/x.txt", "x"), InputError);
+}
+
+// The child is stopped while two writes are open, from the main thread and from another;
+// the handler must remove both temporaries, leave no target, and exit with 128 + signal.
+TEST(AtomicFile, SignalRemovesOpenTemporariesAndExits) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    auto dir = test::temp_dir("core-signal-" + std::to_string(sig));
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      install_signal_cleanup();
+      AtomicFile a(dir / "a.bin");
+      std::ofstream(a.temp_path()) << "half of a";
+      std::thread writer([&] {
+        AtomicFile b(dir / "b.bin");
+        std::ofstream(b.temp_path()) << "half of b";
+        ::kill(::getpid(), sig);
+        for (;;) ::pause();
+      });
+      writer.join();
+      ::_exit(0);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 0);
+  }
 }
 
 TEST(ReadFile, MissingAndDirectoryAreInputErrors) {
