@@ -14,6 +14,8 @@ RunResult run_talkhead(const std::string& args);
 std::string quote(const std::string& s);
 
 int lines(const std::string& s);
+// The whole file, or "" if it cannot be read.
+std::string slurp(const std::filesystem::path& p);
 // Writes `text` to `p`, creating its directory.
 void put(const std::filesystem::path& p, const std::string& text);
 // Expects exit 1, not a signal, and exactly one line on stderr naming `file`.

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/json_output.hpp"
 #include "cli/frontend_options.hpp"
 #include "core/cache.hpp"
 #include "core/csv.hpp"
@@ -50,7 +51,7 @@ int build(AamCommand& c) {
                       {"points", aam.points().size()},  {"shape_modes", aam.shape_modes()},
                       {"texture_modes", aam.texture_modes()}, {"params", aam.params()},
                       {"texture_pixels", aam.warp().pixel_count()}, {"seconds", seconds}};
-  if (c.json) std::cout << j.dump(2) << "\n";
+  if (c.json) print_json(j);
   else
     std::cerr << "aam: " << report.prototypes << " prototypes, " << aam.shape_modes() << " shape + "
               << aam.texture_modes() << " texture modes -> " << aam.params() << " combined parameters -> " << c.output
@@ -121,7 +122,7 @@ int fit(const AamCommand& c) {
                       {"landmark_rmse_px", ok ? rmse / ok : 0.0},
                       {"psnr_db", ok ? psnr / ok : 0.0},
                       {"unusable", bad}};
-  if (c.json) std::cout << j.dump(2) << "\n";
+  if (c.json) print_json(j);
   else
     std::cout << "sentences        " << ok << "\nframes           " << frames << " (" << failed << " without a face)\n"
               << "params           " << aam.params() << "\nlandmark RMSE    " << j["landmark_rmse_px"].get<double>()

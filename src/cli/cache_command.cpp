@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/json_output.hpp"
 #include "core/cache.hpp"
 #include "core/error.hpp"
 
@@ -25,7 +26,7 @@ int run_check(const CacheCommand& c) {
   if (c.json) {
     nlohmann::json j = {{"directory", cache.dir().string()}, {"entries", r.entries}, {"bytes", r.bytes},
                         {"damaged", r.damaged}, {"temporaries", r.temporaries}, {"repaired", c.repair}};
-    std::cout << j.dump(2) << "\n";
+    print_json(j);
   } else {
     std::cout << "directory    " << cache.dir().string() << "\n"
               << "entries      " << r.entries << " (" << r.bytes / 1024 << " KiB)\n"

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/json_output.hpp"
 #include "corpus/corpus.hpp"
 #include "corpus/inspect.hpp"
 
@@ -42,7 +43,7 @@ int corpus_info(const InfoOptions& o) {
     nlohmann::json j = {{"corpus", o.dir}, {"split", o.split.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.split)},
                         {"sentences", reports.size()}, {"usable", usable}, {"frames", frames},
                         {"duration_s", duration}, {"fps", fps}, {"labels", kinds}, {"unusable", bad}};
-    std::cout << j.dump(2) << "\n";
+    print_json(j);
   } else {
     std::cout << "corpus     " << o.dir << "\n"
               << "sentences  " << reports.size() << " (" << usable << " usable)\n"

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/json_output.hpp"
 #include "cli/frontend_options.hpp"
 #include "cli/model_io.hpp"
 #include "core/csv.hpp"
@@ -68,7 +69,7 @@ int run_synth(const SynthCommand& c) {
   const LabelSource source = c.labels.source(false);
   TalkingHeadModel model = TalkingHeadModel::load(c.model);
   auto summary = synthesize_to_directory(model, c.media, source, o, c.output, c.frontend);
-  std::cout << summary.dump(2) << "\n";
+  print_json(summary);
   return 0;
 }
 
@@ -183,7 +184,7 @@ int run_eval(const EvalCommand& c) {
       j["methods"].push_back({{"name", m.name}, {"amse", m.amse}, {"amse_sd", m.amse_sd}, {"acc", m.acc},
                               {"acc_sd", m.acc_sd}, {"nmse", m.nmse}, {"lip_rmse_px", m.lip_rmse_px},
                               {"synthesis_s_per_sentence", m.synthesis_seconds / std::max<std::size_t>(1, m.sentences)}});
-    std::cout << j.dump(2) << "\n";
+    print_json(j);
     return 0;
   }
   print_evaluation(e, c.recognize);

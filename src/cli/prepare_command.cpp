@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/json_output.hpp"
 #include "cli/frontend_options.hpp"
 #include "core/error.hpp"
 
@@ -31,7 +32,7 @@ int run_prepare(const PrepareCommand& c) {
   if (c.json) {
     nlohmann::json j = {{"sentences", report.sentences.size()}, {"skipped", report.skipped},
                         {"frames", frames}, {"label_sources", sources}, {"cache_hits", report.cache_hits}};
-    std::cout << j.dump(2) << "\n";
+    print_json(j);
   } else {
     std::cout << "sentences  " << report.sentences.size() << " (" << report.skipped.size() << " skipped)\n"
               << "frames     " << frames << "\n"

@@ -68,6 +68,21 @@ TEST(Cli, CorpusInfoReportsBadItemsAndExitsOneUnlessSkipBad) {
   EXPECT_EQ(run_talkhead("corpus info --skip-bad " + quote(dir)).exit_code, 0);
 }
 
+// File names are bytes on Linux: a name that is not UTF-8 must be read, written and named
+// in errors like any other.
+TEST(Cli, NonUtf8FileNamesAreReadWrittenAndNamed) {
+  auto dir = temp_dir("cli") / "dir \xff\xfe";
+  std::filesystem::create_directories(dir / "video");
+  std::filesystem::copy(mini_video("bbaf3s"), dir / "video/b\xe9.mpg");
+  auto info = run_talkhead("corpus info " + quote(dir) + " --json");
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("\"sentences\": 1"), std::string::npos) << info.out;
+  auto mfcc = run_talkhead("mfcc " + quote(dir / "video/b\xe9.mpg") + " -o " + quote(dir / "\xe9.csv"));
+  ASSERT_EQ(mfcc.exit_code, 0) << mfcc.err;
+  EXPECT_EQ(lines(slurp(dir / "\xe9.csv")), 76);  // header + 75 frames
+  expect_input_error(run_talkhead("mfcc " + quote(dir / "\xff.mpg")), "\xff.mpg");
+}
+
 TEST(Cli, CorpusInfoBadDirectoryAndSplit) {
   auto dir = temp_dir("cli");
   expect_input_error(run_talkhead("corpus info " + quote(dir / "missing")), (dir / "missing").string());
