@@ -35,7 +35,11 @@ std::vector<SentenceFiles> sentences_of(const AamCommand& c) {
 
 int build(AamCommand& c) {
   const auto t0 = std::chrono::steady_clock::now();
-  c.aam.points = PointSet::parse(c.points);
+  check_options([&] {
+    c.aam.points = PointSet::parse(c.points);
+    c.aam.validate();
+    c.prototypes.validate();
+  });
   auto sentences = sentences_of(c);
   auto prepared = prepare(sentences, c.frontend.options(), c.frontend.cache(), c.frontend.skip_bad);
   std::vector<std::filesystem::path> media;

@@ -13,6 +13,7 @@ struct MfccCommand {
 };
 
 int run_mfcc(const MfccCommand& c) {
+  check_options([&] { c.options.validate(); });
   Mfcc mfcc(c.options);
   FeatureMatrix f = mfcc_of_media(c.media, mfcc);
   if (!c.output.empty()) {

@@ -2,6 +2,8 @@
 // and returns their actions; main() runs the action of the subcommand that was parsed.
 #pragma once
 #include <CLI/CLI.hpp>
+
+#include "core/error.hpp"
 #include <functional>
 #include <vector>
 
@@ -12,6 +14,17 @@ struct Action {
   std::function<int()> run;  // returns the exit code
 };
 using Actions = std::vector<Action>;
+
+// Runs an options struct's validate(): values it rejects came from the command line, so they
+// are usage errors (exit 2), reported before any work starts.
+template <class Validate>
+void check_options(Validate&& validate) {
+  try {
+    validate();
+  } catch (const InputError& e) {
+    throw UsageError(e.what());
+  }
+}
 
 void add_corpus_commands(CLI::App& app, Actions& actions);
 void add_audio_commands(CLI::App& app, Actions& actions);

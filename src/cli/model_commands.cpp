@@ -24,6 +24,7 @@ struct TrainCommand {
 int run_train(TrainCommand& c) {
   if (c.switching == "phoneme") c.options.switching = Switching::phoneme;
   else if (c.switching != "vlmm") throw UsageError("--switching must be vlmm or phoneme");
+  check_options([&] { c.options.validate(); });
   auto data = prepare_corpus(c.corpus, c.split, c.frontend);
   PreparedCorpus validation;
   if (!c.validation.empty()) validation = prepare_corpus(c.corpus, c.validation, c.frontend);
@@ -66,6 +67,7 @@ int run_synth(const SynthCommand& c) {
   if (c.method == "predict") o.method = SynthesisMethod::predict;
   else if (c.method != "optimise") throw UsageError("--method must be optimise or predict");
   o.smoothness = !c.no_smoothness;
+  check_options([&] { o.validate(); });
   const LabelSource source = c.labels.source(false);
   TalkingHeadModel model = TalkingHeadModel::load(c.model);
   auto summary = synthesize_to_directory(model, c.media, source, o, c.output, c.frontend);
@@ -165,6 +167,7 @@ struct EvalCommand {
 };
 
 int run_eval(const EvalCommand& c) {
+  check_options([&] { c.options.validate(); });
   std::vector<TalkingHeadModel> loaded;
   for (const auto& m : c.models) loaded.push_back(TalkingHeadModel::load(m));
   std::vector<const TalkingHeadModel*> models;

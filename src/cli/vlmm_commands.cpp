@@ -38,6 +38,8 @@ std::vector<TokenSequence> read_sequences(const std::vector<std::string>& inputs
 }
 
 int train(const VlmmCommand& c) {
+  // The floor's bound depends on the alphabet, which Vlmm::train checks once it is known.
+  check_options([&] { c.options.validate(1); });
   Vlmm m = Vlmm::train(read_sequences(c.inputs, c.split), c.options);
   m.save(c.output);
   std::cerr << "vlmm: " << m.state_count() - 1 << " states over " << m.alphabet().size() << " tokens -> " << c.output

@@ -109,8 +109,17 @@ void AppearanceModel::finish() {
   warp_ = PiecewiseAffineWarp(reference_, triangles_, width_, height_);
 }
 
+void AamOptions::validate() const {
+  if (!(variance_kept > 0 && variance_kept <= 1)) throw InputError("options", "variance kept must be in (0, 1]");
+  // Below 0.1 the reference triangles of a GRID face collapse to under a pixel.
+  if (!(texture_scale >= 0.1 && texture_scale <= 4)) throw InputError("options", "texture scale must be in [0.1, 4]");
+  if (search_iterations < 0) throw InputError("options", "search iterations must be >= 0");
+  if (points.size() < 3) throw InputError("options", "the point set needs at least 3 points");
+}
+
 AppearanceModel AppearanceModel::build(const std::vector<RgbImage>& images, const std::vector<Shape>& shapes68,
                                        const AamOptions& options) {
+  options.validate();
   if (images.size() != shapes68.size()) throw std::invalid_argument("AppearanceModel::build: images and shapes differ");
   if (images.size() < 3) throw InputError("prototypes", "an appearance model needs at least 3 prototype frames, got " +
                                                             std::to_string(images.size()));

@@ -29,6 +29,9 @@ struct AamOptions {
   // (3.9k instead of 8k pixels on GRID) for faster fitting at equal PSNR (README).
   double texture_scale = 0.7;
   int search_iterations = 10;
+  // Throws InputError("options", ...) unless variance_kept is in (0, 1], texture_scale in
+  // [0.1, 4], search_iterations >= 0 and the point set has at least 3 points.
+  void validate() const;
 };
 
 struct AamFit {

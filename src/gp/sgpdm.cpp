@@ -65,12 +65,23 @@ Matrix initial_latent(const Matrix& Y, const Matrix& Z, int d, LatentInit how) {
   return 0.5 * (Sy + Sz);
 }
 
+void SgpdmOptions::validate() const {
+  auto positive = [](double v) { return v > 0 && std::isfinite(v); };
+  if (latent_dim < 1 || latent_dim > 64) throw InputError("options", "latent dimension must be in 1..64");
+  if (!positive(dynamics_snr)) throw InputError("options", "dynamics signal-to-noise ratio must be positive");
+  if (!positive(dynamics_inv_width)) throw InputError("options", "dynamics kernel width must be positive");
+  if (!positive(first_point_var)) throw InputError("options", "first-point variance must be positive");
+  if (!(dynamics_linear >= 0) || !std::isfinite(dynamics_linear))
+    throw InputError("options", "linear dynamics variance must be >= 0");
+  if (optimise.max_iterations < 0 || inference.max_iterations < 0)
+    throw InputError("options", "iteration counts must be >= 0");
+}
+
 Sgpdm Sgpdm::train(const Matrix& Y, const Matrix& Z, const std::vector<int>& lengths, const SgpdmOptions& options,
                    const std::string& origin, TrainReport* report) {
+  options.validate();
   if (Y.rows() != Z.rows()) throw InputError(origin, "audio and visual data have different numbers of frames");
   if (Y.rows() < 2) throw InputError(origin, "an SGPDM needs at least 2 frames");
-  if (options.latent_dim < 1 || options.latent_dim > 64) throw InputError(origin, "latent dimension must be in 1..64");
-  if (!(options.dynamics_snr > 0)) throw InputError(origin, "dynamics signal-to-noise ratio must be positive");
   int total = 0;
   for (int l : lengths) {
     if (l < 1) throw InputError(origin, "sequence lengths must be >= 1");

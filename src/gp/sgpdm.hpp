@@ -32,6 +32,9 @@ struct SgpdmOptions {
   OptimiseOptions optimise{200, 1e-6, 1e-8};
   // Inference (point and sequence optimisation of latent points for new audio).
   OptimiseOptions inference{10, 1e-6, 1e-8};  // 50, 20, 10 gave equal validation ACC (README)
+  // Throws InputError("options", ...) unless latent_dim is in 1..64, the variances and the
+  // width are positive and finite, and the iteration counts are >= 0.
+  void validate() const;
 };
 
 struct TrainReport {

@@ -44,8 +44,15 @@ std::vector<int> TalkingHeadModel::frame_states(const std::vector<FrameLabel>& l
   return state;
 }
 
+void SynthesisOptions::validate() const {
+  if (!(lowpass_hz >= 0 && lowpass_hz < 12.5))
+    throw InputError("options", "low-pass cutoff must be in [0, 12.5) Hz (0 = off; 12.5 Hz is the Nyquist rate)");
+  if (iterations < 0) throw InputError("options", "iterations must be >= 0");
+}
+
 SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels,
                                              const SynthesisOptions& options) const {
+  options.validate();
   const std::size_t T = labels.size();
   if (T == 0 || static_cast<std::size_t>(audio.rows()) != T)
     throw InputError("synthesis input", "needs one label per audio frame (" + std::to_string(audio.rows()) +

@@ -38,13 +38,19 @@ struct TrainOptions {
   int min_frames_per_state = 12;
   std::uint64_t seed = 1;
   bool pose_normalise = true;
+  // Every part's validate(), and 2 <= min_frames_per_state <= max_frames_per_state. Throws
+  // InputError("options", ...). train() calls it before any work.
+  void validate() const;
 };
 
 struct SynthesisOptions {
   SynthesisMethod method = SynthesisMethod::optimise;
   bool smoothness = true;       // section 4.2.3's term across state switches
   double lowpass_hz = 4.0;      // zero-phase low-pass cutoff; 0 = off
-  int iterations = 0;           // optimiser iterations per point/sequence; 0 = the model's (50)
+  int iterations = 0;           // optimiser iterations per point/sequence; 0 = the model's (10)
+  // Throws InputError("options", ...) unless 0 <= lowpass_hz < 12.5 (the 25 Hz Nyquist rate)
+  // and iterations >= 0. synthesize() calls it.
+  void validate() const;
 };
 
 struct TrainReport {

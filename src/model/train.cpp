@@ -9,6 +9,7 @@
 #include "core/progress.hpp"
 #include "core/text.hpp"
 #include "model/talking_head.hpp"
+#include "phonetics/phones.hpp"
 #include "spdlog/spdlog.h"
 
 namespace talkhead {
@@ -61,12 +62,23 @@ int frames_of(const std::vector<SubSequence>& subs) {
 
 }  // namespace
 
+void TrainOptions::validate() const {
+  vlmm.validate(phone_set().size());  // the alphabet is at most every phone and silence
+  sgpdm.validate();
+  aam.validate();
+  prototypes.validate();
+  if (min_frames_per_state < 2) throw InputError("options", "min frames per state must be >= 2");
+  if (max_frames_per_state < min_frames_per_state)
+    throw InputError("options", "max frames per state must be >= min frames per state");
+}
+
 TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& sentences,
                                          const std::vector<std::filesystem::path>& media,
                                          const TrainOptions& options, const Cache& cache, TrainReport* report,
                                          const std::vector<SentenceData>& validation,
                                          const std::vector<std::filesystem::path>& validation_media) {
   const auto t0 = std::chrono::steady_clock::now();
+  options.validate();
   if (sentences.size() < 2) throw InputError("training data", "at least 2 training sentences are needed");
   TalkingHeadModel m;
   m.switching_ = options.switching;

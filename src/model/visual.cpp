@@ -11,7 +11,14 @@
 
 namespace talkhead {
 
+void PrototypeOptions::validate() const {
+  if (per_phone < 1) throw InputError("options", "prototype frames per phone must be >= 1");
+  if (silence < 0) throw InputError("options", "prototype frames of silence must be >= 0");
+  if (unlabelled < 3) throw InputError("options", "unlabelled prototype frames must be >= 3");
+}
+
 std::vector<FrameRef> select_prototypes(const std::vector<SentenceData>& sentences, const PrototypeOptions& options) {
+  options.validate();
   std::map<std::string, std::vector<FrameRef>> by_phone;
   std::vector<FrameRef> all;
   for (std::size_t s = 0; s < sentences.size(); ++s)

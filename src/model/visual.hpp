@@ -28,6 +28,8 @@ struct PrototypeOptions {
   int silence = 4;          // frames drawn from silence
   std::uint64_t seed = 1;
   int unlabelled = 184;     // frames drawn at random when there are no labels
+  // Throws InputError("options", ...) unless per_phone >= 1, silence >= 0, unlabelled >= 3.
+  void validate() const;
 };
 
 // Draws prototype frames: `per_phone` of each phone seen in the labels (fewer if a phone has

@@ -43,3 +43,23 @@ TEST(CliModel, TrainOnAMissingOrEmptyCorpus) {
   expect_input_error(run_talkhead("train " + quote((dir / "nowhere").string()) + " -o " + quote((dir / "m.thm").string())),
                      "nowhere");
 }
+
+// Option values out of range are usage errors, found before any work starts (a train run
+// would otherwise spend minutes on features and fits first).
+TEST(CliModel, OptionValuesOutOfRangeAreUsageErrorsBeforeAnyWork) {
+  const std::string corpus = quote(mini_corpus().string());
+  const std::string v = video("bbaf3s");
+  for (const std::string& args :
+       {"train " + corpus + " -o /tmp/x.thm --max-frames -5", "train " + corpus + " -o /tmp/x.thm --latent-dim 0",
+        "train " + corpus + " -o /tmp/x.thm --threshold nan", "train " + corpus + " -o /tmp/x.thm --max-memory 0",
+        "train " + corpus + " -o /tmp/x.thm --min-frames 50 --max-frames 20",
+        "aam build " + corpus + " -o /tmp/x.aam --variance 2", "aam build " + corpus + " -o /tmp/x.aam --texture-scale 0",
+        "aam build " + corpus + " -o /tmp/x.aam --per-phone 0", "synth --model /tmp/none.thm " + v + " -o /tmp/o --lowpass -3",
+        "synth --model /tmp/none.thm " + v + " -o /tmp/o --lowpass inf", "synth --model /tmp/none.thm " + v + " -o /tmp/o --iterations -1",
+        "eval --model /tmp/none.thm " + corpus + " --split x --lowpass 13", "mfcc " + v + " --window -1",
+        "mfcc " + v + " --hop nan", "vlmm train " + corpus + " -o /tmp/v.json --max-memory 0"}) {
+    auto r = run_talkhead(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1) << args << "\n" << r.err;
+  }
+}
