@@ -87,10 +87,9 @@ add_executable(talkhead ${cli_srcs})
 target_link_libraries(talkhead PRIVATE th_corpus th_vlmm th_audio th_phonetics th_model th_render th_gp CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 enable_testing()
+add_subdirectory(tests)
 if(TALKHEAD_FUZZ)
   add_subdirectory(fuzz)
-else()
-  add_subdirectory(tests)
 endif()
 
 option(TALKHEAD_BENCH "Build the benchmarks" ON)
