@@ -33,7 +33,8 @@ struct TrainOptions {
   AamOptions aam;
   PrototypeOptions prototypes;
   // Frames per state model: whole sub-sequences are drawn (fixed seed) up to this many frames.
-  int max_frames_per_state = 100;  // 100 vs 200 on the embedded split: ACC 0.351 vs 0.333, 5x faster
+  // 100 vs 200 on validation: ACC 0.339 vs 0.353 (one standard error) at half the training time.
+  int max_frames_per_state = 100;
   // A state needs this many frames (and two sub-sequences) for a model of its own.
   int min_frames_per_state = 12;
   std::uint64_t seed = 1;
