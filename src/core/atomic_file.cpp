@@ -27,15 +27,22 @@ std::mutex g_mutex;  // taken only with the exit signals blocked
 std::atomic<bool> g_exiting{false};
 std::atomic<int> g_creating{0};
 
-// Blocks SIGINT/SIGTERM in this thread while alive: the handler then runs on another thread
+// The signals that end a run: Ctrl-C, kill, and a closed terminal.
+constexpr int kExitSignals[] = {SIGINT, SIGTERM, SIGHUP};
+
+sigset_t exit_signal_set() {
+  sigset_t set;
+  sigemptyset(&set);
+  for (int sig : kExitSignals) sigaddset(&set, sig);
+  return set;
+}
+
+// Blocks the exit signals in this thread while alive: the handler then runs on another thread
 // and can wait for this one's creation to finish.
 class BlockExitSignals {
  public:
   BlockExitSignals() {
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
+    const sigset_t set = exit_signal_set();
     pthread_sigmask(SIG_BLOCK, &set, &old_);
   }
   ~BlockExitSignals() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
@@ -145,11 +152,13 @@ void install_signal_cleanup() {
   std::call_once(once, [] {
     struct sigaction action {};
     action.sa_handler = on_fatal_signal;
-    sigemptyset(&action.sa_mask);
-    sigaddset(&action.sa_mask, SIGINT);  // one sweep, not one interrupted by the other signal
-    sigaddset(&action.sa_mask, SIGTERM);
-    sigaction(SIGINT, &action, nullptr);
-    sigaction(SIGTERM, &action, nullptr);
+    action.sa_mask = exit_signal_set();  // one sweep, not one interrupted by another signal
+    for (int sig : kExitSignals) {
+      // An ignored signal stays ignored (nohup, background jobs of a non-interactive shell).
+      struct sigaction current {};
+      if (sigaction(sig, nullptr, &current) == 0 && current.sa_handler == SIG_IGN) continue;
+      sigaction(sig, &action, nullptr);
+    }
   });
 }
 

@@ -2,7 +2,7 @@
 // renamed over the target only on commit(), so a reader never sees half a file.
 //
 // Guarantees: if commit() is not reached (exception, early return) the temporary is removed
-// by the destructor; if the process receives SIGINT or SIGTERM, install_signal_cleanup()
+// by the destructor; if the process receives SIGINT, SIGTERM or SIGHUP, install_signal_cleanup()
 // makes the handler remove every temporary still open before exiting with 128+signal.
 #pragma once
 #include <filesystem>
@@ -38,7 +38,9 @@ void write_file_atomic(const std::filesystem::path& target, const std::string& c
 // Reads a whole file; throws InputError naming it if it cannot be read.
 std::string read_file(const std::filesystem::path& path);
 
-// Installs SIGINT/SIGTERM handlers that delete open temporaries. Idempotent.
+// Installs SIGINT/SIGTERM/SIGHUP handlers that delete open temporaries and exit with
+// 128 + signal; a signal already ignored (nohup) stays ignored. Idempotent; the talkhead CLI
+// calls it first thing in main().
 void install_signal_cleanup();
 
 }  // namespace talkhead

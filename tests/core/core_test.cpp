@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <fstream>
 #include <thread>
 
@@ -39,11 +40,12 @@ TEST(AtomicFile, WriteIntoMissingDirectoryIsInputError) {
 // The child is stopped while two writes are open, from the main thread and from another;
 // the handler must remove both temporaries, leave no target, and exit with 128 + signal.
 TEST(AtomicFile, SignalRemovesOpenTemporariesAndExits) {
-  for (int sig : {SIGINT, SIGTERM}) {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
     auto dir = test::temp_dir("core-signal-" + std::to_string(sig));
     const pid_t pid = ::fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
+      std::signal(sig, SIG_DFL);  // as for an interactive user (a CI shell may ignore SIGINT)
       install_signal_cleanup();
       AtomicFile a(dir / "a.bin");
       std::ofstream(a.temp_path()) << "half of a";
@@ -62,6 +64,22 @@ TEST(AtomicFile, SignalRemovesOpenTemporariesAndExits) {
     EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
     EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 0);
   }
+}
+
+// nohup's promise holds: a signal ignored before the handlers are installed stays ignored.
+TEST(AtomicFile, SignalIgnoredAtStartStaysIgnored) {
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::signal(SIGHUP, SIG_IGN);
+    install_signal_cleanup();
+    ::kill(::getpid(), SIGHUP);
+    ::_exit(7);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 7);
 }
 
 TEST(ReadFile, MissingAndDirectoryAreInputErrors) {
