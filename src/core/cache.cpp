@@ -4,7 +4,6 @@
 
 #include <cerrno>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 #include <system_error>
 #include <vector>
@@ -40,14 +39,16 @@ std::optional<std::string> parse_entry(const std::string& text, std::string* key
   return body;
 }
 
-std::string slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream all;
-  all << in.rdbuf();
-  return all.str();
+// The file's bytes, or nothing if it is gone or unreadable (another process may delete it).
+std::optional<std::string> try_read(const std::filesystem::path& path) {
+  try {
+    return read_file(path);
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
 }
 
+bool is_entry(const std::filesystem::path& p) { return p.extension() == ".entry"; }
 // Temporaries are named TARGET.tmp.PID.N by AtomicFile.
 bool is_temporary(const std::filesystem::path& p) { return p.filename().string().find(".entry.tmp.") != std::string::npos; }
 
@@ -58,7 +59,6 @@ bool writer_alive(const std::filesystem::path& temp) {
   const long pid = std::strtol(name.c_str() + at, nullptr, 10);
   return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
 }
-bool is_entry(const std::filesystem::path& p) { return p.extension() == ".entry"; }
 }  // namespace
 
 Cache::Cache(std::filesystem::path dir) : dir_(std::move(dir)) {
@@ -84,11 +84,12 @@ std::optional<std::string> Cache::get(const std::string& raw_key) const {
   if (!enabled()) return std::nullopt;
   const std::string key = one_line(raw_key);
   const auto path = entry_path(key);
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return std::nullopt;
+  const auto text = try_read(path);
+  if (!text) return std::nullopt;
   std::string stored_key;
-  auto body = parse_entry(slurp(path), &stored_key);
+  auto body = parse_entry(*text, &stored_key);
   if (!body || stored_key != key) {
+    std::error_code ec;
     std::filesystem::remove(path, ec);  // torn or tampered: recompute, never use
     return std::nullopt;
   }
@@ -115,7 +116,7 @@ CacheReport Cache::check(bool repair) const {
       bad = true;
     } else if (is_entry(p)) {
       std::string key;
-      const std::string text = slurp(p);
+      const std::string text = try_read(p).value_or("");
       if (parse_entry(text, &key) && p.filename() == entry_path(key).filename()) {
         ++report.entries;
         report.bytes += text.size();
