@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
-#include "cli/json_output.hpp"
 #include "cli/frontend_options.hpp"
+#include "cli/json_output.hpp"
 #include "core/cache.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"

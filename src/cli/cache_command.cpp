@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/frontend_options.hpp"
 #include "cli/json_output.hpp"
 #include "core/cache.hpp"
 #include "core/error.hpp"
@@ -11,14 +12,10 @@ namespace talkhead::cli {
 namespace {
 
 struct CacheCommand {
-  std::string dir;
+  CacheDirArg dir;
   bool repair = false, json = false;
-  Cache cache() const { return Cache(dir.empty() ? Cache::default_dir() : std::filesystem::path(dir)); }
+  Cache cache() const { return dir.open(); }
 };
-
-void add_dir_option(CLI::App* cmd, CacheCommand& c) {
-  cmd->add_option("--cache", c.dir, "Cache directory (default: $TALKHEAD_CACHE or ~/.cache/talkhead)");
-}
 
 int run_check(const CacheCommand& c) {
   const Cache cache = c.cache();
@@ -54,13 +51,13 @@ void add_cache_commands(CLI::App& app, Actions& actions) {
   group->require_subcommand(1);
   auto check = std::make_shared<CacheCommand>();
   auto* c = group->add_subcommand("check", "Verify every cache entry's size and checksum");
-  add_dir_option(c, *check);
+  check->dir.add_to(c);
   c->add_flag("--repair", check->repair, "Delete damaged entries and stray temporaries");
   c->add_flag("--json", check->json, "Print the report as JSON");
   actions.push_back({c, [check] { return run_check(*check); }});
   auto clear = std::make_shared<CacheCommand>();
   auto* k = group->add_subcommand("clear", "Delete every cache entry");
-  add_dir_option(k, *clear);
+  clear->dir.add_to(k);
   actions.push_back({k, [clear] { return run_clear(*clear); }});
 }
 

@@ -2,10 +2,10 @@
 // and returns their actions; main() runs the action of the subcommand that was parsed.
 #pragma once
 #include <CLI/CLI.hpp>
-
-#include "core/error.hpp"
 #include <functional>
 #include <vector>
+
+#include "core/error.hpp"
 
 namespace talkhead::cli {
 

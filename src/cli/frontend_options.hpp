@@ -8,12 +8,22 @@
 
 namespace talkhead::cli {
 
+// --cache DIR: the cache directory, or Cache::default_dir() when not given.
+struct CacheDirArg {
+  std::string dir;
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("--cache", dir, "Cache directory (default: $TALKHEAD_CACHE or ~/.cache/talkhead)");
+  }
+  Cache open() const { return Cache(dir.empty() ? Cache::default_dir() : std::filesystem::path(dir)); }
+};
+
 struct FrontEndArgs {
-  std::string cache_dir, dictionary;
+  CacheDirArg cache_dir;
+  std::string dictionary;
   bool no_cache = false, triphones = false, skip_bad = false;
 
   void add_to(CLI::App* cmd) {
-    cmd->add_option("--cache", cache_dir, "Cache directory (default: $TALKHEAD_CACHE or ~/.cache/talkhead)");
+    cache_dir.add_to(cmd);
     cmd->add_flag("--no-cache", no_cache, "Compute everything afresh, store nothing");
     cmd->add_option("--dict", dictionary, "CMUdict-format pronouncing dictionary (default: pocketsphinx-en-us's)");
     cmd->add_flag("--triphones", triphones, "Recognise unlabelled sentences with triphones (40x slower)");
@@ -25,10 +35,7 @@ struct FrontEndArgs {
     o.labeler.recognizer.context_independent = !triphones;
     return o;
   }
-  Cache cache() const {
-    if (no_cache) return Cache();
-    return Cache(cache_dir.empty() ? Cache::default_dir() : std::filesystem::path(cache_dir));
-  }
+  Cache cache() const { return no_cache ? Cache() : cache_dir.open(); }
 };
 
 // The label-source options of `label` and `synth`: at most one of them; `label` needs one,

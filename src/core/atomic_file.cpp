@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <random>
@@ -93,10 +94,12 @@ extern "C" void on_fatal_signal(int sig) {
   ::_exit(128 + sig);
 }
 
+constexpr const char* kTempMark = ".tmp.";
+
 std::string unique_suffix() {
   static std::atomic<unsigned> counter{0};
   std::ostringstream s;
-  s << ".tmp." << ::getpid() << "." << counter++;
+  s << kTempMark << ::getpid() << "." << counter++;
   return s.str();
 }
 
@@ -133,6 +136,17 @@ void write_file_atomic(const std::filesystem::path& target, const std::string& c
     if (!out) throw InputError(target.string(), "write failed (disk full?)");
   }
   file.commit();
+}
+
+bool is_stray_temporary(const std::filesystem::path& path) {
+  const std::string name = path.filename().string();
+  const auto at = name.rfind(kTempMark);
+  if (at == std::string::npos) return false;
+  char* end = nullptr;
+  const long pid = std::strtol(name.c_str() + at + std::strlen(kTempMark), &end, 10);
+  if (pid <= 0 || *end != '.') return false;
+  // kill(pid, 0) probes without signalling; EPERM means it exists but belongs to another user.
+  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno != EPERM;
 }
 
 std::string read_file(const std::filesystem::path& path) {

@@ -35,6 +35,10 @@ class AtomicFile {
 // Writes `contents` to `target` atomically.
 void write_file_atomic(const std::filesystem::path& target, const std::string& contents);
 
+// True for a temporary of an AtomicFile (TARGET.tmp.PID.N) whose writing process is no longer
+// running: debris of a killed run, safe to delete. A live writer's temporary is not stray.
+bool is_stray_temporary(const std::filesystem::path& path);
+
 // Reads a whole file; throws InputError naming it if it cannot be read.
 std::string read_file(const std::filesystem::path& path);
 

@@ -1,8 +1,5 @@
 #include "core/cache.hpp"
 
-#include <signal.h>
-
-#include <cerrno>
 #include <cstdlib>
 #include <sstream>
 #include <system_error>
@@ -49,16 +46,6 @@ std::optional<std::string> try_read(const std::filesystem::path& path) {
 }
 
 bool is_entry(const std::filesystem::path& p) { return p.extension() == ".entry"; }
-// Temporaries are named TARGET.tmp.PID.N by AtomicFile.
-bool is_temporary(const std::filesystem::path& p) { return p.filename().string().find(".entry.tmp.") != std::string::npos; }
-
-// A temporary whose writer is still running is work in progress, not debris.
-bool writer_alive(const std::filesystem::path& temp) {
-  const std::string name = temp.filename().string();
-  const auto at = name.find(".tmp.") + 5;
-  const long pid = std::strtol(name.c_str() + at, nullptr, 10);
-  return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
-}
 }  // namespace
 
 Cache::Cache(std::filesystem::path dir) : dir_(std::move(dir)) {
@@ -110,8 +97,7 @@ CacheReport Cache::check(bool repair) const {
   for (const auto& item : std::filesystem::directory_iterator(dir_, ec)) {
     const auto& p = item.path();
     bool bad = false;
-    if (is_temporary(p)) {
-      if (writer_alive(p)) continue;
+    if (is_stray_temporary(p)) {
       ++report.temporaries;
       bad = true;
     } else if (is_entry(p)) {
@@ -136,8 +122,7 @@ std::size_t Cache::clear() const {
   std::error_code ec;
   std::vector<std::filesystem::path> doomed;
   for (const auto& item : std::filesystem::directory_iterator(dir_, ec))
-    if (is_entry(item.path()) || (is_temporary(item.path()) && !writer_alive(item.path())))
-      doomed.push_back(item.path());
+    if (is_entry(item.path()) || is_stray_temporary(item.path())) doomed.push_back(item.path());
   if (ec) throw InputError(dir_.string(), "cannot list the cache directory: " + ec.message());
   for (const auto& p : doomed) removed += std::filesystem::remove(p, ec) ? 1 : 0;
   return removed;
