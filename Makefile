@@ -41,8 +41,10 @@ $(SANITIZE_BUILD)/CMakeCache.txt:
 sanitize-build: deps $(SANITIZE_BUILD)/CMakeCache.txt
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 
+# The tests labelled slow (training the demo, the whole shared corpus) run in `make test` only:
+# under the sanitizers they would take most of CI's time and cover no code the others miss.
 test-sanitize: sanitize-build
-	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
+	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS) -LE slow
 
 # Each libFuzzer harness for FUZZ_SECONDS on a seed corpus from the embedded data.
 fuzz: sanitize-build

@@ -1,16 +1,27 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test executable per module, labelled with the module's name (ctest -L gp).
+# One test executable per module, labelled with the module's name (ctest -L gp). Tests that
+# train models or read the whole shared corpus live in *_slow_test.cpp files and go into a
+# second executable labelled `MODULE-slow` (ctest matches labels as regular expressions, so
+# `ctest -L cli` still selects them and `ctest -LE slow` is the quick loop).
+function(talkhead_test_exe name label sources)
+  add_executable(${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli_runner.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE TALKHEAD_BIN="$<TARGET_FILE:talkhead>")
+  add_dependencies(${name} talkhead)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
 function(talkhead_test module)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
-  add_executable(test_${module} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli_runner.cpp)
-  target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest)
-  target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(test_${module} PRIVATE
-    TALKHEAD_BIN="$<TARGET_FILE:talkhead>")
-  add_dependencies(test_${module} talkhead)
-  gtest_discover_tests(test_${module} PROPERTIES LABELS ${module} DISCOVERY_TIMEOUT 60)
+  file(GLOB slow CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_slow_test.cpp)
+  if(slow)
+    list(REMOVE_ITEM srcs ${slow})
+    talkhead_test_exe(test_${module}_slow "${module}-slow" "${slow}" ${ARGN})
+  endif()
+  talkhead_test_exe(test_${module} "${module}" "${srcs}" ${ARGN})
 endfunction()
 
 talkhead_test(core th_core)

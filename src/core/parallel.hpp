@@ -6,6 +6,7 @@
 // 6.6 s on 2 cores). A SerialBlas guard makes BLAS single-threaded for its scope, so the
 // outer loop owns the cores; outside any guard, BLAS uses all cores for one large product.
 #pragma once
+#include <Eigen/Core>
 
 namespace talkhead {
 
@@ -19,5 +20,12 @@ class SerialBlas {
  private:
   int previous_;
 };
+
+// A'B for tall A and B (same row count), identical for any number of BLAS or OpenMP threads:
+// a threaded BLAS partitions the product differently for each thread count and rounds
+// differently with it (measured: ridge baselines differed with OPENBLAS_NUM_THREADS 1 vs 2).
+// Rows are summed in fixed blocks, the blocks in parallel with serial BLAS, then added in
+// block order. Requires A.rows() == B.rows().
+Eigen::MatrixXd transpose_product(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B);
 
 }  // namespace talkhead

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "eval/metrics.hpp"
 #include "model/voice_puppetry.hpp"
 
@@ -139,12 +140,15 @@ BaselinePtr train_regression(const std::string& name, const BaselineData& train,
 
 Eigen::MatrixXd ridge(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double lambda) {
   if (X.rows() != Z.rows() || X.rows() == 0) throw std::invalid_argument("ridge: inputs and targets differ");
-  // Centre to leave the intercept unpenalised; solve (Xc'Xc + lambda I) W = Xc'Zc.
+  // Centre to leave the intercept unpenalised; solve (Xc'Xc + lambda I) W = Xc'Zc. Serial
+  // BLAS (the large products go through transpose_product): the result must not depend on
+  // the BLAS thread count.
+  SerialBlas serial;
   const Eigen::RowVectorXd mx = X.colwise().mean(), mz = Z.colwise().mean();
   const Eigen::MatrixXd Xc = X.rowwise() - mx, Zc = Z.rowwise() - mz;
-  Eigen::MatrixXd A = Xc.transpose() * Xc;
+  Eigen::MatrixXd A = transpose_product(Xc, Xc);
   A.diagonal().array() += lambda;
-  Eigen::MatrixXd Wx = A.ldlt().solve(Xc.transpose() * Zc);
+  Eigen::MatrixXd Wx = A.ldlt().solve(transpose_product(Xc, Zc));
   Eigen::MatrixXd W(X.cols() + 1, Z.cols());
   W.row(0) = mz - mx * Wx;
   W.bottomRows(X.cols()) = Wx;

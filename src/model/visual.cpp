@@ -103,6 +103,9 @@ SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& 
                        const std::string& origin) {
   const std::size_t n = frames.size();
   if (n == 0) throw InputError(origin, "no video frames");
+  // The per-frame products are small, and a threaded BLAS sums them in another order: serial
+  // BLAS keeps a fit identical whether it runs alone or inside fit_sentences' parallel loop.
+  SerialBlas serial;
   SentenceFit out;
   out.params.resize(n, aam.params());
   out.poses.resize(n);

@@ -42,7 +42,22 @@ std::filesystem::path default_phone_lm() {
   return default_acoustic_model().parent_path() / "en-us-phone.lm.bin";
 }
 
-SphinxDecoder::SphinxDecoder(const std::filesystem::path& model_dir, const PhoneSearch& search) {
+SphinxDecoder::SphinxDecoder(const std::filesystem::path& model_dir, const PhoneSearch& search)
+    : model_dir_(model_dir), search_(search) {
+  init();
+}
+
+void SphinxDecoder::begin_utterance() {
+  if (!used_) return;
+  ps_free(ps_);
+  ps_ = nullptr;
+  used_ = false;
+  init();
+}
+
+void SphinxDecoder::init() {
+  const auto& model_dir = model_dir_;
+  const auto& search = search_;
   const auto& phone_lm = search.lm;
   silence_sphinx_logging();
   if (!std::filesystem::exists(model_dir / "mdef"))
@@ -88,6 +103,7 @@ SphinxDecoder::~SphinxDecoder() {
 }
 
 Cepstra SphinxDecoder::cepstra(const Audio& audio) {
+  used_ = true;
   std::vector<int16> pcm(audio.samples.size());
   for (std::size_t i = 0; i < pcm.size(); ++i)
     pcm[i] = static_cast<int16>(std::clamp(std::lround(audio.samples[i] * 32767.0), -32768L, 32767L));
@@ -132,6 +148,7 @@ std::vector<DecodedSegment> SphinxDecoder::run(const Cepstra& ceps, int begin, i
   begin = std::max(begin, 0);
   end = std::min<int>(end, static_cast<int>(ceps.size()));
   if (end - begin < 1) return {};
+  used_ = true;
   std::vector<mfcc_t*> rows(end - begin);
   for (int t = begin; t < end; ++t) rows[t - begin] = const_cast<mfcc_t*>(ceps[t].data());
   ps_start_utt(ps_);

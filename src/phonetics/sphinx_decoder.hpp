@@ -1,5 +1,6 @@
 // Internal: one PocketSphinx decoder (not thread-safe: one per thread), configured for
-// phone-level work with the en-us acoustic model. Used by PhoneAligner and PhoneRecognizer.
+// phone-level work with the en-us acoustic model. Used by PhoneAligner and PhoneRecognizer,
+// which start every utterance with begin_utterance().
 #pragma once
 #include <filesystem>
 #include <memory>
@@ -32,6 +33,13 @@ class SphinxDecoder {
   };
   SphinxDecoder(const std::filesystem::path& model_dir, const PhoneSearch& phones);
   ~SphinxDecoder();
+
+  // Call at the start of every utterance: a decoder that has decoded anything is rebuilt as
+  // new. PocketSphinx carries state from one utterance to the next (labels of a sentence were
+  // measured to differ with what the same decoder had decoded before: tests/phonetics/
+  // history_test.cpp), so without this a sentence's labels would depend on the schedule.
+  // Costs one model load (see README) and only when the decoder was used.
+  void begin_utterance();
   SphinxDecoder(const SphinxDecoder&) = delete;
   SphinxDecoder& operator=(const SphinxDecoder&) = delete;
 
@@ -45,7 +53,11 @@ class SphinxDecoder {
   std::vector<DecodedSegment> decode_phones(const Cepstra& ceps, int begin, int end);
 
  private:
+  void init();
   std::vector<DecodedSegment> run(const Cepstra& ceps, int begin, int end);
+  std::filesystem::path model_dir_;
+  PhoneSearch search_;
+  bool used_ = false;
   ps_decoder_s* ps_ = nullptr;
   int ncep_ = 13;
 };

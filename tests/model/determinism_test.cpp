@@ -8,6 +8,8 @@
 
 using namespace talkhead;
 
+extern "C" void openblas_set_num_threads(int);
+
 namespace {
 std::string bytes_of(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -15,9 +17,10 @@ std::string bytes_of(const std::filesystem::path& p) {
 }
 }  // namespace
 
-// Training and synthesis give bit-identical results with one thread and with two (and on a
-// second run): every parallel loop writes per-item results combined in a fixed order, and
-// BLAS runs serially inside them.
+// Training and synthesis give bit-identical results with one thread and with two, for OpenMP
+// and OpenBLAS alike (and on a second run): every parallel loop writes per-item results
+// combined in a fixed order, and BLAS runs serially inside them and wherever a threaded BLAS
+// would round differently (ridge baselines, AAM fits).
 TEST(Determinism, SameModelFileAndSynthesisForAnyThreadCount) {
   Corpus c = scan_corpus(test::mini_corpus());
   auto train = read_split(test::mini_corpus() / "splits/train.txt", c);
@@ -35,6 +38,7 @@ TEST(Determinism, SameModelFileAndSynthesisForAnyThreadCount) {
   std::vector<Eigen::MatrixXd> outputs;
   for (int n : {1, 2, 2}) {
     omp_set_num_threads(n);
+    openblas_set_num_threads(n);
     TalkingHeadModel m = TalkingHeadModel::train(data, media, o, Cache());
     const auto path = dir / std::string("m").append(std::to_string(files.size())).append(".thm");
     m.save(path);
@@ -42,6 +46,7 @@ TEST(Determinism, SameModelFileAndSynthesisForAnyThreadCount) {
     outputs.push_back(m.synthesize(data[0].audio, data[0].labels, {}).features);
   }
   omp_set_num_threads(threads);
+  openblas_set_num_threads(threads);
   EXPECT_TRUE(files[0] == files[1]) << "1 vs 2 threads: model files differ";
   EXPECT_TRUE(files[1] == files[2]) << "two runs: model files differ";
   EXPECT_EQ(outputs[0], outputs[1]);

@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "model/talking_head.hpp"
 #include "model/visual.hpp"
 #include "test_paths.hpp"
 
@@ -150,4 +151,32 @@ TEST(PoseNormalisation, SubtractsTheSequenceMean) {
   Eigen::RowVectorXd mean = normalise_pose(p);
   EXPECT_EQ(mean, Eigen::RowVector2d(2, 20));
   EXPECT_NEAR(p.colwise().sum().norm(), 0, 1e-12);
+}
+
+// Issue 20's audit: one detector per thread lives across sentences, so a sentence's fit must
+// not depend on what that detector saw before (dlib keeps scratch buffers, not results), and a
+// fit read back from the cache must equal the fit computed.
+TEST(AppearanceModel, FitDependsOnTheSentenceAloneAndSurvivesTheCache) {
+  const auto& m = mini_aam();
+  const auto video = test::mini_video("lrae3s");
+  LandmarkDetector fresh;
+  SentenceFit a = fit_sentence(m.aam, video, fresh);
+  LandmarkDetector used;
+  fit_sentence(m.aam, test::mini_video("bbal8p"), used);
+  fit_sentence(m.aam, test::mini_video("bgia5a"), used);
+  SentenceFit b = fit_sentence(m.aam, video, used);
+  EXPECT_EQ(a.params, b.params);
+  EXPECT_EQ(a.failed, b.failed);
+  ASSERT_EQ(a.landmarks68.size(), b.landmarks68.size());
+  for (std::size_t k = 0; k < a.landmarks68.size(); ++k) EXPECT_EQ(a.landmarks68[k], b.landmarks68[k]) << k;
+  EXPECT_EQ(a.detections, b.detections);
+
+  const Cache cache(test::temp_dir("fitcache"));
+  auto cold = fit_sentences(m.aam, {video}, cache);
+  auto warm = fit_sentences(m.aam, {video}, cache);
+  EXPECT_EQ(cold[0].params, a.params);
+  EXPECT_EQ(warm[0].params, a.params);
+  EXPECT_EQ(warm[0].failed, a.failed);
+  EXPECT_EQ(warm[0].landmark_rmse, a.landmark_rmse);
+  for (std::size_t k = 0; k < a.landmarks68.size(); ++k) EXPECT_EQ(warm[0].landmarks68[k], a.landmarks68[k]) << k;
 }
