@@ -213,6 +213,8 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   train->add_option("--threshold", t->options.vlmm.threshold, "VLMM pruning threshold")->capture_default_str();
   train->add_option("--latent-dim", t->options.sgpdm.latent_dim, "SGPDM latent dimension")->capture_default_str();
   train->add_option("--seed", t->options.seed, "Seed of the per-state sampling")->capture_default_str();
+  train->add_option("--texture-scale", t->options.aam.texture_scale, "AAM reference frame size relative to the faces")
+      ->capture_default_str();
   train->add_flag("!--no-pose-normalise", t->options.pose_normalise, "Keep per-sentence parameter means");
   t->frontend.add_to(train);
   actions.push_back({train, [t] { return run_train(*t); }});

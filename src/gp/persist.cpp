@@ -62,8 +62,13 @@ Sgpdm Sgpdm::read(const std::string& in, std::size_t& pos, const std::string& or
     o->log_beta = r.real();
     o->log_w = r.matrix();
   }
-  int total = 0;
-  for (int l : m.lengths_) total += l;
+  long long total = 0;
+  for (int l : m.lengths_) {
+    if (l < 1) r.fail("has an empty or negative sequence length");
+    total += l;
+  }
+  if (m.options_.latent_dim < 1 || !(m.options_.dynamics_snr > 0) || !(m.options_.first_point_var > 0))
+    r.fail("has bad options");
   const auto N = m.X_.rows();
   if (m.options_.latent_dim != m.X_.cols() || total != N || m.Y_.rows() != N || m.Z_.rows() != N ||
       m.y_mean_.size() != m.Y_.cols() || m.z_mean_.size() != m.Z_.cols() || m.py_.log_w.size() != m.Y_.cols() ||

@@ -47,6 +47,7 @@ class MeanFace : public Baseline {
   explicit MeanFace(Eigen::RowVectorXd mean) : mean_(std::move(mean)) {}
   std::string name() const override { return "mean-face"; }
   std::string settings() const override { return "-"; }
+  bool fits(Eigen::Index, Eigen::Index params) const override { return mean_.size() == params; }
   Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>&) const override {
     return mean_.replicate(audio.rows(), 1);
   }
@@ -67,6 +68,10 @@ class WindowRegression : public Baseline {
       : name_(std::move(name)), alphabet_(std::move(alphabet)), k_(k), lambda_(lambda), W_(std::move(W)) {}
   std::string name() const override { return name_; }
   std::string settings() const override { return "k=" + std::to_string(k_) + " lambda=" + std::to_string(lambda_); }
+  bool fits(Eigen::Index audio_dims, Eigen::Index params) const override {
+    const Eigen::Index D = uses_phones() ? static_cast<Eigen::Index>(alphabet_.size()) + 1 : audio_dims;
+    return W_.cols() == params && W_.rows() == D * (2 * k_ + 1) + 1;
+  }
   Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones) const override {
     return apply(W_, window(inputs(audio, phones, alphabet_, uses_phones()), k_));
   }

@@ -32,6 +32,9 @@ class Baseline {
   virtual void write(BinaryWriter& w) const = 0;
   // A short description of the chosen settings, e.g. "k=4 lambda=10".
   virtual std::string settings() const = 0;
+  // Whether the baseline's sizes match a model of `audio_dims` coefficients and `params` visual
+  // parameters (what predict() relies on; checked when a model file is loaded).
+  virtual bool fits(Eigen::Index audio_dims, Eigen::Index params) const = 0;
 };
 
 using BaselinePtr = std::shared_ptr<const Baseline>;

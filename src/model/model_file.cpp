@@ -3,6 +3,8 @@
 // offset, background frame (width, height, RGB bytes) and its pose, the VLMM as JSON text,
 // the AAM record, per state its fallback and (if trained) an SGPDM record, then the baselines
 // (name and parameters each).
+#include <cmath>
+
 #include "core/atomic_file.hpp"
 #include "core/binary.hpp"
 #include "core/error.hpp"
@@ -45,8 +47,10 @@ void TalkingHeadModel::save(const std::filesystem::path& path) const {
 }
 
 TalkingHeadModel TalkingHeadModel::load(const std::filesystem::path& path) {
-  const std::string origin = path.string();
-  std::string in = read_file(path);
+  return read(read_file(path), path.string());
+}
+
+TalkingHeadModel TalkingHeadModel::read(const std::string& in, const std::string& origin) {
   std::size_t pos = 0;
   BinaryReader r = read_record(in, pos, kMagic, kVersion, origin, "talkhead model");
   TalkingHeadModel m;
@@ -94,7 +98,13 @@ TalkingHeadModel TalkingHeadModel::load(const std::filesystem::path& path) {
       (m.audio_sd_.array() <= 0).any())
     r.fail("has inconsistent normalisations");
   for (const auto& g : m.models_)
-    if (g && (g->visual_params().log_w.size() != k)) r.fail("has a state model of another visual size");
+    if (g && (g->visual_params().log_w.size() != k || g->audio_params().log_w.size() != m.audio_mean_.size()))
+      r.fail("has a state model of another audio or visual size");
+  for (const auto& b : m.baselines_)
+    if (!b->fits(m.audio_mean_.size(), k)) r.fail("has a baseline '" + b->name() + "' of another size");
+  if (!std::isfinite(m.background_pose_.a) || (m.background_pose_.a == 0 && m.background_pose_.b == 0))
+    r.fail("has a degenerate background pose");
+  m.origin_ = origin;
   return m;
 }
 

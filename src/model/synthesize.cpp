@@ -93,7 +93,9 @@ SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const s
     a = b;
   }
   r.features = zero_phase_lowpass(Z, options.lowpass_hz, 25.0);
-  if (!r.features.allFinite()) throw std::runtime_error("synthesis produced non-finite features");
+  // Finite inputs and a trained model give finite features; a damaged or crafted model file
+  // that passed the load checks may not, and is reported instead of animated.
+  if (!r.features.allFinite()) throw InputError(origin_, "synthesis gave non-finite values (a damaged model?)");
   r.params = to_params(r.features);
   return r;
 }
@@ -104,7 +106,9 @@ Eigen::MatrixXd TalkingHeadModel::predict_baseline(const Baseline& b, const Feat
   for (const auto& l : labels) phones.push_back(l.phone);
   if (phones.size() != static_cast<std::size_t>(audio.rows()))
     throw InputError("synthesis input", "needs one label per audio frame");
-  return b.predict(normalise_audio(audio), phones);
+  Eigen::MatrixXd out = b.predict(normalise_audio(audio), phones);
+  if (!out.allFinite()) throw InputError(origin_, b.name() + " gave non-finite values (a damaged model?)");
+  return out;
 }
 
 Eigen::MatrixXd TalkingHeadModel::to_params(const Eigen::MatrixXd& features) const { return features * visual_scale_; }

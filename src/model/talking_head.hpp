@@ -107,6 +107,12 @@ class TalkingHeadModel {
 
   void save(const std::filesystem::path& path) const;
   static TalkingHeadModel load(const std::filesystem::path& path);
+  // The same from a model file's bytes; errors name `origin`. Every index and size synthesis
+  // relies on is checked here (states against models and fallbacks, AAM triangles against its
+  // points, predictor, baseline and normalisation sizes, finite numbers), so a file that
+  // loads can be synthesised from without reading out of bounds; a model whose numbers still
+  // give non-finite output makes synthesize() throw InputError naming the file.
+  static TalkingHeadModel read(const std::string& bytes, const std::string& origin);
 
  private:
   std::vector<int> frame_states(const std::vector<FrameLabel>& labels, std::size_t* unseen) const;
@@ -124,6 +130,7 @@ class TalkingHeadModel {
   RgbImage background_;
   Similarity background_pose_;
   std::vector<BaselinePtr> baselines_;
+  std::string origin_ = "model";  // the file it was loaded from, for errors
 };
 
 // Fits (cached by media and model bytes) of sentences, in parallel with a progress bar. A

@@ -38,6 +38,9 @@ class VoicePuppetry : public Baseline {
       : hmm_(std::move(hmm)), audio_mean_(std::move(audio_mean)), audio_var_(std::move(audio_var)) {}
   std::string name() const override { return "voice-puppetry"; }
   std::string settings() const override { return "states=" + std::to_string(hmm_.mean.rows()); }
+  bool fits(Eigen::Index audio_dims, Eigen::Index params) const override {
+    return hmm_.mean.cols() == 2 * params && audio_mean_.cols() == audio_dims;
+  }
   Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>&) const override {
     if (audio.cols() != audio_mean_.cols()) throw InputError("voice-puppetry", "audio width does not match the model");
     std::vector<int> path = hmm_.viterbi(log_emission(audio, audio_mean_, audio_var_));

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "model/evaluate.hpp"
 #include "model/filter.hpp"
 #include "model/talking_head.hpp"
@@ -41,6 +43,11 @@ const Tiny& tiny() {
     return x;
   }();
   return t;
+}
+
+std::string test_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 }  // namespace
@@ -134,6 +141,37 @@ TEST(TalkingHead, ModelFileRoundTripGivesIdenticalSynthesis) {
   expect_bad("version.thm", version, "version 9");
   expect_bad("truncated.thm", bytes.substr(0, 100), "truncated");
   expect_bad("aam.thm", "THAAM\0\0\0" + std::string(40, 'x'), "bad magic");
+}
+
+// A crafted file with a correct checksum: sizes that disagree with each other are load errors
+// (issue 20), not reads out of bounds at synthesis.
+TEST(TalkingHead, ConsistentChecksumWithInconsistentSizesIsALoadError) {
+  const auto& t = tiny();
+  auto dir = test::temp_dir("crafted");
+  t.model.save(dir / "m.thm");
+  const std::string bytes = test_bytes(dir / "m.thm");
+  auto rechecksum = [](std::string b) {  // the outer record: 20-byte header, payload, checksum
+    std::uint64_t n = 0;
+    std::memcpy(&n, b.data() + 12, 8);
+    const std::uint64_t sum = fnv1a64(std::string_view(b.data() + 20, n));
+    std::memcpy(b.data() + 20 + n, &sum, 8);
+    return b;
+  };
+  EXPECT_NO_THROW(TalkingHeadModel::read(rechecksum(bytes), "same.thm"));
+  // window-regression's k (after its name and an empty alphabet) no longer matches its weights.
+  std::string k_changed = bytes;
+  const auto at = k_changed.find("window-regression") + std::string("window-regression").size() + 8;
+  std::int32_t k = 0;
+  std::memcpy(&k, k_changed.data() + at, 4);
+  k += 1;
+  std::memcpy(k_changed.data() + at, &k, 4);
+  try {
+    TalkingHeadModel::read(rechecksum(k_changed), "crafted.thm");
+    ADD_FAILURE() << "loaded a baseline whose window does not match its weights";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("crafted.thm"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("window-regression"), std::string::npos) << e.what();
+  }
 }
 
 TEST(TalkingHead, BadSynthesisInputs) {
