@@ -2,6 +2,7 @@
 
 #include "core/csv.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
@@ -9,6 +10,14 @@
 #include "core/text.hpp"
 
 namespace talkhead {
+
+Eigen::MatrixXd stack_context(const Eigen::MatrixXd& f, int k) {
+  const Eigen::Index T = f.rows(), D = f.cols();
+  Eigen::MatrixXd out(T, D * (2 * k + 1));
+  for (Eigen::Index t = 0; t < T; ++t)
+    for (int j = -k; j <= k; ++j) out.block(t, D * (j + k), 1, D) = f.row(std::clamp<Eigen::Index>(t + j, 0, T - 1));
+  return out;
+}
 
 FeatureMatrix mfcc_of_media(const std::filesystem::path& media, const Mfcc& mfcc) {
   Audio audio = decode_audio(media, mfcc.options().sample_rate);

@@ -7,6 +7,9 @@
 #include "cli/json_output.hpp"
 #include "cli/frontend_options.hpp"
 #include "cli/model_io.hpp"
+#include <sstream>
+
+#include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "model/evaluate.hpp"
@@ -16,10 +19,22 @@ namespace talkhead::cli {
 namespace {
 
 struct TrainCommand {
-  std::string corpus, split, validation, output, switching = "vlmm";
+  std::string corpus, split, validation, output, switching = "vlmm", state_report;
   TrainOptions options;
   FrontEndArgs frontend;
 };
+
+// One line per trained state model: how much data it had and how its optimiser ended.
+void write_state_report(const std::string& path, const TalkingHeadModel& model, const TrainReport& report) {
+  std::ostringstream out;
+  out << "state\tcontext\tframes\tsequences\titerations\tevaluations\tconverged\tinitial_objective\tfinal_objective\n";
+  out << std::setprecision(10);
+  for (const auto& s : report.state_models)
+    out << s.state << '\t' << model.vlmm().context_text(s.state) << '\t' << s.frames << '\t' << s.sequences << '\t'
+        << s.iterations << '\t' << s.evaluations << '\t' << (s.converged ? 1 : 0) << '\t' << s.initial_objective
+        << '\t' << s.final_objective << '\n';
+  write_file_atomic(path, out.str());
+}
 
 int run_train(TrainCommand& c) {
   if (c.switching == "phoneme") c.options.switching = Switching::phoneme;
@@ -32,6 +47,7 @@ int run_train(TrainCommand& c) {
   auto model = TalkingHeadModel::train(data.sentences, data.media, c.options, c.frontend.cache(), &report,
                                        validation.sentences, validation.media);
   model.save(c.output);
+  if (!c.state_report.empty()) write_state_report(c.state_report, model, report);
   std::cerr << "train: " << report.sentences << " sentences, " << report.frames << " frames, " << report.states
             << " states (" << report.trained << " trained, " << report.fallen_back << " use a suffix state's model), "
             << model.aam().params() << " AAM parameters, baselines";
@@ -186,6 +202,8 @@ int run_eval(const EvalCommand& c) {
     for (const auto& m : e.methods)
       j["methods"].push_back({{"name", m.name}, {"amse", m.amse}, {"amse_sd", m.amse_sd}, {"acc", m.acc},
                               {"acc_sd", m.acc_sd}, {"nmse", m.nmse}, {"lip_rmse_px", m.lip_rmse_px},
+                              {"acc_speech", m.acc_speech}, {"acc_silence", m.acc_silence},
+                              {"acc_by_param", m.acc_by_param},
                               {"synthesis_s_per_sentence", m.synthesis_seconds / std::max<std::size_t>(1, m.sentences)}});
     print_json(j);
     return 0;
@@ -216,6 +234,22 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   train->add_option("--texture-scale", t->options.aam.texture_scale, "AAM reference frame size relative to the faces")
       ->capture_default_str();
   train->add_flag("!--no-pose-normalise", t->options.pose_normalise, "Keep per-sentence parameter means");
+  train->add_option("--audio-context", t->options.audio_context,
+                    "State models see MFCC frames t-K..t+K (0: one frame, as the paper)")
+      ->capture_default_str();
+  train->add_option("--label-context", t->options.label_context,
+                    "State models also see the visemes of frames t-K..t+K (0: off, as the paper)")
+      ->capture_default_str();
+  train->add_option("--label-step", t->options.label_step, "Frames between the label context's samples")
+      ->capture_default_str();
+  train->add_option("--train-iterations", t->options.sgpdm.optimise.max_iterations,
+                    "Optimiser iterations per state model")
+      ->capture_default_str();
+  train->add_option("--dynamics-snr", t->options.sgpdm.dynamics_snr,
+                    "Signal : noise variance of the latent dynamics (the paper's 100:1)")
+      ->capture_default_str();
+  train->add_option("--state-report", t->state_report,
+                    "TSV of every state model: frames, optimiser iterations, convergence, objective");
   t->frontend.add_to(train);
   actions.push_back({train, [t] { return run_train(*t); }});
 

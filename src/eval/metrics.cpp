@@ -1,6 +1,7 @@
 #include "eval/metrics.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace talkhead {
@@ -17,8 +18,23 @@ double mse(const Eigen::MatrixXd& s, const Eigen::MatrixXd& t) {
 }
 
 double mean_correlation(const Eigen::MatrixXd& s, const Eigen::MatrixXd& t) {
+  return correlation_by_param(s, t).mean();
+}
+
+double mean_correlation_over(const Eigen::MatrixXd& s, const Eigen::MatrixXd& t, const std::vector<bool>& use) {
   check(s, t);
-  double sum = 0;
+  if (use.size() != static_cast<std::size_t>(s.rows()))
+    throw std::invalid_argument("metrics: frame selection of another length");
+  std::vector<Eigen::Index> rows;
+  for (std::size_t k = 0; k < use.size(); ++k)
+    if (use[k]) rows.push_back(static_cast<Eigen::Index>(k));
+  if (rows.size() < 3) return std::numeric_limits<double>::quiet_NaN();
+  return mean_correlation(s(rows, Eigen::all), t(rows, Eigen::all));
+}
+
+Eigen::VectorXd correlation_by_param(const Eigen::MatrixXd& s, const Eigen::MatrixXd& t) {
+  check(s, t);
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(s.cols());
   for (Eigen::Index p = 0; p < s.cols(); ++p) {
     Eigen::VectorXd a = s.col(p).array() - s.col(p).mean();
     Eigen::VectorXd b = t.col(p).array() - t.col(p).mean();
@@ -26,9 +42,9 @@ double mean_correlation(const Eigen::MatrixXd& s, const Eigen::MatrixXd& t) {
     // Relative tests: a column of equal values has rounding-level spread, not correlation.
     const bool constant = na <= 1e-12 * (1 + s.col(p).cwiseAbs().maxCoeff()) * std::sqrt(s.rows()) ||
                           nb <= 1e-12 * (1 + t.col(p).cwiseAbs().maxCoeff()) * std::sqrt(t.rows());
-    if (!constant) sum += a.dot(b) / (na * nb);
+    if (!constant) r[p] = a.dot(b) / (na * nb);
   }
-  return sum / static_cast<double>(s.cols());
+  return r;
 }
 
 double normalised_mse(const Eigen::MatrixXd& s, const Eigen::MatrixXd& t) {
@@ -56,6 +72,22 @@ MethodSummary summarise(const std::string& name, const std::vector<SentenceScore
     m.nmse += s.nmse / n;
     m.lip_rmse_px += s.lip_rmse_px / n;
   }
+  m.acc_by_param.assign(scores[0].cc_by_param.size(), 0.0);
+  for (const auto& s : scores)
+    for (std::size_t p = 0; p < m.acc_by_param.size() && p < static_cast<std::size_t>(s.cc_by_param.size()); ++p)
+      m.acc_by_param[p] += s.cc_by_param[p] / n;
+  auto mean_defined = [&](double SentenceScore::*field) {
+    double sum = 0;
+    int used = 0;
+    for (const auto& s : scores)
+      if (std::isfinite(s.*field)) {
+        sum += s.*field;
+        ++used;
+      }
+    return used ? sum / used : std::numeric_limits<double>::quiet_NaN();
+  };
+  m.acc_speech = mean_defined(&SentenceScore::cc_speech);
+  m.acc_silence = mean_defined(&SentenceScore::cc_silence);
   if (scores.size() > 1) {
     for (const auto& s : scores) {
       m.amse_sd += (s.mse - m.amse) * (s.mse - m.amse);

@@ -110,7 +110,9 @@ Sgpdm Sgpdm::train(const Matrix& Y, const Matrix& Z, const std::vector<int>& len
   auto init_params = [&](const Matrix& A) {
     ObsParams p;
     Vector sd = (A.colwise().squaredNorm() / std::max<Eigen::Index>(1, A.rows() - 1)).cwiseSqrt().transpose();
-    p.log_w = sd.cwiseMax(1e-8).cwiseInverse().array().log();  // scaled data has unit variance
+    // Scaled data has unit variance; a constant column (a context class a state never sees)
+    // keeps weight 1 instead of 1e8, so meeting that class at synthesis is not infinitely far.
+    p.log_w = sd.unaryExpr([](double v) { return v > 1e-8 ? -std::log(v) : 0.0; });
     p.log_alpha = 0.0;
     p.log_gamma = std::log(1.0 / d);
     p.log_beta = std::log(100.0);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 
+#include "audio/features.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "eval/metrics.hpp"
@@ -22,18 +23,6 @@ Eigen::MatrixXd stack(const std::vector<Eigen::MatrixXd>& parts) {
     out.middleRows(r, p.rows()) = p;
     r += p.rows();
   }
-  return out;
-}
-
-// Rows t: [f(t-k), ..., f(t+k)], indices clamped at the ends.
-Eigen::MatrixXd window(const Eigen::MatrixXd& f, int k) {
-  const Eigen::Index T = f.rows(), D = f.cols();
-  Eigen::MatrixXd out(T, D * (2 * k + 1));
-  for (Eigen::Index t = 0; t < T; ++t)
-    for (int j = -k; j <= k; ++j) {
-      Eigen::Index s = std::clamp<Eigen::Index>(t + j, 0, T - 1);
-      out.block(t, D * (j + k), 1, D) = f.row(s);
-    }
   return out;
 }
 
@@ -73,7 +62,7 @@ class WindowRegression : public Baseline {
     return W_.cols() == params && W_.rows() == D * (2 * k_ + 1) + 1;
   }
   Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones) const override {
-    return apply(W_, window(inputs(audio, phones, alphabet_, uses_phones()), k_));
+    return apply(W_, stack_context(inputs(audio, phones, alphabet_, uses_phones()), k_));
   }
   void write(BinaryWriter& w) const override {
     w.put_string(name_);
@@ -117,7 +106,7 @@ BaselinePtr train_regression(const std::string& name, const BaselineData& train,
   auto design = [&](const BaselineData& d, int k) {
     std::vector<Eigen::MatrixXd> rows;
     for (std::size_t i = 0; i < d.audio.size(); ++i)
-      rows.push_back(window(WindowRegression::inputs(d.audio[i], d.phones[i], alphabet, one_hot), k));
+      rows.push_back(stack_context(WindowRegression::inputs(d.audio[i], d.phones[i], alphabet, one_hot), k));
     return stack(rows);
   };
   const Eigen::MatrixXd Z = stack(train.visual);

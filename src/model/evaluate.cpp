@@ -16,11 +16,20 @@ std::vector<std::string> methods_of(const TalkingHeadModel& model) {
   return out;
 }
 
-SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const Eigen::MatrixXd& features) {
+SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const Eigen::MatrixXd& features,
+                    const std::vector<FrameLabel>& labels) {
   const Eigen::MatrixXd truth = model.ground_truth(fit);
   SentenceScore s;
   s.mse = mse(features, truth);
-  s.cc = mean_correlation(features, truth);
+  s.cc_by_param = correlation_by_param(features, truth);
+  s.cc = s.cc_by_param.mean();
+  if (labels.size() == static_cast<std::size_t>(features.rows())) {
+    std::vector<bool> speech(labels.size());
+    for (std::size_t k = 0; k < labels.size(); ++k) speech[k] = labels[k].phone != "SIL";
+    s.cc_speech = mean_correlation_over(features, truth, speech);
+    speech.flip();
+    s.cc_silence = mean_correlation_over(features, truth, speech);
+  }
   s.nmse = normalised_mse(features, truth);
   // Lip points of the synthesised shape, placed with the fit's pose and sentence offset.
   const auto& aam = model.aam();
@@ -97,7 +106,7 @@ Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const st
         if (baseline) features = model.predict_baseline(*baseline, test[i].audio, test[i].labels);
         else features = model.synthesize(test[i].audio, test[i].labels, chosen[j].options).features;
         seconds[j][i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        scores[j][i] = score(model, fits[chosen[j].model_index][i], features);
+        scores[j][i] = score(model, fits[chosen[j].model_index][i], features, test[i].labels);
       } catch (...) {
         errors[j * test.size() + i] = std::current_exception();
       }

@@ -26,6 +26,8 @@ Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const st
                     const SynthesisOptions& base, const Cache& cache);
 
 // Scores of one synthesis against a fit (exposed for tests and the synth command).
-SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const Eigen::MatrixXd& features);
+// With `labels` (one per frame), also the correlation over speech and over silence frames.
+SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const Eigen::MatrixXd& features,
+                    const std::vector<FrameLabel>& labels = {});
 
 }  // namespace talkhead

@@ -1,5 +1,5 @@
-// Talking-head model file: one binary record (core/binary.hpp), magic "THMODEL\0", version 1.
-// Payload: switching kind, pose-normalisation flag, audio mean and sd, visual scale, mean
+// Talking-head model file: one binary record (core/binary.hpp), magic "THMODEL\0", version 2.
+// Payload: switching kind, pose-normalisation flag, audio and label context (v2), audio mean and sd, visual scale, mean
 // offset, background frame (width, height, RGB bytes) and its pose, the VLMM as JSON text,
 // the AAM record, per state its fallback and (if trained) an SGPDM record, then the baselines
 // (name and parameters each).
@@ -13,13 +13,16 @@
 namespace talkhead {
 namespace {
 constexpr char kMagic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: the state models' audio context
 }  // namespace
 
 void TalkingHeadModel::save(const std::filesystem::path& path) const {
   BinaryWriter w;
   w.put<std::uint8_t>(switching_ == Switching::vlmm ? 0 : 1);
   w.put<std::uint8_t>(pose_normalise_);
+  w.put<std::int32_t>(audio_context_);
+  w.put<std::int32_t>(label_context_);
+  w.put<std::int32_t>(label_step_);
   w.put_matrix(audio_mean_);
   w.put_matrix(audio_sd_);
   w.put<double>(visual_scale_);
@@ -58,6 +61,12 @@ TalkingHeadModel TalkingHeadModel::read(const std::string& in, const std::string
   if (kind > 1) r.fail("has an unknown switching kind");
   m.switching_ = kind == 0 ? Switching::vlmm : Switching::phoneme;
   m.pose_normalise_ = r.get<std::uint8_t>() != 0;
+  m.audio_context_ = r.get<std::int32_t>();
+  m.label_context_ = r.get<std::int32_t>();
+  m.label_step_ = r.get<std::int32_t>();
+  if (m.audio_context_ < 0 || m.audio_context_ > 25 || m.label_context_ < 0 || m.label_context_ > 25 ||
+      m.label_step_ < 1 || m.label_step_ > 25)
+    r.fail("has a bad audio or label context");
   m.audio_mean_ = r.matrix();
   m.audio_sd_ = r.matrix();
   m.visual_scale_ = r.real();
@@ -98,7 +107,8 @@ TalkingHeadModel TalkingHeadModel::read(const std::string& in, const std::string
       (m.audio_sd_.array() <= 0).any())
     r.fail("has inconsistent normalisations");
   for (const auto& g : m.models_)
-    if (g && (g->visual_params().log_w.size() != k || g->audio_params().log_w.size() != m.audio_mean_.size()))
+    if (g && (g->visual_params().log_w.size() != k ||
+              g->audio_params().log_w.size() != m.state_audio_width()))
       r.fail("has a state model of another audio or visual size");
   for (const auto& b : m.baselines_)
     if (!b->fits(m.audio_mean_.size(), k)) r.fail("has a baseline '" + b->name() + "' of another size");

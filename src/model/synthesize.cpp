@@ -9,10 +9,14 @@
 // Z_pi_t, X_pi_t). This pulls the new state's first frame towards the previous frame's face,
 // which is the continuity the paper asks of it (its formula names the previous state's GP and
 // point, which would make the factor a constant of the optimisation).
+#include <algorithm>
+
+#include "audio/features.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "model/filter.hpp"
 #include "model/talking_head.hpp"
+#include "phonetics/phones.hpp"
 
 namespace talkhead {
 
@@ -23,6 +27,45 @@ Eigen::MatrixXd TalkingHeadModel::normalise_audio(const FeatureMatrix& audio) co
   Eigen::MatrixXd y = audio;
   y.rowwise() -= audio_mean_;
   return y.array().rowwise() / audio_sd_.array();
+}
+
+namespace {
+
+std::vector<int> context_offsets(int half_width, int step) {
+  std::vector<int> out;
+  if (half_width == 0) return out;
+  for (int o = -half_width; o <= half_width; o += step) out.push_back(o);
+  return out;
+}
+
+// Row t: one-hot visemes of the frames t + offset, for each offset (frames clamped at the ends).
+Eigen::MatrixXd viseme_context(const std::vector<FrameLabel>& labels, const std::vector<int>& offsets) {
+  const Eigen::Index T = static_cast<Eigen::Index>(labels.size()), V = static_cast<Eigen::Index>(viseme_classes().size());
+  std::vector<int> viseme(T);
+  for (Eigen::Index t = 0; t < T; ++t) viseme[t] = is_phone(labels[t].phone) ? viseme_of(labels[t].phone) : viseme_of("SIL");
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(T, V * static_cast<Eigen::Index>(offsets.size()));
+  for (Eigen::Index t = 0; t < T; ++t)
+    for (std::size_t j = 0; j < offsets.size(); ++j)
+      out(t, V * j + viseme[std::clamp<Eigen::Index>(t + offsets[j], 0, T - 1)]) = 1.0;
+  return out;
+}
+
+}  // namespace
+
+Eigen::MatrixXd TalkingHeadModel::state_audio(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) const {
+  Eigen::MatrixXd y = stack_context(normalise_audio(audio), audio_context_);
+  const auto offsets = context_offsets(label_context_, label_step_);
+  if (offsets.empty()) return y;
+  if (labels.size() != static_cast<std::size_t>(y.rows()))
+    throw InputError("synthesis input", "needs one label per audio frame");
+  Eigen::MatrixXd out(y.rows(), y.cols() + static_cast<Eigen::Index>(offsets.size() * viseme_classes().size()));
+  out << y, viseme_context(labels, offsets);
+  return out;
+}
+
+Eigen::Index TalkingHeadModel::state_audio_width() const {
+  return audio_mean_.size() * (2 * audio_context_ + 1) +
+         static_cast<Eigen::Index>(context_offsets(label_context_, label_step_).size() * viseme_classes().size());
 }
 
 std::vector<int> TalkingHeadModel::frame_states(const std::vector<FrameLabel>& labels, std::size_t* unseen) const {
@@ -65,7 +108,7 @@ SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const s
   r.frame_state = frame_states(labels, &r.unseen_phone_frames);
   r.model_state.resize(T);
   for (std::size_t k = 0; k < T; ++k) r.model_state[k] = fallback_[r.frame_state[k]];
-  const Eigen::MatrixXd Y = normalise_audio(audio);
+  const Eigen::MatrixXd Y = state_audio(audio, labels);
   Eigen::MatrixXd Z(T, aam_.params());
 
   // Runs of frames sharing one model: each is one point or sequence problem.

@@ -39,6 +39,14 @@ struct TrainOptions {
   int min_frames_per_state = 12;
   std::uint64_t seed = 1;
   bool pose_normalise = true;
+  // Audio context of the state models: Y is the standardised MFCC of frames t-k..t+k (k = 0:
+  // the paper's single frame). Chosen on validation (README).
+  int audio_context = 0;
+  // Phonetic context of the state models: Y also holds the visemes (13 one-hot classes) of the
+  // frames t-K, t-K+step, ..., t+K, so a state's GP sees the coming and the past phones as the
+  // ridge baselines do. 0 = off (the paper: the state alone carries the phones).
+  int label_context = 0;
+  int label_step = 3;
   // Every part's validate(), and 2 <= min_frames_per_state <= max_frames_per_state. Throws
   // InputError("options", ...). train() calls it before any work.
   void validate() const;
@@ -54,12 +62,22 @@ struct SynthesisOptions {
   void validate() const;
 };
 
+// How one state model's training went (issue 14's diagnosis).
+struct StateTrainReport {
+  int state = 0;
+  int frames = 0, sequences = 0;
+  int iterations = 0, evaluations = 0;
+  bool converged = false;  // stopped by the tolerance, not the iteration limit
+  double initial_objective = 0, final_objective = 0;
+};
+
 struct TrainReport {
   std::size_t sentences = 0, frames = 0, states = 0, trained = 0, fallen_back = 0, no_face_frames = 0;
   double seconds = 0;             // everything
   double frontend_seconds = 0;    // AAM build and fits (cached fits are fast)
   double sgpdm_seconds = 0;       // the per-state SGPDMs
   std::vector<std::pair<std::string, double>> baseline_seconds;
+  std::vector<StateTrainReport> state_models;  // every trained state, in state order
 };
 
 struct SynthesisResult {
@@ -92,6 +110,8 @@ class TalkingHeadModel {
   const AppearanceModel& aam() const { return aam_; }
   const Vlmm& vlmm() const { return vlmm_; }
   Switching switching() const { return switching_; }
+  int audio_context() const { return audio_context_; }
+  int label_context() const { return label_context_; }
   std::size_t state_count() const { return models_.size(); }
   // The state whose SGPDM serves state s (s itself when it has one).
   int model_of(int state) const { return fallback_[state]; }
@@ -117,6 +137,10 @@ class TalkingHeadModel {
  private:
   std::vector<int> frame_states(const std::vector<FrameLabel>& labels, std::size_t* unseen) const;
   Eigen::MatrixXd normalise_audio(const FeatureMatrix& audio) const;
+  // What the state models see: normalised audio in its context window (audio_context_), then
+  // the viseme context (label_context_, label_step_) when it is on.
+  Eigen::MatrixXd state_audio(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) const;
+  Eigen::Index state_audio_width() const;
 
   Switching switching_ = Switching::vlmm;
   Vlmm vlmm_;
@@ -125,6 +149,8 @@ class TalkingHeadModel {
   std::vector<int> fallback_;                     // per state
   Eigen::RowVectorXd audio_mean_, audio_sd_;
   double visual_scale_ = 1;                       // AAM params / scale = features
+  int audio_context_ = 0;                         // state models' audio window: +-frames
+  int label_context_ = 0, label_step_ = 3;        // state models' viseme window
   Eigen::RowVectorXd mean_offset_;
   bool pose_normalise_ = true;
   RgbImage background_;

@@ -68,6 +68,9 @@ void TrainOptions::validate() const {
   aam.validate();
   prototypes.validate();
   if (min_frames_per_state < 2) throw InputError("options", "min frames per state must be >= 2");
+  if (audio_context < 0 || audio_context > 25) throw InputError("options", "audio context must be in 0..25 frames");
+  if (label_context < 0 || label_context > 25) throw InputError("options", "label context must be in 0..25 frames");
+  if (label_step < 1 || label_step > 25) throw InputError("options", "label context step must be in 1..25 frames");
   if (max_frames_per_state < min_frames_per_state)
     throw InputError("options", "max frames per state must be >= min frames per state");
 }
@@ -83,6 +86,9 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   TalkingHeadModel m;
   m.switching_ = options.switching;
   m.pose_normalise_ = options.pose_normalise;
+  m.audio_context_ = options.audio_context;
+  m.label_context_ = options.label_context;
+  m.label_step_ = options.label_step;
 
   // 1. AAM on prototype frames, then fits of every training frame.
   spdlog::info("building the appearance model");
@@ -162,6 +168,9 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     if (frames_of(subs[s]) >= options.min_frames_per_state && subs[s].size() >= 2) todo.push_back(s);
   m.models_.assign(S, std::nullopt);
   std::vector<std::exception_ptr> errors(S);
+  std::vector<Eigen::MatrixXd> state_audio(sentences.size());
+  for (std::size_t i = 0; i < sentences.size(); ++i) state_audio[i] = m.state_audio(sentences[i].audio, sentences[i].labels);
+  std::vector<std::optional<StateTrainReport>> state_reports(S);
   spdlog::info("training {} state models ({} states)", todo.size(), S);
   Progress progress("SGPDM states", todo.size());
   const auto t_states = std::chrono::steady_clock::now();
@@ -173,17 +182,21 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
       try {
         auto chosen = capped(subs[s], options.max_frames_per_state, options.seed * 1000003 + s);
         const int n = frames_of(chosen);
-        gp::Matrix Y(n, sentences[0].audio.cols()), Z(n, m.aam_.params());
+        gp::Matrix Y(n, state_audio[0].cols()), Z(n, m.aam_.params());
         std::vector<int> lengths;
         int row = 0;
         for (const auto& sub : chosen) {
           for (std::size_t t = sub.start; t < sub.end; ++t, ++row) {
-            Y.row(row) = (sentences[sub.sequence].audio.row(t) - m.audio_mean_).cwiseQuotient(m.audio_sd_);
+            Y.row(row) = state_audio[sub.sequence].row(t);
             Z.row(row) = visual[sub.sequence].row(t);
           }
           lengths.push_back(static_cast<int>(sub.end - sub.start));
         }
-        m.models_[s] = gp::Sgpdm::train(Y, Z, lengths, options.sgpdm, "state " + m.vlmm_.context_text(s));
+        gp::TrainReport gr;
+        m.models_[s] = gp::Sgpdm::train(Y, Z, lengths, options.sgpdm, "state " + m.vlmm_.context_text(s), &gr);
+        state_reports[s] = StateTrainReport{static_cast<int>(s), n, static_cast<int>(lengths.size()),
+                                            gr.optimiser.iterations, gr.optimiser.evaluations, gr.optimiser.converged,
+                                            gr.initial_objective, gr.final_objective};
       } catch (const InputError&) {
         errors[s] = std::current_exception();  // too degenerate to model: falls back
       }
@@ -226,6 +239,8 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     report->frontend_seconds = frontend_seconds;
     report->sgpdm_seconds = sgpdm_seconds;
     report->baseline_seconds = baseline_seconds;
+    for (const auto& r : state_reports)
+      if (r) report->state_models.push_back(*r);
   }
   return m;
 }

@@ -174,6 +174,54 @@ TEST(TalkingHead, ConsistentChecksumWithInconsistentSizesIsALoadError) {
   }
 }
 
+// Issue 14's levers as options: the audio and viseme context windows change what the state
+// models see; synthesis stays finite and of the right shape, survives the model file and is
+// repeatable.
+TEST(TalkingHead, AudioAndLabelContextOptionsTrainRepeatablyAndRoundTrip) {
+  const auto& t = tiny();
+  Corpus c = scan_corpus(test::mini_corpus());
+  auto train = read_split(test::mini_corpus() / "splits/train.txt", c);
+  train.resize(6);
+  auto data = prepare(train, {}, Cache(), false).sentences;
+  std::vector<std::filesystem::path> media;
+  for (const auto& s : train) media.push_back(s.media);
+  TrainOptions o;
+  o.max_frames_per_state = 30;
+  o.sgpdm.optimise.max_iterations = 15;
+  o.prototypes.per_phone = 2;
+  o.audio_context = 2;
+  o.label_context = 4;
+  o.label_step = 2;  // offsets -4 -2 0 2 4: 5 x 13 visemes
+  o.sgpdm.dynamics_snr = 1e4;
+  TrainReport report;
+  TalkingHeadModel a = TalkingHeadModel::train(data, media, o, Cache(), &report);
+  TalkingHeadModel b = TalkingHeadModel::train(data, media, o, Cache());
+  EXPECT_EQ(a.audio_context(), 2);
+  EXPECT_EQ(a.sgpdm(0).audio_params().log_w.size(), 5 * data[0].audio.cols() + 5 * 13);
+  EXPECT_EQ(a.label_context(), 4);
+  ASSERT_EQ(report.state_models.size(), report.trained);
+  for (const auto& s : report.state_models) {
+    EXPECT_GE(s.frames, o.min_frames_per_state);
+    EXPECT_LE(s.frames, o.max_frames_per_state);
+    EXPECT_LE(s.iterations, 15);
+    EXPECT_LE(s.final_objective, s.initial_objective);
+  }
+  const auto& d = t.test[0];
+  auto ra = a.synthesize(d.audio, d.labels, {});
+  EXPECT_EQ(ra.features.rows(), static_cast<Eigen::Index>(d.frames));
+  EXPECT_EQ(ra.features.cols(), a.aam().params());
+  EXPECT_TRUE(ra.features.allFinite());
+  EXPECT_EQ(ra.features, b.synthesize(d.audio, d.labels, {}).features);
+  auto dir = test::temp_dir("ctx");
+  a.save(dir / "a.thm");
+  EXPECT_EQ(TalkingHeadModel::load(dir / "a.thm").synthesize(d.audio, d.labels, {}).features, ra.features);
+  o.audio_context = 26;
+  EXPECT_THROW(o.validate(), InputError);
+  o.audio_context = 0;
+  o.label_step = 0;
+  EXPECT_THROW(o.validate(), InputError);
+}
+
 TEST(TalkingHead, BadSynthesisInputs) {
   const auto& t = tiny();
   const auto& d = t.test[0];

@@ -1,0 +1,51 @@
+// Metrics against answers worked out by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "eval/metrics.hpp"
+
+using namespace talkhead;
+
+TEST(Metrics, CorrelationPerParameterWithKnownAnswers) {
+  Eigen::MatrixXd truth(4, 3), synth(4, 3);
+  truth << 1, 1, 5, 2, 0, 5, 3, 1, 5, 4, 0, 5;
+  synth << 2, 0, 1, 4, 1, 2, 6, 0, 3, 8, 1, 4;  // col 0: 2x truth; col 1: 1 - truth; col 2: truth constant
+  Eigen::VectorXd r = correlation_by_param(synth, truth);
+  EXPECT_NEAR(r[0], 1.0, 1e-12);
+  EXPECT_NEAR(r[1], -1.0, 1e-12);
+  EXPECT_EQ(r[2], 0.0);
+  EXPECT_NEAR(mean_correlation(synth, truth), 0.0, 1e-12);
+  EXPECT_NEAR(mse(synth, synth), 0.0, 0.0);
+}
+
+TEST(Metrics, CorrelationOverSelectedFrames) {
+  Eigen::MatrixXd truth(6, 1), synth(6, 1);
+  truth << 0, 1, 2, 3, 4, 5;
+  synth << 0, 1, 2, 3, 2, 1;  // agrees on the first four frames, opposes on the last three
+  EXPECT_NEAR(mean_correlation_over(synth, truth, {true, true, true, true, false, false}), 1.0, 1e-12);
+  EXPECT_NEAR(mean_correlation_over(synth, truth, {false, false, false, true, true, true}), -1.0, 1e-12);
+  EXPECT_TRUE(std::isnan(mean_correlation_over(synth, truth, {true, true, false, false, false, false})));
+  EXPECT_THROW(mean_correlation_over(synth, truth, {true}), std::invalid_argument);
+}
+
+TEST(Metrics, SummaryAveragesDefinedValuesOnly) {
+  SentenceScore a, b;
+  a.mse = 1;
+  a.cc = 0.2;
+  a.cc_by_param = Eigen::Vector2d(0.4, 0.0);
+  a.cc_speech = 0.5;
+  b.mse = 3;
+  b.cc = 0.4;
+  b.cc_by_param = Eigen::Vector2d(0.6, 0.2);
+  b.cc_silence = 0.1;  // a has no silence figure, b none for speech
+  MethodSummary m = summarise("x", {a, b});
+  EXPECT_DOUBLE_EQ(m.amse, 2.0);
+  EXPECT_DOUBLE_EQ(m.acc, 0.3);
+  EXPECT_NEAR(m.amse_sd, std::sqrt(2.0), 1e-12);
+  ASSERT_EQ(m.acc_by_param.size(), 2u);
+  EXPECT_DOUBLE_EQ(m.acc_by_param[0], 0.5);
+  EXPECT_DOUBLE_EQ(m.acc_by_param[1], 0.1);
+  EXPECT_DOUBLE_EQ(m.acc_speech, 0.5);
+  EXPECT_DOUBLE_EQ(m.acc_silence, 0.1);
+}
