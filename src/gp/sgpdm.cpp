@@ -77,6 +77,27 @@ void SgpdmOptions::validate() const {
     throw InputError("options", "iteration counts must be >= 0");
 }
 
+namespace {
+
+constexpr double kIgnoredLogWeight = -50;  // w ~ 2e-22: the column has no say in any distance
+
+std::vector<Eigen::Index> varying_columns(const Matrix& centred) {
+  std::vector<Eigen::Index> out;
+  for (Eigen::Index c = 0; c < centred.cols(); ++c)
+    if (centred.col(c).cwiseAbs().maxCoeff() > 1e-8) out.push_back(c);
+  return out;
+}
+
+// Parameters of the varying columns' problem, widened to every column.
+ObsParams with_all_columns(ObsParams p, const std::vector<Eigen::Index>& used, Eigen::Index columns) {
+  Vector w = Vector::Constant(columns, kIgnoredLogWeight);
+  for (std::size_t j = 0; j < used.size(); ++j) w[used[j]] = p.log_w[static_cast<Eigen::Index>(j)];
+  p.log_w = w;
+  return p;
+}
+
+}  // namespace
+
 Sgpdm Sgpdm::train(const Matrix& Y, const Matrix& Z, const std::vector<int>& lengths, const SgpdmOptions& options,
                    const std::string& origin, TrainReport* report) {
   options.validate();
@@ -110,16 +131,21 @@ Sgpdm Sgpdm::train(const Matrix& Y, const Matrix& Z, const std::vector<int>& len
   auto init_params = [&](const Matrix& A) {
     ObsParams p;
     Vector sd = (A.colwise().squaredNorm() / std::max<Eigen::Index>(1, A.rows() - 1)).cwiseSqrt().transpose();
-    // Scaled data has unit variance; a constant column (a context class a state never sees)
-    // keeps weight 1 instead of 1e8, so meeting that class at synthesis is not infinitely far.
-    p.log_w = sd.unaryExpr([](double v) { return v > 1e-8 ? -std::log(v) : 0.0; });
+    p.log_w = sd.cwiseMax(1e-8).cwiseInverse().array().log();  // scaled data has unit variance
     p.log_alpha = 0.0;
     p.log_gamma = std::log(1.0 / d);
     p.log_beta = std::log(100.0);
     return p;
   };
-  SgpdmObjective objective(m.Y_, m.Z_, SequenceLayout(lengths), d, m.dyn_);
-  Vector p = objective.pack(X0, init_params(m.Y_), init_params(m.Z_));
+  // A column constant over this model's data tells it nothing and makes the likelihood
+  // unbounded (its weight grows without limit, -N log w_d). Such columns are left out of the
+  // optimisation and weighted ~0, so inference ignores them too (a viseme-context class a state
+  // never saw, for instance).
+  const auto ya = varying_columns(m.Y_), za = varying_columns(m.Z_);
+  if (ya.empty() || za.empty()) throw InputError(origin, "audio or visual data is constant");
+  const Matrix Yv = m.Y_(Eigen::all, ya), Zv = m.Z_(Eigen::all, za);
+  SgpdmObjective objective(Yv, Zv, SequenceLayout(lengths), d, m.dyn_);
+  Vector p = objective.pack(X0, init_params(Yv), init_params(Zv));
   Vector grad;
   TrainReport r;
   r.initial_objective = objective(p, grad);
@@ -128,7 +154,10 @@ Sgpdm Sgpdm::train(const Matrix& Y, const Matrix& Z, const std::vector<int>& len
   r.final_objective = r.optimiser.f;
   r.jitter_events = objective.jitter_events();
   if (!p.allFinite() || !std::isfinite(r.final_objective)) throw InputError(origin, "SGPDM training diverged (non-finite parameters)");
-  objective.unpack(p, m.X_, m.py_, m.pz_);
+  ObsParams py, pz;
+  objective.unpack(p, m.X_, py, pz);
+  m.py_ = with_all_columns(py, ya, m.Y_.cols());
+  m.pz_ = with_all_columns(pz, za, m.Z_.cols());
   m.build_predictors();
   if (report) *report = r;
   return m;
