@@ -22,10 +22,21 @@ bool barycentric(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen
 
 Eigen::Vector2d point(const Shape& s, int i) { return {s(i, 0), s(i, 1)}; }
 
+// The pixel rows or columns [first, last] of [0, size) that a triangle spanning [lo, hi]
+// touches; false when none (or a coordinate is not finite). Clamped in floating point, so a
+// far-off shape never overflows an int.
+bool pixel_span(double lo, double hi, int size, int& first, int& last) {
+  if (!std::isfinite(lo) || !std::isfinite(hi) || hi < 0 || lo > size - 1) return false;
+  first = static_cast<int>(std::floor(std::max(lo, 0.0)));
+  last = static_cast<int>(std::ceil(std::min(hi, size - 1.0)));
+  return true;
+}
+
 // Bilinear sample of channel values at (x, y) in pixel-centre coordinates, clamped.
 void bilinear(const RgbImage& im, double x, double y, double out[3]) {
-  x = std::clamp(x - 0.5, 0.0, im.width - 1.0);
-  y = std::clamp(y - 0.5, 0.0, im.height - 1.0);
+  // A NaN coordinate (a wild fit or shape) reads the corner pixel instead of overflowing.
+  x = std::isfinite(x) ? std::clamp(x - 0.5, 0.0, im.width - 1.0) : 0.0;
+  y = std::isfinite(y) ? std::clamp(y - 0.5, 0.0, im.height - 1.0) : 0.0;
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
   const int x1 = std::min(x0 + 1, im.width - 1), y1 = std::min(y0 + 1, im.height - 1);
   const double fx = x - x0, fy = y - y0;
@@ -79,10 +90,10 @@ PiecewiseAffineWarp::PiecewiseAffineWarp(const Shape& reference, std::vector<Tri
   for (int t = 0; t < static_cast<int>(triangles_.size()); ++t) {
     const auto& tri = triangles_[t];
     Eigen::Vector2d a = point(reference_, tri[0]), b = point(reference_, tri[1]), c = point(reference_, tri[2]);
-    const int x0 = std::max(0, static_cast<int>(std::floor(std::min({a.x(), b.x(), c.x()}))));
-    const int x1 = std::min(width_ - 1, static_cast<int>(std::ceil(std::max({a.x(), b.x(), c.x()}))));
-    const int y0 = std::max(0, static_cast<int>(std::floor(std::min({a.y(), b.y(), c.y()}))));
-    const int y1 = std::min(height_ - 1, static_cast<int>(std::ceil(std::max({a.y(), b.y(), c.y()}))));
+    int x0, x1, y0, y1;
+    if (!pixel_span(std::min({a.x(), b.x(), c.x()}), std::max({a.x(), b.x(), c.x()}), width_, x0, x1) ||
+        !pixel_span(std::min({a.y(), b.y(), c.y()}), std::max({a.y(), b.y(), c.y()}), height_, y0, y1))
+      continue;
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
         double w0, w1, w2;
@@ -141,10 +152,10 @@ void PiecewiseAffineWarp::paint(const Eigen::VectorXd& texture, const Shape& sha
   for (const auto& tri : triangles_) {
     Eigen::Vector2d a = point(shape, tri[0]), b = point(shape, tri[1]), c = point(shape, tri[2]);
     Eigen::Vector2d ra = point(reference_, tri[0]), rb = point(reference_, tri[1]), rc = point(reference_, tri[2]);
-    const int x0 = std::max(0, static_cast<int>(std::floor(std::min({a.x(), b.x(), c.x()}))));
-    const int x1 = std::min(image.width - 1, static_cast<int>(std::ceil(std::max({a.x(), b.x(), c.x()}))));
-    const int y0 = std::max(0, static_cast<int>(std::floor(std::min({a.y(), b.y(), c.y()}))));
-    const int y1 = std::min(image.height - 1, static_cast<int>(std::ceil(std::max({a.y(), b.y(), c.y()}))));
+    int x0, x1, y0, y1;
+    if (!pixel_span(std::min({a.x(), b.x(), c.x()}), std::max({a.x(), b.x(), c.x()}), image.width, x0, x1) ||
+        !pixel_span(std::min({a.y(), b.y(), c.y()}), std::max({a.y(), b.y(), c.y()}), image.height, y0, y1))
+      continue;
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
         double w0, w1, w2;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <Eigen/QR>
 #include <fstream>
@@ -111,6 +113,23 @@ TEST(PiecewiseAffineWarp, PaintThenSampleReturnsTheTexture) {
   warp.paint(g, at, canvas);
   Eigen::VectorXd back = warp.sample(canvas, at);
   EXPECT_LT((back - g).cwiseAbs().maxCoeff(), 1.0 + 1e-9);
+}
+
+// A shape far outside the image (or not finite), as a damaged model can give, paints nothing
+// and samples the border: no integer overflow (found by fuzz_model_content).
+TEST(PiecewiseAffineWarp, FarOffOrNonFiniteShapesPaintNothing) {
+  Shape ref(4, 2);
+  ref << 2, 2, 40, 2, 40, 40, 2, 40;
+  PiecewiseAffineWarp warp(ref, delaunay(ref), 44, 44);
+  const RgbImage image = gradient_image(100, 100);
+  const Eigen::VectorXd g = warp.sample(image, ref);
+  for (double v : {1.5e30, -1.5e30, std::numeric_limits<double>::quiet_NaN()}) {
+    Shape far = ref.array() + v;
+    RgbImage canvas = image;
+    warp.paint(g, far, canvas);
+    EXPECT_EQ(canvas.data, image.data) << v;
+    EXPECT_TRUE(warp.sample(image, far).allFinite()) << v;
+  }
 }
 
 TEST(Pca, KeepsTheRequestedVarianceAndNoMore) {
