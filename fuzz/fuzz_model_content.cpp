@@ -70,7 +70,7 @@ void animate(const TalkingHeadModel& m) {
     }
   }
   for (const auto& b : m.baselines())
-    if (!m.predict_baseline(*b, s.audio, s.labels).allFinite()) abort();
+    if (!m.to_params(m.predict_baseline(*b, s.audio, s.labels)).allFinite()) abort();
 }
 
 }  // namespace

@@ -46,6 +46,16 @@ class BinaryReader {
   std::uint64_t count(std::uint64_t max);  // u64 no larger than max
   std::string string();
   Eigen::MatrixXd matrix();
+  // A matrix read into `out`, whose fixed dimensions (a row or column vector, two columns)
+  // the stored shape must match: assigning another shape would be undefined behaviour.
+  template <typename M>
+  void matrix_into(M& out) {
+    Eigen::MatrixXd m = matrix();
+    if ((M::RowsAtCompileTime != Eigen::Dynamic && m.rows() != M::RowsAtCompileTime) ||
+        (M::ColsAtCompileTime != Eigen::Dynamic && m.cols() != M::ColsAtCompileTime))
+      fail("has a matrix of the wrong shape");
+    out = m;
+  }
   std::size_t pos() const { return pos_; }
   bool at_end() const { return pos_ == end_; }
   [[noreturn]] void fail(const std::string& problem) const;

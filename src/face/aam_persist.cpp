@@ -21,9 +21,9 @@ void put_pca(BinaryWriter& w, const Pca& p) {
 
 Pca get_pca(BinaryReader& r) {
   Pca p;
-  p.mean = r.matrix();
-  p.basis = r.matrix();
-  p.variances = r.matrix();
+  r.matrix_into(p.mean);
+  r.matrix_into(p.basis);
+  r.matrix_into(p.variances);
   p.total_variance = r.real();
   if (p.mean.size() != p.basis.rows() || p.variances.size() != p.basis.cols() || !(p.total_variance > 0))
     r.fail("has an inconsistent PCA");
@@ -71,7 +71,7 @@ AppearanceModel AppearanceModel::read(const std::string& in, std::size_t& pos, c
   m.texture_ = get_pca(r);
   m.combined_ = get_pca(r);
   m.shape_weight_ = r.real();
-  m.reference_ = r.matrix();
+  r.matrix_into(m.reference_);
   auto ntri = r.count(1u << 20);
   for (std::uint64_t t = 0; t < ntri; ++t) {
     Triangle tri{};
@@ -83,8 +83,8 @@ AppearanceModel AppearanceModel::read(const std::string& in, std::size_t& pos, c
   }
   m.width_ = r.get<std::int32_t>();
   m.height_ = r.get<std::int32_t>();
-  m.update_ = r.matrix();
-  m.step_ = r.matrix();
+  r.matrix_into(m.update_);
+  r.matrix_into(m.step_);
   const auto k = m.combined_.size();
   if (m.reference_.rows() != static_cast<Eigen::Index>(npoints) || m.reference_.cols() != 2 ||
       m.shape_.mean.size() != 2 * m.reference_.rows() || m.width_ < 3 || m.height_ < 3 || m.width_ > 4096 ||

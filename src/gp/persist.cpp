@@ -51,16 +51,16 @@ Sgpdm Sgpdm::read(const std::string& in, std::size_t& pos, const std::string& or
   m.options_.first_point_var = r.real();
   auto nseq = r.count(1u << 24);
   for (std::uint64_t i = 0; i < nseq; ++i) m.lengths_.push_back(r.get<std::int32_t>());
-  m.y_mean_ = r.matrix();
-  m.z_mean_ = r.matrix();
-  m.Y_ = r.matrix();
-  m.Z_ = r.matrix();
-  m.X_ = r.matrix();
+  r.matrix_into(m.y_mean_);
+  r.matrix_into(m.z_mean_);
+  r.matrix_into(m.Y_);
+  r.matrix_into(m.Z_);
+  r.matrix_into(m.X_);
   for (ObsParams* o : {&m.py_, &m.pz_}) {
     o->log_alpha = r.real();
     o->log_gamma = r.real();
     o->log_beta = r.real();
-    o->log_w = r.matrix();
+    r.matrix_into(o->log_w);
   }
   long long total = 0;
   for (int l : m.lengths_) {

@@ -168,7 +168,11 @@ std::vector<BaselinePtr> train_baselines(const BaselineData& train, const Baseli
 
 BaselinePtr read_baseline(BinaryReader& r) {
   const std::string name = r.string();
-  if (name == "mean-face") return std::make_shared<MeanFace>(r.matrix());
+  if (name == "mean-face") {
+    Eigen::RowVectorXd mean;
+    r.matrix_into(mean);
+    return std::make_shared<MeanFace>(std::move(mean));
+  }
   if (name == "window-regression" || name == "phone-regression") {
     std::vector<std::string> alphabet(r.count(10000));
     for (auto& a : alphabet) a = r.string();

@@ -32,13 +32,14 @@ SentenceFit deserialise_fit(const std::string& bytes, const std::string& origin)
   std::size_t pos = 0;
   BinaryReader r = read_record(bytes, pos, kMagic, 1, origin, "cached fit");
   SentenceFit f;
-  f.params = r.matrix();
+  r.matrix_into(f.params);
   auto n = r.count(1u << 24);
   if (n != static_cast<std::uint64_t>(f.params.rows())) r.fail("is inconsistent");
   for (std::uint64_t k = 0; k < n; ++k) {
     f.poses.push_back({r.real(), r.real(), r.real(), r.real()});
     f.failed.push_back(r.get<std::uint8_t>() != 0);
-    f.landmarks68.push_back(r.matrix());
+    r.matrix_into(f.landmarks68.emplace_back());
+    if (f.landmarks68.back().rows() != 68) r.fail("has a landmark set that is not 68 points");
   }
   f.landmark_rmse = r.real();
   f.psnr_db = r.real();

@@ -67,10 +67,10 @@ TalkingHeadModel TalkingHeadModel::read(const std::string& in, const std::string
   if (m.audio_context_ < 0 || m.audio_context_ > 25 || m.label_context_ < 0 || m.label_context_ > 25 ||
       m.label_step_ < 1 || m.label_step_ > 25)
     r.fail("has a bad audio or label context");
-  m.audio_mean_ = r.matrix();
-  m.audio_sd_ = r.matrix();
+  r.matrix_into(m.audio_mean_);
+  r.matrix_into(m.audio_sd_);
   m.visual_scale_ = r.real();
-  m.mean_offset_ = r.matrix();
+  r.matrix_into(m.mean_offset_);
   m.background_.width = r.get<std::int32_t>();
   m.background_.height = r.get<std::int32_t>();
   std::string pixels = r.string();

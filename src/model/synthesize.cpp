@@ -154,7 +154,12 @@ Eigen::MatrixXd TalkingHeadModel::predict_baseline(const Baseline& b, const Feat
   return out;
 }
 
-Eigen::MatrixXd TalkingHeadModel::to_params(const Eigen::MatrixXd& features) const { return features * visual_scale_; }
+Eigen::MatrixXd TalkingHeadModel::to_params(const Eigen::MatrixXd& features) const {
+  Eigen::MatrixXd params = features * visual_scale_;
+  // A crafted scale can overflow finite features (found by fuzz_model_content).
+  if (!params.allFinite()) throw InputError(origin_, "AAM parameters are not finite (a damaged model?)");
+  return params;
+}
 
 Eigen::MatrixXd TalkingHeadModel::ground_truth(const SentenceFit& fit) const {
   Eigen::MatrixXd p = fit.params;

@@ -104,7 +104,8 @@ class TalkingHeadModel {
   // Ground truth of a sentence in the model's units: AAM fit, pose-normalised, scaled.
   // `fit` returns the raw fit too (for rendering and landmarks).
   Eigen::MatrixXd ground_truth(const SentenceFit& fit) const;
-  // AAM parameters (pose-normalised) of normalised features.
+  // AAM parameters (pose-normalised) of normalised features; InputError naming the model file
+  // when they are not finite.
   Eigen::MatrixXd to_params(const Eigen::MatrixXd& features) const;
 
   const AppearanceModel& aam() const { return aam_; }

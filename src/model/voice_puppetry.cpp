@@ -254,10 +254,10 @@ BaselinePtr train_voice_puppetry(const BaselineData& train, const BaselineData& 
 
 BaselinePtr read_voice_puppetry(BinaryReader& r) {
   GaussianHmm h;
-  h.initial = r.matrix();
-  h.transition = r.matrix();
-  h.mean = r.matrix();
-  h.var = r.matrix();
+  r.matrix_into(h.initial);
+  r.matrix_into(h.transition);
+  r.matrix_into(h.mean);
+  r.matrix_into(h.var);
   Eigen::MatrixXd am = r.matrix(), av = r.matrix();
   const auto S = h.mean.rows();
   if (S < 1 || h.initial.size() != S || h.transition.rows() != S || h.transition.cols() != S ||

@@ -46,15 +46,12 @@ void expect_same_entries(const std::map<std::string, std::string>& a, const std:
   EXPECT_EQ(differ, 0u) << what << ": entries that differ";
 }
 
+// A model trained with the default settings, features, labels and fits through `cache`.
 std::string model_bytes(const std::vector<SentenceFiles>& train, const Cache& cache, const std::filesystem::path& out) {
   auto data = prepare(train, {}, cache, false).sentences;
   std::vector<std::filesystem::path> media;
   for (const auto& s : train) media.push_back(s.media);
-  TrainOptions o;
-  o.max_frames_per_state = 30;
-  o.sgpdm.optimise.max_iterations = 15;
-  o.prototypes.per_phone = 2;
-  TalkingHeadModel::train(data, media, o, cache).save(out);
+  TalkingHeadModel::train(data, media, {}, cache).save(out);
   return test::slurp(out);
 }
 
@@ -88,8 +85,7 @@ TEST(ColdCache, LabelCommandGivesTheCorpusPathsLabels) {
 
 TEST(ColdCache, ModelFromEmptyCachesEqualsModelFromAWarmCache) {
   Corpus c = scan_corpus(test::mini_corpus());
-  auto train = read_split(test::mini_corpus() / "splits/train.txt", c);
-  train.resize(8);
+  auto train = read_split(test::mini_corpus() / "splits/train.txt", c);  // all 40, as `make demo`
   const auto dir = test::temp_dir("coldmodel");
   const Cache a(dir / "a"), b(dir / "b");
   const std::string cold_a = model_bytes(train, a, dir / "a.thm");
