@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "model/talking_head.hpp"
+#include "mini_training.hpp"
 #include "test_paths.hpp"
 
 using namespace talkhead;
@@ -22,16 +23,8 @@ std::string bytes_of(const std::filesystem::path& p) {
 // combined in a fixed order, and BLAS runs serially inside them and wherever a threaded BLAS
 // would round differently (ridge baselines, AAM fits).
 TEST(Determinism, SameModelFileAndSynthesisForAnyThreadCount) {
-  Corpus c = scan_corpus(test::mini_corpus());
-  auto train = read_split(test::mini_corpus() / "splits/train.txt", c);
-  train.resize(6);
-  auto data = prepare(train, {}, Cache(), false).sentences;
-  std::vector<std::filesystem::path> media;
-  for (const auto& s : train) media.push_back(s.media);
-  TrainOptions o;
-  o.max_frames_per_state = 30;
-  o.sgpdm.optimise.max_iterations = 15;
-  o.prototypes.per_phone = 2;
+  const auto [data, media] = test::mini_training(6);
+  TrainOptions o = test::quick_train_options();
   auto dir = test::temp_dir("determinism");
   const int threads = omp_get_max_threads();
   std::vector<std::string> files;

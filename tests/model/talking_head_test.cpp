@@ -8,6 +8,7 @@
 #include "model/evaluate.hpp"
 #include "model/filter.hpp"
 #include "model/talking_head.hpp"
+#include "mini_training.hpp"
 #include "test_paths.hpp"
 
 using namespace talkhead;
@@ -179,16 +180,8 @@ TEST(TalkingHead, ConsistentChecksumWithInconsistentSizesIsALoadError) {
 // repeatable.
 TEST(TalkingHead, AudioAndLabelContextOptionsTrainRepeatablyAndRoundTrip) {
   const auto& t = tiny();
-  Corpus c = scan_corpus(test::mini_corpus());
-  auto train = read_split(test::mini_corpus() / "splits/train.txt", c);
-  train.resize(6);
-  auto data = prepare(train, {}, Cache(), false).sentences;
-  std::vector<std::filesystem::path> media;
-  for (const auto& s : train) media.push_back(s.media);
-  TrainOptions o;
-  o.max_frames_per_state = 30;
-  o.sgpdm.optimise.max_iterations = 15;
-  o.prototypes.per_phone = 2;
+  const auto [data, media] = test::mini_training(6);
+  TrainOptions o = test::quick_train_options();
   o.audio_context = 2;
   o.label_context = 4;
   o.label_step = 2;  // offsets -4 -2 0 2 4: 5 x 13 visemes

@@ -1,0 +1,35 @@
+// Small training sets for the model tests: the first embedded training sentences, prepared
+// without a cache, and settings that train in seconds.
+#pragma once
+#include <vector>
+
+#include "model/talking_head.hpp"
+#include "test_paths.hpp"
+
+namespace talkhead::test {
+
+struct MiniTraining {
+  std::vector<SentenceData> data;
+  std::vector<std::filesystem::path> media;
+};
+
+inline MiniTraining mini_training(std::size_t sentences) {
+  Corpus c = scan_corpus(mini_corpus());
+  auto train = read_split(mini_corpus() / "splits/train.txt", c);
+  train.resize(sentences);
+  MiniTraining t;
+  t.data = prepare(train, {}, Cache(), false).sentences;
+  for (const auto& s : train) t.media.push_back(s.media);
+  return t;
+}
+
+// 30 frames per state, 15 optimiser iterations, 2 prototypes per phone.
+inline TrainOptions quick_train_options() {
+  TrainOptions o;
+  o.max_frames_per_state = 30;
+  o.sgpdm.optimise.max_iterations = 15;
+  o.prototypes.per_phone = 2;
+  return o;
+}
+
+}  // namespace talkhead::test
