@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "core/atomic_file.hpp"
+#include "core/binary.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "test_paths.hpp"
@@ -126,4 +127,27 @@ TEST(Text, Fnv1aKnownValues) {
 TEST(Error, RequireFinite) {
   EXPECT_NO_THROW(require_finite(1.0, "x", "y"));
   EXPECT_THROW(require_finite(std::nan(""), "x", "y"), InputError);
+}
+
+// Fixed-shape targets accept only their shape: an empty or 2 x 3 matrix read where a row
+// vector or a two-column shape is expected is a clean error, not undefined behaviour (found by
+// fuzz_model_content in an SGPDM mean).
+TEST(BinaryRecords, MatricesMustFitTheirTargetsShape) {
+  BinaryWriter w;
+  w.put_matrix(Eigen::MatrixXd(0, 0));
+  w.put_matrix(Eigen::MatrixXd::Ones(2, 3));
+  w.put_matrix(Eigen::RowVectorXd::Ones(4));
+  w.put_matrix(Eigen::MatrixXd::Ones(5, 2));
+  std::string record;
+  write_record(record, "TESTREC", 1, w.bytes());
+  std::size_t pos = 0;
+  BinaryReader r = read_record(record, pos, "TESTREC", 1, "x.bin", "test record");
+  Eigen::RowVectorXd row;
+  EXPECT_THROW(r.matrix_into(row), InputError);  // 0 x 0
+  Eigen::Matrix<double, Eigen::Dynamic, 2> two;
+  EXPECT_THROW(r.matrix_into(two), InputError);  // 2 x 3
+  r.matrix_into(row);
+  EXPECT_EQ(row.size(), 4);
+  r.matrix_into(two);
+  EXPECT_EQ(two.rows(), 5);
 }
