@@ -179,7 +179,6 @@ TEST(TalkingHead, ConsistentChecksumWithInconsistentSizesIsALoadError) {
 // models see; synthesis stays finite and of the right shape, survives the model file and is
 // repeatable.
 TEST(TalkingHead, AudioAndLabelContextOptionsTrainRepeatablyAndRoundTrip) {
-  const auto& t = tiny();
   const auto [data, media] = test::mini_training(6);
   TrainOptions o = test::quick_train_options();
   o.audio_context = 2;
@@ -199,7 +198,7 @@ TEST(TalkingHead, AudioAndLabelContextOptionsTrainRepeatablyAndRoundTrip) {
     EXPECT_LE(s.iterations, 15);
     EXPECT_LE(s.final_objective, s.initial_objective);
   }
-  const auto& d = t.test[0];
+  const auto& d = data[5];  // a training sentence: the options, not generalisation, are tested
   auto ra = a.synthesize(d.audio, d.labels, {});
   EXPECT_EQ(ra.features.rows(), static_cast<Eigen::Index>(d.frames));
   EXPECT_EQ(ra.features.cols(), a.aam().params());
