@@ -168,8 +168,8 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     if (frames_of(subs[s]) >= options.min_frames_per_state && subs[s].size() >= 2) todo.push_back(s);
   m.models_.assign(S, std::nullopt);
   std::vector<std::exception_ptr> errors(S);
-  std::vector<Eigen::MatrixXd> state_audio(sentences.size());
-  for (std::size_t i = 0; i < sentences.size(); ++i) state_audio[i] = m.state_audio(sentences[i].audio, sentences[i].labels);
+  std::vector<Eigen::MatrixXd> inputs(sentences.size());  // what the state models see, per sentence
+  for (std::size_t i = 0; i < sentences.size(); ++i) inputs[i] = m.state_audio(sentences[i].audio, sentences[i].labels);
   std::vector<std::optional<StateTrainReport>> state_reports(S);
   spdlog::info("training {} state models ({} states)", todo.size(), S);
   Progress progress("SGPDM states", todo.size());
@@ -182,12 +182,12 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
       try {
         auto chosen = capped(subs[s], options.max_frames_per_state, options.seed * 1000003 + s);
         const int n = frames_of(chosen);
-        gp::Matrix Y(n, state_audio[0].cols()), Z(n, m.aam_.params());
+        gp::Matrix Y(n, inputs[0].cols()), Z(n, m.aam_.params());
         std::vector<int> lengths;
         int row = 0;
         for (const auto& sub : chosen) {
           for (std::size_t t = sub.start; t < sub.end; ++t, ++row) {
-            Y.row(row) = state_audio[sub.sequence].row(t);
+            Y.row(row) = inputs[sub.sequence].row(t);
             Z.row(row) = visual[sub.sequence].row(t);
           }
           lengths.push_back(static_cast<int>(sub.end - sub.start));
