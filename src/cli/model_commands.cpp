@@ -2,13 +2,12 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli/commands.hpp"
 #include "cli/json_output.hpp"
 #include "cli/frontend_options.hpp"
 #include "cli/model_io.hpp"
-#include <sstream>
-
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"

@@ -89,7 +89,8 @@ AppearanceModel AppearanceModel::read(const std::string& in, std::size_t& pos, c
   if (m.reference_.rows() != static_cast<Eigen::Index>(npoints) || m.reference_.cols() != 2 ||
       m.shape_.mean.size() != 2 * m.reference_.rows() || m.width_ < 3 || m.height_ < 3 || m.width_ > 4096 ||
       m.height_ > 4096 || m.combined_.mean.size() != m.shape_.size() + m.texture_.size() ||
-      m.update_.rows() != k + 4 || m.step_.size() != k + 4 || m.options_.search_iterations < 0 || m.options_.search_iterations > 1000 ||
+      m.update_.rows() != k + 4 || m.step_.size() != k + 4 || m.options_.search_iterations < 0 ||
+      m.options_.search_iterations > 1000 ||
       !(m.shape_weight_ > 0) || m.reference_.minCoeff() < 0 || m.reference_.col(0).maxCoeff() >= m.width_ ||
       m.reference_.col(1).maxCoeff() >= m.height_)
     r.fail("has inconsistent dimensions");

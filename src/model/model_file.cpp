@@ -1,5 +1,6 @@
 // Talking-head model file: one binary record (core/binary.hpp), magic "THMODEL\0", version 2.
-// Payload: switching kind, pose-normalisation flag, audio and label context (v2), audio mean and sd, visual scale, mean
+// Payload: switching kind, pose-normalisation flag, audio and label context (v2), audio mean
+// and sd, visual scale, mean
 // offset, background frame (width, height, RGB bytes) and its pose, the VLMM as JSON text,
 // the AAM record, per state its fallback and (if trained) an SGPDM record, then the baselines
 // (name and parameters each).
@@ -13,7 +14,7 @@
 namespace talkhead {
 namespace {
 constexpr char kMagic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
-constexpr std::uint32_t kVersion = 2;  // 2: the state models' audio context
+constexpr std::uint32_t kVersion = 2;  // 2: the state models' audio and label context
 }  // namespace
 
 void TalkingHeadModel::save(const std::filesystem::path& path) const {

@@ -40,9 +40,11 @@ std::vector<int> context_offsets(int half_width, int step) {
 
 // Row t: one-hot visemes of the frames t + offset, for each offset (frames clamped at the ends).
 Eigen::MatrixXd viseme_context(const std::vector<FrameLabel>& labels, const std::vector<int>& offsets) {
-  const Eigen::Index T = static_cast<Eigen::Index>(labels.size()), V = static_cast<Eigen::Index>(viseme_classes().size());
+  const auto T = static_cast<Eigen::Index>(labels.size());
+  const auto V = static_cast<Eigen::Index>(viseme_classes().size());
   std::vector<int> viseme(T);
-  for (Eigen::Index t = 0; t < T; ++t) viseme[t] = is_phone(labels[t].phone) ? viseme_of(labels[t].phone) : viseme_of("SIL");
+  for (Eigen::Index t = 0; t < T; ++t)
+    viseme[t] = viseme_of(is_phone(labels[t].phone) ? labels[t].phone : std::string("SIL"));
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(T, V * static_cast<Eigen::Index>(offsets.size()));
   for (Eigen::Index t = 0; t < T; ++t)
     for (std::size_t j = 0; j < offsets.size(); ++j)

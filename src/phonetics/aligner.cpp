@@ -119,7 +119,6 @@ PhoneAlignment PhoneAligner::align_words(const Audio& audio, const Segments& wor
                                      " s, after the audio's end (" + std::to_string(audio.duration()) + " s)");
     }
   auto variants = lookup(*dictionary_, spoken, origin);
-  decoder_->begin_utterance();
   auto ceps = decoder_->cepstra(audio);
   if (ceps.empty()) throw InputError(origin, "audio too short for the acoustic front end");
 
@@ -178,7 +177,6 @@ PhoneAlignment PhoneAligner::align_transcript(const Audio& audio, const std::vec
   check_audio(audio, origin);
   if (words.empty()) throw InputError(origin, "empty transcript");
   auto variants = lookup(*dictionary_, words, origin);
-  decoder_->begin_utterance();
   auto ceps = decoder_->cepstra(audio);
   if (ceps.empty()) throw InputError(origin, "audio too short for the acoustic front end");
   std::string body = "[ sil ]";
@@ -230,7 +228,6 @@ PhoneRecognizer::~PhoneRecognizer() = default;
 
 PhoneAlignment PhoneRecognizer::recognize(const Audio& audio, const std::string& origin) {
   check_audio(audio, origin);
-  decoder_->begin_utterance();
   auto ceps = decoder_->cepstra(audio);
   if (ceps.empty()) throw InputError(origin, "audio too short for the acoustic front end");
   PhoneAlignment out;

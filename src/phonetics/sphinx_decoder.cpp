@@ -47,7 +47,7 @@ SphinxDecoder::SphinxDecoder(const std::filesystem::path& model_dir, const Phone
   init();
 }
 
-void SphinxDecoder::begin_utterance() {
+void SphinxDecoder::rebuild_if_used() {
   if (!used_) return;
   ps_free(ps_);
   ps_ = nullptr;
@@ -103,6 +103,7 @@ SphinxDecoder::~SphinxDecoder() {
 }
 
 Cepstra SphinxDecoder::cepstra(const Audio& audio) {
+  rebuild_if_used();
   used_ = true;
   std::vector<int16> pcm(audio.samples.size());
   for (std::size_t i = 0; i < pcm.size(); ++i)

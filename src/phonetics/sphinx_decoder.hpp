@@ -1,6 +1,5 @@
 // Internal: one PocketSphinx decoder (not thread-safe: one per thread), configured for
-// phone-level work with the en-us acoustic model. Used by PhoneAligner and PhoneRecognizer,
-// which start every utterance with begin_utterance().
+// phone-level work with the en-us acoustic model. Used by PhoneAligner and PhoneRecognizer.
 #pragma once
 #include <filesystem>
 #include <memory>
@@ -34,17 +33,15 @@ class SphinxDecoder {
   SphinxDecoder(const std::filesystem::path& model_dir, const PhoneSearch& phones);
   ~SphinxDecoder();
 
-  // Call at the start of every utterance: a decoder that has decoded anything is rebuilt as
-  // new. PocketSphinx carries state from one utterance to the next (labels of a sentence were
-  // measured to differ with what the same decoder had decoded before: tests/phonetics/
-  // history_test.cpp), so without this a sentence's labels would depend on the schedule.
-  // Costs one model load (see README) and only when the decoder was used.
-  void begin_utterance();
   SphinxDecoder(const SphinxDecoder&) = delete;
   SphinxDecoder& operator=(const SphinxDecoder&) = delete;
 
   // 16 kHz mono audio -> cepstra with the model's own front end; CMN over the whole utterance,
-  // so that a part of it can be decoded with the statistics of the whole.
+  // so that a part of it can be decoded with the statistics of the whole. Every utterance
+  // starts here, so this is where a decoder that has worked before is rebuilt as new:
+  // PocketSphinx carries state from one utterance to the next (a sentence's labels were
+  // measured to change with what the same decoder had decoded before: tests/phonetics/
+  // history_test.cpp). Costs one model load (README), none for a decoder's first utterance.
   Cepstra cepstra(const Audio& audio);
   // Decodes frames [begin, end) against the JSGF grammar (phone-words "aa".."zh", "sil").
   // Returns an empty vector when no path reaches the grammar's end.
@@ -54,6 +51,7 @@ class SphinxDecoder {
 
  private:
   void init();
+  void rebuild_if_used();
   std::vector<DecodedSegment> run(const Cepstra& ceps, int begin, int end);
   std::filesystem::path model_dir_;
   PhoneSearch search_;
