@@ -1,4 +1,6 @@
 // talkhead train | synth | eval
+#include <fmt/format.h>
+
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -36,15 +38,26 @@ void write_state_report(const std::string& path, const TalkingHeadModel& model, 
 }
 
 int run_train(TrainCommand& c) {
+  // One set of network options, two input windows, the model's seed.
+  auto& nets = c.options.baselines;
+  const int audio_context = nets.audio_network.input_context;
+  nets.audio_network = nets.phone_network;
+  nets.audio_network.input_context = audio_context;
+  nets.phone_network.seed = nets.audio_network.seed = c.options.seed;
   if (c.switching == "phoneme") c.options.switching = Switching::phoneme;
   else if (c.switching != "vlmm") throw UsageError("--switching must be vlmm or phoneme");
   check_options([&] { c.options.validate(); });
   auto data = prepare_corpus(c.corpus, c.split, c.frontend);
   PreparedCorpus validation;
-  if (!c.validation.empty()) validation = prepare_corpus(c.corpus, c.validation, c.frontend);
+  PreparedCorpus recognised;  // the same sentences by phone recognition, to score methods without text
+  if (!c.validation.empty()) {
+    validation = prepare_corpus(c.corpus, c.validation, c.frontend);
+    recognised = prepare_corpus(c.corpus, c.validation, c.frontend, true);
+    if (recognised.media != validation.media) throw InputError(c.validation, "sentences differ between label kinds");
+  }
   TrainReport report;
   auto model = TalkingHeadModel::train(data.sentences, data.media, c.options, c.frontend.cache(), &report,
-                                       validation.sentences, validation.media);
+                                       validation.sentences, validation.media, recognised.sentences);
   model.save(c.output);
   if (!c.state_report.empty()) write_state_report(c.state_report, model, report);
   std::cerr << "train: " << report.sentences << " sentences, " << report.frames << " frames, " << report.states
@@ -54,12 +67,38 @@ int run_train(TrainCommand& c) {
   std::cerr << std::fixed << std::setprecision(1) << "; " << report.seconds << " s (AAM and fits "
             << report.frontend_seconds << " s, SGPDMs " << report.sgpdm_seconds << " s";
   for (const auto& [name, sec] : report.baseline_seconds) std::cerr << ", " << name << " " << sec << " s";
+  if (report.scoring_seconds > 0) std::cerr << ", validation scores " << report.scoring_seconds << " s";
   std::cerr << ") -> " << c.output << "\n";
+  print_method_scores(std::cerr, model);
+  return 0;
+}
+
+struct MethodsCommand {
+  std::string model;
+  bool json = false;
+};
+
+int run_methods(const MethodsCommand& c) {
+  TalkingHeadModel model = TalkingHeadModel::load(c.model);
+  if (!c.json) {
+    for (const auto& m : model.methods()) std::cout << m << "\n";
+    print_method_scores(std::cout, model);
+    return 0;
+  }
+  nlohmann::json j = {{"model", c.model},
+                      {"methods", model.methods()},
+                      {"default_aligned", model.default_method(LabelOrigin::aligned)},
+                      {"default_recognised", model.default_method(LabelOrigin::recognised)},
+                      {"validation", nlohmann::json::array()}};
+  for (const auto& s : model.method_scores())
+    j["validation"].push_back({{"method", s.method}, {"labels", to_string(s.labels)}, {"acc", s.acc},
+                               {"amse", s.amse}, {"sentences", s.sentences}});
+  print_json(j);
   return 0;
 }
 
 struct SynthCommand {
-  std::string model, media, output, method = "optimise";
+  std::string model, media, output, method;
   bool no_smoothness = false;
   LabelArgs labels;
   SynthesisOptions options;
@@ -79,13 +118,27 @@ Eigen::MatrixXd landmark_rows(const AppearanceModel& aam, const Eigen::MatrixXd&
 
 int run_synth(const SynthCommand& c) {
   SynthesisOptions o = c.options;
-  if (c.method == "predict") o.method = SynthesisMethod::predict;
-  else if (c.method != "optimise") throw UsageError("--method must be optimise or predict");
   o.smoothness = !c.no_smoothness;
   check_options([&] { o.validate(); });
   const LabelSource source = c.labels.source(false);
+  auto known = [](const std::vector<std::string>& names, const std::string& m) {
+    return std::find(names.begin(), names.end(), m) != names.end();
+  };
+  auto list = [](const std::vector<std::string>& names) {
+    std::string out;
+    for (const auto& m : names) out += " " + m;
+    return out;
+  };
+  const bool short_name = c.method == "optimise" || c.method == "predict";
+  if (!c.method.empty() && !short_name && !known(method_names(), c.method))
+    throw UsageError("--method: no method is called '" + c.method + "'; methods:" + list(method_names()));
   TalkingHeadModel model = TalkingHeadModel::load(c.model);
-  auto summary = synthesize_to_directory(model, c.media, source, o, c.output, c.frontend);
+  // The SSGPDM's algorithms by their short names, as before issue 15.
+  const auto methods = model.methods();
+  const std::string method = short_name ? methods[c.method == "optimise" ? 0 : 1] : c.method;
+  if (!method.empty() && !known(methods, method))
+    throw UsageError("--method: " + c.model + " has no method '" + method + "'; it has" + list(methods));
+  auto summary = synthesize_to_directory(model, c.media, source, method, o, c.output, c.frontend);
   print_json(summary);
   return 0;
 }
@@ -93,13 +146,17 @@ int run_synth(const SynthCommand& c) {
 }  // namespace
 
 nlohmann::json synthesize_to_directory(const TalkingHeadModel& model, const std::filesystem::path& media,
-                                       const LabelSource& source, const SynthesisOptions& o,
-                                       const std::filesystem::path& out, const FrontEndArgs& args) {
+                                       const LabelSource& source, const std::string& method,
+                                       const SynthesisOptions& o, const std::filesystem::path& out,
+                                       const FrontEndArgs& args) {
   if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
     throw InputError(out.string(), "exists and is not a directory");
   FrontEnd frontend(args.options(), Cache());
   SentenceData input = frontend.media(media, source);
-  SynthesisResult r = model.synthesize(input.audio, input.labels, o);
+  const LabelOrigin origin =
+      source.kind == LabelSource::Kind::recognize ? LabelOrigin::recognised : LabelOrigin::aligned;
+  const std::string chosen = method.empty() ? model.default_method(origin) : method;
+  SynthesisResult r = model.animate(chosen, input.audio, input.labels, o);
   if (r.unseen_phone_frames)
     std::cerr << "talkhead: warning: " << r.unseen_phone_frames
               << " frames have phones the model never saw; they use the start state's model\n";
@@ -141,7 +198,10 @@ nlohmann::json synthesize_to_directory(const TalkingHeadModel& model, const std:
   Audio audio = decode_audio(media, 16000);
   write_mp4(out / "video.mp4", video, 25.0, &audio);
   nlohmann::json summary = {{"frames", params.rows()},
-                            {"method", o.method == SynthesisMethod::optimise ? "optimise" : "predict"},
+                            {"method", r.method},
+                            {"method_chosen_by", method.empty() ? std::string("best validation ACC with ") +
+                                                                      to_string(origin) + " labels"
+                                                                : std::string("--method")},
                             {"unseen_phone_frames", r.unseen_phone_frames},
                             {"video", (out / "video.mp4").string()}};
   if (truth) {
@@ -157,6 +217,26 @@ nlohmann::json synthesize_to_directory(const TalkingHeadModel& model, const std:
     summary["compare"] = (out / "compare.mp4").string();
   }
   return summary;
+}
+
+void print_method_scores(std::ostream& out, const TalkingHeadModel& model) {
+  const auto& scores = model.method_scores();
+  if (scores.empty()) {
+    out << "no validation scores (trained without --validation): synth defaults to " << model.methods().front()
+        << "\n";
+    return;
+  }
+  auto acc = [&](const std::string& m, LabelOrigin o) -> std::string {
+    for (const auto& s : scores)
+      if (s.method == m && s.labels == o) return fmt::format("{:.4f}", s.acc);
+    return "-";
+  };
+  out << fmt::format("{:<24}{:>10}{:>12}   (validation ACC, {} sentences)\n", "method", "aligned", "recognised",
+                     scores.front().sentences);
+  for (const auto& m : model.methods())
+    out << fmt::format("{:<24}{:>10}{:>12}\n", m, acc(m, LabelOrigin::aligned), acc(m, LabelOrigin::recognised));
+  out << "synth's default: " << model.default_method(LabelOrigin::aligned) << " with a transcript or alignment, "
+      << model.default_method(LabelOrigin::recognised) << " with recognised phones\n";
 }
 
 void print_evaluation(const Evaluation& e, bool recognized) {
@@ -211,6 +291,35 @@ int run_eval(const EvalCommand& c) {
   return 0;
 }
 
+void add_methods_command(CLI::App& app, Actions& actions) {
+  auto c = std::make_shared<MethodsCommand>();
+  auto* cmd = app.add_subcommand("methods", "The synthesis methods a model holds, with their validation scores");
+  cmd->add_option("--model", c->model, "Model file from 'talkhead train'")->required();
+  cmd->add_flag("--json", c->json, "Print JSON");
+  actions.push_back({cmd, [c] { return run_methods(*c); }});
+}
+
+void add_network_options(CLI::App* train, BaselineOptions& b) {
+  auto& o = b.phone_network;
+  train->add_flag("!--no-networks", b.networks, "Skip the sliding-window networks (dnn-window, dnn-window-audio)");
+  train->add_option("--dnn-context", o.input_context, "dnn-window input: phone frames t-K..t+K")->capture_default_str();
+  train->add_flag("--dnn-phones-with-audio", b.phone_network_audio, "dnn-window also sees the MFCC window");
+  train->add_option("--dnn-audio-context", b.audio_network.input_context,
+                    "dnn-window-audio input: MFCC frames t-K..t+K")
+      ->capture_default_str();
+  train->add_option("--dnn-output-context", o.output_context, "Networks predict frames t-M..t+M, averaged")
+      ->capture_default_str();
+  train->add_option("--dnn-hidden", o.hidden, "Units per hidden layer")->capture_default_str();
+  train->add_option("--dnn-depth", o.depth, "Hidden layers (1..4)")->capture_default_str();
+  train->add_option("--dnn-dropout", o.dropout, "Dropout rate after each hidden layer")->capture_default_str();
+  train->add_option("--dnn-learning-rate", o.learning_rate, "Adam's step size")->capture_default_str();
+  train->add_option("--dnn-weight-decay", o.weight_decay, "Adam's weight decay")->capture_default_str();
+  train->add_option("--dnn-batch", o.batch, "Mini-batch frames")->capture_default_str();
+  train->add_option("--dnn-epochs", o.max_epochs, "Most epochs")->capture_default_str();
+  train->add_option("--dnn-patience", o.patience, "Epochs without a better validation error before stopping")
+      ->capture_default_str();
+}
+
 }  // namespace
 
 void add_model_commands(CLI::App& app, Actions& actions) {
@@ -247,17 +356,24 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   train->add_option("--dynamics-snr", t->options.sgpdm.dynamics_snr,
                     "Signal : noise variance of the latent dynamics (the paper's 100:1)")
       ->capture_default_str();
+  add_network_options(train, t->options.baselines);
   train->add_option("--state-report", t->state_report,
                     "TSV of every state model: frames, optimiser iterations, convergence, objective");
   t->frontend.add_to(train);
   actions.push_back({train, [t] { return run_train(*t); }});
+
+  add_methods_command(app, actions);
 
   auto s = std::make_shared<SynthCommand>();
   auto* synth = app.add_subcommand("synth", "Animate the trained face for new speech");
   synth->add_option("--model", s->model, "Model file from 'talkhead train'")->required();
   synth->add_option("MEDIA", s->media, "Audio or video file of the speech")->required();
   s->labels.add_to(synth);  // none given: phone recognition
-  synth->add_option("--method", s->method, "optimise (Algorithm 1) or predict (Algorithm 2)")->capture_default_str();
+  synth->add_option("--method", s->method,
+                    "Method: ssgpdm-vlmm-optimise (Algorithm 1; or just 'optimise'), ssgpdm-vlmm-predict "
+                    "(Algorithm 2; 'predict'), mean-face, window-regression, phone-regression, voice-puppetry, "
+                    "dnn-window, dnn-window-audio -- any the model holds ('talkhead methods' lists them). "
+                    "Default: the one with the best validation ACC for the kind of labels given");
   synth->add_option("--lowpass", s->options.lowpass_hz, "Zero-phase low-pass cutoff in Hz (0 = off)")
       ->capture_default_str();
   synth->add_flag("--no-smoothness", s->no_smoothness, "Drop the smoothness term across state switches");

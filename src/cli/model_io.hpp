@@ -36,11 +36,16 @@ inline PreparedCorpus prepare_corpus(const std::string& dir, const std::string& 
   return out;
 }
 
-// Synthesis of one media file into `out`: params.csv, landmarks.csv, video.mp4 and, when the
-// media has video, compare.mp4, compare.png and params.png. Returns a JSON summary.
+// Synthesis of one media file into `out` by `method` (empty: the model's best for the kind of
+// labels `source` gives): params.csv, landmarks.csv, video.mp4 and, when the media has video,
+// compare.mp4, compare.png and params.png. Returns a JSON summary naming the method.
 nlohmann::json synthesize_to_directory(const TalkingHeadModel& model, const std::filesystem::path& media,
-                                       const LabelSource& source, const SynthesisOptions& options,
+                                       const LabelSource& source, const std::string& method,
+                                       const SynthesisOptions& options,
                                        const std::filesystem::path& out, const FrontEndArgs& args);
+
+// The model's stored validation ACC per method and label kind, and the defaults they choose.
+void print_method_scores(std::ostream& out, const TalkingHeadModel& model);
 
 // The Table 1 text table.
 void print_evaluation(const Evaluation& e, bool recognized);

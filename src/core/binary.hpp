@@ -58,6 +58,7 @@ class BinaryReader {
   }
   std::size_t pos() const { return pos_; }
   bool at_end() const { return pos_ == end_; }
+  std::size_t remaining() const { return end_ - pos_; }
   [[noreturn]] void fail(const std::string& problem) const;
 
  private:

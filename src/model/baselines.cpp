@@ -3,13 +3,14 @@
 #include <Eigen/Cholesky>
 #include <chrono>
 #include <limits>
-#include <map>
+#include <set>
 
 #include "audio/features.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "eval/metrics.hpp"
 #include "model/voice_puppetry.hpp"
+#include "model/window_networks.hpp"
 
 namespace talkhead {
 namespace {
@@ -62,7 +63,7 @@ class WindowRegression : public Baseline {
     return W_.cols() == params && W_.rows() == D * (2 * k_ + 1) + 1;
   }
   Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones) const override {
-    return apply(W_, stack_context(inputs(audio, phones, alphabet_, uses_phones()), k_));
+    return apply(W_, stack_context(frame_inputs(audio, phones, alphabet_, uses_phones()), k_));
   }
   void write(BinaryWriter& w) const override {
     w.put_string(name_);
@@ -74,18 +75,6 @@ class WindowRegression : public Baseline {
   }
   bool uses_phones() const { return name_ == "phone-regression"; }
 
-  // Per-frame inputs: the audio row, or the phone's one-hot row (last column: unseen phone).
-  static Eigen::MatrixXd inputs(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
-                                const std::vector<std::string>& alphabet, bool one_hot) {
-    if (!one_hot) return audio;
-    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(phones.size(), alphabet.size() + 1);
-    for (std::size_t t = 0; t < phones.size(); ++t) {
-      auto it = std::find(alphabet.begin(), alphabet.end(), phones[t]);
-      h(t, it == alphabet.end() ? alphabet.size() : it - alphabet.begin()) = 1;
-    }
-    return h;
-  }
-
  private:
   std::string name_;
   std::vector<std::string> alphabet_;
@@ -96,17 +85,11 @@ class WindowRegression : public Baseline {
 
 BaselinePtr train_regression(const std::string& name, const BaselineData& train, const BaselineData& validation) {
   const bool one_hot = name == "phone-regression";
-  std::vector<std::string> alphabet;
-  if (one_hot) {
-    std::map<std::string, int> seen;
-    for (const auto& s : train.phones)
-      for (const auto& p : s) seen[p]++;
-    for (const auto& [p, n] : seen) alphabet.push_back(p);
-  }
+  const std::vector<std::string> alphabet = one_hot ? phone_alphabet(train) : std::vector<std::string>{};
   auto design = [&](const BaselineData& d, int k) {
     std::vector<Eigen::MatrixXd> rows;
     for (std::size_t i = 0; i < d.audio.size(); ++i)
-      rows.push_back(stack_context(WindowRegression::inputs(d.audio[i], d.phones[i], alphabet, one_hot), k));
+      rows.push_back(stack_context(frame_inputs(d.audio[i], d.phones[i], alphabet, one_hot), k));
     return stack(rows);
   };
   const Eigen::MatrixXd Z = stack(train.visual);
@@ -132,6 +115,23 @@ BaselinePtr train_regression(const std::string& name, const BaselineData& train,
 
 }  // namespace
 
+std::vector<std::string> phone_alphabet(const BaselineData& data) {
+  std::set<std::string> seen;
+  for (const auto& s : data.phones) seen.insert(s.begin(), s.end());
+  return {seen.begin(), seen.end()};
+}
+
+Eigen::MatrixXd frame_inputs(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
+                             const std::vector<std::string>& alphabet, bool one_hot) {
+  if (!one_hot) return audio;
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(phones.size(), alphabet.size() + 1);
+  for (std::size_t t = 0; t < phones.size(); ++t) {
+    auto it = std::lower_bound(alphabet.begin(), alphabet.end(), phones[t]);
+    h(t, it == alphabet.end() || *it != phones[t] ? alphabet.size() : it - alphabet.begin()) = 1;
+  }
+  return h;
+}
+
 Eigen::MatrixXd ridge(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double lambda) {
   if (X.rows() != Z.rows() || X.rows() == 0) throw std::invalid_argument("ridge: inputs and targets differ");
   // Centre to leave the intercept unpenalised; solve (Xc'Xc + lambda I) W = Xc'Zc. Serial
@@ -149,8 +149,15 @@ Eigen::MatrixXd ridge(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double
   return W;
 }
 
+void BaselineOptions::validate() const {
+  phone_network.validate();
+  audio_network.validate();
+}
+
 std::vector<BaselinePtr> train_baselines(const BaselineData& train, const BaselineData& validation,
+                                         const BaselineOptions& options,
                                          std::vector<std::pair<std::string, double>>* seconds) {
+  options.validate();
   std::vector<BaselinePtr> out;
   auto timed = [&](auto make) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -163,6 +170,11 @@ std::vector<BaselinePtr> train_baselines(const BaselineData& train, const Baseli
   timed([&] { return train_regression("window-regression", train, validation); });
   timed([&] { return train_regression("phone-regression", train, validation); });
   timed([&] { return train_voice_puppetry(train, validation); });
+  if (options.networks) {
+    timed([&] { return train_window_network("dnn-window", train, validation, options.phone_network,
+                                                      options.phone_network_audio); });
+    timed([&] { return train_window_network("dnn-window-audio", train, validation, options.audio_network); });
+  }
   return out;
 }
 
@@ -183,6 +195,7 @@ BaselinePtr read_baseline(BinaryReader& r) {
     return std::make_shared<WindowRegression>(name, std::move(alphabet), k, lambda, std::move(W));
   }
   if (name == "voice-puppetry") return read_voice_puppetry(r);
+  if (name == "dnn-window" || name == "dnn-window-audio") return read_window_network(name, r);
   r.fail("names an unknown baseline '" + name + "'");
 }
 

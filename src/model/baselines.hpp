@@ -1,7 +1,9 @@
 // Baseline synthesis methods trained on the same data as the SSGPDM (issue 8):
 //   mean-face          the training mean of the visual features, every frame;
 //   window-regression  ridge regression from +-k MFCC frames to the visual features;
-//   phone-regression   the same from +-k one-hot phone labels.
+//   phone-regression   the same from +-k one-hot phone labels;
+//   voice-puppetry     Brand's HMM (voice_puppetry.hpp);
+//   dnn-window, dnn-window-audio  sliding-window networks (window_networks.hpp).
 // Window half-width k and ridge penalty are chosen on validation sentences (the lowest MSE
 // over a grid), then the regression is refitted on all training sentences.
 //
@@ -15,6 +17,7 @@
 
 #include "core/binary.hpp"
 #include "model/frontend.hpp"
+#include "nn/window_network.hpp"
 
 namespace talkhead {
 
@@ -39,11 +42,28 @@ class Baseline {
 
 using BaselinePtr = std::shared_ptr<const Baseline>;
 
-// Trains every baseline; `validation` picks the settings (may be empty: defaults are kept).
+struct BaselineOptions {
+  bool networks = true;                    // train dnn-window and dnn-window-audio
+  nn::WindowNetworkOptions phone_network;  // dnn-window
+  bool phone_network_audio = false;        // dnn-window also sees the MFCC window
+  nn::WindowNetworkOptions audio_network;  // dnn-window-audio
+  void validate() const;
+};
+
+// Trains every baseline; `validation` picks the settings (may be empty: defaults are kept,
+// and the networks stop early on the last tenth of the training sentences instead).
 // `seconds`, if given, receives each baseline's training time (validation search included).
 std::vector<BaselinePtr> train_baselines(const BaselineData& train, const BaselineData& validation,
+                                         const BaselineOptions& options = {},
                                          std::vector<std::pair<std::string, double>>* seconds = nullptr);
 BaselinePtr read_baseline(BinaryReader& r);
+
+// The phones of the training sentences, sorted; index alphabet.size() is "unseen".
+std::vector<std::string> phone_alphabet(const BaselineData& data);
+// Per-frame inputs: the audio rows, or (one_hot) each frame's phone as a one-hot row over
+// `alphabet` (sorted) plus a last column for a phone outside it.
+Eigen::MatrixXd frame_inputs(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
+                             const std::vector<std::string>& alphabet, bool one_hot);
 
 // Ridge regression with an unpenalised intercept: W minimising |[1 X] W - Z|^2 + lambda |W_x|^2.
 Eigen::MatrixXd ridge(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double lambda);

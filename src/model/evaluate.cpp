@@ -9,13 +9,6 @@
 
 namespace talkhead {
 
-std::vector<std::string> methods_of(const TalkingHeadModel& model) {
-  const std::string kind = model.switching() == Switching::vlmm ? "vlmm" : "phoneme";
-  std::vector<std::string> out = {"ssgpdm-" + kind + "-optimise", "ssgpdm-" + kind + "-predict"};
-  for (const auto& b : model.baselines()) out.push_back(b->name());
-  return out;
-}
-
 SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const Eigen::MatrixXd& features,
                     const std::vector<FrameLabel>& labels) {
   const Eigen::MatrixXd truth = model.ground_truth(fit);
@@ -59,20 +52,17 @@ Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const st
     std::string name;
     const TalkingHeadModel* model;
     std::size_t model_index;
-    SynthesisOptions options;
   };
   std::vector<Method> chosen;
   if (methods.empty())
     for (const auto* m : models)
-      for (const auto& name : methods_of(*m)) methods.push_back(name);
+      for (const auto& name : m->methods()) methods.push_back(name);
   for (const auto& name : methods) {
     bool found = false;
     for (std::size_t i = 0; i < models.size() && !found; ++i)
-      for (const auto& offered : methods_of(*models[i]))
+      for (const auto& offered : models[i]->methods())
         if (offered == name) {
-          SynthesisOptions o = base;
-          o.method = name.ends_with("predict") ? SynthesisMethod::predict : SynthesisMethod::optimise;
-          chosen.push_back({name, models[i], i, o});
+          chosen.push_back({name, models[i], i});
           found = true;
         }
     if (!found) throw InputError(name, "no given model provides this method");
@@ -99,12 +89,7 @@ Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const st
       try {
         const auto t0 = std::chrono::steady_clock::now();
         const auto& model = *chosen[j].model;
-        Eigen::MatrixXd features;
-        const Baseline* baseline = nullptr;
-        for (const auto& b : model.baselines())
-          if (b->name() == chosen[j].name) baseline = b.get();
-        if (baseline) features = model.predict_baseline(*baseline, test[i].audio, test[i].labels);
-        else features = model.synthesize(test[i].audio, test[i].labels, chosen[j].options).features;
+        const Eigen::MatrixXd features = model.animate(chosen[j].name, test[i].audio, test[i].labels, base).features;
         seconds[j][i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         scores[j][i] = score(model, fits[chosen[j].model_index][i], features, test[i].labels);
       } catch (...) {
@@ -127,6 +112,20 @@ Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const st
     for (double s : seconds[j]) e.methods.back().synthesis_seconds += s;
   }
   return e;
+}
+
+std::vector<MethodScore> score_methods(const TalkingHeadModel& model, const std::vector<SentenceData>& aligned,
+                                       const std::vector<SentenceData>& recognised,
+                                       const std::vector<std::filesystem::path>& media, const Cache& cache) {
+  std::vector<MethodScore> out;
+  auto add = [&](const std::vector<SentenceData>& data, LabelOrigin origin) {
+    if (data.empty()) return;
+    for (const auto& m : evaluate({&model}, data, media, {}, SynthesisOptions{}, cache).methods)
+      out.push_back({m.name, origin, m.acc, m.amse, m.sentences});
+  };
+  add(aligned, LabelOrigin::aligned);
+  add(recognised, LabelOrigin::recognised);
+  return out;
 }
 
 }  // namespace talkhead

@@ -2,8 +2,8 @@
 //
 // Contract: ground truth is each model's own AAM fitted to the sentence's video (cached) and
 // pose-normalised; every method synthesises from the sentence's audio features and labels.
-// Methods are named "ssgpdm-<vlmm|phoneme>-<optimise|predict>"; requesting one no given model
-// provides is an InputError. Sentences run in parallel; results do not depend on threads.
+// Methods are named as TalkingHeadModel::methods(); requesting one no given model provides is
+// an InputError. Sentences run in parallel; results do not depend on threads.
 #pragma once
 #include <string>
 #include <vector>
@@ -13,9 +13,6 @@
 
 namespace talkhead {
 
-// The method names a model provides.
-std::vector<std::string> methods_of(const TalkingHeadModel& model);
-
 struct Evaluation {
   std::vector<MethodSummary> methods;
   std::size_t sentences = 0;
@@ -24,6 +21,12 @@ struct Evaluation {
 Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const std::vector<SentenceData>& test,
                     const std::vector<std::filesystem::path>& media, std::vector<std::string> methods,
                     const SynthesisOptions& base, const Cache& cache);
+
+// Every method of `model` on validation sentences: with their aligned labels and, when
+// `recognised` is not empty (the same sentences labelled by phone recognition), with those.
+std::vector<MethodScore> score_methods(const TalkingHeadModel& model, const std::vector<SentenceData>& aligned,
+                                       const std::vector<SentenceData>& recognised,
+                                       const std::vector<std::filesystem::path>& media, const Cache& cache);
 
 // Scores of one synthesis against a fit (exposed for tests and the synth command).
 // With `labels` (one per frame), also the correlation over speech and over silence frames.

@@ -1,9 +1,10 @@
-// Talking-head model file: one binary record (core/binary.hpp), magic "THMODEL\0", version 2.
+// Talking-head model file: one binary record (core/binary.hpp), magic "THMODEL\0", version 3.
 // Payload: switching kind, pose-normalisation flag, audio and label context (v2), audio mean
 // and sd, visual scale, mean
 // offset, background frame (width, height, RGB bytes) and its pose, the VLMM as JSON text,
 // the AAM record, per state its fallback and (if trained) an SGPDM record, then the baselines
-// (name and parameters each).
+// (name and parameters each), then the methods' validation scores (v3).
+#include <algorithm>
 #include <cmath>
 
 #include "core/atomic_file.hpp"
@@ -14,7 +15,8 @@
 namespace talkhead {
 namespace {
 constexpr char kMagic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
-constexpr std::uint32_t kVersion = 2;  // 2: the state models' audio and label context
+// 2: the state models' audio and label context; 3: sliding-window networks, validation scores
+constexpr std::uint32_t kVersion = 3;
 }  // namespace
 
 void TalkingHeadModel::save(const std::filesystem::path& path) const {
@@ -45,6 +47,14 @@ void TalkingHeadModel::save(const std::filesystem::path& path) const {
   }
   w.put<std::uint64_t>(baselines_.size());
   for (const auto& b : baselines_) b->write(w);
+  w.put<std::uint64_t>(method_scores_.size());
+  for (const auto& m : method_scores_) {
+    w.put_string(m.method);
+    w.put<std::uint8_t>(m.labels == LabelOrigin::aligned ? 0 : 1);
+    w.put<double>(m.acc);
+    w.put<double>(m.amse);
+    w.put<std::uint64_t>(m.sentences);
+  }
   std::string out;
   write_record(out, kMagic, kVersion, w.bytes());
   write_file_atomic(path, out);
@@ -103,6 +113,20 @@ TalkingHeadModel TalkingHeadModel::read(const std::string& in, const std::string
     if (!m.models_[m.fallback_[s]]) r.fail("has a state whose fallback has no model");
   auto nb = r.count(64);
   for (std::uint64_t b = 0; b < nb; ++b) m.baselines_.push_back(read_baseline(r));
+  const auto methods = m.methods();
+  for (auto n = r.count(256); n > 0; --n) {
+    MethodScore s;
+    s.method = r.string();
+    if (std::find(methods.begin(), methods.end(), s.method) == methods.end())
+      r.fail("scores a method it does not hold ('" + s.method + "')");
+    const auto labels = r.get<std::uint8_t>();
+    if (labels > 1) r.fail("has a score of unknown labels");
+    s.labels = labels == 0 ? LabelOrigin::aligned : LabelOrigin::recognised;
+    s.acc = r.real();
+    s.amse = r.real();
+    s.sentences = r.count(1u << 24);
+    m.method_scores_.push_back(s);
+  }
   const auto k = m.aam_.params();
   if (m.audio_mean_.size() != m.audio_sd_.size() || m.mean_offset_.size() != k || !(m.visual_scale_ > 0) ||
       (m.audio_sd_.array() <= 0).any())

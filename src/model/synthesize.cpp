@@ -107,6 +107,7 @@ SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const s
   if (!speech) throw InputError("synthesis input", "no speech: every frame is silence");
   SerialBlas serial;  // products here are small: BLAS threads would only add overhead
   SynthesisResult r;
+  r.method = methods()[options.method == SynthesisMethod::optimise ? 0 : 1];
   r.frame_state = frame_states(labels, &r.unseen_phone_frames);
   r.model_state.resize(T);
   for (std::size_t k = 0; k < T; ++k) r.model_state[k] = fallback_[r.frame_state[k]];
@@ -143,6 +144,56 @@ SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const s
   if (!r.features.allFinite()) throw InputError(origin_, "synthesis gave non-finite values (a damaged model?)");
   r.params = to_params(r.features);
   return r;
+}
+
+const char* to_string(LabelOrigin origin) { return origin == LabelOrigin::aligned ? "aligned" : "recognised"; }
+
+const std::vector<std::string>& method_names() {
+  static const std::vector<std::string> names = {
+      "ssgpdm-vlmm-optimise", "ssgpdm-vlmm-predict", "ssgpdm-phoneme-optimise", "ssgpdm-phoneme-predict",
+      "mean-face",            "window-regression",   "phone-regression",        "voice-puppetry",
+      "dnn-window",           "dnn-window-audio"};
+  return names;
+}
+
+std::vector<std::string> TalkingHeadModel::methods() const {
+  const std::string kind = switching_ == Switching::vlmm ? "vlmm" : "phoneme";
+  std::vector<std::string> out = {"ssgpdm-" + kind + "-optimise", "ssgpdm-" + kind + "-predict"};
+  for (const auto& b : baselines_) out.push_back(b->name());
+  return out;
+}
+
+std::string TalkingHeadModel::default_method(LabelOrigin labels) const {
+  const MethodScore* best = nullptr;
+  for (const auto& s : method_scores_)
+    if (s.labels == labels && (!best || s.acc > best->acc)) best = &s;
+  return best ? best->method : methods().front();
+}
+
+SynthesisResult TalkingHeadModel::animate(const std::string& method, const FeatureMatrix& audio,
+                                          const std::vector<FrameLabel>& labels,
+                                          const SynthesisOptions& options) const {
+  const auto names = methods();
+  if (method == names[0] || method == names[1]) {
+    SynthesisOptions o = options;
+    o.method = method == names[0] ? SynthesisMethod::optimise : SynthesisMethod::predict;
+    SynthesisResult r = synthesize(audio, labels, o);
+    r.method = method;
+    return r;
+  }
+  for (const auto& b : baselines_)
+    if (b->name() == method) {
+      SynthesisResult r;
+      r.method = method;
+      r.features = predict_baseline(*b, audio, labels);
+      r.frame_state = frame_states(labels, &r.unseen_phone_frames);
+      r.model_state.assign(labels.size(), -1);
+      r.params = to_params(r.features);
+      return r;
+    }
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw InputError("method", "the model has no method '" + method + "' (it has " + list + ")");
 }
 
 Eigen::MatrixXd TalkingHeadModel::predict_baseline(const Baseline& b, const FeatureMatrix& audio,

@@ -47,6 +47,8 @@ struct TrainOptions {
   // ridge baselines do. 0 = off (the paper: the state alone carries the phones).
   int label_context = 0;
   int label_step = 3;
+  // The baselines' options: the sliding-window networks (issue 15).
+  BaselineOptions baselines;
   // Every part's validate(), and 2 <= min_frames_per_state <= max_frames_per_state. Throws
   // InputError("options", ...). train() calls it before any work.
   void validate() const;
@@ -76,13 +78,32 @@ struct TrainReport {
   double seconds = 0;             // everything
   double frontend_seconds = 0;    // AAM build and fits (cached fits are fast)
   double sgpdm_seconds = 0;       // the per-state SGPDMs
+  double scoring_seconds = 0;     // every method on the validation sentences
   std::vector<std::pair<std::string, double>> baseline_seconds;
   std::vector<StateTrainReport> state_models;  // every trained state, in state order
 };
 
+// Where a sentence's phone labels came from: its transcript or alignment, or phone recognition.
+enum class LabelOrigin { aligned, recognised };
+const char* to_string(LabelOrigin origin);
+
+// A method's score on the validation sentences, measured at training and stored in the model
+// (issue 15): what synthesis without a named method chooses by.
+struct MethodScore {
+  std::string method;
+  LabelOrigin labels = LabelOrigin::aligned;
+  double acc = 0, amse = 0;
+  std::size_t sentences = 0;
+};
+
+// Every method name any model can hold (what `synth --method` accepts before a model is read).
+const std::vector<std::string>& method_names();
+
 struct SynthesisResult {
-  std::vector<int> frame_state;         // per frame: the state whose model synthesised it
-  std::vector<int> model_state;         // per frame: the state whose SGPDM was used (after fallback)
+  std::string method;                   // the method that made it
+  std::vector<int> frame_state;         // per frame: the VLMM state of its labels
+  std::vector<int> model_state;         // per frame: the state whose SGPDM was used (after fallback); -1
+                                        // for a method without state models
   Eigen::MatrixXd features;             // frames x params, normalised units (as ground truth)
   Eigen::MatrixXd params;               // frames x params, AAM combined parameters (pose-normalised)
   std::size_t unseen_phone_frames = 0;  // frames whose phone the model never saw
@@ -91,15 +112,30 @@ struct SynthesisResult {
 class TalkingHeadModel {
  public:
   // `sentences`: prepared training data; `media`: their media files (same order).
-  // `validation` (may be empty) chooses the baselines' settings.
+  // `validation` (may be empty) chooses the baselines' settings; `validation_recognised` (may
+  // be empty) holds the same sentences labelled by phone recognition. With validation
+  // sentences, every method is scored on them for each kind of labels (method_scores()).
   static TalkingHeadModel train(const std::vector<SentenceData>& sentences,
                                 const std::vector<std::filesystem::path>& media, const TrainOptions& options,
                                 const Cache& cache, TrainReport* report = nullptr,
                                 const std::vector<SentenceData>& validation = {},
-                                const std::vector<std::filesystem::path>& validation_media = {});
+                                const std::vector<std::filesystem::path>& validation_media = {},
+                                const std::vector<SentenceData>& validation_recognised = {});
 
+  // The SSGPDM synthesis of section 4 (options.method: Algorithm 1 or 2).
   SynthesisResult synthesize(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels,
                              const SynthesisOptions& options) const;
+  // Synthesis by any method the model holds (methods()): the SSGPDM's two algorithms use
+  // `options`, the baselines ignore it. InputError("method", ...) for a name it does not hold.
+  SynthesisResult animate(const std::string& method, const FeatureMatrix& audio,
+                          const std::vector<FrameLabel>& labels, const SynthesisOptions& options = {}) const;
+  // Every method's name: "ssgpdm-<vlmm|phoneme>-<optimise|predict>", then the baselines'.
+  std::vector<std::string> methods() const;
+  // Validation scores stored at training (empty for a model trained without validation).
+  const std::vector<MethodScore>& method_scores() const { return method_scores_; }
+  // The method with the best stored validation ACC for labels of this origin; without scores,
+  // the paper's ssgpdm-<switching>-optimise.
+  std::string default_method(LabelOrigin labels) const;
 
   // Ground truth of a sentence in the model's units: AAM fit, pose-normalised, scaled.
   // `fit` returns the raw fit too (for rendering and landmarks).
@@ -157,6 +193,7 @@ class TalkingHeadModel {
   RgbImage background_;
   Similarity background_pose_;
   std::vector<BaselinePtr> baselines_;
+  std::vector<MethodScore> method_scores_;
   std::string origin_ = "model";  // the file it was loaded from, for errors
 };
 

@@ -45,8 +45,17 @@ TEST(Baselines, TrainPredictAndPersist) {
     (s < 4 ? train : val).visual.push_back(v);
     (s < 4 ? train : val).phones.push_back(ph);
   }
-  auto models = train_baselines(train, val);
-  ASSERT_EQ(models.size(), 4u);
+  BaselineOptions options;
+  for (auto* n : {&options.phone_network, &options.audio_network}) {
+    n->hidden = 32;
+    n->depth = 2;
+    n->dropout = 0.1;
+    n->input_context = 2;
+    n->batch = 16;
+    n->max_epochs = 60;
+  }
+  auto models = train_baselines(train, val, options);
+  ASSERT_EQ(models.size(), 6u);
   EXPECT_EQ(models[0]->name(), "mean-face");
   EXPECT_EQ(models[1]->name(), "window-regression");
   EXPECT_EQ(models[2]->name(), "phone-regression");
@@ -58,6 +67,16 @@ TEST(Baselines, TrainPredictAndPersist) {
   auto pr = models[2]->predict(val.audio[0], val.phones[0]);
   EXPECT_LT((wr - val.visual[0]).squaredNorm() / 50, 0.35);  // the lagged audio part (phones: 0.25 var)
   EXPECT_LT((pr - val.visual[0]).squaredNorm() / 50, 0.40);  // the phone part
+  // The networks: from phones, from audio; both well below the variance (about 0.55).
+  EXPECT_EQ(models[4]->name(), "dnn-window");
+  EXPECT_EQ(models[5]->name(), "dnn-window-audio");
+  for (int m : {4, 5}) {
+    EXPECT_TRUE(models[m]->fits(2, 1));
+    EXPECT_FALSE(models[m]->fits(2, 2));
+    EXPECT_LT((models[m]->predict(val.audio[0], val.phones[0]) - val.visual[0]).squaredNorm() / 50, 0.45)
+        << models[m]->name();
+  }
+  EXPECT_FALSE(models[5]->fits(3, 1));  // the audio network's input width
   BinaryWriter w;
   for (const auto& m : models) m->write(w);
   const std::string bytes = w.bytes();

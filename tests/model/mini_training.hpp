@@ -23,12 +23,22 @@ inline MiniTraining mini_training(std::size_t sentences) {
   return t;
 }
 
-// 30 frames per state, 15 optimiser iterations, 2 prototypes per phone.
+// Networks of 32 units in two layers for 4 epochs: seconds, not minutes.
+inline void small_networks(BaselineOptions& b) {
+  for (auto* n : {&b.phone_network, &b.audio_network}) {
+    n->hidden = 32;
+    n->depth = 2;
+    n->max_epochs = 4;
+  }
+}
+
+// 30 frames per state, 15 optimiser iterations, 2 prototypes per phone, small networks.
 inline TrainOptions quick_train_options() {
   TrainOptions o;
   o.max_frames_per_state = 30;
   o.sgpdm.optimise.max_iterations = 15;
   o.prototypes.per_phone = 2;
+  small_networks(o.baselines);
   return o;
 }
 

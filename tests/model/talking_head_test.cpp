@@ -38,6 +38,7 @@ const Tiny& tiny() {
     o.max_frames_per_state = 40;
     o.sgpdm.optimise.max_iterations = 30;
     o.prototypes.per_phone = 2;
+    test::small_networks(o.baselines);
     x.model = TalkingHeadModel::train(data, media, o, Cache(), &x.report);
     x.test = prepare(test, {}, Cache(), false).sentences;
     for (const auto& s : test) x.test_media.push_back(s.media);

@@ -1,0 +1,92 @@
+#include "model/window_networks.hpp"
+
+#include "core/error.hpp"
+
+namespace talkhead {
+namespace {
+
+// A frame's inputs: its phone's one-hot row (when the network uses phones), then its audio row
+// (when it uses audio).
+Eigen::MatrixXd network_inputs(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
+                               const std::vector<std::string>& alphabet, bool phones_in, bool audio_in) {
+  if (!phones_in) return audio;
+  Eigen::MatrixXd h = frame_inputs(audio, phones, alphabet, true);
+  if (!audio_in) return h;
+  Eigen::MatrixXd both(h.rows(), h.cols() + audio.cols());
+  both << h, audio;
+  return both;
+}
+
+class WindowNetworkMethod : public Baseline {
+ public:
+  WindowNetworkMethod(std::string name, std::vector<std::string> alphabet, bool with_audio, nn::WindowNetwork net)
+      : name_(std::move(name)), alphabet_(std::move(alphabet)), with_audio_(with_audio), net_(std::move(net)) {}
+  std::string name() const override { return name_; }
+  std::string settings() const override { return net_.settings(); }
+  bool fits(Eigen::Index audio_dims, Eigen::Index params) const override {
+    const Eigen::Index D = uses_phones() ? static_cast<Eigen::Index>(alphabet_.size()) + 1 : 0;
+    return net_.input_dims() == D + (with_audio_ ? audio_dims : 0) && net_.output_dims() == params;
+  }
+  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones) const override {
+    return net_.predict(network_inputs(audio, phones, alphabet_, uses_phones(), with_audio_));
+  }
+  void write(BinaryWriter& w) const override {
+    w.put_string(name_);
+    w.put<std::uint64_t>(alphabet_.size());
+    for (const auto& a : alphabet_) w.put_string(a);
+    w.put<std::uint8_t>(with_audio_);
+    net_.write(w);
+  }
+  bool uses_phones() const { return name_ == "dnn-window"; }
+
+ private:
+  std::string name_;
+  std::vector<std::string> alphabet_;
+  bool with_audio_;
+  nn::WindowNetwork net_;
+};
+
+std::vector<Eigen::MatrixXd> inputs_of(const BaselineData& d, const std::vector<std::string>& alphabet, bool one_hot,
+                                       bool with_audio, std::size_t first, std::size_t end) {
+  std::vector<Eigen::MatrixXd> out;
+  for (std::size_t i = first; i < end; ++i)
+    out.push_back(network_inputs(d.audio[i], d.phones[i], alphabet, one_hot, with_audio));
+  return out;
+}
+
+}  // namespace
+
+BaselinePtr train_window_network(const std::string& name, const BaselineData& train, const BaselineData& validation,
+                                 const nn::WindowNetworkOptions& options, bool phones_with_audio) {
+  const bool one_hot = name == "dnn-window";
+  const bool with_audio = !one_hot || phones_with_audio;
+  const std::vector<std::string> alphabet = one_hot ? phone_alphabet(train) : std::vector<std::string>{};
+  const std::size_t n = train.audio.size();
+  if (n == 0) throw InputError("network training", "no training sentences");
+  std::size_t used = n;
+  const BaselineData* heldout = &validation;
+  std::size_t held_first = 0;
+  if (validation.audio.empty()) {
+    if (n < 2) throw InputError("network training", "needs validation sentences or two training sentences");
+    used = n - std::max<std::size_t>(1, n / 10);
+    heldout = &train;
+    held_first = used;
+  }
+  const std::size_t held_end = heldout == &train ? n : validation.audio.size();
+  std::vector<Eigen::MatrixXd> targets(train.visual.begin(), train.visual.begin() + used);
+  std::vector<Eigen::MatrixXd> held_targets(heldout->visual.begin() + held_first, heldout->visual.begin() + held_end);
+  nn::WindowNetwork net = nn::WindowNetwork::train(inputs_of(train, alphabet, one_hot, with_audio, 0, used), targets,
+                                                   inputs_of(*heldout, alphabet, one_hot, with_audio, held_first, held_end),
+                                                   held_targets, options);
+  return std::make_shared<WindowNetworkMethod>(name, alphabet, with_audio, std::move(net));
+}
+
+BaselinePtr read_window_network(const std::string& name, BinaryReader& r) {
+  std::vector<std::string> alphabet(r.count(10000));
+  for (auto& a : alphabet) a = r.string();
+  const auto with_audio = r.get<std::uint8_t>();
+  if (with_audio > 1 || (name == "dnn-window-audio" && !with_audio)) r.fail("has a bad network input kind");
+  return std::make_shared<WindowNetworkMethod>(name, std::move(alphabet), with_audio, nn::WindowNetwork::read(r));
+}
+
+}  // namespace talkhead

@@ -1,0 +1,387 @@
+#include "nn/window_network.hpp"
+
+#include <dlib/dnn.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <variant>
+
+#include <spdlog/spdlog.h>
+
+#include "core/error.hpp"
+
+namespace talkhead::nn {
+namespace {
+
+// Hidden stacks of `D` fc-relu-(dropout | multiply) layers; fc sizes are set at run time.
+// Inference replaces dropout by a multiply with its keep rate, as dlib intends.
+template <int D, template <typename> class Drop>
+struct Stack {
+  using type = Drop<dlib::relu<dlib::fc<1, typename Stack<D - 1, Drop>::type>>>;
+};
+template <template <typename> class Drop>
+struct Stack<0, Drop> {
+  using type = dlib::input<dlib::matrix<float>>;
+};
+template <typename S>
+using Dropout = dlib::dropout<S>;
+template <typename S>
+using Multiply = dlib::multiply<S>;
+template <int D>
+using TrainNet = dlib::loss_mean_squared_multioutput<dlib::fc<1, typename Stack<D, Dropout>::type>>;
+template <int D>
+using InferNet = dlib::loss_mean_squared_multioutput<dlib::fc<1, typename Stack<D, Multiply>::type>>;
+using AnyInferNet = std::variant<InferNet<1>, InferNet<2>, InferNet<3>, InferNet<4>>;
+constexpr int kMaxDepth = 4;
+
+using Sample = dlib::matrix<float>;
+
+// Sets the fc sizes (dlib visits from the output down) and the dropout rate.
+template <typename Net>
+void configure(Net& net, long outputs, long hidden, double dropout) {
+  bool output_layer = true;
+  dlib::visit_computational_layers(net, [&](auto& layer) {
+    using L = std::decay_t<decltype(layer)>;
+    if constexpr (std::is_same_v<L, dlib::fc_<1, dlib::FC_HAS_BIAS>>) {
+      layer.set_num_outputs(output_layer ? outputs : hidden);
+      output_layer = false;
+    } else if constexpr (std::is_same_v<L, dlib::dropout_>) {
+      layer = dlib::dropout_(static_cast<float>(dropout));
+    }
+  });
+}
+
+// Frame t's input window: rows t-K..t+K (clamped at the ends), flattened frame by frame.
+Sample input_window(const Eigen::MatrixXd& x, Eigen::Index t, int K) {
+  const Eigen::Index T = x.rows(), d = x.cols();
+  Sample s((2 * K + 1) * d, 1);
+  long k = 0;
+  for (int j = -K; j <= K; ++j) {
+    const Eigen::Index r = std::clamp<Eigen::Index>(t + j, 0, T - 1);
+    for (Eigen::Index c = 0; c < d; ++c) s(k++) = static_cast<float>(x(r, c));
+  }
+  return s;
+}
+
+std::vector<Sample> input_windows(const Eigen::MatrixXd& x, int K) {
+  std::vector<Sample> out;
+  out.reserve(x.rows());
+  for (Eigen::Index t = 0; t < x.rows(); ++t) out.push_back(input_window(x, t, K));
+  return out;
+}
+
+// The mean of every output window covering each frame.
+Eigen::MatrixXd average_windows(const std::vector<Sample>& outputs, Eigen::Index P, int M) {
+  const Eigen::Index T = static_cast<Eigen::Index>(outputs.size());
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(T, P);
+  Eigen::VectorXd n = Eigen::VectorXd::Zero(T);
+  for (Eigen::Index t = 0; t < T; ++t)
+    for (int j = -M; j <= M; ++j) {
+      const Eigen::Index u = t + j;
+      if (u < 0 || u >= T) continue;
+      for (Eigen::Index c = 0; c < P; ++c) sum(u, c) += outputs[t]((j + M) * P + c);
+      n(u) += 1;
+    }
+  return sum.array().colwise() / n.array();
+}
+
+std::uint64_t parameter_count(Eigen::Index inputs, Eigen::Index outputs, int hidden, int depth) {
+  std::uint64_t n = 0, fan_in = inputs;
+  for (int l = 0; l < depth; ++l) {
+    n += (fan_in + 1) * hidden;
+    fan_in = hidden;
+  }
+  return n + (fan_in + 1) * outputs;
+}
+
+}  // namespace
+
+void WindowNetworkOptions::validate() const {
+  auto need = [](bool ok, const std::string& what) {
+    if (!ok) throw InputError("options", what);
+  };
+  need(input_context >= 0 && input_context <= 100, "the network's input context must be 0..100 frames");
+  need(output_context >= 0 && output_context <= 50, "the network's output context must be 0..50 frames");
+  need(hidden >= 1 && hidden <= 8192, "the network's hidden width must be 1..8192");
+  need(depth >= 1 && depth <= kMaxDepth, "the network's depth must be 1..4 hidden layers");
+  need(dropout >= 0 && dropout < 1, "the network's dropout rate must be in [0, 1)");
+  need(learning_rate > 0 && learning_rate < 1, "the network's learning rate must be in (0, 1)");
+  need(weight_decay >= 0, "the network's weight decay must be >= 0");
+  need(batch >= 1 && max_epochs >= 1 && patience >= 1, "the network's batch, epochs and patience must be >= 1");
+}
+
+namespace {
+
+// Standardised predictions of a sentence by one network.
+template <typename Net>
+Eigen::MatrixXd run(Net& net, const Eigen::MatrixXd& x, const WindowNetworkOptions& o, Eigen::Index P) {
+  return average_windows(net(input_windows(x, o.input_context), 256), P, o.output_context);
+}
+
+}  // namespace
+
+struct WindowNetwork::Impl {
+  WindowNetworkOptions options;
+  Eigen::Index input_dims = 0, output_dims = 0;
+  Eigen::RowVectorXd target_mean, target_sd;
+  AnyInferNet net;
+  // dlib's forward pass writes into the net's layers: concurrent predict() calls each take a
+  // copy from this pool (made on demand) and give it back.
+  mutable std::mutex pool_mutex;
+  mutable std::vector<std::unique_ptr<AnyInferNet>> pool;
+
+  Eigen::MatrixXd standardise(const Eigen::MatrixXd& z) const {
+    return (z.rowwise() - target_mean).array().rowwise() / target_sd.array();
+  }
+  Eigen::MatrixXd unstandardise(const Eigen::MatrixXd& z) const {
+    return (z.array().rowwise() * target_sd.array()).rowwise() + target_mean.array();
+  }
+  Eigen::MatrixXd predict(const Eigen::MatrixXd& x) const {
+    std::unique_ptr<AnyInferNet> local;
+    {
+      std::lock_guard lock(pool_mutex);
+      if (!pool.empty()) {
+        local = std::move(pool.back());
+        pool.pop_back();
+      }
+    }
+    if (!local) local = std::make_unique<AnyInferNet>(net);
+    Eigen::MatrixXd z = std::visit([&](auto& n) { return run(n, x, options, output_dims); }, *local);
+    std::lock_guard lock(pool_mutex);
+    pool.push_back(std::move(local));
+    return unstandardise(z);
+  }
+};
+
+namespace {
+
+void check_pairs(const std::vector<Eigen::MatrixXd>& x, const std::vector<Eigen::MatrixXd>& z, const std::string& what) {
+  if (x.empty() || x.size() != z.size()) throw InputError("network training", "no " + what + " sentences");
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (x[i].rows() == 0 || x[i].rows() != z[i].rows() || x[i].cols() != x[0].cols() || z[i].cols() != z[0].cols())
+      throw InputError("network training", what + " inputs and targets do not match");
+}
+
+// Frame samples of every sentence: input windows, and standardised target windows.
+void samples_of(const WindowNetwork::Impl& impl, const std::vector<Eigen::MatrixXd>& inputs,
+                const std::vector<Eigen::MatrixXd>& targets, std::vector<Sample>& X, std::vector<Sample>& Y) {
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    for (auto& s : input_windows(inputs[i], impl.options.input_context)) X.push_back(std::move(s));
+    for (auto& s : input_windows(impl.standardise(targets[i]), impl.options.output_context)) Y.push_back(std::move(s));
+  }
+}
+
+template <int D>
+void train_depth(WindowNetwork::Impl& impl, const std::vector<Sample>& X, const std::vector<Sample>& Y,
+                 const std::vector<Eigen::MatrixXd>& hx, const std::vector<Eigen::MatrixXd>& hz,
+                 WindowTrainReport& report) {
+  const auto& o = impl.options;
+  // dlib seeds each layer's generator from std::rand (dropout at construction, fc weights at
+  // the first forward pass, both in this thread): seeding it makes the network a function of
+  // the seed alone.
+  std::srand(static_cast<unsigned>(o.seed));
+  TrainNet<D> net;
+  configure(net, static_cast<long>(Y[0].size()), o.hidden, o.dropout);
+  std::vector<dlib::adam> solvers(net.num_computational_layers,
+                                  dlib::adam(static_cast<float>(o.weight_decay), 0.9f, 0.999f));
+  std::mt19937_64 rng(o.seed);
+  std::vector<std::size_t> order(X.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::vector<Sample> bx, by;
+  dlib::resizable_tensor x;
+  double best = std::numeric_limits<double>::infinity();
+  for (int epoch = 1; epoch <= o.max_epochs; ++epoch) {
+    for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[rng() % (i + 1)]);
+    for (std::size_t b = 0; b < order.size(); b += o.batch) {
+      const std::size_t e = std::min(order.size(), b + o.batch);
+      bx.clear();
+      by.clear();
+      for (std::size_t k = b; k < e; ++k) {
+        bx.push_back(X[order[k]]);
+        by.push_back(Y[order[k]]);
+      }
+      net.to_tensor(bx.begin(), bx.end(), x);
+      net.compute_parameter_gradients(x, by.begin());
+      net.update_parameters(solvers, o.learning_rate);
+    }
+    InferNet<D> candidate(net);
+    double sq = 0, n = 0;
+    for (std::size_t i = 0; i < hx.size(); ++i) {
+      const Eigen::MatrixXd p = impl.unstandardise(run(candidate, hx[i], o, impl.output_dims));
+      sq += (p - hz[i]).squaredNorm();
+      n += static_cast<double>(p.size());
+    }
+    report.epochs = epoch;
+    spdlog::debug("network epoch {}: held-out mse {:.6g}", epoch, sq / n);
+    if (sq / n < best) {
+      best = sq / n;
+      report.best_epoch = epoch;
+      report.best_heldout_mse = best;
+      impl.net = std::move(candidate);
+    } else if (epoch - report.best_epoch >= o.patience) {
+      break;
+    }
+  }
+}
+
+template <int D>
+void dispatch_train(int depth, WindowNetwork::Impl& impl, const std::vector<Sample>& X, const std::vector<Sample>& Y,
+                    const std::vector<Eigen::MatrixXd>& hx, const std::vector<Eigen::MatrixXd>& hz,
+                    WindowTrainReport& report) {
+  if constexpr (D <= kMaxDepth) {
+    if (depth == D) return train_depth<D>(impl, X, Y, hx, hz, report);
+    dispatch_train<D + 1>(depth, impl, X, Y, hx, hz, report);
+  }
+}
+
+// A network of the stored architecture, set up (parameters allocated) for `inputs` values.
+template <int D>
+AnyInferNet build_depth(const WindowNetworkOptions& o, Eigen::Index inputs, Eigen::Index outputs) {
+  TrainNet<D> train;
+  configure(train, static_cast<long>(outputs * (2 * o.output_context + 1)), o.hidden, o.dropout);
+  InferNet<D> net(train);
+  net(Sample(dlib::zeros_matrix<float>((2 * o.input_context + 1) * inputs, 1)));
+  return AnyInferNet(std::in_place_index<D - 1>, std::move(net));
+}
+
+template <int D>
+AnyInferNet dispatch_build(int depth, const WindowNetworkOptions& o, Eigen::Index inputs, Eigen::Index outputs) {
+  if constexpr (D < kMaxDepth)
+    if (depth != D) return dispatch_build<D + 1>(depth, o, inputs, outputs);
+  return build_depth<D>(o, inputs, outputs);
+}
+
+}  // namespace
+
+WindowNetwork::WindowNetwork() : impl_(std::make_unique<Impl>()) {}
+WindowNetwork::~WindowNetwork() = default;
+WindowNetwork::WindowNetwork(WindowNetwork&&) noexcept = default;
+WindowNetwork& WindowNetwork::operator=(WindowNetwork&&) noexcept = default;
+
+WindowNetwork WindowNetwork::train(const std::vector<Eigen::MatrixXd>& inputs,
+                                   const std::vector<Eigen::MatrixXd>& targets,
+                                   const std::vector<Eigen::MatrixXd>& heldout_inputs,
+                                   const std::vector<Eigen::MatrixXd>& heldout_targets,
+                                   const WindowNetworkOptions& options, WindowTrainReport* report) {
+  options.validate();
+  check_pairs(inputs, targets, "training");
+  check_pairs(heldout_inputs, heldout_targets, "held-out");
+  if (heldout_inputs[0].cols() != inputs[0].cols() || heldout_targets[0].cols() != targets[0].cols())
+    throw InputError("network training", "held-out and training widths differ");
+  const auto t0 = std::chrono::steady_clock::now();
+  WindowNetwork out;
+  Impl& impl = *out.impl_;
+  impl.options = options;
+  impl.input_dims = inputs[0].cols();
+  impl.output_dims = targets[0].cols();
+  Eigen::Index frames = 0;
+  impl.target_mean = Eigen::RowVectorXd::Zero(impl.output_dims);
+  for (const auto& z : targets) {
+    impl.target_mean += z.colwise().sum();
+    frames += z.rows();
+  }
+  impl.target_mean /= static_cast<double>(frames);
+  Eigen::RowVectorXd var = Eigen::RowVectorXd::Zero(impl.output_dims);
+  for (const auto& z : targets) var += (z.rowwise() - impl.target_mean).array().square().colwise().sum().matrix();
+  // A constant column stays constant: unit scale keeps it finite.
+  impl.target_sd = (var / static_cast<double>(frames)).array().sqrt().max(1e-12);
+  for (Eigen::Index c = 0; c < impl.output_dims; ++c)
+    if (impl.target_sd(c) <= 1e-12) impl.target_sd(c) = 1;
+  std::vector<Sample> X, Y;
+  samples_of(impl, inputs, targets, X, Y);
+  WindowTrainReport r;
+  dispatch_train<1>(options.depth, impl, X, Y, heldout_inputs, heldout_targets, r);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (report) *report = r;
+  return out;
+}
+
+Eigen::MatrixXd WindowNetwork::predict(const Eigen::MatrixXd& inputs) const {
+  if (inputs.rows() == 0 || inputs.cols() != impl_->input_dims)
+    throw InputError("network", "expects " + std::to_string(impl_->input_dims) + " inputs per frame, got " +
+                                    std::to_string(inputs.cols()) + " for " + std::to_string(inputs.rows()) + " frames");
+  return impl_->predict(inputs);
+}
+
+Eigen::Index WindowNetwork::input_dims() const { return impl_->input_dims; }
+Eigen::Index WindowNetwork::output_dims() const { return impl_->output_dims; }
+const WindowNetworkOptions& WindowNetwork::options() const { return impl_->options; }
+
+std::string WindowNetwork::settings() const {
+  const auto& o = impl_->options;
+  std::ostringstream s;
+  s << "K=" << o.input_context << " M=" << o.output_context << " " << o.hidden << "x" << o.depth
+    << " dropout=" << o.dropout;
+  return s.str();
+}
+
+void WindowNetwork::write(BinaryWriter& w) const {
+  const auto& o = impl_->options;
+  w.put<std::int32_t>(o.input_context);
+  w.put<std::int32_t>(o.output_context);
+  w.put<std::int32_t>(o.hidden);
+  w.put<std::int32_t>(o.depth);
+  w.put<double>(o.dropout);
+  w.put<std::uint64_t>(impl_->input_dims);
+  w.put<std::uint64_t>(impl_->output_dims);
+  w.put_matrix(impl_->target_mean);
+  w.put_matrix(impl_->target_sd);
+  AnyInferNet copy = impl_->net;
+  std::visit(
+      [&](auto& net) {
+        dlib::visit_layer_parameters(net, [&](dlib::tensor& t) {
+          w.put<std::uint64_t>(t.size());
+          w.put_bytes(std::string_view(reinterpret_cast<const char*>(t.host()), t.size() * sizeof(float)));
+        });
+      },
+      copy);
+}
+
+WindowNetwork WindowNetwork::read(BinaryReader& r) {
+  WindowNetwork out;
+  Impl& impl = *out.impl_;
+  auto& o = impl.options;
+  o.input_context = r.get<std::int32_t>();
+  o.output_context = r.get<std::int32_t>();
+  o.hidden = r.get<std::int32_t>();
+  o.depth = r.get<std::int32_t>();
+  o.dropout = r.real();
+  try {
+    o.validate();
+  } catch (const InputError& e) {
+    r.fail("has a bad network architecture (" + e.problem() + ")");
+  }
+  impl.input_dims = static_cast<Eigen::Index>(r.count(100000));
+  impl.output_dims = static_cast<Eigen::Index>(r.count(100000));
+  if (impl.input_dims < 1 || impl.output_dims < 1) r.fail("has a network without inputs or outputs");
+  r.matrix_into(impl.target_mean);
+  r.matrix_into(impl.target_sd);
+  if (impl.target_mean.size() != impl.output_dims || impl.target_sd.size() != impl.output_dims ||
+      (impl.target_sd.array() <= 0).any())
+    r.fail("has a bad network output scale");
+  // The parameters the architecture needs must be there before anything is allocated.
+  const std::uint64_t in = impl.input_dims * (2 * o.input_context + 1);
+  const std::uint64_t needed = parameter_count(in, impl.output_dims * (2 * o.output_context + 1), o.hidden, o.depth);
+  if (needed > r.remaining() / sizeof(float)) r.fail("is truncated (network parameters)");
+  impl.net = dispatch_build<1>(o.depth, o, impl.input_dims, impl.output_dims);
+  std::visit(
+      [&](auto& net) {
+        dlib::visit_layer_parameters(net, [&](dlib::tensor& t) {
+          if (r.get<std::uint64_t>() != t.size()) r.fail("has network parameters of the wrong size");
+          float* p = t.host();
+          for (std::size_t k = 0; k < t.size(); ++k) {
+            p[k] = r.get<float>();
+            if (!std::isfinite(p[k])) r.fail("holds a non-finite network parameter");
+          }
+        });
+      },
+      impl.net);
+  return out;
+}
+
+}  // namespace talkhead::nn

@@ -1,0 +1,116 @@
+// Every stored method through `talkhead synth --method`, and the default choice by the stored
+// validation scores (issue 15). Trains a small model through the binary (about a minute).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+#include "test_paths.hpp"
+
+using namespace talkhead::test;
+
+namespace {
+
+std::string video(const std::string& name) { return quote((mini_corpus() / "video" / (name + ".mpg")).string()); }
+
+struct Trained {
+  std::filesystem::path dir, model;
+};
+
+// 8 training and 3 validation sentences of the embedded corpus, small everything.
+const Trained& trained() {
+  static const Trained t = [] {
+    Trained x;
+    x.dir = temp_dir("cli-methods");
+    x.model = x.dir / "m.thm";
+    std::ifstream in(mini_corpus() / "splits/train.txt");
+    std::string name, train, validation;
+    for (int k = 0; k < 11 && in >> name; ++k) (k < 8 ? train : validation) += name + "\n";
+    put(x.dir / "train.txt", train);
+    put(x.dir / "validation.txt", validation);
+    auto r = run_talkhead("-q train " + quote(mini_corpus().string()) + " --split " +
+                          quote((x.dir / "train.txt").string()) + " --validation " +
+                          quote((x.dir / "validation.txt").string()) + " -o " + quote(x.model.string()) +
+                          " --cache " + quote((x.dir / "cache").string()) +
+                          " --max-frames 20 --texture-scale 0.25 --train-iterations 10 --dnn-hidden 32"
+                          " --dnn-depth 1 --dnn-epochs 3");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("synth's default:"), std::string::npos) << r.err;
+    return x;
+  }();
+  return t;
+}
+
+}  // namespace
+
+TEST(CliMethods, ListsEveryMethodWithItsValidationScores) {
+  const auto& t = trained();
+  auto r = run_talkhead("methods --json --model " + quote(t.model.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  const std::vector<std::string> methods = j["methods"];
+  EXPECT_EQ(methods, (std::vector<std::string>{"ssgpdm-vlmm-optimise", "ssgpdm-vlmm-predict", "mean-face",
+                                               "window-regression", "phone-regression", "voice-puppetry",
+                                               "dnn-window", "dnn-window-audio"}));
+  // Each method scored with both kinds of labels on the 3 validation sentences.
+  ASSERT_EQ(j["validation"].size(), 2 * methods.size());
+  double best_aligned = -2, best_recognised = -2;
+  std::string arg_aligned, arg_recognised;
+  for (const auto& s : j["validation"]) {
+    EXPECT_EQ(s["sentences"], 3);
+    double& best = s["labels"] == "aligned" ? best_aligned : best_recognised;
+    std::string& arg = s["labels"] == "aligned" ? arg_aligned : arg_recognised;
+    if (s["acc"].get<double>() > best) {
+      best = s["acc"];
+      arg = s["method"];
+    }
+  }
+  EXPECT_EQ(j["default_aligned"], arg_aligned);
+  EXPECT_EQ(j["default_recognised"], arg_recognised);
+}
+
+TEST(CliMethods, SynthRunsEveryStoredMethodAndNamesIt) {
+  const auto& t = trained();
+  auto list = nlohmann::json::parse(run_talkhead("methods --json --model " + quote(t.model.string())).out);
+  const auto align = quote((mini_corpus() / "align" / "bbaf3s.align").string());
+  for (const std::string method : list["methods"]) {
+    SCOPED_TRACE(method);
+    const auto out = t.dir / ("out-" + method);
+    auto r = run_talkhead("-q synth --model " + quote(t.model.string()) + " " + video("bbaf3s") + " --align " +
+                          align + " --method " + method + " -o " + quote(out.string()));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["method"], method);
+    EXPECT_EQ(j["method_chosen_by"], "--method");
+    EXPECT_GT(std::filesystem::file_size(out / "video.mp4"), 1000u);
+    EXPECT_EQ(lines(slurp(out / "params.csv")), 76);  // header and 75 frames
+  }
+  // Without --method: the stored best for the kind of labels at hand.
+  for (const bool recognise : {false, true}) {
+    const auto out = t.dir / (recognise ? "out-default-rec" : "out-default");
+    auto r = run_talkhead("-q synth --model " + quote(t.model.string()) + " " + video("bbaf3s") +
+                          (recognise ? std::string(" --recognize") : " --align " + align) + " -o " +
+                          quote(out.string()));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["method"], list[recognise ? "default_recognised" : "default_aligned"]);
+    EXPECT_NE(j["method_chosen_by"].get<std::string>().find(recognise ? "recognised" : "aligned"), std::string::npos);
+  }
+}
+
+TEST(CliMethods, AnUnknownOrAbsentMethodIsAUsageError) {
+  const auto& t = trained();
+  auto r = run_talkhead("synth --model " + quote(t.model.string()) + " " + video("bbaf3s") + " -o " +
+                        quote((t.dir / "x").string()) + " --method dnn-windw");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("dnn-windw"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("dnn-window-audio"), std::string::npos) << r.err;  // the list of methods
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  // A real method name this (vlmm) model does not hold.
+  r = run_talkhead("synth --model " + quote(t.model.string()) + " " + video("bbaf3s") + " -o " +
+                   quote((t.dir / "x").string()) + " --method ssgpdm-phoneme-optimise");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(t.model.string()), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(t.dir / "x"));
+}

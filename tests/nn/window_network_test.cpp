@@ -1,0 +1,157 @@
+// The sliding-window network on small synthetic problems with known answers.
+#include "nn/window_network.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/error.hpp"
+
+using talkhead::BinaryReader;
+using talkhead::BinaryWriter;
+using talkhead::InputError;
+using namespace talkhead::nn;
+
+namespace {
+
+// Sentences whose target is a nonlinear function of the *next* frame's input: only a window
+// that reaches one frame ahead can learn it.
+struct Problem {
+  std::vector<Eigen::MatrixXd> x, z, hx, hz;
+};
+
+Problem lookahead_problem() {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0, 1);
+  Problem p;
+  for (int s = 0; s < 14; ++s) {
+    Eigen::MatrixXd x(40, 2), z(40, 1);
+    for (int t = 0; t < 40; ++t) x.row(t) << n(rng), n(rng);
+    for (int t = 0; t < 40; ++t) {
+      const int u = std::min(t + 1, 39);
+      z(t, 0) = std::abs(x(u, 0)) - 0.5 * x(u, 1);
+    }
+    (s < 10 ? p.x : p.hx).push_back(x);
+    (s < 10 ? p.z : p.hz).push_back(z);
+  }
+  return p;
+}
+
+WindowNetworkOptions small() {
+  WindowNetworkOptions o;
+  o.input_context = 1;
+  o.output_context = 0;
+  o.hidden = 32;
+  o.depth = 2;
+  o.dropout = 0;
+  o.learning_rate = 3e-3;
+  o.batch = 32;
+  o.max_epochs = 150;
+  o.patience = 150;
+  return o;
+}
+
+double mse(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).squaredNorm() / a.size(); }
+
+}  // namespace
+
+TEST(WindowNetwork, LearnsAFunctionOfTheNextFrame) {
+  const Problem p = lookahead_problem();
+  WindowTrainReport report;
+  WindowNetwork net = WindowNetwork::train(p.x, p.z, p.hx, p.hz, small(), &report);
+  double err = 0, var = 0;
+  for (std::size_t i = 0; i < p.hx.size(); ++i) {
+    err += mse(net.predict(p.hx[i]), p.hz[i]);
+    var += (p.hz[i].array() - p.hz[i].mean()).square().mean();
+  }
+  // The target's variance is about 0.61; a mean predictor scores that, the network a tenth.
+  EXPECT_LT(err, 0.1 * var) << "held-out mse " << err / p.hx.size();
+  EXPECT_NEAR(report.best_heldout_mse, err / p.hx.size(), 1e-4);
+  EXPECT_GE(report.epochs, report.best_epoch);
+  EXPECT_EQ(net.input_dims(), 2);
+  EXPECT_EQ(net.output_dims(), 1);
+
+  // Without the look-ahead (K = 0) it cannot: the same network stays far worse.
+  WindowNetworkOptions blind = small();
+  blind.input_context = 0;
+  WindowNetwork b = WindowNetwork::train(p.x, p.z, p.hx, p.hz, blind);
+  double blind_err = 0;
+  for (std::size_t i = 0; i < p.hx.size(); ++i) blind_err += mse(b.predict(p.hx[i]), p.hz[i]);
+  EXPECT_GT(blind_err, 5 * err);
+}
+
+TEST(WindowNetwork, AveragesOverlappingOutputWindowsAndRoundTrips) {
+  const Problem p = lookahead_problem();
+  WindowNetworkOptions o = small();
+  o.output_context = 2;
+  o.dropout = 0.2;
+  o.max_epochs = 10;
+  WindowNetwork net = WindowNetwork::train(p.x, p.z, p.hx, p.hz, o);
+  BinaryWriter w;
+  net.write(w);
+  BinaryReader r(w.bytes(), 0, w.bytes().size(), "net.bin", "network");
+  WindowNetwork back = WindowNetwork::read(r);
+  EXPECT_TRUE(r.at_end());
+  EXPECT_EQ(back.settings(), net.settings());
+  for (const auto& x : p.hx) EXPECT_EQ(back.predict(x), net.predict(x));
+  // A one-frame sentence still gets one prediction (windows clamp at the ends).
+  EXPECT_EQ(net.predict(p.hx[0].topRows(1)).rows(), 1);
+}
+
+TEST(WindowNetwork, SameSeedSameNetworkOtherSeedAnother) {
+  const Problem p = lookahead_problem();
+  WindowNetworkOptions o = small();
+  o.dropout = 0.3;  // dropout masks must follow the seed too
+  o.max_epochs = 8;
+  auto bytes = [&](const WindowNetworkOptions& opts) {
+    BinaryWriter w;
+    WindowNetwork::train(p.x, p.z, p.hx, p.hz, opts).write(w);
+    return w.bytes();
+  };
+  const std::string a = bytes(o);
+  EXPECT_EQ(bytes(o), a);
+  o.seed = 2;
+  EXPECT_NE(bytes(o), a);
+}
+
+TEST(WindowNetwork, RejectsBadInputsOptionsAndRecords) {
+  const Problem p = lookahead_problem();
+  WindowNetworkOptions o = small();
+  o.max_epochs = 1;
+  WindowNetwork net = WindowNetwork::train(p.x, p.z, p.hx, p.hz, o);
+  EXPECT_THROW(net.predict(Eigen::MatrixXd::Zero(5, 3)), InputError);  // wrong width
+  EXPECT_THROW(net.predict(Eigen::MatrixXd::Zero(0, 2)), InputError);  // no frames
+  EXPECT_THROW(WindowNetwork::train({}, {}, p.hx, p.hz, o), InputError);
+  EXPECT_THROW(WindowNetwork::train(p.x, p.z, {}, {}, o), InputError);
+  std::vector<Eigen::MatrixXd> short_z = p.z;
+  short_z[0] = short_z[0].topRows(3);
+  EXPECT_THROW(WindowNetwork::train(p.x, short_z, p.hx, p.hz, o), InputError);
+  for (auto bad : {&WindowNetworkOptions::depth, &WindowNetworkOptions::hidden, &WindowNetworkOptions::batch}) {
+    WindowNetworkOptions b = o;
+    b.*bad = 0;
+    EXPECT_THROW(b.validate(), InputError);
+  }
+  WindowNetworkOptions b = o;
+  b.dropout = 1;
+  EXPECT_THROW(b.validate(), InputError);
+
+  BinaryWriter w;
+  net.write(w);
+  const std::string good = w.bytes();
+  for (std::size_t cut : {std::size_t{3}, good.size() / 2, good.size() - 1}) {
+    const std::string part = good.substr(0, cut);
+    BinaryReader r(part, 0, part.size(), "net.bin", "network");
+    try {
+      WindowNetwork::read(r);
+      ADD_FAILURE() << "a record cut to " << cut << " bytes was read";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "net.bin");
+    }
+  }
+  // A depth the architecture does not allow, in an otherwise whole record.
+  std::string deep = good;
+  const std::int32_t depth = 9;
+  std::memcpy(deep.data() + 12, &depth, sizeof depth);
+  BinaryReader r(deep, 0, deep.size(), "net.bin", "network");
+  EXPECT_THROW(WindowNetwork::read(r), InputError);
+}
