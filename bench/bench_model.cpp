@@ -51,6 +51,17 @@ void BM_Synthesize(benchmark::State& state) {
 }
 BENCHMARK(BM_Synthesize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// The same sentence by each sliding-window network (issue 15's target: >= 200x real time).
+void BM_WindowNetwork(benchmark::State& state) {
+  const auto& f = fixture();
+  const std::string method = state.range(0) == 0 ? "dnn-window" : "dnn-window-audio";
+  for (auto _ : state) benchmark::DoNotOptimize(f.model.animate(method, f.sentence.audio, f.sentence.labels));
+  state.counters["x_realtime"] =
+      benchmark::Counter(f.sentence.frames / 25.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.SetLabel(method);
+}
+BENCHMARK(BM_WindowNetwork)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -171,9 +171,27 @@ std::vector<BaselinePtr> train_baselines(const BaselineData& train, const Baseli
   timed([&] { return train_regression("phone-regression", train, validation); });
   timed([&] { return train_voice_puppetry(train, validation); });
   if (options.networks) {
-    timed([&] { return train_window_network("dnn-window", train, validation, options.phone_network,
-                                                      options.phone_network_audio); });
-    timed([&] { return train_window_network("dnn-window-audio", train, validation, options.audio_network); });
+    // Each network trains on one core (window_network.hpp): the two side by side.
+    BaselinePtr nets[2];
+    double net_seconds[2] = {0, 0};
+    std::exception_ptr errors[2];
+#pragma omp parallel for schedule(static, 1) num_threads(2)
+    for (int k = 0; k < 2; ++k) {
+      try {
+        const auto t0 = std::chrono::steady_clock::now();
+        nets[k] = k == 0 ? train_window_network("dnn-window", train, validation, options.phone_network,
+                                                options.phone_network_audio)
+                         : train_window_network("dnn-window-audio", train, validation, options.audio_network);
+        net_seconds[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+    for (int k = 0; k < 2; ++k) {
+      if (errors[k]) std::rethrow_exception(errors[k]);
+      out.push_back(nets[k]);
+      if (seconds) seconds->emplace_back(nets[k]->name(), net_seconds[k]);
+    }
   }
   return out;
 }

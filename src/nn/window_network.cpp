@@ -14,6 +14,7 @@
 #include <spdlog/spdlog.h>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace talkhead::nn {
 namespace {
@@ -40,6 +41,8 @@ using AnyInferNet = std::variant<InferNet<1>, InferNet<2>, InferNet<3>, InferNet
 constexpr int kMaxDepth = 4;
 
 using Sample = dlib::matrix<float>;
+
+std::mutex std_rand_mutex;
 
 // Sets the fc sizes (dlib visits from the output down) and the dropout rate.
 template <typename Net>
@@ -182,11 +185,17 @@ void train_depth(WindowNetwork::Impl& impl, const std::vector<Sample>& X, const 
                  WindowTrainReport& report) {
   const auto& o = impl.options;
   // dlib seeds each layer's generator from std::rand (dropout at construction, fc weights at
-  // the first forward pass, both in this thread): seeding it makes the network a function of
-  // the seed alone.
-  std::srand(static_cast<unsigned>(o.seed));
-  TrainNet<D> net;
-  configure(net, static_cast<long>(Y[0].size()), o.hidden, o.dropout);
+  // the first forward pass): seeding it, and holding the lock until both have happened, makes
+  // the network a function of the seed alone even when networks train side by side.
+  std::unique_ptr<TrainNet<D>> holder;
+  {
+    std::lock_guard lock(std_rand_mutex);
+    std::srand(static_cast<unsigned>(o.seed));
+    holder = std::make_unique<TrainNet<D>>();
+    configure(*holder, static_cast<long>(Y[0].size()), o.hidden, o.dropout);
+    (*holder)(X[0]);
+  }
+  TrainNet<D>& net = *holder;
   std::vector<dlib::adam> solvers(net.num_computational_layers,
                                   dlib::adam(static_cast<float>(o.weight_decay), 0.9f, 0.999f));
   std::mt19937_64 rng(o.seed);
@@ -274,6 +283,9 @@ WindowNetwork WindowNetwork::train(const std::vector<Eigen::MatrixXd>& inputs,
   if (heldout_inputs[0].cols() != inputs[0].cols() || heldout_targets[0].cols() != targets[0].cols())
     throw InputError("network training", "held-out and training widths differ");
   const auto t0 = std::chrono::steady_clock::now();
+  // OpenBLAS rounds a product differently for another thread count: single-threaded BLAS
+  // keeps the network independent of it (callers train several networks side by side).
+  SerialBlas serial;
   WindowNetwork out;
   Impl& impl = *out.impl_;
   impl.options = options;
@@ -305,6 +317,7 @@ Eigen::MatrixXd WindowNetwork::predict(const Eigen::MatrixXd& inputs) const {
   if (inputs.rows() == 0 || inputs.cols() != impl_->input_dims)
     throw InputError("network", "expects " + std::to_string(impl_->input_dims) + " inputs per frame, got " +
                                     std::to_string(inputs.cols()) + " for " + std::to_string(inputs.rows()) + " frames");
+  SerialBlas serial;  // as in training: the same output whatever the BLAS thread count
   return impl_->predict(inputs);
 }
 

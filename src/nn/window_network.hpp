@@ -7,9 +7,11 @@
 // Contract: train() requires inputs[i].rows() == targets[i].rows() >= 1 for every sentence,
 // equal widths across sentences, and at least one sentence in each of the two sets; it
 // throws InputError("options" | "network training", ...) otherwise. For one seed, training
-// gives the same network whatever the number of OpenMP or OpenBLAS threads (dlib draws its
-// initial weights and dropout masks from std::rand, which train() seeds; see the .cpp).
-// A trained or read network is immutable; predict() is const and safe to call concurrently.
+// gives the same network whatever the number of OpenMP or OpenBLAS threads: it runs on one
+// core with single-threaded BLAS (train several networks side by side to use more), and
+// seeds std::rand, from which dlib draws initial weights and dropout masks, under a lock.
+// A trained or read network is immutable; predict() is const and safe to call concurrently,
+// and its output does not depend on the thread count either.
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>

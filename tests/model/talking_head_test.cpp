@@ -97,13 +97,17 @@ TEST(TalkingHead, TrainsSynthesisesAndBeatsAConstant) {
 TEST(TalkingHead, EvaluationReportsBothMethods) {
   const auto& t = tiny();
   Evaluation e = evaluate({&t.model}, t.test, t.test_media, {}, {}, Cache());
-  ASSERT_EQ(e.methods.size(), 6u);
+  ASSERT_EQ(e.methods.size(), 8u);
   EXPECT_EQ(e.methods[0].name, "ssgpdm-vlmm-optimise");
   EXPECT_EQ(e.methods[1].name, "ssgpdm-vlmm-predict");
   EXPECT_EQ(e.methods[2].name, "mean-face");
   EXPECT_EQ(e.methods[3].name, "window-regression");
   EXPECT_EQ(e.methods[4].name, "phone-regression");
   EXPECT_EQ(e.methods[5].name, "voice-puppetry");
+  EXPECT_EQ(e.methods[6].name, "dnn-window");
+  EXPECT_EQ(e.methods[7].name, "dnn-window-audio");
+  // The networks, even small and briefly trained on 10 sentences, beat the constant face.
+  for (int k : {6, 7}) EXPECT_LT(e.methods[k].amse, e.methods[2].amse) << e.methods[k].name;
   for (const auto& m : e.methods) {
     EXPECT_TRUE(std::isfinite(m.amse) && std::isfinite(m.acc) && std::isfinite(m.nmse)) << m.name;
     if (m.name != "mean-face") {
@@ -121,6 +125,14 @@ TEST(TalkingHead, ModelFileRoundTripGivesIdenticalSynthesis) {
   TalkingHeadModel back = TalkingHeadModel::load(dir / "m.thm");
   const auto& d = t.test[0];
   EXPECT_EQ(back.synthesize(d.audio, d.labels, {}).features, t.model.synthesize(d.audio, d.labels, {}).features);
+  ASSERT_EQ(back.methods(), t.model.methods());
+  for (const auto& m : t.model.methods()) {
+    const SynthesisResult a = t.model.animate(m, d.audio, d.labels), b = back.animate(m, d.audio, d.labels);
+    EXPECT_EQ(a.method, m);
+    EXPECT_EQ(a.features, b.features) << m;
+    EXPECT_EQ(a.params, b.params) << m;
+  }
+  EXPECT_THROW(t.model.animate("dnn-windw", d.audio, d.labels), InputError);
   std::string bytes;
   {
     std::ifstream in(dir / "m.thm", std::ios::binary);

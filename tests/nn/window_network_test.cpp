@@ -155,3 +155,25 @@ TEST(WindowNetwork, RejectsBadInputsOptionsAndRecords) {
   BinaryReader r(deep, 0, deep.size(), "net.bin", "network");
   EXPECT_THROW(WindowNetwork::read(r), InputError);
 }
+
+extern "C" void openblas_set_num_threads(int);
+extern "C" int openblas_get_num_threads(void);
+
+// dlib's products run in OpenBLAS: its thread count must not change the network.
+TEST(WindowNetwork, SameNetworkForOneOrTwoBlasThreads) {
+  const Problem p = lookahead_problem();
+  WindowNetworkOptions o = small();
+  o.hidden = 256;  // products large enough for OpenBLAS to split them
+  o.batch = 128;
+  o.max_epochs = 3;
+  const int threads = openblas_get_num_threads();
+  std::vector<std::string> bytes;
+  for (int n : {1, 2}) {
+    openblas_set_num_threads(n);
+    BinaryWriter w;
+    WindowNetwork::train(p.x, p.z, p.hx, p.hz, o).write(w);
+    bytes.push_back(w.bytes());
+  }
+  openblas_set_num_threads(threads);
+  EXPECT_TRUE(bytes[0] == bytes[1]);
+}
