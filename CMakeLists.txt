@@ -82,10 +82,11 @@ talkhead_module(face th_media Eigen3::Eigen dlib::dlib opencv_core opencv_imgpro
 talkhead_module(render th_face opencv_imgcodecs)
 talkhead_module(gp th_core Eigen3::Eigen dlib::dlib)
 talkhead_module(nn th_core Eigen3::Eigen dlib::dlib)
+talkhead_module(pipeline th_model th_render)
 
 file(GLOB cli_srcs CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(talkhead ${cli_srcs})
-target_link_libraries(talkhead PRIVATE th_corpus th_vlmm th_audio th_phonetics th_model th_render th_gp CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(talkhead PRIVATE th_pipeline th_corpus th_vlmm th_audio th_phonetics th_model th_render th_gp CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 enable_testing()
 add_subdirectory(tests)

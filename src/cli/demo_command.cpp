@@ -39,7 +39,8 @@ int run_demo(const DemoOptions& o) {
 
   Corpus corpus = scan_corpus(o.corpus);
   const SentenceFiles first = read_split(splits + "test.txt", corpus).front();
-  auto summary = synthesize_to_directory(model, first.media, LabelSource::from_file(*first.align), "", {},
+  const Animator animator(std::move(model));
+  auto summary = synthesize_to_directory(animator, first.media, LabelSource::from_file(*first.align), "", {},
                                          out / first.name, o.frontend);
   std::cout << "\n" << first.name << ": synthesis " << (out / first.name / "video.mp4").string() << "\n"
             << std::string(first.name.size() + 2, ' ') << "side by side with the recording "

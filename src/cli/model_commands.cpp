@@ -105,17 +105,6 @@ struct SynthCommand {
   FrontEndArgs frontend;
 };
 
-Eigen::MatrixXd landmark_rows(const AppearanceModel& aam, const Eigen::MatrixXd& params,
-                              const std::vector<Similarity>& poses) {
-  const auto& set = aam.points().indices;
-  Eigen::MatrixXd t(params.rows() * set.size(), 4);
-  for (Eigen::Index k = 0; k < params.rows(); ++k) {
-    Shape s = poses[poses.size() == 1 ? 0 : k].apply(aam.shape_of(params.row(k).transpose()));
-    for (std::size_t i = 0; i < set.size(); ++i) t.row(k * set.size() + i) << k, set[i], s(i, 0), s(i, 1);
-  }
-  return t;
-}
-
 int run_synth(const SynthCommand& c) {
   SynthesisOptions o = c.options;
   o.smoothness = !c.no_smoothness;
@@ -132,88 +121,44 @@ int run_synth(const SynthCommand& c) {
   const bool short_name = c.method == "optimise" || c.method == "predict";
   if (!c.method.empty() && !short_name && !known(method_names(), c.method))
     throw UsageError("--method: no method is called '" + c.method + "'; methods:" + list(method_names()));
-  TalkingHeadModel model = TalkingHeadModel::load(c.model);
+  const Animator animator = Animator::load(c.model);
   // The SSGPDM's algorithms by their short names, as before issue 15.
-  const auto methods = model.methods();
+  const auto methods = animator.methods();
   const std::string method = short_name ? methods[c.method == "optimise" ? 0 : 1] : c.method;
   if (!method.empty() && !known(methods, method))
     throw UsageError("--method: " + c.model + " has no method '" + method + "'; it has" + list(methods));
-  auto summary = synthesize_to_directory(model, c.media, source, method, o, c.output, c.frontend);
+  auto summary = synthesize_to_directory(animator, c.media, source, method, o, c.output, c.frontend);
   print_json(summary);
   return 0;
 }
 
 }  // namespace
 
-nlohmann::json synthesize_to_directory(const TalkingHeadModel& model, const std::filesystem::path& media,
+nlohmann::json synthesize_to_directory(const Animator& animator, const std::filesystem::path& media,
                                        const LabelSource& source, const std::string& method,
                                        const SynthesisOptions& o, const std::filesystem::path& out,
                                        const FrontEndArgs& args) {
   if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
     throw InputError(out.string(), "exists and is not a directory");
-  FrontEnd frontend(args.options(), Cache());
-  SentenceData input = frontend.media(media, source);
-  const LabelOrigin origin =
-      source.kind == LabelSource::Kind::recognize ? LabelOrigin::recognised : LabelOrigin::aligned;
-  const std::string chosen = method.empty() ? model.default_method(origin) : method;
-  SynthesisResult r = model.animate(chosen, input.audio, input.labels, o);
-  if (r.unseen_phone_frames)
-    std::cerr << "talkhead: warning: " << r.unseen_phone_frames
+  AnimateOptions options;
+  options.method = method;
+  options.synthesis = o;
+  options.frontend = args.options();
+  const Animation a = animator.animate(media, source, options);
+  if (a.synthesis.unseen_phone_frames)
+    std::cerr << "talkhead: warning: " << a.synthesis.unseen_phone_frames
               << " frames have phones the model never saw; they use the start state's model\n";
-  const auto& aam = model.aam();
-
-  // Placement: the input's own video (its fitted poses and face offset) when it has one.
-  std::optional<SentenceFit> truth;
-  std::vector<RgbImage> originals;
-  if (has_video_stream(media)) {
-    Video v = decode_video(media, {25.0, true});
-    for (auto& f : v.frames) originals.push_back(std::move(f.image));
-    LandmarkDetector detector;
-    truth = fit_frames(aam, originals, detector, media.string());
-    if (originals.size() != static_cast<std::size_t>(r.params.rows())) truth.reset();
-  }
-  Eigen::RowVectorXd offset = truth ? Eigen::RowVectorXd(truth->params.colwise().mean()) : model.mean_offset();
-  Eigen::MatrixXd params = r.params.rowwise() + offset;
-  std::vector<Similarity> poses = truth ? truth->poses : std::vector<Similarity>{model.background_pose()};
-  std::vector<RgbImage> video;
-  if (truth) {
-    video = originals;
-#pragma omp parallel for schedule(static)
-    for (Eigen::Index k = 0; k < params.rows(); ++k) aam.render(params.row(k).transpose(), poses[k], video[k]);
-  } else {
-    video = render_faces(aam, params, poses, model.background());
-  }
-
-  std::filesystem::create_directories(out);
-  std::vector<std::string> header = numbered_columns("c", aam.params());
-  for (const char* h : {"pose_a", "pose_b", "pose_tx", "pose_ty", "state"}) header.push_back(h);
-  Eigen::MatrixXd table(params.rows(), params.cols() + 5);
-  table.leftCols(params.cols()) = params;
-  for (Eigen::Index k = 0; k < params.rows(); ++k) {
-    const auto& p = poses[poses.size() == 1 ? 0 : k];
-    table.row(k).tail(5) << p.a, p.b, p.tx, p.ty, r.frame_state[k];
-  }
-  write_csv(out / "params.csv", header, table, true);
-  write_csv(out / "landmarks.csv", {"frame", "point", "x", "y"}, landmark_rows(aam, params, poses));
-  Audio audio = decode_audio(media, 16000);
-  write_mp4(out / "video.mp4", video, 25.0, &audio);
-  nlohmann::json summary = {{"frames", params.rows()},
-                            {"method", r.method},
-                            {"method_chosen_by", method.empty() ? std::string("best validation ACC with ") +
-                                                                      to_string(origin) + " labels"
-                                                                : std::string("--method")},
-                            {"unseen_phone_frames", r.unseen_phone_frames},
+  animator.write(a, media, out);
+  nlohmann::json summary = {{"frames", a.params.rows()},
+                            {"method", a.method},
+                            {"method_chosen_by", a.chosen_by},
+                            {"labels", to_string(a.labels)},
+                            {"unseen_phone_frames", a.synthesis.unseen_phone_frames},
                             {"video", (out / "video.mp4").string()}};
-  if (truth) {
-    std::vector<RgbImage> both;
-    for (std::size_t k = 0; k < video.size(); ++k) both.push_back(side_by_side(originals[k], video[k]));
-    write_mp4(out / "compare.mp4", both, 25.0, &audio);
-    write_png(out / "params.png", plot_series(r.features, model.ground_truth(*truth), 3, "synthesis", "ground truth"));
-    write_png(out / "compare.png", both[both.size() / 2]);
-    SentenceScore sc = score(model, *truth, r.features);
-    summary["mse"] = sc.mse;
-    summary["cc"] = sc.cc;
-    summary["lip_rmse_px"] = sc.lip_rmse_px;
+  if (a.score) {
+    summary["mse"] = a.score->mse;
+    summary["cc"] = a.score->cc;
+    summary["lip_rmse_px"] = a.score->lip_rmse_px;
     summary["compare"] = (out / "compare.mp4").string();
   }
   return summary;

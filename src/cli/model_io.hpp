@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "model/evaluate.hpp"
+#include "pipeline/animator.hpp"
 #include <nlohmann/json.hpp>
 
 namespace talkhead::cli {
@@ -39,7 +40,7 @@ inline PreparedCorpus prepare_corpus(const std::string& dir, const std::string& 
 // Synthesis of one media file into `out` by `method` (empty: the model's best for the kind of
 // labels `source` gives): params.csv, landmarks.csv, video.mp4 and, when the media has video,
 // compare.mp4, compare.png and params.png. Returns a JSON summary naming the method.
-nlohmann::json synthesize_to_directory(const TalkingHeadModel& model, const std::filesystem::path& media,
+nlohmann::json synthesize_to_directory(const Animator& animator, const std::filesystem::path& media,
                                        const LabelSource& source, const std::string& method,
                                        const SynthesisOptions& options,
                                        const std::filesystem::path& out, const FrontEndArgs& args);

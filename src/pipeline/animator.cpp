@@ -1,0 +1,131 @@
+#include "pipeline/animator.hpp"
+
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "render/render.hpp"
+
+namespace talkhead {
+namespace {
+
+constexpr double kFps = 25.0;
+
+void report(const AnimateOptions& o, const std::string& stage, double fraction) {
+  if (o.progress && !o.progress(stage, fraction)) throw Cancelled();
+}
+
+// The method asked for, or the model's best for labels of this origin.
+std::pair<std::string, std::string> choose_method(const TalkingHeadModel& model, const std::string& asked,
+                                                  LabelOrigin origin) {
+  if (!asked.empty()) {
+    const auto methods = model.methods();
+    if (std::find(methods.begin(), methods.end(), asked) == methods.end()) {
+      std::string list;
+      for (const auto& m : methods) list += " " + m;
+      throw InputError("method", "the model has no method '" + asked + "'; it has" + list);
+    }
+    return {asked, "--method"};
+  }
+  const std::string why = model.method_scores().empty()
+                              ? std::string("the paper's method (the model holds no validation scores)")
+                              : std::string("best validation ACC with ") + to_string(origin) + " labels";
+  return {model.default_method(origin), why};
+}
+
+}  // namespace
+
+Animator::Animator(TalkingHeadModel model) : model_(std::move(model)) {}
+
+Animator Animator::load(const std::filesystem::path& model) { return Animator(TalkingHeadModel::load(model)); }
+
+Animation Animator::animate(const std::filesystem::path& media, const LabelSource& labels,
+                            const AnimateOptions& o) const {
+  Animation a;
+  a.labels = labels.kind == LabelSource::Kind::recognize ? LabelOrigin::recognised : LabelOrigin::aligned;
+  std::tie(a.method, a.chosen_by) = choose_method(model_, o.method, a.labels);
+  report(o, "labels", 0.0);
+  FrontEnd frontend(o.frontend, Cache());
+  a.input = frontend.media(media, labels);
+  report(o, "synthesis", 0.3);
+  a.synthesis = model_.animate(a.method, a.input.audio, a.input.labels, o.synthesis);
+  const auto& aam = model_.aam();
+
+  // Placement: the input's own video (its fitted poses and face offset) when it has one.
+  if (o.fit_input_video && has_video_stream(media)) {
+    report(o, "fit", 0.4);
+    Video v = decode_video(media, {kFps, true});
+    for (auto& f : v.frames) a.originals.push_back(std::move(f.image));
+    LandmarkDetector detector;
+    a.truth = fit_frames(aam, a.originals, detector, media.string());
+    if (a.originals.size() != static_cast<std::size_t>(a.synthesis.params.rows())) a.truth.reset();
+  }
+  const Eigen::RowVectorXd offset =
+      a.truth ? Eigen::RowVectorXd(a.truth->params.colwise().mean()) : model_.mean_offset();
+  a.params = a.synthesis.params.rowwise() + offset;
+  a.poses = a.truth ? a.truth->poses : std::vector<Similarity>{model_.background_pose()};
+  if (a.truth) a.score = score(model_, *a.truth, a.synthesis.features);
+
+  const auto& set = aam.points().indices;
+  a.landmark_ids.assign(set.begin(), set.end());
+  a.landmarks.resize(a.params.rows(), 2 * static_cast<Eigen::Index>(set.size()));
+  for (Eigen::Index k = 0; k < a.params.rows(); ++k) {
+    const Shape s = a.poses[a.poses.size() == 1 ? 0 : k].apply(aam.shape_of(a.params.row(k).transpose()));
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      a.landmarks(k, 2 * i) = s(i, 0);
+      a.landmarks(k, 2 * i + 1) = s(i, 1);
+    }
+  }
+  if (o.render) {
+    report(o, "render", 0.7);
+    if (a.truth) {
+      a.frames = a.originals;
+#pragma omp parallel for schedule(static)
+      for (Eigen::Index k = 0; k < a.params.rows(); ++k) aam.render(a.params.row(k).transpose(), a.poses[k], a.frames[k]);
+    } else {
+      a.frames = render_faces(aam, a.params, a.poses, model_.background());
+    }
+  }
+  report(o, "done", 1.0);
+  return a;
+}
+
+std::vector<std::filesystem::path> Animator::write(const Animation& a, const std::filesystem::path& media,
+                                                   const std::filesystem::path& out) const {
+  if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
+    throw InputError(out.string(), "exists and is not a directory");
+  std::filesystem::create_directories(out);
+  std::vector<std::filesystem::path> written;
+  const auto& aam = model_.aam();
+  std::vector<std::string> header = numbered_columns("c", aam.params());
+  for (const char* h : {"pose_a", "pose_b", "pose_tx", "pose_ty", "state"}) header.push_back(h);
+  Eigen::MatrixXd table(a.params.rows(), a.params.cols() + 5);
+  table.leftCols(a.params.cols()) = a.params;
+  for (Eigen::Index k = 0; k < a.params.rows(); ++k) {
+    const auto& p = a.poses[a.poses.size() == 1 ? 0 : k];
+    table.row(k).tail(5) << p.a, p.b, p.tx, p.ty, a.synthesis.frame_state[k];
+  }
+  write_csv(out / "params.csv", header, table, true);
+  written.push_back(out / "params.csv");
+  const Eigen::Index points = static_cast<Eigen::Index>(a.landmark_ids.size());
+  Eigen::MatrixXd rows(a.landmarks.rows() * points, 4);
+  for (Eigen::Index k = 0; k < a.landmarks.rows(); ++k)
+    for (Eigen::Index i = 0; i < points; ++i)
+      rows.row(k * points + i) << k, a.landmark_ids[i], a.landmarks(k, 2 * i), a.landmarks(k, 2 * i + 1);
+  write_csv(out / "landmarks.csv", {"frame", "point", "x", "y"}, rows);
+  written.push_back(out / "landmarks.csv");
+  if (a.frames.empty()) return written;
+  const Audio audio = decode_audio(media, 16000);
+  write_mp4(out / "video.mp4", a.frames, kFps, &audio);
+  written.push_back(out / "video.mp4");
+  if (a.truth && a.originals.size() == a.frames.size()) {
+    std::vector<RgbImage> both;
+    for (std::size_t k = 0; k < a.frames.size(); ++k) both.push_back(side_by_side(a.originals[k], a.frames[k]));
+    write_mp4(out / "compare.mp4", both, kFps, &audio);
+    write_png(out / "params.png",
+              plot_series(a.synthesis.features, model_.ground_truth(*a.truth), 3, "synthesis", "ground truth"));
+    write_png(out / "compare.png", both[both.size() / 2]);
+    for (const char* f : {"compare.mp4", "params.png", "compare.png"}) written.push_back(out / f);
+  }
+  return written;
+}
+
+}  // namespace talkhead

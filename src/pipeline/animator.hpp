@@ -1,0 +1,83 @@
+// The animator's path as one library call (issue 18): a model loaded once, then speech in
+// (a media file), a face out (parameters, landmarks, rendered frames, files), by any method.
+// The CLI's `synth` and `demo`, and the Python bindings, are clients of this.
+//
+// Contract: an Animator owns its model and is immutable; animate() is const and may run
+// concurrently. Bad input (unreadable media, labels that do not fit, an unknown method) throws
+// InputError naming the file or "method"; a progress callback that returns false stops the
+// work with Cancelled. write() writes every output atomically (nothing half-written).
+#pragma once
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "media/media.hpp"
+#include "model/evaluate.hpp"
+#include "model/talking_head.hpp"
+
+namespace talkhead {
+
+// Thrown when a progress callback asks to stop.
+class Cancelled : public std::runtime_error {
+ public:
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+
+// Called at each stage ("labels", "synthesis", "fit", "render") with the fraction of the whole
+// call done; return false to stop.
+using ProgressHook = std::function<bool(const std::string& stage, double fraction)>;
+
+struct AnimateOptions {
+  std::string method;          // empty: the model's best for the labels' origin (default_method)
+  SynthesisOptions synthesis;  // the SSGPDM's algorithm settings; other methods ignore them
+  FrontEndOptions frontend;    // MFCC and labelling
+  bool render = true;          // rendered frames (on the input's own video when it has one)
+  bool fit_input_video = true; // fit the AAM to an input video: its poses place the face, and
+                               // the synthesis is scored against it
+  ProgressHook progress;       // may be empty
+};
+
+struct Animation {
+  std::string method;     // the method used
+  std::string chosen_by;  // "--method" (asked for) or why the default was chosen
+  LabelOrigin labels = LabelOrigin::aligned;
+  SentenceData input;     // the media's features and per-frame labels
+  SynthesisResult synthesis;
+  Eigen::MatrixXd params;          // frames x P: AAM parameters with the face offset added
+  std::vector<Similarity> poses;   // per frame (input video) or one for every frame (background)
+  Eigen::MatrixXd landmarks;       // frames x points x (x, y) flattened: frames x 2*points
+  std::vector<int> landmark_ids;   // the dlib number of each landmark column pair
+  std::vector<RgbImage> frames;    // rendered (when asked)
+  std::vector<RgbImage> originals; // the input's video frames (when it has video)
+  std::optional<SentenceFit> truth;      // the AAM fit of the input video
+  std::optional<SentenceScore> score;    // synthesis against that fit
+};
+
+class Animator {
+ public:
+  explicit Animator(TalkingHeadModel model);
+  // The model file; InputError naming it when it cannot be read.
+  static Animator load(const std::filesystem::path& model);
+
+  const TalkingHeadModel& model() const { return model_; }
+  // The model's methods (TalkingHeadModel::methods()).
+  std::vector<std::string> methods() const { return model_.methods(); }
+
+  Animation animate(const std::filesystem::path& media, const LabelSource& labels,
+                    const AnimateOptions& options = {}) const;
+
+  // Into directory `out` (created): params.csv (AAM parameters, pose, VLMM state per frame),
+  // landmarks.csv (frame, point, x, y), video.mp4 with the media's audio; when the animation
+  // has the input's video also compare.mp4 (recording | synthesis), compare.png, params.png.
+  // Returns the paths written.
+  std::vector<std::filesystem::path> write(const Animation& a, const std::filesystem::path& media,
+                                           const std::filesystem::path& out) const;
+
+ private:
+  TalkingHeadModel model_;
+};
+
+}  // namespace talkhead
