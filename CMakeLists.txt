@@ -9,6 +9,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The static libraries also link into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-Wall -Wextra)
 
 option(TALKHEAD_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
@@ -87,6 +89,21 @@ talkhead_module(pipeline th_model th_render)
 file(GLOB cli_srcs CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(talkhead ${cli_srcs})
 target_link_libraries(talkhead PRIVATE th_pipeline th_corpus th_vlmm th_audio th_phonetics th_model th_render th_gp CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# The Python module, for Debian's /usr/bin/python3 (an ASan build could not be imported by it).
+option(TALKHEAD_PYTHON "Build the Python module into build/python/" ON)
+if(TALKHEAD_PYTHON AND NOT TALKHEAD_SANITIZE)
+  if(EXISTS /usr/bin/python3 AND NOT Python_EXECUTABLE)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python COMPONENTS Interpreter Development REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(talkhead_python src/python/module.cpp)
+  set_target_properties(talkhead_python PROPERTIES OUTPUT_NAME talkhead LIBRARY_OUTPUT_DIRECTORY
+                                                   ${CMAKE_BINARY_DIR}/python)
+  target_link_libraries(talkhead_python PRIVATE th_pipeline)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

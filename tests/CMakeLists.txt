@@ -37,3 +37,17 @@ talkhead_test(eval th_eval)
 talkhead_test(model th_model)
 talkhead_test(pipeline th_pipeline)
 talkhead_test(cli th_media)
+
+# The Python module (built unless sanitized): a quick test and a slow one that trains.
+if(TARGET talkhead_python)
+  foreach(kind quick slow)
+    add_test(NAME python.${kind} COMMAND ${Python_EXECUTABLE} -m unittest -v test_${kind}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set(label python)
+    if(kind STREQUAL "slow")
+      set(label python-slow)
+    endif()
+    set_tests_properties(python.${kind} PROPERTIES LABELS ${label} ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TALKHEAD_MINI=${PROJECT_SOURCE_DIR}/data/grid-s1-mini;TALKHEAD_CACHE=${CMAKE_BINARY_DIR}/python-test-cache")
+  endforeach()
+endif()

@@ -248,7 +248,7 @@ void add_network_options(CLI::App* train, BaselineOptions& b) {
   auto& o = b.phone_network;
   train->add_flag("!--no-networks", b.networks, "Skip the sliding-window networks (dnn-window, dnn-window-audio)");
   train->add_option("--dnn-context", o.input_context, "dnn-window input: phone frames t-K..t+K")->capture_default_str();
-  train->add_flag("--dnn-phones-with-audio", b.phone_network_audio, "dnn-window also sees the MFCC window");
+  train->add_flag("!--dnn-phones-only", b.phone_network_audio, "dnn-window sees the phones alone, not the MFCC too");
   train->add_option("--dnn-audio-context", b.audio_network.input_context,
                     "dnn-window-audio input: MFCC frames t-K..t+K")
       ->capture_default_str();

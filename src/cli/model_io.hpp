@@ -9,31 +9,18 @@
 #include "core/text.hpp"
 #include "model/evaluate.hpp"
 #include "pipeline/animator.hpp"
+#include "pipeline/prepared_split.hpp"
 #include <nlohmann/json.hpp>
 
 namespace talkhead::cli {
 
-struct PreparedCorpus {
-  std::vector<SentenceData> sentences;
-  std::vector<std::filesystem::path> media;
-};
+using PreparedCorpus = PreparedSplit;
 
-// recognize: label every sentence by phone recognition, ignoring its label files.
+// prepare_split with the command's front-end options, listing skipped sentences on stderr.
 inline PreparedCorpus prepare_corpus(const std::string& dir, const std::string& split, const FrontEndArgs& args,
                                      bool recognize = false) {
-  Corpus corpus = scan_corpus(dir);
-  auto sentences = split.empty() ? corpus.sentences : read_split(split, corpus);
-  if (sentences.empty()) throw InputError(dir, "no sentences");
-  if (recognize)
-    for (auto& s : sentences) s.lab = s.textgrid = s.align = s.transcript = std::nullopt;
-  auto report = prepare(sentences, args.options(), args.cache(), args.skip_bad);
-  for (const auto& s : report.skipped) std::cerr << "talkhead: skipped: " << s << "\n";
-  PreparedCorpus out;
-  for (auto& d : report.sentences) {
-    for (const auto& s : sentences)
-      if (s.name == d.name) out.media.push_back(s.media);
-    out.sentences.push_back(std::move(d));
-  }
+  PreparedCorpus out = prepare_split(dir, split, args.options(), args.cache(), args.skip_bad, recognize);
+  for (const auto& s : out.skipped) std::cerr << "talkhead: skipped: " << s << "\n";
   return out;
 }
 

@@ -45,7 +45,9 @@ using BaselinePtr = std::shared_ptr<const Baseline>;
 struct BaselineOptions {
   bool networks = true;                    // train dnn-window and dnn-window-audio
   nn::WindowNetworkOptions phone_network;  // dnn-window
-  bool phone_network_audio = false;        // dnn-window also sees the MFCC window
+  // dnn-window also sees the MFCC window: validation ACC 0.542 against 0.511 for phones alone
+  // (README, "Sliding-window networks").
+  bool phone_network_audio = true;
   nn::WindowNetworkOptions audio_network;  // dnn-window-audio
   void validate() const;
 };

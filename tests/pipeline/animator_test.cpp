@@ -36,21 +36,26 @@ TEST(Animator, AnimatesAVideoByEveryMethodWithPlacementAndScore) {
     SCOPED_TRACE(method);
     AnimateOptions o;
     o.method = method;
-    o.render = method == "dnn-window";  // rendering once is enough
+    // Fitting and rendering the recording once is enough (they do not depend on the method).
+    const bool once = method == "dnn-window";
+    o.render = o.fit_input_video = once;
     const Animation r = a.animate(video("bbaf3s"), align("bbaf3s"), o);
     EXPECT_EQ(r.method, method);
     EXPECT_EQ(r.chosen_by, "--method");
     EXPECT_EQ(r.labels, LabelOrigin::aligned);
     ASSERT_EQ(r.params.rows(), 75);
     EXPECT_EQ(r.params.cols(), a.model().aam().params());
-    ASSERT_TRUE(r.truth.has_value());
-    ASSERT_TRUE(r.score.has_value());
-    EXPECT_EQ(r.poses.size(), 75u);
+    EXPECT_TRUE(r.params.allFinite());
     EXPECT_EQ(r.landmarks.rows(), 75);
     EXPECT_EQ(r.landmarks.cols(), 2 * static_cast<Eigen::Index>(r.landmark_ids.size()));
+    EXPECT_EQ(r.frames.size(), once ? 75u : 0u);
+    EXPECT_EQ(r.truth.has_value(), once);
+    // Without the recording's fit, one pose (the model's background) places every frame.
+    EXPECT_EQ(r.poses.size(), once ? 75u : 1u);
+    if (!once) continue;
+    ASSERT_TRUE(r.score.has_value());
     // Landmarks lie on the recording's face: near the fitted lips, in its pixels.
     EXPECT_LT(r.score->lip_rmse_px, 10.0);
-    EXPECT_EQ(r.frames.size(), o.render ? 75u : 0u);
   }
 }
 

@@ -1,0 +1,28 @@
+// A corpus split prepared for training or evaluation: the sentences a split file names, their
+// features and per-frame labels (cached), and their media files in the same order.
+//
+// Contract: throws InputError naming the corpus or split for a missing corpus, an unknown
+// sentence or an empty selection; a sentence that cannot be read throws its InputError unless
+// skip_bad, which leaves it out and lists it in `skipped`.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "model/frontend.hpp"
+
+namespace talkhead {
+
+struct PreparedSplit {
+  std::vector<SentenceData> sentences;
+  std::vector<std::filesystem::path> media;
+  std::vector<std::string> skipped;  // "FILE: problem" per sentence left out
+};
+
+// `split` empty: every sentence of the corpus. `recognise`: label every sentence by phone
+// recognition, ignoring its label files.
+PreparedSplit prepare_split(const std::filesystem::path& corpus, const std::filesystem::path& split,
+                            const FrontEndOptions& options, const Cache& cache, bool skip_bad = false,
+                            bool recognise = false);
+
+}  // namespace talkhead
