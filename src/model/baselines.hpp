@@ -15,32 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "core/binary.hpp"
-#include "model/frontend.hpp"
+#include "model/baseline.hpp"
 #include "nn/window_network.hpp"
 
 namespace talkhead {
-
-// What a baseline learns from: per sentence, normalised audio, visual features, phones.
-struct BaselineData {
-  std::vector<Eigen::MatrixXd> audio, visual;
-  std::vector<std::vector<std::string>> phones;
-};
-
-class Baseline {
- public:
-  virtual ~Baseline() = default;
-  virtual std::string name() const = 0;
-  virtual Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones) const = 0;
-  virtual void write(BinaryWriter& w) const = 0;
-  // A short description of the chosen settings, e.g. "k=4 lambda=10".
-  virtual std::string settings() const = 0;
-  // Whether the baseline's sizes match a model of `audio_dims` coefficients and `params` visual
-  // parameters (what predict() relies on; checked when a model file is loaded).
-  virtual bool fits(Eigen::Index audio_dims, Eigen::Index params) const = 0;
-};
-
-using BaselinePtr = std::shared_ptr<const Baseline>;
 
 struct BaselineOptions {
   bool networks = true;                    // train dnn-window and dnn-window-audio
@@ -59,13 +37,6 @@ std::vector<BaselinePtr> train_baselines(const BaselineData& train, const Baseli
                                          const BaselineOptions& options = {},
                                          std::vector<std::pair<std::string, double>>* seconds = nullptr);
 BaselinePtr read_baseline(BinaryReader& r);
-
-// The phones of the training sentences, sorted; index alphabet.size() is "unseen".
-std::vector<std::string> phone_alphabet(const BaselineData& data);
-// Per-frame inputs: the audio rows, or (one_hot) each frame's phone as a one-hot row over
-// `alphabet` (sorted) plus a last column for a phone outside it.
-Eigen::MatrixXd frame_inputs(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
-                             const std::vector<std::string>& alphabet, bool one_hot);
 
 // Ridge regression with an unpenalised intercept: W minimising |[1 X] W - Z|^2 + lambda |W_x|^2.
 Eigen::MatrixXd ridge(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double lambda);

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "model/baselines.hpp"
+#include "model/baseline.hpp"
 
 namespace talkhead {
 

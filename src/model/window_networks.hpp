@@ -9,7 +9,8 @@
 #pragma once
 #include <string>
 
-#include "model/baselines.hpp"
+#include "model/baseline.hpp"
+#include "nn/window_network.hpp"
 
 namespace talkhead {
 
