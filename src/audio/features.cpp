@@ -21,14 +21,7 @@ Eigen::MatrixXd stack_context(const Eigen::MatrixXd& f, int k) {
 
 FeatureMatrix mfcc_of_media(const std::filesystem::path& media, const Mfcc& mfcc) {
   Audio audio = decode_audio(media, mfcc.options().sample_rate);
-  std::size_t frames = 0;
-  try {
-    frames = decode_video(media, {1.0 / mfcc.options().hop_s, false}).frames.size();
-  } catch (const InputError& e) {
-    if (e.problem().find("no decodable video") == std::string::npos) throw;
-    frames = mfcc.frames_for(audio);
-  }
-  return mfcc.compute(audio, frames, media.string());
+  return mfcc.compute(audio, media_frame_count(media, audio.duration(), 1.0 / mfcc.options().hop_s), media.string());
 }
 
 void write_feature_csv(const std::filesystem::path& path, const FeatureMatrix& f, const std::string& prefix) {

@@ -14,6 +14,7 @@
 #include "model/talking_head.hpp"
 #include "model/visual.hpp"
 #include "render/render.hpp"
+#include "core/frame_rate.hpp"
 
 namespace talkhead::cli {
 namespace {
@@ -145,7 +146,7 @@ int render(const AamCommand& c) {
   Eigen::MatrixXd params = table.values.middleCols(first, aam.params());
   const std::string background_media = !c.background.empty() ? c.background : c.audio;
   if (background_media.empty()) throw UsageError("give --background (or --audio with video) for the frame to draw on");
-  Video bg = decode_video(background_media, {25.0, true});
+  Video bg = decode_video(background_media, {kFrameRate, true});
   if (bg.frames.empty()) throw InputError(background_media, "no video frames for a background");
   const RgbImage& background = bg.frames.front().image;
   std::vector<Similarity> poses;
@@ -173,7 +174,7 @@ int render(const AamCommand& c) {
   if (c.output.empty()) return 0;
   std::optional<Audio> audio;
   if (!c.audio.empty()) audio = decode_audio(c.audio, 16000);
-  write_mp4(c.output, images, 25.0, audio ? &*audio : nullptr);
+  write_mp4(c.output, images, kFrameRate, audio ? &*audio : nullptr);
   std::cerr << "aam render: " << images.size() << " frames -> " << c.output << "\n";
   return 0;
 }

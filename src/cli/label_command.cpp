@@ -20,17 +20,6 @@ struct LabelCommand {
   LabelArgs labels;
 };
 
-// Video frames at 25 Hz when the media has video, else ceil(duration * 25).
-std::size_t frame_count(const std::string& media, const Audio& audio) {
-  try {
-    auto v = decode_video(media, {25.0, false});
-    if (!v.frames.empty()) return v.frames.size();
-  } catch (const InputError&) {
-    // audio-only media
-  }
-  return static_cast<std::size_t>(std::ceil(audio.duration() * 25.0 - 1e-9));
-}
-
 int run_label(const LabelCommand& c) {
   LabelSource source = c.labels.source(true);
   if (!c.output.empty() && !std::filesystem::is_directory(std::filesystem::absolute(c.output).parent_path()))
@@ -44,7 +33,7 @@ int run_label(const LabelCommand& c) {
   if (!c.output.empty()) write_htk_lab(c.output, to_segments(phones));
   if (c.frames) {
     std::ostringstream out;
-    auto labels = frame_labels(phones, frame_count(c.media, audio));
+    auto labels = frame_labels(phones, media_frame_count(c.media, audio.duration()));
     for (std::size_t k = 0; k < labels.size(); ++k) out << k << '\t' << labels[k].phone << '\t' << labels[k].word << '\n';
     std::cout << out.str();
   } else if (c.output.empty()) {

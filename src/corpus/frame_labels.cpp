@@ -15,18 +15,28 @@ std::string normalise_phone(const std::string& label) {
   return s;
 }
 
-Segments read_label_file(const std::filesystem::path& path) {
+LabelFileKind label_file_kind(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".align") return read_grid_align(path);
-  if (ext == ".lab") return read_htk_lab(path);
-  if (ext == ".textgrid") {
-    TextGrid g = read_textgrid(path);
-    if (g.tiers.empty()) throw InputError(path.string(), "TextGrid has no interval tier");
-    const TextGridTier* t = g.tier("phones");
-    return t ? t->intervals : g.tiers.back().intervals;
-  }
+  if (ext == ".align") return LabelFileKind::align;
+  if (ext == ".lab") return LabelFileKind::lab;
+  if (ext == ".textgrid") return LabelFileKind::textgrid;
   throw InputError(path.string(), "unknown label format (expected .align, .lab or .TextGrid)");
+}
+
+Segments read_label_file(const std::filesystem::path& path) {
+  switch (label_file_kind(path)) {
+    case LabelFileKind::align:
+      return read_grid_align(path);
+    case LabelFileKind::lab:
+      return read_htk_lab(path);
+    case LabelFileKind::textgrid:
+      break;
+  }
+  TextGrid g = read_textgrid(path);
+  if (g.tiers.empty()) throw InputError(path.string(), "TextGrid has no interval tier");
+  const TextGridTier* t = g.tier("phones");
+  return t ? t->intervals : g.tiers.back().intervals;
 }
 
 std::vector<std::string> frame_tokens(const Segments& segments, double fps) {

@@ -4,6 +4,7 @@
 #include "core/progress.hpp"
 #include "corpus/labels.hpp"
 #include "media/media.hpp"
+#include "core/frame_rate.hpp"
 
 namespace talkhead {
 namespace {
@@ -21,7 +22,7 @@ SentenceReport inspect_sentence(const SentenceFiles& s) {
   r.name = s.name;
   try {
     try {
-      Video v = decode_video(s.media, {25.0, false});
+      Video v = decode_video(s.media, {kFrameRate, false});
       r.has_video = true;
       r.frames = v.frames.size();
       r.fps = v.fps;

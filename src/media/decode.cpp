@@ -93,6 +93,15 @@ bool has_video_stream(const std::filesystem::path& file) {
   return av_find_best_stream(fmt.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0) >= 0;
 }
 
+std::size_t media_frame_count(const std::filesystem::path& path, double audio_seconds, double fps) {
+  if (has_video_stream(path)) {
+    const Video v = decode_video(path, {fps, false});
+    if (v.frames.empty()) throw InputError(path.string(), "video stream has no frames");
+    return v.frames.size();
+  }
+  return static_cast<std::size_t>(std::ceil(audio_seconds * fps - 1e-9));
+}
+
 namespace {
 
 struct DecodedFrame {

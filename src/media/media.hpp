@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <vector>
+#include "core/frame_rate.hpp"
 
 namespace talkhead {
 
@@ -39,7 +40,7 @@ struct Video {
 };
 
 struct VideoDecodeOptions {
-  double target_fps = 25.0;
+  double target_fps = kFrameRate;
   // When false, frames are counted and timed but carry no pixels (fast probing).
   bool pixels = true;
 };
@@ -60,5 +61,10 @@ void write_mp4(const std::filesystem::path& path, const std::vector<RgbImage>& f
 // True if the file has an audio stream (no decoding).
 bool has_audio_stream(const std::filesystem::path& path);
 bool has_video_stream(const std::filesystem::path& path);
+
+// The number of frames at `fps` the media is made of: its video frames when it has a video
+// stream (InputError when that stream has no frames), else ceil(audio_seconds * fps). Every
+// per-frame quantity (features, labels, fits) has this many rows.
+std::size_t media_frame_count(const std::filesystem::path& path, double audio_seconds, double fps = kFrameRate);
 
 }  // namespace talkhead

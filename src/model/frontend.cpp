@@ -8,21 +8,13 @@
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "core/text.hpp"
+#include "corpus/frame_labels.hpp"
 #include "media/media.hpp"
 
 namespace talkhead {
 namespace {
 
 constexpr const char* kFormat = "talkhead-sentence 1";
-
-std::size_t video_frames(const std::filesystem::path& media, const Audio& audio) {
-  if (has_video_stream(media)) {
-    auto v = decode_video(media, {25.0, false});
-    if (v.frames.empty()) throw InputError(media.string(), "video stream has no frames");
-    return v.frames.size();
-  }
-  return static_cast<std::size_t>(std::ceil(audio.duration() * 25.0 - 1e-9));
-}
 
 const char* kind_name(LabelSource::Kind k) {
   static const char* names[] = {"align", "lab", "textgrid", "transcript", "recognize"};
@@ -32,9 +24,7 @@ const char* kind_name(LabelSource::Kind k) {
 }  // namespace
 
 std::optional<LabelSource> label_source_of(const SentenceFiles& s, bool recognize_unlabelled) {
-  if (s.lab) return LabelSource{LabelSource::Kind::lab, s.lab->string()};
-  if (s.textgrid) return LabelSource{LabelSource::Kind::textgrid, s.textgrid->string()};
-  if (s.align) return LabelSource{LabelSource::Kind::align, s.align->string()};
+  if (s.lab || s.textgrid || s.align) return LabelSource::from_file(best_label_file(s));
   if (s.transcript) {
     std::string text;
     for (const auto& w : read_transcript(*s.transcript)) text += w + " ";
@@ -60,7 +50,7 @@ SentenceData FrontEnd::compute(const std::filesystem::path& media, const LabelSo
   d.name = name;
   d.label_source = kind_name(source.kind);
   Audio audio = decode_audio(media, options_.mfcc.sample_rate);
-  d.frames = video_frames(media, audio);
+  d.frames = media_frame_count(media, audio.duration());
   d.audio = Mfcc(options_.mfcc).compute(audio, d.frames, media.string());
   Audio speech = options_.mfcc.sample_rate == 16000 ? audio : decode_audio(media, 16000);
   d.labels = frame_labels(labeler_.label(speech, source, media.string()), d.frames);

@@ -17,6 +17,7 @@
 #include "model/filter.hpp"
 #include "model/talking_head.hpp"
 #include "phonetics/phones.hpp"
+#include "core/frame_rate.hpp"
 
 namespace talkhead {
 
@@ -138,7 +139,7 @@ SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const s
     for (std::size_t t = a; t < b; ++t) Z.row(t) = gp.predict_visual(X.row(t - a).transpose()).transpose();
     a = b;
   }
-  r.features = zero_phase_lowpass(Z, options.lowpass_hz, 25.0);
+  r.features = zero_phase_lowpass(Z, options.lowpass_hz, kFrameRate);
   // Finite inputs and a trained model give finite features; a damaged or crafted model file
   // that passed the load checks may not, and is reported instead of animated.
   if (!r.features.allFinite()) throw InputError(origin_, "synthesis gave non-finite values (a damaged model?)");

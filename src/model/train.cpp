@@ -12,6 +12,7 @@
 #include "model/talking_head.hpp"
 #include "phonetics/phones.hpp"
 #include "spdlog/spdlog.h"
+#include "core/frame_rate.hpp"
 
 namespace talkhead {
 namespace {
@@ -127,7 +128,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   }
   m.audio_mean_ = sum / static_cast<double>(frames);
   m.audio_sd_ = ((sq / static_cast<double>(frames)).array() - m.audio_mean_.array().square()).sqrt().max(1e-6);
-  m.background_ = decode_video(media[0], {25.0, true}).frames.at(0).image;
+  m.background_ = decode_video(media[0], {kFrameRate, true}).frames.at(0).image;
   m.background_pose_ = fits[0].poses[0];
 
   // Baselines on the same features (issue 8), settings chosen on the validation sentences.

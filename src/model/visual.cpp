@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
+#include "core/frame_rate.hpp"
 
 namespace talkhead {
 
@@ -63,7 +64,7 @@ AppearanceModel build_appearance_model(const std::vector<std::filesystem::path>&
 #pragma omp for schedule(dynamic)
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       try {
-        Video v = decode_video(media.at(jobs[j].first), {25.0, true});
+        Video v = decode_video(media.at(jobs[j].first), {kFrameRate, true});
         for (std::size_t p : jobs[j].second) {
           const auto f = prototypes[p].frame;
           if (f >= v.frames.size()) continue;
@@ -92,7 +93,7 @@ AppearanceModel build_appearance_model(const std::vector<std::filesystem::path>&
 }
 
 SentenceFit fit_sentence(const AppearanceModel& aam, const std::filesystem::path& media, LandmarkDetector& detector) {
-  Video v = decode_video(media, {25.0, true});
+  Video v = decode_video(media, {kFrameRate, true});
   std::vector<RgbImage> frames;
   frames.reserve(v.frames.size());
   for (auto& f : v.frames) frames.push_back(std::move(f.image));

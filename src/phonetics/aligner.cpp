@@ -14,7 +14,7 @@
 namespace talkhead {
 namespace {
 
-constexpr double kFrameRate = 100.0;      // PocketSphinx frames per second
+constexpr double kDecoderRate = 100.0;    // PocketSphinx frames per second
 constexpr double kEndTolerance = 0.04;    // labels may overrun the audio by one video frame
 
 bool is_silence_word(const std::string& w) {
@@ -74,8 +74,8 @@ Pronunciation spoken_phones(const std::vector<detail::DecodedSegment>& segs) {
 
 PhoneSegment to_phone(const detail::DecodedSegment& d, const std::string& word) {
   PhoneSegment p;
-  p.start = d.first_frame / kFrameRate;
-  p.end = (d.last_frame + 1) / kFrameRate;
+  p.start = d.first_frame / kDecoderRate;
+  p.end = (d.last_frame + 1) / kDecoderRate;
   bool sil = is_silence_word(d.word);
   p.phone = sil ? "SIL" : upper(d.word);
   p.word = sil ? "sil" : word;
@@ -136,8 +136,8 @@ PhoneAlignment PhoneAligner::align_words(const Audio& audio, const Segments& wor
     // and on the lips it is the stop); a widened retry span may start or end in silence.
     const std::string exact = jsgf(jsgf_alternatives(alts));
     const std::string padded = jsgf("[ sil ] " + jsgf_alternatives(alts) + " [ sil ]");
-    const int b = static_cast<int>(std::lround(w.start * kFrameRate));
-    const int e = static_cast<int>(std::lround(end * kFrameRate));
+    const int b = static_cast<int>(std::lround(w.start * kDecoderRate));
+    const int e = static_cast<int>(std::lround(end * kDecoderRate));
     auto fits = [&](const std::vector<detail::DecodedSegment>& segs) {
       auto p = spoken_phones(segs);
       return !p.empty() && std::find(alts.begin(), alts.end(), p) != alts.end();
@@ -294,11 +294,12 @@ Segments to_segments(const PhoneAlignment& alignment) {
 
 PhoneAlignment phones_from_label_file(const std::filesystem::path& path) {
   const std::string origin = path.string();
-  std::string ext = lower(path.extension().string());
-  if (ext == ".align") throw InputError(origin, "word timings only: phones need forced alignment (--align)");
+  const LabelFileKind kind = label_file_kind(path);
+  if (kind == LabelFileKind::align)
+    throw InputError(origin, "word timings only: phones need forced alignment (--align)");
   Segments phones = read_label_file(path);
   Segments words;
-  if (ext == ".textgrid") {
+  if (kind == LabelFileKind::textgrid) {
     TextGrid tg = read_textgrid(path);
     if (const auto* t = tg.tier("words")) words = t->intervals;
   }

@@ -14,6 +14,7 @@
 #include "corpus/labels.hpp"
 #include "media/media.hpp"
 #include "phonetics/dictionary.hpp"
+#include "core/frame_rate.hpp"
 
 namespace talkhead {
 
@@ -93,7 +94,7 @@ struct FrameLabel {
   std::string phone;
   std::string word;
 };
-std::vector<FrameLabel> frame_labels(const PhoneAlignment& alignment, std::size_t frame_count, double fps = 25.0);
+std::vector<FrameLabel> frame_labels(const PhoneAlignment& alignment, std::size_t frame_count, double fps = kFrameRate);
 
 // Phone segments of an already phone-level label file (HTK .lab or TextGrid with a phone tier),
 // words from a TextGrid "words" tier when present, "-" otherwise.

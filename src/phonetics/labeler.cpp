@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/atomic_file.hpp"
 #include "core/text.hpp"
+#include "corpus/frame_labels.hpp"
 #include "corpus/labels.hpp"
 
 namespace talkhead {
@@ -26,14 +27,19 @@ std::shared_ptr<const PronouncingDictionary> shared_dictionary(const std::filesy
 }
 
 LabelSource LabelSource::from_file(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   LabelSource s;
   s.value = path.string();
-  if (ext == ".align") s.kind = Kind::align;
-  else if (ext == ".lab") s.kind = Kind::lab;
-  else if (ext == ".textgrid") s.kind = Kind::textgrid;
-  else throw InputError(path.string(), "unknown label format (expected .align, .lab or .TextGrid)");
+  switch (label_file_kind(path)) {
+    case LabelFileKind::align:
+      s.kind = Kind::align;
+      break;
+    case LabelFileKind::lab:
+      s.kind = Kind::lab;
+      break;
+    case LabelFileKind::textgrid:
+      s.kind = Kind::textgrid;
+      break;
+  }
   return s;
 }
 

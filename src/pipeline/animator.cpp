@@ -3,11 +3,10 @@
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "render/render.hpp"
+#include "core/frame_rate.hpp"
 
 namespace talkhead {
 namespace {
-
-constexpr double kFps = 25.0;
 
 void report(const AnimateOptions& o, const std::string& stage, double fraction) {
   if (o.progress && !o.progress(stage, fraction)) throw Cancelled();
@@ -52,7 +51,7 @@ Animation Animator::animate(const std::filesystem::path& media, const LabelSourc
   // Placement: the input's own video (its fitted poses and face offset) when it has one.
   if (o.fit_input_video && has_video_stream(media)) {
     report(o, "fit", 0.4);
-    Video v = decode_video(media, {kFps, true});
+    Video v = decode_video(media, {kFrameRate, true});
     for (auto& f : v.frames) a.originals.push_back(std::move(f.image));
     LandmarkDetector detector;
     a.truth = fit_frames(aam, a.originals, detector, media.string());
@@ -114,12 +113,12 @@ std::vector<std::filesystem::path> Animator::write(const Animation& a, const std
   written.push_back(out / "landmarks.csv");
   if (a.frames.empty()) return written;
   const Audio audio = decode_audio(media, 16000);
-  write_mp4(out / "video.mp4", a.frames, kFps, &audio);
+  write_mp4(out / "video.mp4", a.frames, kFrameRate, &audio);
   written.push_back(out / "video.mp4");
   if (a.truth && a.originals.size() == a.frames.size()) {
     std::vector<RgbImage> both;
     for (std::size_t k = 0; k < a.frames.size(); ++k) both.push_back(side_by_side(a.originals[k], a.frames[k]));
-    write_mp4(out / "compare.mp4", both, kFps, &audio);
+    write_mp4(out / "compare.mp4", both, kFrameRate, &audio);
     write_png(out / "params.png",
               plot_series(a.synthesis.features, model_.ground_truth(*a.truth), 3, "synthesis", "ground truth"));
     write_png(out / "compare.png", both[both.size() / 2]);
