@@ -13,8 +13,8 @@
 #include "core/progress.hpp"
 #include "model/talking_head.hpp"
 #include "model/visual.hpp"
+#include "pipeline/media_tools.hpp"
 #include "render/render.hpp"
-#include "core/frame_rate.hpp"
 
 namespace talkhead::cli {
 namespace {
@@ -146,23 +146,12 @@ int render(const AamCommand& c) {
   Eigen::MatrixXd params = table.values.middleCols(first, aam.params());
   const std::string background_media = !c.background.empty() ? c.background : c.audio;
   if (background_media.empty()) throw UsageError("give --background (or --audio with video) for the frame to draw on");
-  Video bg = decode_video(background_media, {kFrameRate, true});
-  if (bg.frames.empty()) throw InputError(background_media, "no video frames for a background");
-  const RgbImage& background = bg.frames.front().image;
-  std::vector<Similarity> poses;
+  std::vector<Similarity> poses;  // none: placed by the face in the background's first frame
   const int pa = table.column("pose_a");
-  if (pa >= 0 && table.values.cols() >= pa + 4) {
+  if (pa >= 0 && table.values.cols() >= pa + 4)
     for (Eigen::Index k = 0; k < table.values.rows(); ++k)
       poses.push_back({table.values(k, pa), table.values(k, pa + 1), table.values(k, pa + 2), table.values(k, pa + 3)});
-  } else {
-    LandmarkDetector detector;
-    auto marks = detector.detect(background);
-    if (!marks) throw InputError(background_media, "no face in the first frame to place the rendering");
-    poses.push_back(aam.project(background, aam.points().select(*marks)).pose);
-  }
-  auto frames = render_faces(aam, params, poses, background);
-  std::vector<RgbImage> images;
-  for (auto& f : frames) images.push_back(std::move(f));
+  const std::vector<RgbImage> images = render_on_media(aam, params, poses, background_media);
   if (!c.png_dir.empty()) {
     std::filesystem::create_directories(c.png_dir);
     char name[32];
@@ -172,9 +161,7 @@ int render(const AamCommand& c) {
     }
   }
   if (c.output.empty()) return 0;
-  std::optional<Audio> audio;
-  if (!c.audio.empty()) audio = decode_audio(c.audio, 16000);
-  write_mp4(c.output, images, kFrameRate, audio ? &*audio : nullptr);
+  write_video(c.output, images, c.audio);
   std::cerr << "aam render: " << images.size() << " frames -> " << c.output << "\n";
   return 0;
 }

@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "media/media.hpp"
 #include "phonetics/labeler.hpp"
+#include "pipeline/media_tools.hpp"
 
 namespace talkhead::cli {
 namespace {
@@ -24,16 +25,15 @@ int run_label(const LabelCommand& c) {
   LabelSource source = c.labels.source(true);
   if (!c.output.empty() && !std::filesystem::is_directory(std::filesystem::absolute(c.output).parent_path()))
     throw InputError(c.output, "output directory does not exist");
-  Audio audio = decode_audio(c.media, 16000);
   LabelerOptions options;
   options.dictionary = c.dictionary;
   options.recognizer.context_independent = !c.triphones;
-  Labeler labeler(options);
-  PhoneAlignment phones = labeler.label(audio, source, c.media);
+  const MediaLabels labelled = label_media(c.media, source, options, c.frames);
+  const PhoneAlignment& phones = labelled.phones;
   if (!c.output.empty()) write_htk_lab(c.output, to_segments(phones));
   if (c.frames) {
     std::ostringstream out;
-    auto labels = frame_labels(phones, media_frame_count(c.media, audio.duration()));
+    const auto& labels = labelled.frames;
     for (std::size_t k = 0; k < labels.size(); ++k) out << k << '\t' << labels[k].phone << '\t' << labels[k].word << '\n';
     std::cout << out.str();
   } else if (c.output.empty()) {

@@ -112,7 +112,7 @@ std::vector<std::filesystem::path> Animator::write(const Animation& a, const std
   write_csv(out / "landmarks.csv", {"frame", "point", "x", "y"}, rows);
   written.push_back(out / "landmarks.csv");
   if (a.frames.empty()) return written;
-  const Audio audio = decode_audio(media, 16000);
+  const Audio audio = decode_audio(media, 16000);  // once for both videos
   write_mp4(out / "video.mp4", a.frames, kFrameRate, &audio);
   written.push_back(out / "video.mp4");
   if (a.truth && a.originals.size() == a.frames.size()) {
