@@ -84,7 +84,8 @@ talkhead_module(face th_media Eigen3::Eigen dlib::dlib opencv_core opencv_imgpro
 talkhead_module(render th_face opencv_imgcodecs)
 talkhead_module(gp th_core Eigen3::Eigen dlib::dlib)
 talkhead_module(nn th_core Eigen3::Eigen dlib::dlib)
-talkhead_module(pipeline th_model th_render)
+talkhead_module(cues th_phonetics fmt::fmt nlohmann_json::nlohmann_json)
+talkhead_module(pipeline th_model th_render th_cues)
 
 file(GLOB cli_srcs CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(talkhead ${cli_srcs})

@@ -37,6 +37,7 @@ talkhead_test(eval th_eval)
 talkhead_test(model th_model)
 talkhead_test(pipeline th_pipeline)
 talkhead_test(render th_render)
+talkhead_test(cues th_cues)
 talkhead_test(cli th_media)
 
 # The Python module (built unless sanitized): a quick test and a slow one that trains.

@@ -1,0 +1,62 @@
+// talkhead cues: Rhubarb-compatible mouth cues of a media file.
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "cli/frontend_options.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "cues/cue_exporter.hpp"
+#include "pipeline/media_tools.hpp"
+
+namespace talkhead::cli {
+namespace {
+
+struct CuesCommand {
+  std::string media, output, format = "tsv", dictionary;
+  double dat_fps = 24;
+  bool triphones = false;
+  CueOptions cues;
+  LabelArgs labels;
+};
+
+int run_cues(const CuesCommand& c) {
+  const LabelSource source = c.labels.source(false);
+  const CueExporter* exporter = nullptr;
+  try {
+    exporter = &cue_exporter(c.format);
+    c.cues.validate();
+  } catch (const InputError& e) {
+    throw UsageError(e.problem());
+  }
+  if (!(c.dat_fps > 0 && c.dat_fps <= 1000)) throw UsageError("--dat-fps must be in (0, 1000]");
+  if (!c.output.empty() && !std::filesystem::is_directory(std::filesystem::absolute(c.output).parent_path()))
+    throw InputError(c.output, "output directory does not exist");
+  LabelerOptions labeler;
+  labeler.dictionary = c.dictionary;
+  labeler.recognizer.context_independent = !c.triphones;
+  double seconds = 0;
+  const auto cues = cues_of_media(c.media, source, labeler, c.cues, &seconds);
+  const std::string text = exporter->text(cues, {c.media, seconds, c.dat_fps});
+  if (c.output.empty()) std::cout << text;
+  else write_file_atomic(c.output, text);
+  return 0;
+}
+
+}  // namespace
+
+void add_cues_command(CLI::App& app, Actions& actions) {
+  auto c = std::make_shared<CuesCommand>();
+  auto* cmd = app.add_subcommand("cues", "Mouth cues for animation tools (Rhubarb Lip Sync's shapes and formats)");
+  cmd->add_option("MEDIA", c->media, "Audio or video file")->required();
+  c->labels.add_to(cmd);  // none given: phone recognition
+  cmd->add_option("--format", c->format, "tsv, json, xml or dat (Moho switch data)")->capture_default_str();
+  cmd->add_option("--extended-shapes", c->cues.extended_shapes, "Which of G, H, X may be used ('' for none)")
+      ->capture_default_str();
+  cmd->add_option("--dat-fps", c->dat_fps, "Frame rate of .dat frame numbers")->capture_default_str();
+  cmd->add_option("-o,--output", c->output, "File to write (default: standard output)");
+  cmd->add_option("--dict", c->dictionary, "CMUdict-format pronouncing dictionary (default: pocketsphinx-en-us's)");
+  cmd->add_flag("--triphones", c->triphones, "Recognition with triphones (40x slower)");
+  actions.push_back({cmd, [c] { return run_cues(*c); }});
+}
+
+}  // namespace talkhead::cli

@@ -1,0 +1,23 @@
+// Rhubarb's TSV: "start<TAB>shape" per cue, then the end time with X.
+#include "cues/cue_exporter.hpp"
+
+namespace talkhead {
+namespace {
+
+class TsvExporter : public CueExporter {
+ public:
+  std::string name() const override { return "tsv"; }
+  std::string extension() const override { return ".tsv"; }
+  std::string text(const std::vector<MouthCue>& cues, const CueMetadata& m) const override {
+    std::string out;
+    for (const auto& c : cues) out += cue_time(c.start) + "\t" + c.shape + "\n";
+    out += cue_time(m.duration) + "\tX\n";
+    return out;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<CueExporter> make_tsv_exporter() { return std::make_unique<TsvExporter>(); }
+
+}  // namespace talkhead
