@@ -4,7 +4,7 @@
 
 #include "core/parallel.hpp"
 #include "corpus/corpus.hpp"
-#include "model/visual.hpp"
+#include "frontend/visual.hpp"
 
 using namespace talkhead;
 

@@ -1,7 +1,7 @@
 // Binary model files: SGPDM and AAM records, the talking-head model file, cached sentences.
 #include "fuzz_common.hpp"
 #include "gp/sgpdm.hpp"
-#include "model/frontend.hpp"
+#include "frontend/frontend.hpp"
 #include "model/talking_head.hpp"
 
 using namespace talkhead;

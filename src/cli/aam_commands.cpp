@@ -12,7 +12,7 @@
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "model/talking_head.hpp"
-#include "model/visual.hpp"
+#include "frontend/visual.hpp"
 #include "pipeline/media_tools.hpp"
 #include "render/render.hpp"
 

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "model/frontend.hpp"
+#include "frontend/frontend.hpp"
 
 namespace talkhead::cli {
 

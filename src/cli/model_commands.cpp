@@ -13,7 +13,7 @@
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
-#include "model/evaluate.hpp"
+#include "eval/evaluate.hpp"
 #include "render/render.hpp"
 
 namespace talkhead::cli {
@@ -56,8 +56,7 @@ int run_train(TrainCommand& c) {
     if (recognised.media != validation.media) throw InputError(c.validation, "sentences differ between label kinds");
   }
   TrainReport report;
-  auto model = TalkingHeadModel::train(data.sentences, data.media, c.options, c.frontend.cache(), &report,
-                                       validation.sentences, validation.media, recognised.sentences);
+  auto model = train_model(data, c.options, c.frontend.cache(), &report, validation, recognised);
   model.save(c.output);
   if (!c.state_report.empty()) write_state_report(c.state_report, model, report);
   std::cerr << "train: " << report.sentences << " sentences, " << report.frames << " frames, " << report.states

@@ -7,9 +7,10 @@
 #include "cli/frontend_options.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
-#include "model/evaluate.hpp"
+#include "eval/evaluate.hpp"
 #include "pipeline/animator.hpp"
 #include "pipeline/prepared_split.hpp"
+#include "pipeline/training.hpp"
 #include <nlohmann/json.hpp>
 
 namespace talkhead::cli {

@@ -164,6 +164,14 @@ std::vector<std::string> TalkingHeadModel::methods() const {
   return out;
 }
 
+void TalkingHeadModel::set_method_scores(std::vector<MethodScore> scores) {
+  const auto names = methods();
+  for (const auto& s : scores)
+    if (std::find(names.begin(), names.end(), s.method) == names.end())
+      throw InputError("method scores", "the model has no method '" + s.method + "'");
+  method_scores_ = std::move(scores);
+}
+
 std::string TalkingHeadModel::default_method(LabelOrigin labels) const {
   const MethodScore* best = nullptr;
   for (const auto& s : method_scores_)

@@ -16,9 +16,9 @@
 
 #include "face/aam.hpp"
 #include "gp/sgpdm.hpp"
-#include "model/baselines.hpp"
-#include "model/frontend.hpp"
-#include "model/visual.hpp"
+#include "methods/baselines.hpp"
+#include "frontend/frontend.hpp"
+#include "frontend/visual.hpp"
 #include "vlmm/vlmm.hpp"
 
 namespace talkhead {
@@ -112,15 +112,13 @@ struct SynthesisResult {
 class TalkingHeadModel {
  public:
   // `sentences`: prepared training data; `media`: their media files (same order).
-  // `validation` (may be empty) chooses the baselines' settings; `validation_recognised` (may
-  // be empty) holds the same sentences labelled by phone recognition. With validation
-  // sentences, every method is scored on them for each kind of labels (method_scores()).
+  // `validation` (may be empty) chooses the baselines' settings and stops the networks. The
+  // methods' validation scores are measured by the caller (pipeline/training.hpp).
   static TalkingHeadModel train(const std::vector<SentenceData>& sentences,
                                 const std::vector<std::filesystem::path>& media, const TrainOptions& options,
                                 const Cache& cache, TrainReport* report = nullptr,
                                 const std::vector<SentenceData>& validation = {},
-                                const std::vector<std::filesystem::path>& validation_media = {},
-                                const std::vector<SentenceData>& validation_recognised = {});
+                                const std::vector<std::filesystem::path>& validation_media = {});
 
   // The SSGPDM synthesis of section 4 (options.method: Algorithm 1 or 2).
   SynthesisResult synthesize(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels,
@@ -133,6 +131,9 @@ class TalkingHeadModel {
   std::vector<std::string> methods() const;
   // Validation scores stored at training (empty for a model trained without validation).
   const std::vector<MethodScore>& method_scores() const { return method_scores_; }
+  // Stores scores measured on validation sentences (eval/evaluate.hpp's score_methods), before
+  // the model is shared; InputError("method scores", ...) for a method the model does not hold.
+  void set_method_scores(std::vector<MethodScore> scores);
   // The method with the best stored validation ACC for labels of this origin; without scores,
   // the paper's ssgpdm-<switching>-optimise.
   std::string default_method(LabelOrigin labels) const;
@@ -196,11 +197,5 @@ class TalkingHeadModel {
   std::vector<MethodScore> method_scores_;
   std::string origin_ = "model";  // the file it was loaded from, for errors
 };
-
-// Fits (cached by media and model bytes) of sentences, in parallel with a progress bar. A
-// sentence that cannot be fitted throws, or with `errors` leaves an empty fit (no rows) and
-// its "FILE: problem" in errors[i].
-std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::vector<std::filesystem::path>& media,
-                                       const Cache& cache, std::vector<std::string>* errors = nullptr);
 
 }  // namespace talkhead

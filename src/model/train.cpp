@@ -8,7 +8,6 @@
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "core/text.hpp"
-#include "model/evaluate.hpp"
 #include "model/talking_head.hpp"
 #include "phonetics/phones.hpp"
 #include "spdlog/spdlog.h"
@@ -82,13 +81,11 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
                                          const std::vector<std::filesystem::path>& media,
                                          const TrainOptions& options, const Cache& cache, TrainReport* report,
                                          const std::vector<SentenceData>& validation,
-                                         const std::vector<std::filesystem::path>& validation_media,
-                                         const std::vector<SentenceData>& validation_recognised) {
+                                         const std::vector<std::filesystem::path>& validation_media) {
   const auto t0 = std::chrono::steady_clock::now();
   options.validate();
-  if (validation.size() != validation_media.size() ||
-      (!validation_recognised.empty() && validation_recognised.size() != validation.size()))
-    throw std::invalid_argument("TalkingHeadModel::train: validation sentences, media and recognised labels differ");
+  if (validation.size() != validation_media.size())
+    throw std::invalid_argument("TalkingHeadModel::train: validation sentences and media differ");
   if (sentences.size() < 2) throw InputError("training data", "at least 2 training sentences are needed");
   TalkingHeadModel m;
   m.switching_ = options.switching;
@@ -236,14 +233,6 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     ++fallen;
   }
 
-  // 6. Every method scored on the validation sentences: what synthesis chooses by.
-  const auto t_scores = std::chrono::steady_clock::now();
-  if (!validation.empty()) {
-    m.origin_ = "model being trained";
-    m.method_scores_ = score_methods(m, validation, validation_recognised, validation_media, cache);
-    m.origin_ = "model";
-  }
-  const double scoring_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_scores).count();
   if (report) {
     report->sentences = sentences.size();
     report->frames = frames;
@@ -255,7 +244,6 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     report->frontend_seconds = frontend_seconds;
     report->sgpdm_seconds = sgpdm_seconds;
     report->baseline_seconds = baseline_seconds;
-    report->scoring_seconds = scoring_seconds;
     for (const auto& r : state_reports)
       if (r) report->state_models.push_back(*r);
   }

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "media/media.hpp"
-#include "model/evaluate.hpp"
+#include "eval/evaluate.hpp"
 #include "model/talking_head.hpp"
 
 namespace talkhead {

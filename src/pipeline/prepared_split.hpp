@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "model/frontend.hpp"
+#include "frontend/frontend.hpp"
 
 namespace talkhead {
 

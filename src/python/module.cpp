@@ -14,10 +14,11 @@
 
 #include "audio/features.hpp"
 #include "core/error.hpp"
-#include "model/evaluate.hpp"
+#include "eval/evaluate.hpp"
 #include "phonetics/labeler.hpp"
 #include "pipeline/animator.hpp"
 #include "pipeline/prepared_split.hpp"
+#include "pipeline/training.hpp"
 
 namespace py = pybind11;
 using namespace talkhead;
@@ -215,8 +216,7 @@ PYBIND11_MODULE(talkhead, m) {
           val = prepare_split(corpus, validation, {}, c);
           rec = prepare_split(corpus, validation, {}, c, false, true);
         }
-        return std::make_shared<Animator>(
-            TalkingHeadModel::train(data.sentences, data.media, o, c, nullptr, val.sentences, val.media, rec.sentences));
+        return std::make_shared<Animator>(train_model(data, o, c, nullptr, val, rec));
       },
       py::arg("corpus"), py::kw_only(), py::arg("split") = std::filesystem::path(),
       py::arg("validation") = std::filesystem::path(), py::arg("cache") = py::none(), py::arg("options") = py::dict(),

@@ -5,7 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/text.hpp"
-#include "model/evaluate.hpp"
+#include "eval/evaluate.hpp"
 #include "model/filter.hpp"
 #include "model/talking_head.hpp"
 #include "mini_training.hpp"

@@ -1,4 +1,4 @@
-#include "model/voice_puppetry.hpp"
+#include "methods/voice_puppetry.hpp"
 
 #include <cmath>
 #include <limits>
@@ -6,7 +6,7 @@
 #include <random>
 
 #include "core/error.hpp"
-#include "eval/metrics.hpp"
+#include "metrics/metrics.hpp"
 
 namespace talkhead {
 namespace {

@@ -1,4 +1,4 @@
-#include "model/frontend.hpp"
+#include "frontend/frontend.hpp"
 
 #include <cmath>
 #include <exception>

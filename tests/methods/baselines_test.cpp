@@ -2,7 +2,7 @@
 
 #include <Eigen/Dense>
 
-#include "model/baselines.hpp"
+#include "methods/baselines.hpp"
 
 using namespace talkhead;
 

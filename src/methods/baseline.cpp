@@ -1,4 +1,4 @@
-#include "model/baseline.hpp"
+#include "methods/baseline.hpp"
 
 #include <algorithm>
 #include <set>

@@ -1,4 +1,4 @@
-#include "model/baselines.hpp"
+#include "methods/baselines.hpp"
 
 #include <Eigen/Cholesky>
 #include <chrono>
@@ -8,9 +8,9 @@
 #include "audio/features.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
-#include "eval/metrics.hpp"
-#include "model/voice_puppetry.hpp"
-#include "model/window_networks.hpp"
+#include "metrics/metrics.hpp"
+#include "methods/voice_puppetry.hpp"
+#include "methods/window_networks.hpp"
 
 namespace talkhead {
 namespace {

@@ -4,7 +4,7 @@
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "core/text.hpp"
-#include "model/talking_head.hpp"
+#include "frontend/visual.hpp"
 
 namespace talkhead {
 namespace {

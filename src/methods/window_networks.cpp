@@ -1,4 +1,4 @@
-#include "model/window_networks.hpp"
+#include "methods/window_networks.hpp"
 
 #include "core/error.hpp"
 

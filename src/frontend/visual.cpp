@@ -1,4 +1,4 @@
-#include "model/visual.hpp"
+#include "frontend/visual.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "model/baseline.hpp"
+#include "methods/baseline.hpp"
 #include "nn/window_network.hpp"
 
 namespace talkhead {

@@ -1,4 +1,4 @@
-#include "model/evaluate.hpp"
+#include "eval/evaluate.hpp"
 
 #include <chrono>
 #include <map>

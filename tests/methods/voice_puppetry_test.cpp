@@ -3,7 +3,7 @@
 #include <Eigen/Dense>
 #include <random>
 
-#include "model/voice_puppetry.hpp"
+#include "methods/voice_puppetry.hpp"
 
 using namespace talkhead;
 

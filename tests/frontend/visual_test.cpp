@@ -3,8 +3,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
-#include "model/talking_head.hpp"
-#include "model/visual.hpp"
+#include "frontend/visual.hpp"
 #include "test_paths.hpp"
 
 using namespace talkhead;

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "model/baseline.hpp"
+#include "methods/baseline.hpp"
 
 namespace talkhead {
 

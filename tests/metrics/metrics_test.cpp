@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "eval/metrics.hpp"
+#include "metrics/metrics.hpp"
 
 using namespace talkhead;
 

@@ -3,7 +3,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
-#include "model/frontend.hpp"
+#include "frontend/frontend.hpp"
 #include "test_paths.hpp"
 
 using namespace talkhead;

@@ -9,7 +9,7 @@
 #pragma once
 #include <string>
 
-#include "model/baseline.hpp"
+#include "methods/baseline.hpp"
 #include "nn/window_network.hpp"
 
 namespace talkhead {

@@ -10,10 +10,11 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/cache.hpp"
 #include "corpus/corpus.hpp"
 #include "face/aam.hpp"
 #include "face/landmarks.hpp"
-#include "model/frontend.hpp"
+#include "frontend/frontend.hpp"
 
 namespace talkhead {
 
@@ -63,5 +64,11 @@ SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& 
 // Per-sentence pose normalisation (section 3.2): subtracts each parameter's sequence mean;
 // returns the mean, which renders the sequence back.
 Eigen::RowVectorXd normalise_pose(Eigen::MatrixXd& params);
+
+// Fits (cached by media and model bytes) of sentences, in parallel with a progress bar. A
+// sentence that cannot be fitted throws, or with `errors` leaves an empty fit (no rows) and
+// its "FILE: problem" in errors[i].
+std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::vector<std::filesystem::path>& media,
+                                       const Cache& cache, std::vector<std::string>* errors = nullptr);
 
 }  // namespace talkhead
