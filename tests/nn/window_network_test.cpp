@@ -124,7 +124,7 @@ TEST(WindowNetwork, RejectsBadInputsOptionsAndRecords) {
   EXPECT_THROW(WindowNetwork::train({}, {}, p.hx, p.hz, o), InputError);
   EXPECT_THROW(WindowNetwork::train(p.x, p.z, {}, {}, o), InputError);
   std::vector<Eigen::MatrixXd> short_z = p.z;
-  short_z[0] = short_z[0].topRows(3);
+  short_z[0].conservativeResize(3, Eigen::NoChange);  // (assigning its own block would alias)
   EXPECT_THROW(WindowNetwork::train(p.x, short_z, p.hx, p.hz, o), InputError);
   for (auto bad : {&WindowNetworkOptions::depth, &WindowNetworkOptions::hidden, &WindowNetworkOptions::batch}) {
     WindowNetworkOptions b = o;
