@@ -22,12 +22,10 @@ struct CuesCommand {
 int run_cues(const CuesCommand& c) {
   const LabelSource source = c.labels.source(false);
   const CueExporter* exporter = nullptr;
-  try {
+  check_options([&] {
     exporter = &cue_exporter(c.format);
     c.cues.validate();
-  } catch (const InputError& e) {
-    throw UsageError(e.problem());
-  }
+  });
   if (!(c.dat_fps > 0 && c.dat_fps <= 1000)) throw UsageError("--dat-fps must be in (0, 1000]");
   if (!c.output.empty() && !std::filesystem::is_directory(std::filesystem::absolute(c.output).parent_path()))
     throw InputError(c.output, "output directory does not exist");

@@ -15,15 +15,8 @@ void report(const AnimateOptions& o, const std::string& stage, double fraction) 
 // The method asked for, or the model's best for labels of this origin.
 std::pair<std::string, std::string> choose_method(const TalkingHeadModel& model, const std::string& asked,
                                                   LabelOrigin origin) {
-  if (!asked.empty()) {
-    const auto methods = model.methods();
-    if (std::find(methods.begin(), methods.end(), asked) == methods.end()) {
-      std::string list;
-      for (const auto& m : methods) list += " " + m;
-      throw InputError("method", "the model has no method '" + asked + "'; it has" + list);
-    }
-    return {asked, "--method"};
-  }
+  // An unknown name is TalkingHeadModel::animate's InputError("method", ...), listing the methods.
+  if (!asked.empty()) return {asked, "--method"};
   const std::string why = model.method_scores().empty()
                               ? std::string("the paper's method (the model holds no validation scores)")
                               : std::string("best validation ACC with ") + to_string(origin) + " labels";
