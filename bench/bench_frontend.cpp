@@ -4,7 +4,7 @@
 #include "audio/mfcc.hpp"
 #include "phonetics/labeler.hpp"
 #include "corpus/corpus.hpp"
-#include "corpus/frame_labels.hpp"
+#include "corpus/label_files.hpp"
 #include "media/media.hpp"
 #include "vlmm/vlmm.hpp"
 

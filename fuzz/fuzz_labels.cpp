@@ -1,5 +1,5 @@
 // GRID .align, HTK .lab and TextGrid readers, and per-frame conversion of what they return.
-#include "corpus/frame_labels.hpp"
+#include "corpus/label_files.hpp"
 #include "corpus/labels.hpp"
 #include "fuzz_common.hpp"
 

@@ -5,7 +5,7 @@
 #include "cli/commands.hpp"
 #include "cli/model_io.hpp"
 #include "core/error.hpp"
-#include "corpus/frame_labels.hpp"
+#include "corpus/label_files.hpp"
 #include "vlmm/vlmm.hpp"
 
 namespace talkhead::cli {

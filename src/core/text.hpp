@@ -13,6 +13,9 @@ std::vector<std::string> split_ws(std::string_view line);
 // Splits on one delimiter, keeping empty fields.
 std::vector<std::string> split(std::string_view line, char delim);
 std::string trim(std::string_view s);
+// ASCII case mapping (label files, phone and word names are ASCII; other bytes are kept).
+std::string to_lower(std::string_view s);
+std::string to_upper(std::string_view s);
 // Parses the whole field as a finite number; nullopt if it is not exactly one.
 std::optional<double> parse_double(std::string_view s);
 std::optional<long long> parse_int(std::string_view s);

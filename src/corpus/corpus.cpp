@@ -14,9 +14,7 @@ namespace fs = std::filesystem;
 bool is_media_extension(const std::string& ext) {
   static const std::set<std::string> kExt = {".mpg", ".mpeg", ".mp4", ".avi", ".mov", ".mkv", ".webm",
                                              ".wav", ".flac", ".ogg", ".mp3", ".m4a", ".aac"};
-  std::string e = ext;
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return kExt.count(e) > 0;
+  return kExt.count(to_lower(ext)) > 0;
 }
 
 const SentenceFiles* Corpus::find(const std::string& name) const {

@@ -94,12 +94,8 @@ class Reader {
 }  // namespace
 
 const TextGridTier* TextGrid::tier(const std::string& name) const {
-  auto lower = [](std::string s) {
-    for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-  };
   for (const auto& t : tiers)
-    if (lower(t.name) == lower(name)) return &t;
+    if (to_lower(t.name) == to_lower(name)) return &t;
   return nullptr;
 }
 

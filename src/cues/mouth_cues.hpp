@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "phonetics/aligner.hpp"
+#include "phonetics/phone_alignment.hpp"
 
 namespace talkhead {
 

@@ -8,7 +8,7 @@
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "core/text.hpp"
-#include "corpus/frame_labels.hpp"
+#include "corpus/label_files.hpp"
 #include "media/media.hpp"
 
 namespace talkhead {

@@ -7,7 +7,8 @@
 #include <cstdlib>
 
 #include "core/error.hpp"
-#include "corpus/frame_labels.hpp"
+#include "core/text.hpp"
+#include "corpus/label_files.hpp"
 #include "phonetics/phones.hpp"
 #include "phonetics/sphinx_decoder.hpp"
 
@@ -17,18 +18,6 @@ namespace {
 constexpr double kDecoderRate = 100.0;    // PocketSphinx frames per second
 constexpr double kEndTolerance = 0.04;    // labels may overrun the audio by one video frame
 
-bool is_silence_word(const std::string& w) {
-  return w.empty() || w == "sil" || w == "sp" || w == "spn" || w == "<sil>" || w == "SIL";
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-std::string upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
-}
 
 void check_audio(const Audio& audio, const std::string& origin) {
   if (audio.sample_rate != 16000) throw InputError(origin, "alignment needs 16 kHz audio");
@@ -45,7 +34,7 @@ std::string jsgf_alternatives(const std::vector<Pronunciation>& variants) {
     if (v) s += " |";
     for (const auto& p : variants[v]) {
       s += ' ';
-      s += lower(p);
+      s += to_lower(p);
     }
   }
   return s + " )";
@@ -68,7 +57,7 @@ std::vector<std::vector<Pronunciation>> lookup(const PronouncingDictionary& dict
 Pronunciation spoken_phones(const std::vector<detail::DecodedSegment>& segs) {
   Pronunciation p;
   for (const auto& s : segs)
-    if (!is_silence_word(s.word)) p.push_back(upper(s.word));
+    if (!is_silence_word(s.word)) p.push_back(to_upper(s.word));
   return p;
 }
 
@@ -77,7 +66,7 @@ PhoneSegment to_phone(const detail::DecodedSegment& d, const std::string& word) 
   p.start = d.first_frame / kDecoderRate;
   p.end = (d.last_frame + 1) / kDecoderRate;
   bool sil = is_silence_word(d.word);
-  p.phone = sil ? "SIL" : upper(d.word);
+  p.phone = sil ? "SIL" : to_upper(d.word);
   p.word = sil ? "sil" : word;
   return p;
 }
@@ -198,7 +187,7 @@ PhoneAlignment PhoneAligner::align_transcript(const Audio& audio, const std::vec
     for (const auto& v : variants[w]) {
       if (pos + v.size() > speech.size()) continue;
       bool match = true;
-      for (std::size_t j = 0; j < v.size() && match; ++j) match = upper(segs[speech[pos + j]].word) == v[j];
+      for (std::size_t j = 0; j < v.size() && match; ++j) match = to_upper(segs[speech[pos + j]].word) == v[j];
       if (!match) continue;
       for (std::size_t j = 0; j < v.size(); ++j) word_of[pos + j] = w;
       if (parse(pos + v.size(), w + 1)) return true;
@@ -253,65 +242,6 @@ std::vector<std::pair<std::string, Pronunciation>> words_and_phones(const PhoneA
     if (!open || out.back().first != p.word) out.push_back({p.word, {}});
     out.back().second.push_back(p.phone);
     open = true;
-  }
-  return out;
-}
-
-std::vector<FrameLabel> frame_labels(const PhoneAlignment& alignment, std::size_t frame_count, double fps) {
-  // The word first (majority overlap of its span), then the phone of that word that overlaps
-  // the frame most, so a frame's phone always belongs to its word.
-  Segments words;
-  for (const auto& p : alignment) {
-    if (!words.empty() && words.back().label == p.word && p.start <= words.back().end + 1e-9)
-      words.back().end = p.end;
-    else
-      words.push_back({p.start, p.end, p.word});
-  }
-  auto frame_word = labels_per_frame(words, frame_count, fps, "sil");
-  std::vector<FrameLabel> out(frame_count, {"SIL", "sil"});
-  std::size_t first = 0;  // first phone that can still overlap frame k
-  for (std::size_t k = 0; k < frame_count; ++k) {
-    const double a = k / fps, b = (k + 1) / fps;
-    while (first < alignment.size() && alignment[first].end <= a) ++first;
-    double best = 0;
-    for (std::size_t i = first; i < alignment.size() && alignment[i].start < b; ++i) {
-      const auto& p = alignment[i];
-      double overlap = std::min(b, p.end) - std::max(a, p.start);
-      if (p.word == frame_word[k] && overlap > best) {
-        best = overlap;
-        out[k] = {p.phone, p.word};
-      }
-    }
-  }
-  return out;
-}
-
-Segments to_segments(const PhoneAlignment& alignment) {
-  Segments out;
-  for (const auto& p : alignment) out.push_back({p.start, p.end, p.phone});
-  return out;
-}
-
-PhoneAlignment phones_from_label_file(const std::filesystem::path& path) {
-  const std::string origin = path.string();
-  const LabelFileKind kind = label_file_kind(path);
-  if (kind == LabelFileKind::align)
-    throw InputError(origin, "word timings only: phones need forced alignment (--align)");
-  Segments phones = read_label_file(path);
-  Segments words;
-  if (kind == LabelFileKind::textgrid) {
-    TextGrid tg = read_textgrid(path);
-    if (const auto* t = tg.tier("words")) words = t->intervals;
-  }
-  PhoneAlignment out;
-  for (const auto& s : phones) {
-    PhoneSegment p{s.start, s.end, normalise_phone(s.label), "-"};
-    if (!is_phone(p.phone)) throw InputError(origin, "'" + s.label + "' is not an ARPAbet phone or silence");
-    const double mid = 0.5 * (s.start + s.end);
-    for (const auto& w : words)
-      if (w.start <= mid && mid < w.end) p.word = is_silence_word(lower(w.label)) ? "sil" : lower(w.label);
-    if (p.phone == "SIL") p.word = "sil";
-    out.push_back(std::move(p));
   }
   return out;
 }

@@ -12,21 +12,13 @@
 #include <vector>
 
 #include "corpus/labels.hpp"
+#include "phonetics/phone_alignment.hpp"
 #include "media/media.hpp"
 #include "phonetics/dictionary.hpp"
-#include "core/frame_rate.hpp"
 
 namespace talkhead {
 
 namespace detail { class SphinxDecoder; }
-
-struct PhoneSegment {
-  double start = 0.0;  // seconds
-  double end = 0.0;    // seconds, exclusive
-  std::string phone;   // ARPAbet or SIL
-  std::string word;    // the word the phone belongs to; "sil" for silence; "-" if unknown
-};
-using PhoneAlignment = std::vector<PhoneSegment>;
 
 struct AlignerOptions {
   std::filesystem::path acoustic_model;  // empty: the installed en-us model
@@ -87,20 +79,5 @@ class PhoneRecognizer {
 
 // The pronunciation the phones of each word form, word by word (silence excluded).
 std::vector<std::pair<std::string, Pronunciation>> words_and_phones(const PhoneAlignment& alignment);
-
-// One (phone, word) per frame at `fps` for `frame_count` frames, by majority overlap
-// (labels_per_frame); frames no phone covers are SIL/sil.
-struct FrameLabel {
-  std::string phone;
-  std::string word;
-};
-std::vector<FrameLabel> frame_labels(const PhoneAlignment& alignment, std::size_t frame_count, double fps = kFrameRate);
-
-// Phone segments of an already phone-level label file (HTK .lab or TextGrid with a phone tier),
-// words from a TextGrid "words" tier when present, "-" otherwise.
-PhoneAlignment phones_from_label_file(const std::filesystem::path& path);
-
-// Phone segments as plain Segments (for HTK .lab output).
-Segments to_segments(const PhoneAlignment& alignment);
 
 }  // namespace talkhead

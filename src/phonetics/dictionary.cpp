@@ -8,7 +8,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
-#include "corpus/frame_labels.hpp"
+#include "corpus/label_files.hpp"
 #include "phonetics/phones.hpp"
 
 namespace talkhead {
@@ -19,10 +19,6 @@ constexpr std::array<const char*, 26> kLetterNames = {
     "EH N", "OW", "P IY", "K Y UW", "AA R", "EH S", "T IY", "Y UW", "V IY", "D AH B AH L Y UW", "EH K S",
     "W AY", "Z IY"};
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 // "word(2)" -> "word"
 std::string base_word(const std::string& token) {
@@ -62,13 +58,13 @@ PronouncingDictionary PronouncingDictionary::load(const std::filesystem::path& p
 }
 
 void PronouncingDictionary::add(const std::string& word, Pronunciation pronunciation) {
-  auto& variants = entries_[lower(word)];
+  auto& variants = entries_[to_lower(word)];
   if (std::find(variants.begin(), variants.end(), pronunciation) == variants.end())
     variants.push_back(std::move(pronunciation));
 }
 
 std::vector<Pronunciation> PronouncingDictionary::pronunciations(const std::string& word) const {
-  const std::string w = lower(word);
+  const std::string w = to_lower(word);
   std::vector<Pronunciation> out;
   if (w.size() == 1 && w[0] >= 'a' && w[0] <= 'z') out.push_back(split_ws(kLetterNames[w[0] - 'a']));
   if (auto it = entries_.find(w); it != entries_.end())

@@ -7,7 +7,7 @@
 #include "core/error.hpp"
 #include "core/atomic_file.hpp"
 #include "core/text.hpp"
-#include "corpus/frame_labels.hpp"
+#include "corpus/label_files.hpp"
 #include "corpus/labels.hpp"
 
 namespace talkhead {

@@ -1,7 +1,7 @@
 // Phone labels of one utterance from whatever its user has: a phone-level label file, word
 // timings, a transcript, or nothing (phone recognition).
 //
-// Contract: label() returns a tidy PhoneAlignment (see aligner.hpp) or throws InputError
+// Contract: label() returns a tidy PhoneAlignment (phone_alignment.hpp) or throws InputError
 // naming the label file (or the media, for transcript and recognition problems). A Labeler
 // loads the dictionary and decoders on first use and is not thread-safe: one per thread.
 #pragma once

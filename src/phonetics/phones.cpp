@@ -47,4 +47,9 @@ int viseme_of(std::string_view phone) {
   throw std::invalid_argument("not a phone: " + std::string(phone));
 }
 
+bool is_silence_word(std::string_view word) {
+  const std::string w = to_lower(word);
+  return w.empty() || w == "sil" || w == "sp" || w == "spn" || w == "<sil>";
+}
+
 }  // namespace talkhead

@@ -14,6 +14,9 @@ namespace talkhead {
 // The 40 phone labels, "SIL" last.
 std::span<const std::string_view> phone_set();
 bool is_phone(std::string_view label);
+// Words that stand for silence in label files and decoder output: "", sil, sp, spn, <sil>
+// (any case).
+bool is_silence_word(std::string_view word);
 
 struct Viseme {
   std::string_view name;         // e.g. "bilabial"

@@ -13,6 +13,7 @@
 #include <type_traits>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "phonetics/phones.hpp"
 
 namespace talkhead::detail {
@@ -25,11 +26,6 @@ void silence_sphinx_logging() {
   std::call_once(once, [] { err_set_logfp(nullptr); });
 }
 
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 }  // namespace
 
@@ -91,7 +87,7 @@ void SphinxDecoder::init() {
   if (phone_lm.empty()) {
     auto phones = phone_set();
     for (std::size_t i = 0; i < phones.size(); ++i) {
-      std::string word = lower(phones[i]);
+      std::string word = to_lower(phones[i]);
       if (ps_add_word(ps_, word.c_str(), std::string(phones[i]).c_str(), i + 1 == phones.size()) < 0)
         throw InputError(hmm, "the acoustic model lacks the phone " + std::string(phones[i]));
     }

@@ -9,20 +9,15 @@
 #include "gp/optimise.hpp"
 #include "gp/predictor.hpp"
 #include "gp/sgpdm.hpp"
+#include "synthetic.hpp"
 #include "test_paths.hpp"
 
 using namespace talkhead;
 using namespace talkhead::gp;
+using namespace talkhead::gp::synthetic;
 
 namespace {
 
-Matrix random_matrix(std::mt19937& rng, int r, int c, double scale = 1.0) {
-  std::normal_distribution<double> n(0.0, scale);
-  Matrix m(r, c);
-  for (int i = 0; i < r; ++i)
-    for (int j = 0; j < c; ++j) m(i, j) = n(rng);
-  return m;
-}
 
 // Largest relative error of the analytic gradient against central differences over the
 // index range [from, to).
@@ -154,65 +149,6 @@ TEST(InverseSpd, AddsJitterOnlyWhenNeededAndInverts) {
   EXPECT_TRUE(inverse_spd(Matrix::Ones(4, 4), inv, &logdet, &jitter));
   EXPECT_GT(jitter, 0.0);
   EXPECT_FALSE(inverse_spd(-Matrix::Identity(2, 2), inv, &logdet, &jitter));
-}
-
-// A smooth 2-D latent trajectory mapped by fixed random nonlinear functions to 20 and 30
-// dimensions; several sequences. The model must predict held-out visual vectors from audio.
-struct Synthetic {
-  Matrix Y, Z;
-  std::vector<int> lengths;
-};
-
-Synthetic make_synthetic(int sequences, int length, unsigned seed, const Matrix& Ay, const Matrix& Az) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> phase(0, 2 * M_PI), rate(0.12, 0.2);
-  std::normal_distribution<double> noise(0.0, 0.02);
-  Synthetic s;
-  s.Y.resize(sequences * length, 20);
-  s.Z.resize(sequences * length, 30);
-  for (int q = 0; q < sequences; ++q) {
-    double ph = phase(rng), w = rate(rng);
-    for (int t = 0; t < length; ++t) {
-      Eigen::Vector3d h(std::cos(ph + w * t), std::sin(2 * (ph + w * t)) * 0.6, 1.0);
-      int row = q * length + t;
-      for (int j = 0; j < 20; ++j) s.Y(row, j) = std::tanh(Ay.row(j).dot(h)) + noise(rng);
-      for (int j = 0; j < 30; ++j) s.Z(row, j) = std::sin(Az.row(j).dot(h)) + noise(rng);
-    }
-    s.lengths.push_back(length);
-  }
-  return s;
-}
-
-double mean_correlation(const Matrix& A, const Matrix& B) {
-  double sum = 0;
-  for (Eigen::Index j = 0; j < A.cols(); ++j) {
-    Vector a = A.col(j).array() - A.col(j).mean(), b = B.col(j).array() - B.col(j).mean();
-    double den = a.norm() * b.norm();
-    sum += den > 0 ? a.dot(b) / den : 0.0;
-  }
-  return sum / A.cols();
-}
-
-TEST(Sgpdm, PredictsHeldOutVisualFromAudioOnSyntheticData) {
-  std::mt19937 rng(1234);
-  Matrix Ay = random_matrix(rng, 20, 3, 1.2), Az = random_matrix(rng, 30, 3, 1.2);
-  Synthetic train = make_synthetic(5, 30, 1, Ay, Az);
-  Synthetic test = make_synthetic(3, 30, 2, Ay, Az);
-  SgpdmOptions o;
-  o.latent_dim = 2;
-  o.optimise.max_iterations = 300;
-  TrainReport report;
-  Sgpdm m = Sgpdm::train(train.Y, train.Z, train.lengths, o, "synthetic", &report);
-  EXPECT_LT(report.final_objective, report.initial_objective);
-  for (int q = 0; q < 3; ++q) {
-    Matrix Yq = test.Y.middleRows(q * 30, 30), Zq = test.Z.middleRows(q * 30, 30);
-    Matrix X0(30, 2);
-    for (int t = 0; t < 30; ++t) X0.row(t) = m.nearest_latent(Yq.row(t).transpose()).transpose();
-    Matrix X = m.optimise_sequence(Yq, X0);
-    Matrix Zhat(30, 30);
-    for (int t = 0; t < 30; ++t) Zhat.row(t) = m.predict_visual(X.row(t).transpose()).transpose();
-    EXPECT_GE(mean_correlation(Zhat, Zq), 0.9) << "sequence " << q;
-  }
 }
 
 TEST(Sgpdm, SaveLoadRoundTripAndDamagedFiles) {

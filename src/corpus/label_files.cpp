@@ -1,9 +1,10 @@
-#include "corpus/frame_labels.hpp"
+#include "corpus/label_files.hpp"
 
 #include <cctype>
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 
 namespace talkhead {
 
@@ -16,8 +17,7 @@ std::string normalise_phone(const std::string& label) {
 }
 
 LabelFileKind label_file_kind(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = to_lower(path.extension().string());
   if (ext == ".align") return LabelFileKind::align;
   if (ext == ".lab") return LabelFileKind::lab;
   if (ext == ".textgrid") return LabelFileKind::textgrid;

@@ -1,4 +1,5 @@
-// Per-frame tokens of a label file, for the VLMM and later stages.
+// Label files (GRID .align, HTK .lab, Praat .TextGrid): their kind, their segments, the best one
+// a sentence has, and their per-frame tokens for the VLMM and later stages.
 #pragma once
 #include <filesystem>
 #include <string>

@@ -1,0 +1,188 @@
+// The talking head's slower tests: each trains the small model (about 10 s) in its own process.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "core/text.hpp"
+#include "eval/evaluate.hpp"
+#include "model/filter.hpp"
+#include "model/talking_head.hpp"
+#include "tiny_model.hpp"
+#include "test_paths.hpp"
+
+using namespace talkhead;
+using talkhead::test::tiny;
+
+namespace {
+
+std::string test_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+}  // namespace
+
+TEST(TalkingHead, EvaluationReportsBothMethods) {
+  const auto& t = tiny();
+  Evaluation e = evaluate({&t.model}, t.test, t.test_media, {}, {}, Cache());
+  ASSERT_EQ(e.methods.size(), 8u);
+  EXPECT_EQ(e.methods[0].name, "ssgpdm-vlmm-optimise");
+  EXPECT_EQ(e.methods[1].name, "ssgpdm-vlmm-predict");
+  EXPECT_EQ(e.methods[2].name, "mean-face");
+  EXPECT_EQ(e.methods[3].name, "window-regression");
+  EXPECT_EQ(e.methods[4].name, "phone-regression");
+  EXPECT_EQ(e.methods[5].name, "voice-puppetry");
+  EXPECT_EQ(e.methods[6].name, "dnn-window");
+  EXPECT_EQ(e.methods[7].name, "dnn-window-audio");
+  // The networks, even small and briefly trained on 10 sentences, beat the constant face.
+  for (int k : {6, 7}) EXPECT_LT(e.methods[k].amse, e.methods[2].amse) << e.methods[k].name;
+  for (const auto& m : e.methods) {
+    EXPECT_TRUE(std::isfinite(m.amse) && std::isfinite(m.acc) && std::isfinite(m.nmse)) << m.name;
+    if (m.name != "mean-face") {
+      EXPECT_GT(m.acc, 0.0) << m.name;
+    }
+  }
+  EXPECT_EQ(e.methods[2].acc, 0.0);  // a constant prediction
+  EXPECT_THROW(evaluate({&t.model}, t.test, t.test_media, {"ssgpdm-phoneme-optimise"}, {}, Cache()), InputError);
+}
+
+TEST(TalkingHead, ModelFileRoundTripGivesIdenticalSynthesis) {
+  const auto& t = tiny();
+  auto dir = test::temp_dir("thm");
+  t.model.save(dir / "m.thm");
+  TalkingHeadModel back = TalkingHeadModel::load(dir / "m.thm");
+  const auto& d = t.test[0];
+  EXPECT_EQ(back.synthesize(d.audio, d.labels, {}).features, t.model.synthesize(d.audio, d.labels, {}).features);
+  ASSERT_EQ(back.methods(), t.model.methods());
+  for (const auto& m : t.model.methods()) {
+    const SynthesisResult a = t.model.animate(m, d.audio, d.labels), b = back.animate(m, d.audio, d.labels);
+    EXPECT_EQ(a.method, m);
+    EXPECT_EQ(a.features, b.features) << m;
+    EXPECT_EQ(a.params, b.params) << m;
+  }
+  EXPECT_THROW(t.model.animate("dnn-windw", d.audio, d.labels), InputError);
+  std::string bytes;
+  {
+    std::ifstream in(dir / "m.thm", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  auto expect_bad = [&](const std::string& name, std::string content, const std::string& what) {
+    std::ofstream(dir / name, std::ios::binary) << content;
+    try {
+      TalkingHeadModel::load(dir / name);
+      ADD_FAILURE() << name;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  std::string damaged = bytes;
+  damaged[damaged.size() / 3] ^= 1;
+  expect_bad("damaged.thm", damaged, "checksum");
+  std::string version = bytes;
+  version[8] = 9;  // u32 version after the magic
+  expect_bad("version.thm", version, "version 9");
+  expect_bad("truncated.thm", bytes.substr(0, 100), "truncated");
+  expect_bad("aam.thm", "THAAM\0\0\0" + std::string(40, 'x'), "bad magic");
+}
+
+// A crafted file with a correct checksum: sizes that disagree with each other are load errors
+// (issue 20), not reads out of bounds at synthesis.
+TEST(TalkingHead, ConsistentChecksumWithInconsistentSizesIsALoadError) {
+  const auto& t = tiny();
+  auto dir = test::temp_dir("crafted");
+  t.model.save(dir / "m.thm");
+  const std::string bytes = test_bytes(dir / "m.thm");
+  auto rechecksum = [](std::string b) {  // the outer record: 20-byte header, payload, checksum
+    std::uint64_t n = 0;
+    std::memcpy(&n, b.data() + 12, 8);
+    const std::uint64_t sum = fnv1a64(std::string_view(b.data() + 20, n));
+    std::memcpy(b.data() + 20 + n, &sum, 8);
+    return b;
+  };
+  EXPECT_NO_THROW(TalkingHeadModel::read(rechecksum(bytes), "same.thm"));
+  // window-regression's k (after its name and an empty alphabet) no longer matches its weights.
+  std::string k_changed = bytes;
+  const auto at = k_changed.find("window-regression") + std::string("window-regression").size() + 8;
+  std::int32_t k = 0;
+  std::memcpy(&k, k_changed.data() + at, 4);
+  k += 1;
+  std::memcpy(k_changed.data() + at, &k, 4);
+  try {
+    TalkingHeadModel::read(rechecksum(k_changed), "crafted.thm");
+    ADD_FAILURE() << "loaded a baseline whose window does not match its weights";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("crafted.thm"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("window-regression"), std::string::npos) << e.what();
+  }
+}
+
+// Issue 14's levers as options: the audio and viseme context windows change what the state
+// models see; synthesis stays finite and of the right shape, survives the model file and is
+// repeatable.
+TEST(TalkingHead, AudioAndLabelContextOptionsTrainRepeatablyAndRoundTrip) {
+  const auto [data, media] = test::mini_training(6);
+  TrainOptions o = test::quick_train_options();
+  o.audio_context = 2;
+  o.label_context = 4;
+  o.label_step = 2;  // offsets -4 -2 0 2 4: 5 x 13 visemes
+  o.sgpdm.dynamics_snr = 1e4;
+  TrainReport report;
+  TalkingHeadModel a = TalkingHeadModel::train(data, media, o, Cache(), &report);
+  TalkingHeadModel b = TalkingHeadModel::train(data, media, o, Cache());
+  EXPECT_EQ(a.audio_context(), 2);
+  EXPECT_EQ(a.sgpdm(0).audio_params().log_w.size(), 5 * data[0].audio.cols() + 5 * 13);
+  EXPECT_EQ(a.label_context(), 4);
+  ASSERT_EQ(report.state_models.size(), report.trained);
+  for (const auto& s : report.state_models) {
+    EXPECT_GE(s.frames, o.min_frames_per_state);
+    EXPECT_LE(s.frames, o.max_frames_per_state);
+    EXPECT_LE(s.iterations, 15);
+    EXPECT_LE(s.final_objective, s.initial_objective);
+  }
+  const auto& d = data[5];  // a training sentence: the options, not generalisation, are tested
+  auto ra = a.synthesize(d.audio, d.labels, {});
+  EXPECT_EQ(ra.features.rows(), static_cast<Eigen::Index>(d.frames));
+  EXPECT_EQ(ra.features.cols(), a.aam().params());
+  EXPECT_TRUE(ra.features.allFinite());
+  EXPECT_EQ(ra.features, b.synthesize(d.audio, d.labels, {}).features);
+  auto dir = test::temp_dir("ctx");
+  a.save(dir / "a.thm");
+  EXPECT_EQ(TalkingHeadModel::load(dir / "a.thm").synthesize(d.audio, d.labels, {}).features, ra.features);
+  o.audio_context = 26;
+  EXPECT_THROW(o.validate(), InputError);
+  o.audio_context = 0;
+  o.label_step = 0;
+  EXPECT_THROW(o.validate(), InputError);
+}
+
+TEST(TalkingHead, BadSynthesisInputs) {
+  const auto& t = tiny();
+  const auto& d = t.test[0];
+  // Labels and audio of different lengths.
+  auto fewer = d.labels;
+  fewer.resize(fewer.size() / 2);
+  EXPECT_THROW(t.model.synthesize(d.audio, fewer, {}), InputError);
+  // No speech at all.
+  std::vector<FrameLabel> silence(d.labels.size(), {"SIL", "sil"});
+  try {
+    t.model.synthesize(d.audio, silence, {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no speech"), std::string::npos);
+  }
+  // A phone never seen in training: synthesis goes on with the start state's model.
+  auto odd = d.labels;
+  odd[30].phone = "ZH";
+  odd[31].phone = "ZH";
+  SynthesisResult r = t.model.synthesize(d.audio, odd, {});
+  EXPECT_TRUE(r.features.allFinite());
+  if (t.model.vlmm().token_id("ZH") < 0) {
+    EXPECT_EQ(r.unseen_phone_frames, 2u);
+    EXPECT_EQ(r.frame_state[30], Vlmm::kStart);
+  }
+  // Audio with other coefficients than the model's.
+  FeatureMatrix narrow = d.audio.leftCols(13);
+  EXPECT_THROW(t.model.synthesize(narrow, d.labels, {}), InputError);
+}
