@@ -97,7 +97,8 @@ int run_methods(const MethodsCommand& c) {
 }
 
 struct SynthCommand {
-  std::string model, media, output, method;
+  std::string model, media, output, method, exports;
+  ExportOptions export_options;
   bool no_smoothness = false;
   LabelArgs labels;
   SynthesisOptions options;
@@ -109,6 +110,11 @@ int run_synth(const SynthCommand& c) {
   o.smoothness = !c.no_smoothness;
   check_options([&] { o.validate(); });
   const LabelSource source = c.labels.source(false);
+  ExportOptions exports = c.export_options;
+  check_options([&] {
+    if (!c.exports.empty()) exports.names = parse_exports(c.exports);
+    exports.validate();
+  });
   auto known = [](const std::vector<std::string>& names, const std::string& m) {
     return std::find(names.begin(), names.end(), m) != names.end();
   };
@@ -126,7 +132,7 @@ int run_synth(const SynthCommand& c) {
   const std::string method = short_name ? methods[c.method == "optimise" ? 0 : 1] : c.method;
   if (!method.empty() && !known(methods, method))
     throw UsageError("--method: " + c.model + " has no method '" + method + "'; it has" + list(methods));
-  auto summary = synthesize_to_directory(animator, c.media, source, method, o, c.output, c.frontend);
+  auto summary = synthesize_to_directory(animator, c.media, source, method, o, c.output, c.frontend, exports);
   print_json(summary);
   return 0;
 }
@@ -136,7 +142,7 @@ int run_synth(const SynthCommand& c) {
 nlohmann::json synthesize_to_directory(const Animator& animator, const std::filesystem::path& media,
                                        const LabelSource& source, const std::string& method,
                                        const SynthesisOptions& o, const std::filesystem::path& out,
-                                       const FrontEndArgs& args) {
+                                       const FrontEndArgs& args, const ExportOptions& exports) {
   if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
     throw InputError(out.string(), "exists and is not a directory");
   AnimateOptions options;
@@ -148,12 +154,18 @@ nlohmann::json synthesize_to_directory(const Animator& animator, const std::file
     std::cerr << "talkhead: warning: " << a.synthesis.unseen_phone_frames
               << " frames have phones the model never saw; they use the start state's model\n";
   animator.write(a, media, out);
+  nlohmann::json files = nlohmann::json::array();
+  if (!exports.names.empty()) {
+    const LipSync sync = lip_sync_of_animation(a, speaker_mouth_range(animator.model()), exports.cues);
+    for (const auto& p : write_exports(sync, exports, media, out)) files.push_back(p.string());
+  }
   nlohmann::json summary = {{"frames", a.params.rows()},
                             {"method", a.method},
                             {"method_chosen_by", a.chosen_by},
                             {"labels", to_string(a.labels)},
                             {"unseen_phone_frames", a.synthesis.unseen_phone_frames},
                             {"video", (out / "video.mp4").string()}};
+  if (!files.empty()) summary["exports"] = files;
   if (a.score) {
     summary["mse"] = a.score->mse;
     summary["cc"] = a.score->cc;
@@ -324,6 +336,14 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   synth->add_option("--iterations", s->options.iterations, "Optimiser iterations per run (0 = the model's)")
       ->capture_default_str();
   synth->add_option("-o,--output", s->output, "Output directory")->required();
+  synth->add_option("--export", s->exports,
+                    "Lip-sync files into the output directory: a comma list of tsv, json, xml, dat, ovr "
+                    "(cues.*), mouth (mouth.csv, mouth.json), or all");
+  synth->add_option("--extended-shapes", s->export_options.cues.extended_shapes,
+                    "Cue shapes G, H, X allowed in the exported cues ('' for none)")
+      ->capture_default_str();
+  synth->add_option("--dat-fps", s->export_options.dat_fps, "Frame rate of exported .dat frame numbers")
+      ->capture_default_str();
   s->frontend.add_to(synth);
   actions.push_back({synth, [s] { return run_synth(*s); }});
 

@@ -9,6 +9,7 @@
 #include "core/text.hpp"
 #include "eval/evaluate.hpp"
 #include "pipeline/animator.hpp"
+#include "pipeline/lip_sync.hpp"
 #include "pipeline/prepared_split.hpp"
 #include "pipeline/training.hpp"
 #include <nlohmann/json.hpp>
@@ -27,11 +28,13 @@ inline PreparedCorpus prepare_corpus(const std::string& dir, const std::string& 
 
 // Synthesis of one media file into `out` by `method` (empty: the model's best for the kind of
 // labels `source` gives): params.csv, landmarks.csv, video.mp4 and, when the media has video,
-// compare.mp4, compare.png and params.png. Returns a JSON summary naming the method.
+// compare.mp4, compare.png and params.png; then the lip-sync exports asked for (lip_sync.hpp).
+// Returns a JSON summary naming the method and the files.
 nlohmann::json synthesize_to_directory(const Animator& animator, const std::filesystem::path& media,
                                        const LabelSource& source, const std::string& method,
                                        const SynthesisOptions& options,
-                                       const std::filesystem::path& out, const FrontEndArgs& args);
+                                       const std::filesystem::path& out, const FrontEndArgs& args,
+                                       const ExportOptions& exports = {});
 
 // The model's stored validation ACC per method and label kind, and the defaults they choose.
 void print_method_scores(std::ostream& out, const TalkingHeadModel& model);

@@ -13,6 +13,7 @@ const std::vector<std::unique_ptr<CueExporter>>& cue_exporters() {
     v.push_back(make_json_exporter());
     v.push_back(make_xml_exporter());
     v.push_back(make_dat_exporter());
+    v.push_back(make_ovr_exporter());
     return v;
   }();
   return all;

@@ -1,15 +1,17 @@
 // Cue file formats. Each format is one CueExporter in its own file; adding one is that file
 // and a line in cue_exporter.cpp's list (static libraries would drop self-registering files).
 //
-// Contract: text() requires contiguous cues from 0 to metadata.duration (cues_from_phones
-// gives them) and returns the whole file; times are written in seconds with two decimals
-// (Rhubarb's convention), frames at metadata.fps for frame-based formats.
+// Contract: text() requires contiguous cues from 0 to metadata.duration (cues_from_phones,
+// cues_from_mouth and viseme_cues give them) and returns the whole file; times are written in
+// seconds with two decimals (Rhubarb's convention), milliseconds for OVR visemes, frames at
+// metadata.fps for frame-based formats.
 #pragma once
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "cues/mouth_cues.hpp"
+#include "cues/visemes.hpp"
 
 namespace talkhead {
 
@@ -19,15 +21,22 @@ struct CueMetadata {
   double fps = 24;         // frame-based formats (Moho .dat)
 };
 
+// What the exporters write from: Rhubarb's mouth shapes and OVRLipSync's visemes, both
+// covering the audio.
+struct CueTrack {
+  std::vector<MouthCue> mouth;
+  std::vector<VisemeCue> visemes;
+};
+
 class CueExporter {
  public:
   virtual ~CueExporter() = default;
   virtual std::string name() const = 0;       // the --format value
   virtual std::string extension() const = 0;  // with the dot
-  virtual std::string text(const std::vector<MouthCue>& cues, const CueMetadata& metadata) const = 0;
+  virtual std::string text(const CueTrack& track, const CueMetadata& metadata) const = 0;
 };
 
-// Every format, in a fixed order: tsv, json, xml, dat.
+// Every format, in a fixed order: tsv, json, xml, dat, ovr.
 const std::vector<std::unique_ptr<CueExporter>>& cue_exporters();
 // The exporter of `format`; InputError("format", ...) listing the formats for another name.
 const CueExporter& cue_exporter(const std::string& format);
@@ -40,5 +49,6 @@ std::unique_ptr<CueExporter> make_tsv_exporter();
 std::unique_ptr<CueExporter> make_json_exporter();
 std::unique_ptr<CueExporter> make_xml_exporter();
 std::unique_ptr<CueExporter> make_dat_exporter();
+std::unique_ptr<CueExporter> make_ovr_exporter();
 
 }  // namespace talkhead

@@ -11,7 +11,8 @@ class DatExporter : public CueExporter {
  public:
   std::string name() const override { return "dat"; }
   std::string extension() const override { return ".dat"; }
-  std::string text(const std::vector<MouthCue>& cues, const CueMetadata& m) const override {
+  std::string text(const CueTrack& track, const CueMetadata& m) const override {
+    const auto& cues = track.mouth;
     std::vector<std::pair<long, char>> keys;
     for (const auto& c : cues) {
       const long frame = std::lround(c.start * m.fps) + 1;

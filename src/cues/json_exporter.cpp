@@ -10,7 +10,8 @@ class JsonExporter : public CueExporter {
  public:
   std::string name() const override { return "json"; }
   std::string extension() const override { return ".json"; }
-  std::string text(const std::vector<MouthCue>& cues, const CueMetadata& m) const override {
+  std::string text(const CueTrack& track, const CueMetadata& m) const override {
+    const auto& cues = track.mouth;
     // Written by hand to keep Rhubarb's two-decimal times (a JSON library prints doubles in full).
     std::string out = "{\n  \"metadata\": {\n    \"soundFile\": " + nlohmann::json(m.sound_file).dump() +
                       ",\n    \"duration\": " + cue_time(m.duration) + "\n  },\n  \"mouthCues\": [\n";

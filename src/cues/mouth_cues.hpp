@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "phonetics/phone_alignment.hpp"
 
 namespace talkhead {
@@ -25,6 +27,10 @@ struct MouthCue {
 struct CueOptions {
   std::string extended_shapes = "GHX";  // which of G, H, X may be used (Rhubarb's default: all)
   double min_duration = 0.04;           // shorter cues join a neighbour (a closure A never does)
+  // Shapes from a synthesised mouth (cues_from_mouth), on its controls in [0, 1]: lip opening
+  // from open_c up is C, from open_d up D; rounding from round_e up is E, from round_f up (with
+  // the lips less open than open_c) F. Chosen on the validation split (README).
+  double open_c = 0.35, open_d = 0.65, round_e = 0.75, round_f = 0.9;
   void validate() const;
 };
 
@@ -36,5 +42,17 @@ char phone_shape(const std::string& phone);
 // show B, C, A; cues shorter than min_duration join the longer neighbour; silence after the
 // last phone is idle.
 std::vector<MouthCue> cues_from_phones(const PhoneAlignment& phones, double duration, const CueOptions& options = {});
+
+// Cues from a synthesised mouth and its phones (`--model`): per video frame, silence is X, a
+// bilabial A, F and V G, and every other phone shows what the mouth does: B, C, D by the lip
+// opening, E, F by the rounding (controls: frames x the six mouth controls of
+// mouth_controls.hpp, normalised), an L H when the lips are half open; then the same gap,
+// join and minimum-duration rules. `frames` and `controls` have one row per frame at `fps`.
+std::vector<MouthCue> cues_from_mouth(const std::vector<FrameLabel>& frames, const Eigen::MatrixXd& controls,
+                                      double fps, double duration, const CueOptions& options = {});
+
+// The shapes' openness (X, A = 0 < B = 1 < E, F, G, H = 2 < C = 3 < D = 4): what the lips'
+// opening is compared with.
+int shape_openness(char shape);
 
 }  // namespace talkhead

@@ -8,7 +8,8 @@ class TsvExporter : public CueExporter {
  public:
   std::string name() const override { return "tsv"; }
   std::string extension() const override { return ".tsv"; }
-  std::string text(const std::vector<MouthCue>& cues, const CueMetadata& m) const override {
+  std::string text(const CueTrack& track, const CueMetadata& m) const override {
+    const auto& cues = track.mouth;
     std::string out;
     for (const auto& c : cues) out += cue_time(c.start) + "\t" + c.shape + "\n";
     out += cue_time(m.duration) + "\tX\n";

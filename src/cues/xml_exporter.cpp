@@ -23,7 +23,8 @@ class XmlExporter : public CueExporter {
  public:
   std::string name() const override { return "xml"; }
   std::string extension() const override { return ".xml"; }
-  std::string text(const std::vector<MouthCue>& cues, const CueMetadata& m) const override {
+  std::string text(const CueTrack& track, const CueMetadata& m) const override {
+    const auto& cues = track.mouth;
     std::string out = "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n<rhubarbResult>\n  <metadata>\n    <soundFile>" +
                       escaped(m.sound_file) + "</soundFile>\n    <duration>" + cue_time(m.duration) +
                       "</duration>\n  </metadata>\n  <mouthCues>\n";

@@ -51,6 +51,7 @@ SentenceData FrontEnd::compute(const std::filesystem::path& media, const LabelSo
   d.label_source = kind_name(source.kind);
   Audio audio = decode_audio(media, options_.mfcc.sample_rate);
   d.frames = media_frame_count(media, audio.duration());
+  d.seconds = audio.duration();
   d.audio = Mfcc(options_.mfcc).compute(audio, d.frames, media.string());
   Audio speech = options_.mfcc.sample_rate == 16000 ? audio : decode_audio(media, 16000);
   d.labels = frame_labels(labeler_.label(speech, source, media.string()), d.frames);

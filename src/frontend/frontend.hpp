@@ -23,6 +23,7 @@ struct SentenceData {
   FeatureMatrix audio;           // frames x MFCC coefficients
   std::vector<FrameLabel> labels;  // frames
   std::string label_source;      // "align", "lab", "textgrid", "transcript" or "recognize"
+  double seconds = 0;            // the audio's duration (not cached: 0 for a cached sentence)
 };
 
 struct FrontEndOptions {

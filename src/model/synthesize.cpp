@@ -223,6 +223,27 @@ Eigen::MatrixXd TalkingHeadModel::to_params(const Eigen::MatrixXd& features) con
   return params;
 }
 
+Eigen::MatrixXd TalkingHeadModel::reference_features(std::size_t max_frames) const {
+  std::vector<Eigen::MatrixXd> parts;
+  Eigen::Index rows = 0;
+  for (const auto& m : models_)
+    if (m) {
+      parts.push_back(m->visual_data());
+      rows += parts.back().rows();
+    }
+  Eigen::MatrixXd all(rows, aam_.params());
+  rows = 0;
+  for (const auto& p : parts) {
+    all.middleRows(rows, p.rows()) = p;
+    rows += p.rows();
+  }
+  if (max_frames == 0 || static_cast<std::size_t>(all.rows()) <= max_frames) return all;
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(max_frames), all.cols());
+  for (std::size_t k = 0; k < max_frames; ++k)
+    out.row(static_cast<Eigen::Index>(k)) = all.row(static_cast<Eigen::Index>(k * static_cast<std::size_t>(all.rows()) / max_frames));
+  return out;
+}
+
 Eigen::MatrixXd TalkingHeadModel::ground_truth(const SentenceFit& fit) const {
   Eigen::MatrixXd p = fit.params;
   if (pose_normalise_) normalise_pose(p);

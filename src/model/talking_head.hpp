@@ -145,6 +145,10 @@ class TalkingHeadModel {
   // when they are not finite.
   Eigen::MatrixXd to_params(const Eigen::MatrixXd& features) const;
 
+  // Visual features (normalised units) of the state models' training frames: a sample of the
+  // speaker's training video, thinned evenly to at most max_frames rows (0: all).
+  Eigen::MatrixXd reference_features(std::size_t max_frames = 4000) const;
+
   const AppearanceModel& aam() const { return aam_; }
   const Vlmm& vlmm() const { return vlmm_; }
   Switching switching() const { return switching_; }

@@ -22,17 +22,6 @@ MediaLabels label_media(const std::filesystem::path& media, const LabelSource& s
   return out;
 }
 
-std::vector<MouthCue> cues_of_media(const std::filesystem::path& media, const LabelSource& source,
-                                    const LabelerOptions& labeler, const CueOptions& cues, double* seconds) {
-  cues.validate();
-  const MediaLabels labels = label_media(media, source, labeler);
-  const bool speech = std::any_of(labels.phones.begin(), labels.phones.end(),
-                                  [](const PhoneSegment& p) { return p.phone != "SIL"; });
-  if (!speech) throw InputError(media.string(), "no speech found: every phone is silence");
-  if (seconds) *seconds = labels.seconds;
-  return cues_from_phones(labels.phones, labels.seconds, cues);
-}
-
 std::vector<RgbImage> render_on_media(const AppearanceModel& aam, const Eigen::MatrixXd& params,
                                       std::vector<Similarity> poses, const std::filesystem::path& background) {
   Video bg = decode_video(background, {kFrameRate, true});

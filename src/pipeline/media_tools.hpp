@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <vector>
 
-#include "cues/mouth_cues.hpp"
 #include "face/aam.hpp"
 #include "phonetics/labeler.hpp"
 
@@ -22,12 +21,6 @@ struct MediaLabels {
 
 MediaLabels label_media(const std::filesystem::path& media, const LabelSource& source,
                         const LabelerOptions& options = {}, bool per_frame = false);
-
-// Rhubarb-style mouth cues of a media file from its phones (cues/mouth_cues.hpp), covering
-// its audio; InputError naming the media when it holds no speech.
-std::vector<MouthCue> cues_of_media(const std::filesystem::path& media, const LabelSource& source,
-                                    const LabelerOptions& labeler = {}, const CueOptions& cues = {},
-                                    double* seconds = nullptr);
 
 // Frames of `params` (rows) drawn on the first video frame of `background`: at poses[k] (one
 // per row, or one for all), or with `poses` empty at the pose of the face found in that frame.

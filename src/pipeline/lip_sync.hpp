@@ -1,0 +1,68 @@
+// Lip sync for animation tools (issue 16): Rhubarb-style mouth cues, OVR visemes and
+// continuous mouth controls of a media file, from its phones alone or from a model's
+// animation, and the files they are written to.
+//
+// Contract: every function covers the audio from 0 to its duration; InputError naming the
+// media when it holds no speech, "export" for an unknown export name; files are written
+// atomically (nothing half-written when one fails).
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cues/cue_exporter.hpp"
+#include "cues/mouth_controls.hpp"
+#include "pipeline/animator.hpp"
+
+namespace talkhead {
+
+struct LipSync {
+  CueTrack track;           // mouth shapes and visemes
+  double seconds = 0;       // the audio's duration
+  // Per video frame, from a model's animation only (empty from phones):
+  Eigen::MatrixXd controls; // frames x kMouthControls, in [0, 1] over the speaker's range
+  Eigen::MatrixXd arkit;    // frames x arkit_names().size()
+  Eigen::MatrixXd visemes;  // frames x kOvrVisemes weights (also from phones)
+};
+
+// Cues and visemes from the media's phones (no model).
+LipSync lip_sync_of_media(const std::filesystem::path& media, const LabelSource& source,
+                          const LabelerOptions& labeler = {}, const CueOptions& cues = {});
+
+// The speaker's mouth range: the mouth measures of the model's reference frames
+// (TalkingHeadModel::reference_features) drawn by its AAM.
+MouthRange speaker_mouth_range(const TalkingHeadModel& model);
+
+// The mouth measures (frames x kMouthMeasures) of an animation's landmarks.
+Eigen::MatrixXd mouth_measures(const Animation& a);
+
+// Everything from an animation: cues by cues_from_mouth on its synthesised mouth and phones,
+// visemes from its phones, controls and ARKit weights over `range`.
+LipSync lip_sync_of_animation(const Animation& a, const MouthRange& range, const CueOptions& cues = {});
+
+// The export names: every cue format (cue_exporters()) and "mouth" (mouth.csv, mouth.json);
+// "all" in a list stands for every one.
+std::vector<std::string> export_names();
+// Parses "tsv,json,mouth" or "all"; InputError("export", ...) listing the names otherwise.
+std::vector<std::string> parse_exports(const std::string& list);
+
+struct ExportOptions {
+  std::vector<std::string> names;  // parse_exports(); empty: nothing
+  CueOptions cues;
+  double dat_fps = 24;             // Moho .dat frame numbers; validate(): (0, 1000]
+  void validate() const;           // InputError("export", ...)
+};
+
+// Writes OUTDIR/cues<extension> per cue format and mouth.csv + mouth.json for "mouth" (which
+// needs controls: InputError("export", ...) for a LipSync from phones). Returns the paths.
+std::vector<std::filesystem::path> write_exports(const LipSync& sync, const ExportOptions& exports,
+                                                 const std::filesystem::path& media, const std::filesystem::path& out);
+
+// mouth.csv's columns and rows: frame, time, the controls, viseme weights (viseme_NAME) and
+// ARKit weights per frame.
+std::vector<std::string> mouth_columns();
+Eigen::MatrixXd mouth_table(const LipSync& sync);
+// mouth.json's text: {"fps", "frames", "controls": {name: [...]}, "visemes": {...}, "arkit": {...}}.
+std::string mouth_json(const LipSync& sync);
+
+}  // namespace talkhead
