@@ -60,14 +60,14 @@ Frames sentence_frames(const Animator& animator, const MouthRange& range, const 
   o.render = false;
   const Animation a = animator.animate(s.media, source, o);
   if (!a.truth) throw InputError(s.media.string(), "no fit of the video");
-  const LipSync model = lip_sync_of_animation(a, range, cues);
+  const LipSync model = lip_sync_of_animation(a, animator.model(), range, cues);
   const LipSync phones = lip_sync_of_media(s.media, source, {}, cues);
   std::vector<int> ids(68);
   for (int i = 0; i < 68; ++i) ids[i] = i;
   Eigen::MatrixXd real(a.truth->landmarks68.size(), 136);
   for (std::size_t k = 0; k < a.truth->landmarks68.size(); ++k)
     for (int i = 0; i < 68; ++i) real.block(static_cast<Eigen::Index>(k), 2 * i, 1, 2) = a.truth->landmarks68[k].row(i);
-  const Eigen::MatrixXd real_m = measure_mouth(real, ids), synth_m = mouth_measures(a);
+  const Eigen::MatrixXd real_m = measure_mouth(real, ids), synth_m = mouth_measures(animator.model(), a.synthesis.params);
   Frames f;
   for (std::size_t k = 0; k < a.input.labels.size(); ++k) {
     const double t = (static_cast<double>(k) + 0.5) / kFrameRate;

@@ -60,25 +60,27 @@ LipSync lip_sync_of_media(const std::filesystem::path& media, const LabelSource&
   return s;
 }
 
-MouthRange speaker_mouth_range(const TalkingHeadModel& model) {
+Eigen::MatrixXd mouth_measures(const TalkingHeadModel& model, const Eigen::MatrixXd& params) {
   const auto& aam = model.aam();
-  const Eigen::MatrixXd params = model.to_params(model.reference_features()).rowwise() + model.mean_offset();
   const auto& ids = aam.points().indices;
   Eigen::MatrixXd marks(params.rows(), 2 * static_cast<Eigen::Index>(ids.size()));
   for (Eigen::Index k = 0; k < params.rows(); ++k) {
-    const Shape shape = aam.shape_of(params.row(k).transpose());
+    const Shape shape = aam.shape_of((params.row(k) + model.mean_offset()).transpose());
     for (Eigen::Index i = 0; i < shape.rows(); ++i) marks.block(k, 2 * i, 1, 2) = shape.row(i);
   }
-  return MouthRange::of(measure_mouth(marks, {ids.begin(), ids.end()}));
+  return measure_mouth(marks, {ids.begin(), ids.end()});
 }
 
-Eigen::MatrixXd mouth_measures(const Animation& a) { return measure_mouth(a.landmarks, a.landmark_ids); }
+MouthRange speaker_mouth_range(const TalkingHeadModel& model) {
+  return MouthRange::of(mouth_measures(model, model.to_params(model.reference_features())));
+}
 
-LipSync lip_sync_of_animation(const Animation& a, const MouthRange& range, const CueOptions& cues) {
+LipSync lip_sync_of_animation(const Animation& a, const TalkingHeadModel& model, const MouthRange& range,
+                              const CueOptions& cues) {
   cues.validate();
   const PhoneAlignment phones = phones_of_frames(a.input.labels);
   if (!has_speech(phones)) throw InputError(a.input.name, "no speech found: every phone is silence");
-  const Eigen::MatrixXd measures = mouth_measures(a);
+  const Eigen::MatrixXd measures = mouth_measures(model, a.synthesis.params);
   LipSync s;
   s.seconds = a.input.seconds > 0 ? a.input.seconds : static_cast<double>(a.input.frames) / kFrameRate;
   s.controls = normalise_mouth(measures, range).leftCols(kMouthControls);

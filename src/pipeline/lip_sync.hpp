@@ -29,16 +29,19 @@ struct LipSync {
 LipSync lip_sync_of_media(const std::filesystem::path& media, const LabelSource& source,
                           const LabelerOptions& labeler = {}, const CueOptions& cues = {});
 
+// The mouth measures (frames x kMouthMeasures) of pose-normalised AAM parameters (rows, as
+// SynthesisResult::params), drawn by the model's AAM in its reference frame with the model's
+// face offset: what the speech alone says, whatever video the speech came with.
+Eigen::MatrixXd mouth_measures(const TalkingHeadModel& model, const Eigen::MatrixXd& params);
+
 // The speaker's mouth range: the mouth measures of the model's reference frames
-// (TalkingHeadModel::reference_features) drawn by its AAM.
+// (TalkingHeadModel::reference_features).
 MouthRange speaker_mouth_range(const TalkingHeadModel& model);
 
-// The mouth measures (frames x kMouthMeasures) of an animation's landmarks.
-Eigen::MatrixXd mouth_measures(const Animation& a);
-
-// Everything from an animation: cues by cues_from_mouth on its synthesised mouth and phones,
-// visemes from its phones, controls and ARKit weights over `range`.
-LipSync lip_sync_of_animation(const Animation& a, const MouthRange& range, const CueOptions& cues = {});
+// Everything from an animation by `model`: cues by cues_from_mouth on its synthesised mouth
+// and phones, visemes from its phones, controls and ARKit weights over `range`.
+LipSync lip_sync_of_animation(const Animation& a, const TalkingHeadModel& model, const MouthRange& range,
+                              const CueOptions& cues = {});
 
 // The export names: every cue format (cue_exporters()) and "mouth" (mouth.csv, mouth.json);
 // "all" in a list stands for every one.

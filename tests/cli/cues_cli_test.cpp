@@ -52,6 +52,17 @@ TEST(CliCues, EveryFormatCoversTheAudioWithShapeLetters) {
   auto dat = run_talkhead("cues " + video() + " --align " + align() + " --format dat --dat-fps 30");
   ASSERT_EQ(dat.exit_code, 0);
   EXPECT_EQ(dat.out.rfind("MohoSwitch1\n1 X\n", 0), 0u) << dat.out;
+  auto ovr = run_talkhead("cues " + video() + " --align " + align() + " --format ovr");
+  ASSERT_EQ(ovr.exit_code, 0) << ovr.err;
+  const auto v = nlohmann::json::parse(ovr.out);
+  ASSERT_EQ(v["visemes"].size(), v["vtimes"].size());
+  ASSERT_EQ(v["visemes"].size(), v["vdurations"].size());
+  long ms = 0;
+  for (std::size_t k = 0; k < v["vtimes"].size(); ++k) {
+    EXPECT_EQ(v["vtimes"][k].get<long>(), ms);
+    ms += v["vdurations"][k].get<long>();
+  }
+  EXPECT_NEAR(ms, 3000, 50);
   // Without extended shapes none of G, H, X appears.
   auto basic = run_talkhead("cues " + video() + " --align " + align() + " --extended-shapes ''");
   ASSERT_EQ(basic.exit_code, 0);
@@ -75,4 +86,13 @@ TEST(CliCues, BadInputIsOneLineAndNoFile) {
   expect_input_error(r, "c.tsv");
   r = run_talkhead("cues " + quote((dir / "missing.wav").string()) + " --align " + align());
   expect_input_error(r, "missing.wav");
+  r = run_talkhead("cues " + video() + " --align " + align() + " --model " + quote((dir / "none.thm").string()));
+  expect_input_error(r, "none.thm");
+  // synth's exports are checked before the model is read.
+  const std::string synth = "synth --model " + quote((dir / "none.thm").string()) + " " + video() + " -o " +
+                            quote((dir / "s").string());
+  EXPECT_EQ(run_talkhead(synth + " --export tsv,yaml").exit_code, 2);
+  EXPECT_EQ(run_talkhead(synth + " --export tsv --dat-fps 0").exit_code, 2);
+  EXPECT_EQ(run_talkhead(synth + " --export tsv --extended-shapes Q").exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "s"));
 }

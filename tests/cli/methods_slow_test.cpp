@@ -114,3 +114,21 @@ TEST(CliMethods, AnUnknownOrAbsentMethodIsAUsageError) {
   EXPECT_NE(r.err.find(t.model.string()), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(t.dir / "x"));
 }
+
+TEST(CliMethods, SynthExportsLipSyncFilesAndCuesFollowTheModel) {
+  const auto& t = trained();
+  const auto align = quote((mini_corpus() / "align" / "bbaf3s.align").string());
+  const auto out = t.dir / "out-export";
+  auto r = run_talkhead("-q synth --model " + quote(t.model.string()) + " " + video("bbaf3s") + " --align " + align +
+                        " --export all -o " + quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["exports"].size(), 7u);
+  EXPECT_EQ(lines(slurp(out / "mouth.csv")), 76);
+  const auto cues = nlohmann::json::parse(slurp(out / "cues.json"));
+  EXPECT_EQ(cues["mouthCues"].front()["start"], 0.0);
+  // `cues --model` writes what synth exported (the same default method and labels).
+  auto c = run_talkhead("-q cues " + video("bbaf3s") + " --align " + align + " --model " + quote(t.model.string()));
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_EQ(c.out, slurp(out / "cues.tsv"));
+}
