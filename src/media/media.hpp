@@ -58,6 +58,10 @@ Video decode_video(const std::filesystem::path& path, const VideoDecodeOptions& 
 void write_mp4(const std::filesystem::path& path, const std::vector<RgbImage>& frames, double fps,
                const Audio* audio);
 
+// The PNG file of an image (8-bit RGB, FFmpeg's encoder); std::invalid_argument when the
+// image's data does not match its size.
+std::string encode_png(const RgbImage& image);
+
 // True if the file has an audio stream (no decoding).
 bool has_audio_stream(const std::filesystem::path& path);
 bool has_video_stream(const std::filesystem::path& path);

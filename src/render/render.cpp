@@ -1,6 +1,5 @@
 #include "render/render.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -33,12 +32,7 @@ RgbImage side_by_side(const RgbImage& left, const RgbImage& right) {
 }
 
 void write_png(const std::filesystem::path& path, const RgbImage& image) {
-  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.data.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", bgr, bytes)) throw InputError(path.string(), "PNG encoding failed");
-  write_file_atomic(path, std::string(bytes.begin(), bytes.end()));
+  write_file_atomic(path, encode_png(image));
 }
 
 RgbImage plot_series(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, int columns, const std::string& name_a,

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
+#include "media/media.hpp"
 
 #include "core/error.hpp"
 #include "face/landmarks.hpp"
@@ -46,13 +46,13 @@ TEST(Render, PngRoundTripsExactlyAndAMissingDirectoryIsNamed) {
   im.pixel(2, 1)[0] = 200;
   const auto dir = test::temp_dir("render-png");
   write_png(dir / "a.png", im);
-  cv::Mat back = cv::imread((dir / "a.png").string(), cv::IMREAD_COLOR);
-  ASSERT_EQ(back.cols, 5);
-  ASSERT_EQ(back.rows, 4);
-  // OpenCV holds BGR: the red channel is the third.
-  EXPECT_EQ(back.at<cv::Vec3b>(1, 2)[2], 200);
-  EXPECT_EQ(back.at<cv::Vec3b>(0, 0)[0], 30);
-  EXPECT_EQ(back.at<cv::Vec3b>(0, 0)[2], 10);
+  // Read back by FFmpeg's PNG decoder (a still image is a one-frame video to it).
+  const Video v = decode_video(dir / "a.png");
+  ASSERT_EQ(v.frames.size(), 1u);
+  const RgbImage& back = v.frames[0].image;
+  ASSERT_EQ(back.width, 5);
+  ASSERT_EQ(back.height, 4);
+  EXPECT_EQ(back.data, im.data);
   try {
     write_png(dir / "no" / "such" / "b.png", im);
     ADD_FAILURE() << "wrote into a missing directory";
