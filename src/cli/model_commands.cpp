@@ -10,6 +10,7 @@
 #include "cli/json_output.hpp"
 #include "cli/frontend_options.hpp"
 #include "cli/model_io.hpp"
+#include "pipeline/batch.hpp"
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
@@ -97,7 +98,7 @@ int run_methods(const MethodsCommand& c) {
 }
 
 struct SynthCommand {
-  std::string model, media, output, method, exports;
+  std::string model, media, output, method, exports, batch;
   ExportOptions export_options;
   bool no_smoothness = false;
   LabelArgs labels;
@@ -105,7 +106,39 @@ struct SynthCommand {
   FrontEndArgs frontend;
 };
 
+// --batch: every line into OUTDIR/NAME/, two at a time; a failed line is reported and the
+// others go on; exit 1 at the end if any failed.
+int run_batch_list(const Animator& animator, const std::string& method, const SynthesisOptions& o,
+                   const SynthCommand& c, const ExportOptions& exports) {
+  const auto lines = read_batch(c.batch);
+  std::vector<nlohmann::json> summaries(lines.size());
+  const auto errors = run_batch(lines, [&](const BatchLine& line) {
+    summaries[&line - lines.data()] = synthesize_to_directory(animator, line.media, line.labels, method, o,
+                                                              std::filesystem::path(c.output) / line.name,
+                                                              c.frontend, exports);
+  });
+  nlohmann::json out = {{"lines", nlohmann::json::array()}, {"failed", 0}};
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    nlohmann::json j = {{"name", lines[i].name}, {"media", lines[i].media.string()}};
+    if (errors[i].empty()) {
+      j["ok"] = true;
+      j.update(summaries[i]);
+    } else {
+      std::cerr << "talkhead: error: " << errors[i] << "\n";
+      j["ok"] = false;
+      j["error"] = errors[i];
+      out["failed"] = out["failed"].get<int>() + 1;
+    }
+    out["lines"].push_back(j);
+  }
+  print_json(out);
+  return out["failed"].get<int>() ? 1 : 0;
+}
+
 int run_synth(const SynthCommand& c) {
+  if (c.batch.empty() == c.media.empty()) throw UsageError("give either MEDIA or --batch LIST");
+  if (!c.batch.empty() && c.labels.source(false).kind != LabelSource::Kind::recognize)
+    throw UsageError("--batch takes its labels from the list (a transcript per line, or a label file beside the media)");
   SynthesisOptions o = c.options;
   o.smoothness = !c.no_smoothness;
   check_options([&] { o.validate(); });
@@ -132,6 +165,7 @@ int run_synth(const SynthCommand& c) {
   const std::string method = short_name ? methods[c.method == "optimise" ? 0 : 1] : c.method;
   if (!method.empty() && !known(methods, method))
     throw UsageError("--method: " + c.model + " has no method '" + method + "'; it has" + list(methods));
+  if (!c.batch.empty()) return run_batch_list(animator, method, o, c, exports);
   auto summary = synthesize_to_directory(animator, c.media, source, method, o, c.output, c.frontend, exports);
   print_json(summary);
   return 0;
@@ -323,7 +357,10 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   auto s = std::make_shared<SynthCommand>();
   auto* synth = app.add_subcommand("synth", "Animate the trained face for new speech");
   synth->add_option("--model", s->model, "Model file from 'talkhead train'")->required();
-  synth->add_option("MEDIA", s->media, "Audio or video file of the speech")->required();
+  synth->add_option("MEDIA", s->media, "Audio or video file of the speech");
+  synth->add_option("--batch", s->batch,
+                    "File of lines MEDIA<TAB>TRANSCRIPT (no transcript: a .lab/.TextGrid/.align beside the media, "
+                    "else recognition): each into OUTDIR/NAME/, the model loaded once, lines in parallel");
   s->labels.add_to(synth);  // none given: phone recognition
   synth->add_option("--method", s->method,
                     "Method: ssgpdm-vlmm-optimise (Algorithm 1; or just 'optimise'), ssgpdm-vlmm-predict "

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <string_view>
 
 namespace talkhead {
 
@@ -41,6 +42,21 @@ bool is_stray_temporary(const std::filesystem::path& path);
 
 // Reads a whole file; throws InputError naming it if it cannot be read.
 std::string read_file(const std::filesystem::path& path);
+
+// A regular file mapped read-only (the same errors as read_file): large files such as models
+// are parsed where the page cache holds them, without a copy.
+class MappedFile {
+ public:
+  explicit MappedFile(const std::filesystem::path& path);
+  ~MappedFile();
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  std::string_view bytes() const { return {static_cast<const char*>(data_), size_}; }
+
+ private:
+  void* data_ = nullptr;
+  std::size_t size_ = 0;
+};
 
 // Installs SIGINT/SIGTERM/SIGHUP handlers that delete open temporaries and exit with
 // 128 + signal; a signal already ignored (nohup) stays ignored. Idempotent; the talkhead CLI

@@ -15,11 +15,11 @@ void BinaryWriter::put_string(std::string_view s) {
 void BinaryWriter::put_matrix(const Eigen::MatrixXd& m) {
   put<std::uint64_t>(m.rows());
   put<std::uint64_t>(m.cols());
-  for (Eigen::Index i = 0; i < m.rows(); ++i)
-    for (Eigen::Index j = 0; j < m.cols(); ++j) put<double>(m(i, j));
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = m;
+  out_.append(reinterpret_cast<const char*>(rows.data()), static_cast<std::size_t>(rows.size()) * sizeof(double));
 }
 
-BinaryReader::BinaryReader(const std::string& data, std::size_t pos, std::size_t end, std::string origin,
+BinaryReader::BinaryReader(std::string_view data, std::size_t pos, std::size_t end, std::string origin,
                            std::string what)
     : data_(data), pos_(pos), end_(end), origin_(std::move(origin)), what_(std::move(what)) {}
 
@@ -37,9 +37,11 @@ std::uint64_t BinaryReader::count(std::uint64_t max) {
   return n;
 }
 
-std::string BinaryReader::string() {
+std::string BinaryReader::string() { return std::string(view()); }
+
+std::string_view BinaryReader::view() {
   auto n = count(end_ - pos_);
-  std::string s = data_.substr(pos_, n);
+  std::string_view s = data_.substr(pos_, n);
   pos_ += n;
   return s;
 }
@@ -47,10 +49,12 @@ std::string BinaryReader::string() {
 Eigen::MatrixXd BinaryReader::matrix() {
   auto r = get<std::uint64_t>(), c = get<std::uint64_t>();
   if (r > (1u << 26) || c > (1u << 26) || (c && r > (end_ - pos_) / 8 / c)) fail("holds an implausible matrix size");
-  Eigen::MatrixXd m(r, c);
-  for (Eigen::Index i = 0; i < m.rows(); ++i)
-    for (Eigen::Index j = 0; j < m.cols(); ++j) m(i, j) = real();
-  return m;
+  // Stored row by row: one copy into a row-major matrix, then one check of every number.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows(r, c);
+  if (r * c) std::memcpy(rows.data(), data_.data() + pos_, r * c * sizeof(double));
+  if (!rows.allFinite()) fail("holds a non-finite number");
+  pos_ += r * c * sizeof(double);
+  return rows;
 }
 
 void write_record(std::string& out, const char (&magic)[8], std::uint32_t version, const std::string& payload) {
@@ -63,7 +67,7 @@ void write_record(std::string& out, const char (&magic)[8], std::uint32_t versio
   out += w.bytes();
 }
 
-BinaryReader read_record(const std::string& in, std::size_t& pos, const char (&magic)[8], std::uint32_t version,
+BinaryReader read_record(std::string_view in, std::size_t& pos, const char (&magic)[8], std::uint32_t version,
                          const std::string& origin, const std::string& kind) {
   if (pos > in.size() || in.size() - pos < 20 || std::memcmp(in.data() + pos, magic, 8) != 0)
     throw InputError(origin, "not a " + kind + " (bad magic)");

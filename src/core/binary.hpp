@@ -32,7 +32,7 @@ class BinaryWriter {
 class BinaryReader {
  public:
   // Reads [pos, end) of `data`; errors name `origin` and say they concern `what` ("AAM data").
-  BinaryReader(const std::string& data, std::size_t pos, std::size_t end, std::string origin, std::string what);
+  BinaryReader(std::string_view data, std::size_t pos, std::size_t end, std::string origin, std::string what);
   template <typename T>
   T get() {
     static_assert(std::is_trivially_copyable_v<T>);
@@ -45,6 +45,8 @@ class BinaryReader {
   double real();                      // finite double
   std::uint64_t count(std::uint64_t max);  // u64 no larger than max
   std::string string();
+  // The same bytes as string(), not copied: valid while the data read is.
+  std::string_view view();
   Eigen::MatrixXd matrix();
   // A matrix read into `out`, whose fixed dimensions (a row or column vector, two columns)
   // the stored shape must match: assigning another shape would be undefined behaviour.
@@ -62,7 +64,7 @@ class BinaryReader {
   [[noreturn]] void fail(const std::string& problem) const;
 
  private:
-  const std::string& data_;
+  std::string_view data_;
   std::size_t pos_, end_;
   std::string origin_, what_;
 };
@@ -72,7 +74,7 @@ void write_record(std::string& out, const char (&magic)[8], std::uint32_t versio
 
 // Checks the record at `pos` (magic, version, size, checksum) and returns a reader over its
 // payload; `pos` moves past the record. `kind` names the record in errors ("SGPDM model").
-BinaryReader read_record(const std::string& in, std::size_t& pos, const char (&magic)[8], std::uint32_t version,
+BinaryReader read_record(std::string_view in, std::size_t& pos, const char (&magic)[8], std::uint32_t version,
                          const std::string& origin, const std::string& kind);
 
 }  // namespace talkhead

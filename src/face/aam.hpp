@@ -70,7 +70,7 @@ class AppearanceModel {
   void render(const Eigen::VectorXd& c, const Similarity& pose, RgbImage& canvas) const;
 
   void write(std::string& out) const;
-  static AppearanceModel read(const std::string& in, std::size_t& pos, const std::string& origin);
+  static AppearanceModel read(std::string_view in, std::size_t& pos, const std::string& origin);
   void save(const std::filesystem::path& path) const;
   static AppearanceModel load(const std::filesystem::path& path);
 

@@ -54,7 +54,7 @@ void AppearanceModel::write(std::string& out) const {
   write_record(out, kMagic, kVersion, w.bytes());
 }
 
-AppearanceModel AppearanceModel::read(const std::string& in, std::size_t& pos, const std::string& origin) {
+AppearanceModel AppearanceModel::read(std::string_view in, std::size_t& pos, const std::string& origin) {
   BinaryReader r = read_record(in, pos, kMagic, kVersion, origin, "appearance model");
   AppearanceModel m;
   auto npoints = r.count(68);

@@ -40,7 +40,7 @@ void Sgpdm::write(std::string& out) const {
   write_record(out, kMagic, kVersion, p.bytes());
 }
 
-Sgpdm Sgpdm::read(const std::string& in, std::size_t& pos, const std::string& origin) {
+Sgpdm Sgpdm::read(std::string_view in, std::size_t& pos, const std::string& origin) {
   BinaryReader r = read_record(in, pos, kMagic, kVersion, origin, "SGPDM model");
   Sgpdm m;
   m.options_.latent_dim = r.get<std::int32_t>();

@@ -91,7 +91,7 @@ class Sgpdm {
 
   // Versioned, checksummed binary persistence.
   void write(std::string& out) const;
-  static Sgpdm read(const std::string& in, std::size_t& pos, const std::string& origin);
+  static Sgpdm read(std::string_view in, std::size_t& pos, const std::string& origin);
   void save(const std::filesystem::path& path) const;
   static Sgpdm load(const std::filesystem::path& path);
 

@@ -6,9 +6,12 @@
 // (name and parameters each), then the methods' validation scores (v3).
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <optional>
 
 #include "core/atomic_file.hpp"
 #include "core/binary.hpp"
+#include "core/parallel.hpp"
 #include "core/error.hpp"
 #include "model/talking_head.hpp"
 
@@ -61,10 +64,37 @@ void TalkingHeadModel::save(const std::filesystem::path& path) const {
 }
 
 TalkingHeadModel TalkingHeadModel::load(const std::filesystem::path& path) {
-  return read(read_file(path), path.string());
+  const MappedFile file(path);
+  return read(file.bytes(), path.string());
 }
 
-TalkingHeadModel TalkingHeadModel::read(const std::string& in, const std::string& origin) {
+namespace {
+
+// The state models, in parallel (each parse, checksum and predictor build is its own); the
+// first damaged one in state order is the error, whatever the thread count.
+std::vector<std::optional<gp::Sgpdm>> read_state_models(const std::vector<std::string_view>& records,
+                                                        const std::string& origin) {
+  std::vector<std::optional<gp::Sgpdm>> models(records.size());
+  std::vector<std::exception_ptr> errors(records.size());
+  SerialBlas serial;  // the same factors for any thread count
+#pragma omp parallel for schedule(dynamic)
+  for (std::size_t s = 0; s < records.size(); ++s) {
+    if (records[s].empty()) continue;
+    try {
+      std::size_t pos = 0;
+      models[s] = gp::Sgpdm::read(records[s], pos, origin);
+    } catch (...) {
+      errors[s] = std::current_exception();
+    }
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  return models;
+}
+
+}  // namespace
+
+TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& origin) {
   std::size_t pos = 0;
   BinaryReader r = read_record(in, pos, kMagic, kVersion, origin, "talkhead model");
   TalkingHeadModel m;
@@ -92,23 +122,19 @@ TalkingHeadModel TalkingHeadModel::read(const std::string& in, const std::string
   m.background_.data.assign(pixels.begin(), pixels.end());
   m.background_pose_ = {r.real(), r.real(), r.real(), r.real()};
   m.vlmm_ = Vlmm::from_json(r.string(), origin);
-  std::string aam = r.string();
+  const std::string_view aam = r.view();
   std::size_t apos = 0;
   m.aam_ = AppearanceModel::read(aam, apos, origin);
   auto states = r.count(1u << 24);
   if (states != m.vlmm_.state_count()) r.fail("has a state count that does not match its VLMM");
+  std::vector<std::string_view> gps;
   for (std::uint64_t s = 0; s < states; ++s) {
     int f = r.get<std::int32_t>();
     if (f < 0 || static_cast<std::uint64_t>(f) >= states) r.fail("has a bad fallback state");
     m.fallback_.push_back(f);
-    std::string gp = r.string();
-    if (gp.empty()) {
-      m.models_.emplace_back();
-    } else {
-      std::size_t gpos = 0;
-      m.models_.push_back(gp::Sgpdm::read(gp, gpos, origin));
-    }
+    gps.push_back(r.view());
   }
+  m.models_ = read_state_models(gps, origin);
   for (std::uint64_t s = 0; s < states; ++s)
     if (!m.models_[m.fallback_[s]]) r.fail("has a state whose fallback has no model");
   auto nb = r.count(64);

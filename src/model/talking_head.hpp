@@ -174,7 +174,7 @@ class TalkingHeadModel {
   // points, predictor, baseline and normalisation sizes, finite numbers), so a file that
   // loads can be synthesised from without reading out of bounds; a model whose numbers still
   // give non-finite output makes synthesize() throw InputError naming the file.
-  static TalkingHeadModel read(const std::string& bytes, const std::string& origin);
+  static TalkingHeadModel read(std::string_view bytes, const std::string& origin);
 
  private:
   std::vector<int> frame_states(const std::vector<FrameLabel>& labels, std::size_t* unseen) const;
