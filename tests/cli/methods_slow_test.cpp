@@ -132,3 +132,24 @@ TEST(CliMethods, SynthExportsLipSyncFilesAndCuesFollowTheModel) {
   ASSERT_EQ(c.exit_code, 0) << c.err;
   EXPECT_EQ(c.out, slurp(out / "cues.tsv"));
 }
+
+TEST(CliMethods, BatchWritesEveryLineAndReportsAFailedOne) {
+  const auto& t = trained();
+  const auto dir = t.dir / "batch";
+  std::filesystem::create_directories(dir);
+  put(dir / "list.tsv", (mini_corpus() / "video" / "bbaf3s.mpg").string() + "\tbin blue at f three soon\n" +
+                            (mini_corpus() / "video" / "bbal6n.mpg").string() + "\n" +  // its .align is not beside it
+                            "missing.wav\tbin blue\n");
+  auto r = run_talkhead("-q synth --model " + quote(t.model.string()) + " --batch " + quote((dir / "list.tsv").string()) +
+                        " -o " + quote((dir / "out").string()));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("missing.wav: no such file"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["lines"].size(), 3u);
+  EXPECT_EQ(j["failed"], 1);
+  EXPECT_EQ(j["lines"][0]["ok"], true);
+  EXPECT_EQ(j["lines"][1]["labels"], "recognised");
+  EXPECT_EQ(j["lines"][2]["ok"], false);
+  for (const char* name : {"bbaf3s", "bbal6n"}) EXPECT_EQ(lines(slurp(dir / "out" / name / "params.csv")), 76) << name;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "missing"));
+}

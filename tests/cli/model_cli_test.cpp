@@ -30,6 +30,10 @@ TEST(CliModel, UsageErrors) {
   EXPECT_EQ(run_talkhead("synth --model m.thm " + video("bbaf3s") + " -o /tmp/x --method fastest").exit_code, 2);
   EXPECT_EQ(run_talkhead("synth --model m.thm " + video("bbaf3s") + " -o /tmp/x --recognize --transcript hi").exit_code,
             2);
+  // --batch: instead of MEDIA, with its labels from the list.
+  EXPECT_EQ(run_talkhead("synth --model m.thm -o /tmp/x").exit_code, 2);
+  EXPECT_EQ(run_talkhead("synth --model m.thm " + video("bbaf3s") + " --batch l.tsv -o /tmp/x").exit_code, 2);
+  EXPECT_EQ(run_talkhead("synth --model m.thm --batch l.tsv --transcript hi -o /tmp/x").exit_code, 2);
   EXPECT_EQ(run_talkhead("train " + quote(mini_corpus().string())).exit_code, 2);  // no -o
   EXPECT_EQ(run_talkhead("eval " + quote(mini_corpus().string())).exit_code, 2);   // no --model
 }
