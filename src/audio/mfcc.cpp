@@ -10,44 +10,10 @@
 #include <mutex>
 #include <sstream>
 
+#include "audio/front_end.hpp"
 #include "core/error.hpp"
 
 namespace talkhead {
-namespace {
-
-struct FeDeleter { void operator()(fe_t* fe) const { fe_free(fe); } };
-
-std::unique_ptr<fe_t, FeDeleter> make_front_end(const MfccOptions& o, int ncep, int nfft) {
-  static std::once_flag quiet;
-  std::call_once(quiet, [] { err_set_logfp(nullptr); });  // sphinxbase logs to stderr otherwise
-  auto f = [](double v) { std::ostringstream s; s.precision(10); s << v; return s.str(); };
-  std::string rate = f(o.sample_rate), frate = std::to_string(static_cast<int>(std::lround(1.0 / o.hop_s)));
-  std::string wlen = f(o.window_s), nfilt = std::to_string(o.num_filters), lowf = f(o.low_hz), upf = f(o.high_hz);
-  std::string nc = std::to_string(ncep), lift = std::to_string(o.lifter), alpha = f(o.pre_emphasis);
-  std::string fft = std::to_string(nfft);
-  cmd_ln_t* config = cmd_ln_init(nullptr, fe_get_args(), TRUE, "-samprate", rate.c_str(), "-frate", frate.c_str(),
-                                 "-wlen", wlen.c_str(), "-nfft", fft.c_str(), "-nfilt", nfilt.c_str(), "-lowerf",
-                                 lowf.c_str(), "-upperf", upf.c_str(), "-ncep", nc.c_str(), "-lifter", lift.c_str(),
-                                 "-alpha", alpha.c_str(), "-transform", o.transform.c_str(), "-remove_noise", "no",
-                                 "-remove_silence", "no", "-dither", "no", nullptr);
-  if (!config) throw InputError("options", "sphinxbase rejected the MFCC settings");
-  fe_t* fe = fe_init_auto_r(config);
-  cmd_ln_free_r(config);  // fe_init_auto_r retains it
-  if (!fe) throw InputError("options", "sphinxbase could not initialise the front end with these MFCC settings");
-  return std::unique_ptr<fe_t, FeDeleter>(fe);
-}
-
-// Mirror index into [0, n): reflects across the ends, so padding follows the signal.
-std::size_t mirror(long long i, std::size_t n) {
-  long long m = static_cast<long long>(n);
-  if (m == 1) return 0;
-  long long period = 2 * (m - 1);
-  i %= period;
-  if (i < 0) i += period;
-  return static_cast<std::size_t>(i < m ? i : period - i);
-}
-
-}  // namespace
 
 void MfccOptions::validate() const {
   auto bad = [](const std::string& what) { throw InputError("options", what); };
@@ -101,12 +67,12 @@ FeatureMatrix Mfcc::compute(const Audio& audio, std::size_t frame_count, const s
   const long long total = (static_cast<long long>(frame_count) - 1) * hop + win;
   std::vector<int16> pcm(static_cast<std::size_t>(total));
   for (long long i = 0; i < total; ++i) {
-    double v = audio.samples[mirror(i - lead, audio.samples.size())] * 32767.0;
+    double v = audio.samples[detail::mirror(i - lead, audio.samples.size())] * 32767.0;
     pcm[static_cast<std::size_t>(i)] = static_cast<int16>(std::clamp(v, -32768.0, 32767.0));
   }
 
   const int ncep = o.include_c0 ? o.num_ceps : o.num_ceps + 1;
-  auto fe = make_front_end(o, ncep, nfft);
+  auto fe = detail::make_front_end(o, ncep, nfft);
   mfcc_t** cep = nullptr;
   int32 nframes = 0;
   fe_start_utt(fe.get());

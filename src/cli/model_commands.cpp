@@ -45,6 +45,16 @@ int run_train(TrainCommand& c) {
   nets.audio_network = nets.phone_network;
   nets.audio_network.input_context = audio_context;
   nets.phone_network.seed = nets.audio_network.seed = c.options.seed;
+  // The stream network keeps its own window and size, and trains on the same schedule.
+  auto& stream = nets.stream_network;
+  const auto& shared = nets.phone_network;
+  stream.dropout = shared.dropout;
+  stream.learning_rate = shared.learning_rate;
+  stream.weight_decay = shared.weight_decay;
+  stream.batch = shared.batch;
+  stream.max_epochs = shared.max_epochs;
+  stream.patience = shared.patience;
+  stream.seed = shared.seed;
   if (c.switching == "phoneme") c.options.switching = Switching::phoneme;
   else if (c.switching != "vlmm") throw UsageError("--switching must be vlmm or phoneme");
   check_options([&] { c.options.validate(); });
@@ -291,7 +301,7 @@ void add_methods_command(CLI::App& app, Actions& actions) {
 
 void add_network_options(CLI::App* train, BaselineOptions& b) {
   auto& o = b.phone_network;
-  train->add_flag("!--no-networks", b.networks, "Skip the sliding-window networks (dnn-window, dnn-window-audio)");
+  train->add_flag("!--no-networks", b.networks, "Skip the sliding-window networks (dnn-window, dnn-window-audio, dnn-stream)");
   train->add_option("--dnn-context", o.input_context, "dnn-window input: phone frames t-K..t+K")->capture_default_str();
   train->add_flag("!--dnn-phones-only", b.phone_network_audio, "dnn-window sees the phones alone, not the MFCC too");
   train->add_option("--dnn-audio-context", b.audio_network.input_context,
@@ -308,6 +318,15 @@ void add_network_options(CLI::App* train, BaselineOptions& b) {
   train->add_option("--dnn-epochs", o.max_epochs, "Most epochs")->capture_default_str();
   train->add_option("--dnn-patience", o.patience, "Epochs without a better validation error before stopping")
       ->capture_default_str();
+  train->add_flag("!--no-stream-network", b.stream_network_on, "Skip dnn-stream, the network for live audio");
+  train->add_option("--stream-context", b.stream_network.input_context,
+                    "dnn-stream: half-width K of its MFCC window (2K - look-ahead past frames)")
+      ->capture_default_str();
+  train->add_option("--stream-lookahead", b.stream_lookahead, "dnn-stream: frames of future audio it may see")
+      ->capture_default_str();
+  train->add_option("--stream-hidden", b.stream_network.hidden, "dnn-stream: units per hidden layer")
+      ->capture_default_str();
+  train->add_option("--stream-depth", b.stream_network.depth, "dnn-stream: hidden layers")->capture_default_str();
 }
 
 }  // namespace

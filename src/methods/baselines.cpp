@@ -9,8 +9,10 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "metrics/metrics.hpp"
+#include "methods/stream_network.hpp"
 #include "methods/voice_puppetry.hpp"
 #include "methods/window_networks.hpp"
+#include "methods/stream_network.hpp"
 
 namespace talkhead {
 namespace {
@@ -135,6 +137,9 @@ Eigen::MatrixXd ridge(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double
 void BaselineOptions::validate() const {
   phone_network.validate();
   audio_network.validate();
+  stream_network.validate();
+  if (stream_network.output_context != 0 || stream_lookahead < 0 || stream_lookahead > stream_network.input_context)
+    throw InputError("options", "the stream network needs no output context and a look-ahead within its input context");
 }
 
 std::vector<BaselinePtr> train_baselines(const BaselineData& train, const BaselineData& validation,
@@ -154,23 +159,28 @@ std::vector<BaselinePtr> train_baselines(const BaselineData& train, const Baseli
   timed([&] { return train_regression("phone-regression", train, validation); });
   timed([&] { return train_voice_puppetry(train, validation); });
   if (options.networks) {
-    // Each network trains on one core (window_network.hpp): the two side by side.
-    BaselinePtr nets[2];
-    double net_seconds[2] = {0, 0};
-    std::exception_ptr errors[2];
-#pragma omp parallel for schedule(static, 1) num_threads(2)
-    for (int k = 0; k < 2; ++k) {
+    // Each network trains on one core (window_network.hpp): two side by side.
+    const int count = options.stream_network_on ? 3 : 2;
+    BaselinePtr nets[3];
+    double net_seconds[3] = {0, 0, 0};
+    std::exception_ptr errors[3];
+#pragma omp parallel for schedule(dynamic, 1) num_threads(2)
+    for (int k = 0; k < count; ++k) {
       try {
         const auto t0 = std::chrono::steady_clock::now();
-        nets[k] = k == 0 ? train_window_network("dnn-window", train, validation, options.phone_network,
-                                                options.phone_network_audio)
-                         : train_window_network("dnn-window-audio", train, validation, options.audio_network);
+        if (k == 0)
+          nets[k] = train_window_network("dnn-window", train, validation, options.phone_network,
+                                         options.phone_network_audio);
+        else if (k == 1)
+          nets[k] = train_window_network("dnn-window-audio", train, validation, options.audio_network);
+        else
+          nets[k] = train_stream_network(train, validation, options.stream_network, options.stream_lookahead);
         net_seconds[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       } catch (...) {
         errors[k] = std::current_exception();
       }
     }
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < count; ++k) {
       if (errors[k]) std::rethrow_exception(errors[k]);
       out.push_back(nets[k]);
       if (seconds) seconds->emplace_back(nets[k]->name(), net_seconds[k]);
@@ -197,6 +207,7 @@ BaselinePtr read_baseline(BinaryReader& r) {
   }
   if (name == "voice-puppetry") return read_voice_puppetry(r);
   if (name == "dnn-window" || name == "dnn-window-audio") return read_window_network(name, r);
+  if (name == "dnn-stream") return read_stream_network(r);
   r.fail("names an unknown baseline '" + name + "'");
 }
 

@@ -4,6 +4,7 @@
 //   phone-regression   the same from +-k one-hot phone labels;
 //   voice-puppetry     Brand's HMM (voice_puppetry.hpp);
 //   dnn-window, dnn-window-audio  sliding-window networks (window_networks.hpp).
+//   dnn-stream                     the causal network for live audio (stream_network.hpp).
 // Window half-width k and ridge penalty are chosen on validation sentences (the lowest MSE
 // over a grid), then the regression is refitted on all training sentences.
 //
@@ -27,6 +28,18 @@ struct BaselineOptions {
   // (README, "Sliding-window networks").
   bool phone_network_audio = true;
   nn::WindowNetworkOptions audio_network;  // dnn-window-audio
+  // dnn-stream (stream_network.hpp): the MFCC of 16 past frames and `stream_lookahead` coming
+  // ones, one output frame per window; smaller than the others, it is the live method.
+  bool stream_network_on = true;
+  nn::WindowNetworkOptions stream_network = [] {
+    nn::WindowNetworkOptions o;
+    o.input_context = 8;
+    o.output_context = 0;
+    o.hidden = 256;
+    o.depth = 2;
+    return o;
+  }();
+  int stream_lookahead = 3;                // frames (120 ms)
   void validate() const;
 };
 

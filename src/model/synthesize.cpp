@@ -153,7 +153,7 @@ const std::vector<std::string>& method_names() {
   static const std::vector<std::string> names = {
       "ssgpdm-vlmm-optimise", "ssgpdm-vlmm-predict", "ssgpdm-phoneme-optimise", "ssgpdm-phoneme-predict",
       "mean-face",            "window-regression",   "phone-regression",        "voice-puppetry",
-      "dnn-window",           "dnn-window-audio"};
+      "dnn-window",           "dnn-window-audio",    "dnn-stream"};
   return names;
 }
 

@@ -200,13 +200,18 @@ PYBIND11_MODULE(talkhead, m) {
           else if (k == "texture_scale") o.aam.texture_scale = value.cast<double>();
           else if (k == "seed") o.seed = value.cast<std::uint64_t>();
           else if (k == "networks") o.baselines.networks = value.cast<bool>();
-          else if (k == "dnn_hidden") o.baselines.phone_network.hidden = o.baselines.audio_network.hidden = value.cast<int>();
-          else if (k == "dnn_depth") o.baselines.phone_network.depth = o.baselines.audio_network.depth = value.cast<int>();
+          else if (k == "dnn_hidden")
+            o.baselines.phone_network.hidden = o.baselines.audio_network.hidden = o.baselines.stream_network.hidden =
+                value.cast<int>();
+          else if (k == "dnn_depth")
+            o.baselines.phone_network.depth = o.baselines.audio_network.depth = o.baselines.stream_network.depth =
+                value.cast<int>();
           else if (k == "dnn_epochs")
-            o.baselines.phone_network.max_epochs = o.baselines.audio_network.max_epochs = value.cast<int>();
+            o.baselines.phone_network.max_epochs = o.baselines.audio_network.max_epochs =
+                o.baselines.stream_network.max_epochs = value.cast<int>();
           else throw UsageError("train: unknown option '" + k + "'");
         }
-        o.baselines.phone_network.seed = o.baselines.audio_network.seed = o.seed;
+        o.baselines.phone_network.seed = o.baselines.audio_network.seed = o.baselines.stream_network.seed = o.seed;
         py::gil_scoped_release release;
         o.validate();
         const Cache c = cache_of(cache);

@@ -5,6 +5,7 @@
 
 #include "audio/features.hpp"
 #include "audio/mfcc.hpp"
+#include "audio/mfcc_stream.hpp"
 #include "core/error.hpp"
 #include "test_paths.hpp"
 
@@ -81,4 +82,42 @@ TEST(FeatureCsv, RoundTripAndBadTables) {
   EXPECT_THROW(read_feature_csv(put("1,2\n3,x\n")), InputError);
   EXPECT_THROW(read_feature_csv(put("1,nan\n")), InputError);
   EXPECT_THROW(read_feature_csv(put("c0,c1\n")), InputError);
+}
+
+TEST(MfccStream, EqualsTheWholeComputationForAnyPieceSize) {
+  const Audio audio = decode_audio(test::mini_corpus() / "video" / "bbaf3s.mpg", 16000);
+  const Mfcc mfcc;
+  const FeatureMatrix whole = mfcc.compute(audio, mfcc.frames_for(audio), "bbaf3s");
+  for (std::size_t piece : {std::size_t{1}, std::size_t{160}, std::size_t{4000}, audio.samples.size()}) {
+    SCOPED_TRACE(piece);
+    MfccStream stream;
+    FeatureMatrix rows(0, whole.cols());
+    auto append = [&](const FeatureMatrix& m) {
+      rows.conservativeResize(rows.rows() + m.rows(), Eigen::NoChange);
+      rows.bottomRows(m.rows()) = m;
+    };
+    for (std::size_t at = 0; at < audio.samples.size(); at += piece) {
+      const std::size_t n = std::min(piece, audio.samples.size() - at);
+      append(stream.push(audio.samples.data() + at, n));
+      // A row comes as soon as its window is complete: lookahead_samples() after its frame's end.
+      const std::size_t heard = at + n;
+      EXPECT_LE(stream.rows(), (heard >= stream.lookahead_samples() ? heard - stream.lookahead_samples() : 0) / 640);
+      EXPECT_GE(stream.rows() + 1, heard >= stream.lookahead_samples() + 640 ? (heard - stream.lookahead_samples()) / 640 : 0);
+    }
+    append(stream.finish());
+    ASSERT_EQ(rows.rows(), whole.rows());
+    EXPECT_EQ((rows - whole).cwiseAbs().maxCoeff(), 0.0);
+  }
+  // Short audio (less than a window) and silence.
+  Audio shortest;
+  shortest.samples.assign(audio.samples.begin() + 20000, audio.samples.begin() + 20500);
+  MfccStream s;
+  s.push(shortest.samples.data(), shortest.samples.size());
+  const FeatureMatrix tail = s.finish();
+  EXPECT_EQ((tail - mfcc.compute(shortest, 1, "short")).cwiseAbs().maxCoeff(), 0.0);
+  MfccStream silent;
+  std::vector<float> zeros(16000, 0.0f);
+  silent.push(zeros.data(), zeros.size());
+  EXPECT_THROW(silent.finish(), InputError);
+  EXPECT_THROW(MfccStream().finish(), InputError);
 }

@@ -25,7 +25,7 @@ inline MiniTraining mini_training(std::size_t sentences) {
 
 // Networks of 32 units in two layers for 4 epochs: seconds, not minutes.
 inline void small_networks(BaselineOptions& b) {
-  for (auto* n : {&b.phone_network, &b.audio_network}) {
+  for (auto* n : {&b.phone_network, &b.audio_network, &b.stream_network}) {
     n->hidden = 32;
     n->depth = 2;
     n->max_epochs = 4;
