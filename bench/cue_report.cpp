@@ -1,6 +1,6 @@
 // Mouth-cue report over a corpus split (issue 16's acceptance figures).
 //
-//   build/bin/cue_report MODEL CORPUS SPLIT [--recognize] [--open-c X --open-d X --round-e X --round-f X]
+//   build/bin/cue_report MODEL CORPUS SPLIT [--recognize] [--method NAME] [--open-c X --open-d X --round-e X --round-f X]
 //
 // For every sentence of SPLIT with a GRID .align: the phones by forced alignment of its word
 // timings (or by recognition with --recognize), the cues from the phones alone and from the
@@ -54,9 +54,10 @@ double correlation(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 Frames sentence_frames(const Animator& animator, const MouthRange& range, const SentenceFiles& s, bool recognize,
-                       const CueOptions& cues) {
+                       const CueOptions& cues, const std::string& method) {
   const LabelSource source = recognize ? LabelSource{} : LabelSource::from_file(*s.align);
   AnimateOptions o;
+  o.method = method;
   o.render = false;
   const Animation a = animator.animate(s.media, source, o);
   if (!a.truth) throw InputError(s.media.string(), "no fit of the video");
@@ -114,10 +115,11 @@ void print(const char* name, const Tally& t) {
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::fprintf(stderr, "usage: cue_report MODEL CORPUS SPLIT [--recognize] [--open-c X --open-d X --round-e X --round-f X]\n");
+    std::fprintf(stderr, "usage: cue_report MODEL CORPUS SPLIT [--recognize] [--method NAME] [--open-c X --open-d X --round-e X --round-f X]\n");
     return 2;
   }
   bool recognize = false;
+  std::string method;
   CueOptions cues;
   for (int i = 4; i < argc; ++i) {
     const std::string a = argv[i];
@@ -127,6 +129,7 @@ int main(int argc, char** argv) {
     else if (a == "--open-d") cues.open_d = value();
     else if (a == "--round-e") cues.round_e = value();
     else if (a == "--round-f") cues.round_f = value();
+    else if (a == "--method" && i + 1 < argc) method = argv[++i];
     else {
       std::fprintf(stderr, "cue_report: unknown option %s\n", a.c_str());
       return 2;
@@ -145,7 +148,7 @@ int main(int argc, char** argv) {
 #pragma omp parallel for schedule(dynamic)
     for (std::size_t i = 0; i < split.size(); ++i) {
       try {
-        frames[i] = sentence_frames(animator, range, split[i], recognize, cues);
+        frames[i] = sentence_frames(animator, range, split[i], recognize, cues, method);
       } catch (const std::exception& e) {
         errors[i] = e.what();
       }

@@ -27,6 +27,7 @@ class MfccStream {
   FeatureMatrix push(const float* samples, std::size_t count);
   // The end of the audio: the rows still to come.
   FeatureMatrix finish();
+  const MfccOptions& options() const { return options_; }
   std::size_t samples() const { return samples_; }
   std::size_t rows() const { return rows_; }
   // Samples after a frame's end that its row needs ((win - hop) / 2).

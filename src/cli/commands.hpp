@@ -31,6 +31,7 @@ void add_audio_commands(CLI::App& app, Actions& actions);
 void add_vlmm_commands(CLI::App& app, Actions& actions);
 void add_label_command(CLI::App& app, Actions& actions);
 void add_cues_command(CLI::App& app, Actions& actions);
+void add_stream_command(CLI::App& app, Actions& actions);
 void add_prepare_command(CLI::App& app, Actions& actions);
 void add_aam_commands(CLI::App& app, Actions& actions);
 void add_model_commands(CLI::App& app, Actions& actions);

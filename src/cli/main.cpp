@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   cli::add_audio_commands(app, actions);
   cli::add_label_command(app, actions);
   cli::add_cues_command(app, actions);
+  cli::add_stream_command(app, actions);
   cli::add_prepare_command(app, actions);
   cli::add_aam_commands(app, actions);
   cli::add_model_commands(app, actions);

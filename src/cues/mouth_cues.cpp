@@ -119,15 +119,20 @@ std::vector<MouthCue> cues_from_mouth(const std::vector<FrameLabel>& frames, con
     const char table = phone_shape(frames[k].phone);
     char shape = table;
     if (table != 'X' && table != 'A' && table != 'G') {
-      if (round >= o.round_f && open < o.open_c) shape = 'F';
-      else if (round >= o.round_e && open < o.open_d) shape = 'E';
-      else if (open >= o.open_d) shape = 'D';
-      else if (open >= o.open_c) shape = table == 'H' ? 'H' : 'C';
-      else shape = 'B';
+      shape = shape_of_mouth(open, round, o);
+      if (shape == 'C' && table == 'H') shape = 'H';
     }
     cues.push_back({static_cast<double>(k) / fps, std::min(static_cast<double>(k + 1) / fps, duration), fallback(o, shape)});
   }
   return finished(cues, duration, o);
+}
+
+char shape_of_mouth(double open, double round, const CueOptions& o) {
+  if (round >= o.round_f && open < o.open_c) return 'F';
+  if (round >= o.round_e && open < o.open_d) return 'E';
+  if (open >= o.open_d) return 'D';
+  if (open >= o.open_c) return 'C';
+  return 'B';
 }
 
 int shape_openness(char shape) {

@@ -51,6 +51,10 @@ std::vector<MouthCue> cues_from_phones(const PhoneAlignment& phones, double dura
 std::vector<MouthCue> cues_from_mouth(const std::vector<FrameLabel>& frames, const Eigen::MatrixXd& controls,
                                       double fps, double duration, const CueOptions& options = {});
 
+// The shape a mouth shows by its opening and rounding alone (controls in [0, 1]): F, E, D, C
+// or B, as cues_from_mouth() decides for a phone the table leaves to the mouth.
+char shape_of_mouth(double opening, double rounding, const CueOptions& options = {});
+
 // The shapes' openness (X, A = 0 < B = 1 < E, F, G, H = 2 < C = 3 < D = 4): what the lips'
 // opening is compared with.
 int shape_openness(char shape);

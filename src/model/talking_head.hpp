@@ -141,6 +141,9 @@ class TalkingHeadModel {
   // Ground truth of a sentence in the model's units: AAM fit, pose-normalised, scaled.
   // `fit` returns the raw fit too (for rendering and landmarks).
   Eigen::MatrixXd ground_truth(const SentenceFit& fit) const;
+  // MFCC rows standardised as the model's methods see them (InputError("audio features", ...)
+  // for another coefficient count).
+  Eigen::MatrixXd normalise_audio(const FeatureMatrix& audio) const;
   // AAM parameters (pose-normalised) of normalised features; InputError naming the model file
   // when they are not finite.
   Eigen::MatrixXd to_params(const Eigen::MatrixXd& features) const;
@@ -178,7 +181,6 @@ class TalkingHeadModel {
 
  private:
   std::vector<int> frame_states(const std::vector<FrameLabel>& labels, std::size_t* unseen) const;
-  Eigen::MatrixXd normalise_audio(const FeatureMatrix& audio) const;
   // What the state models see: normalised audio in its context window (audio_context_), then
   // the viseme context (label_context_, label_step_) when it is on.
   Eigen::MatrixXd state_audio(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) const;
