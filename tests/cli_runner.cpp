@@ -18,13 +18,14 @@ std::string quote(const std::string& s) {
   return q + "'";
 }
 
-RunResult run_talkhead(const std::string& args) {
+RunResult run_talkhead(const std::string& args, const std::filesystem::path& input) {
   auto dir = std::filesystem::temp_directory_path() / "talkhead-tests";
   std::filesystem::create_directories(dir);
   static int counter = 0;
   std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
   auto out = dir / ("out_" + tag), err = dir / ("err_" + tag);
-  std::string cmd = quote(TALKHEAD_BIN) + " " + args + " </dev/null >" + quote(out) + " 2>" + quote(err);
+  const std::string in = input.empty() ? std::string("/dev/null") : quote(input.string());
+  std::string cmd = quote(TALKHEAD_BIN) + " " + args + " <" + in + " >" + quote(out) + " 2>" + quote(err);
   int status = std::system(cmd.c_str());
   RunResult r;
   if (WIFEXITED(status)) {

@@ -9,8 +9,9 @@ struct RunResult {
   bool signaled = false;
   std::string out, err;
 };
-// `args` is appended to the binary's path and run by /bin/sh; quote paths yourself.
-RunResult run_talkhead(const std::string& args);
+// `args` is appended to the binary's path and run by /bin/sh; quote paths yourself. Standard
+// input is `input` (empty: /dev/null).
+RunResult run_talkhead(const std::string& args, const std::filesystem::path& input = {});
 std::string quote(const std::string& s);
 
 int lines(const std::string& s);

@@ -2,10 +2,16 @@
 // validation scores (issue 15). Trains a small model through the binary (about a minute).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
+#include <sys/wait.h>
+#include <cstdint>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
+#include "media/media.hpp"
 #include "test_paths.hpp"
 
 using namespace talkhead::test;
@@ -34,7 +40,7 @@ const Trained& trained() {
                           quote((x.dir / "validation.txt").string()) + " -o " + quote(x.model.string()) +
                           " --cache " + quote((x.dir / "cache").string()) +
                           " --max-frames 20 --texture-scale 0.25 --train-iterations 10 --dnn-hidden 32"
-                          " --dnn-depth 1 --dnn-epochs 3");
+                          " --dnn-depth 1 --dnn-epochs 3 --stream-hidden 32 --stream-depth 1");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.err.find("synth's default:"), std::string::npos) << r.err;
     return x;
@@ -152,4 +158,64 @@ TEST(CliMethods, BatchWritesEveryLineAndReportsAFailedOne) {
   EXPECT_EQ(j["lines"][2]["ok"], false);
   for (const char* name : {"bbaf3s", "bbal6n"}) EXPECT_EQ(lines(slurp(dir / "out" / name / "params.csv")), 76) << name;
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "missing"));
+}
+
+// A sentence's audio as raw 16-bit little-endian PCM, the form `talkhead stream` reads.
+std::filesystem::path write_pcm(const std::filesystem::path& dir) {
+  const talkhead::Audio a = talkhead::decode_audio(mini_corpus() / "video" / "bbaf3s.mpg", 16000);
+  std::string bytes;
+  for (float s : a.samples) {
+    const auto v = static_cast<std::int16_t>(std::clamp(s * 32767.0f, -32768.0f, 32767.0f));
+    bytes.append(reinterpret_cast<const char*>(&v), 2);
+  }
+  put(dir / "line.s16", bytes);
+  return dir / "line.s16";
+}
+
+TEST(CliMethods, StreamGivesALinePerFrameWithinTheLookAheadAndClearErrors) {
+  const auto& t = trained();
+  const auto dir = t.dir / "stream";
+  const auto pcm_file = write_pcm(dir);
+  const auto pcm = quote(pcm_file.string());
+  const std::string stream = "stream --model " + quote(t.model.string());
+  auto r = run_talkhead(stream, pcm_file);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream in(r.out);
+  int n = 0;
+  for (std::string line; std::getline(in, line); ++n) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["frame"], n);
+    EXPECT_LE(j["latency_ms"].get<double>(), 200.0);
+    EXPECT_EQ(j["landmarks"].size(), 46u);  // the model's points (lower face)
+    EXPECT_EQ(std::string("ABCDEFGHX").find(j["cue"].get<std::string>()) == std::string::npos, false);
+  }
+  EXPECT_EQ(n, 75);  // 3 s: as many frames as synth gives
+  // The same from the file itself (decoded), and as cue changes.
+  auto file = run_talkhead(stream + " --input " + video("bbaf3s"));
+  ASSERT_EQ(file.exit_code, 0) << file.err;
+  EXPECT_EQ(lines(file.out), 75);
+  auto cues = run_talkhead(stream + " --output cues", pcm_file);
+  ASSERT_EQ(cues.exit_code, 0);
+  EXPECT_EQ(cues.out.rfind("0.00\t", 0), 0u) << cues.out;
+  // Bad input: a byte too many, another rate, silence, a full or closed output.
+  put(dir / "odd.s16", slurp(write_pcm(dir)) + "x");
+  expect_input_error(run_talkhead(stream, dir / "odd.s16"), "standard input");
+  expect_input_error(run_talkhead(stream), "audio");  // nothing at all
+  EXPECT_EQ(run_talkhead(stream + " --rate 44100", pcm_file).exit_code, 2);
+  EXPECT_EQ(run_talkhead(stream + " --format mp3", pcm_file).exit_code, 2);
+  put(dir / "silence.s16", std::string(32000, '\0'));
+  auto silent = run_talkhead("-q " + stream, dir / "silence.s16");
+  EXPECT_EQ(silent.exit_code, 1);
+  EXPECT_NE(silent.err.find("silent"), std::string::npos) << silent.err;
+  const std::string full = quote(TALKHEAD_BIN) + " " + stream + " < " + pcm + " > /dev/full 2> " +
+                           quote((dir / "full").string());
+  EXPECT_EQ(WEXITSTATUS(std::system(full.c_str())), 1);
+  EXPECT_NE(slurp(dir / "full").find("standard output"), std::string::npos) << slurp(dir / "full");
+  // A reader that goes away: an error and exit 1, not a hang or a signal.
+  const std::string cmd = "{ " + quote(TALKHEAD_BIN) + " " + stream + " < " + pcm + " 2> " +
+                          quote((dir / "err").string()) + "; echo $? > " + quote((dir / "code").string()) +
+                          "; } | head -c 10 > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(slurp(dir / "code"), "1\n");
+  EXPECT_NE(slurp(dir / "err").find("standard output"), std::string::npos) << slurp(dir / "err");
 }
