@@ -6,7 +6,9 @@
 #include <cstdlib>
 
 #include "corpus/corpus.hpp"
+#include "media/media.hpp"
 #include "model/talking_head.hpp"
+#include "pipeline/stream.hpp"
 
 using namespace talkhead;
 
@@ -16,6 +18,7 @@ const std::string kCorpus = TALKHEAD_SOURCE_DIR "/data/grid-s1-mini";
 struct Fixture {
   TalkingHeadModel model;
   SentenceData sentence;
+  Audio audio;  // the sentence's samples at 16 kHz
 };
 
 const Fixture& fixture() {
@@ -34,6 +37,7 @@ const Fixture& fixture() {
     auto test = read_split(kCorpus + "/splits/test.txt", c);
     FrontEnd fe({}, Cache());
     x.sentence = fe.sentence(test.front());
+    x.audio = decode_audio(test.front().media, 16000);
     return x;
   }();
   return f;
@@ -61,6 +65,21 @@ void BM_WindowNetwork(benchmark::State& state) {
   state.SetLabel(method);
 }
 BENCHMARK(BM_WindowNetwork)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Live animation of the sentence's audio in 40 ms pieces (talkhead stream's work: MFCC as the
+// samples come, dnn-stream, parameters, landmarks and cue per frame); issue 17's target is
+// <= 0.3 s of CPU per second of audio, i.e. >= 3.3x real time.
+void BM_Stream(benchmark::State& state) {
+  const auto& f = fixture();
+  for (auto _ : state) {
+    StreamAnimator s(f.model);
+    for (std::size_t at = 0; at < f.audio.samples.size(); at += 640)
+      benchmark::DoNotOptimize(s.push(f.audio.samples.data() + at, std::min<std::size_t>(640, f.audio.samples.size() - at)));
+    benchmark::DoNotOptimize(s.finish());
+  }
+  state.counters["x_realtime"] = benchmark::Counter(f.audio.duration(), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_Stream)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
