@@ -28,7 +28,7 @@ struct BaselineOptions {
   // (README, "Sliding-window networks").
   bool phone_network_audio = true;
   nn::WindowNetworkOptions audio_network;  // dnn-window-audio
-  // dnn-stream (stream_network.hpp): the MFCC of 16 past frames and `stream_lookahead` coming
+  // dnn-stream (stream_network.hpp): the MFCC of 2K - lookahead past frames and `stream_lookahead` coming
   // ones, one output frame per window; smaller than the others, it is the live method.
   bool stream_network_on = true;
   nn::WindowNetworkOptions stream_network = [] {
