@@ -21,7 +21,7 @@ namespace talkhead::cli {
 namespace {
 
 struct TrainCommand {
-  std::string corpus, split, validation, output, switching = "vlmm", state_report;
+  std::string corpus, split, validation, output, switching = "vlmm", state_report, points = "lower-face";
   TrainOptions options;
   FrontEndArgs frontend;
 };
@@ -57,7 +57,10 @@ int run_train(TrainCommand& c) {
   stream.seed = shared.seed;
   if (c.switching == "phoneme") c.options.switching = Switching::phoneme;
   else if (c.switching != "vlmm") throw UsageError("--switching must be vlmm or phoneme");
-  check_options([&] { c.options.validate(); });
+  check_options([&] {
+    c.options.aam.points = PointSet::parse(c.points);
+    c.options.validate();
+  });
   auto data = prepare_corpus(c.corpus, c.split, c.frontend);
   PreparedCorpus validation;
   PreparedCorpus recognised;  // the same sentences by phone recognition, to score methods without text
@@ -348,6 +351,8 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   train->add_option("--threshold", t->options.vlmm.threshold, "VLMM pruning threshold")->capture_default_str();
   train->add_option("--latent-dim", t->options.sgpdm.latent_dim, "SGPDM latent dimension")->capture_default_str();
   train->add_option("--seed", t->options.seed, "Seed of the per-state sampling")->capture_default_str();
+  train->add_option("--points", t->points, "The AAM's points: lower-face, all (68), or indices like 0-16,27-35,48-67")
+      ->capture_default_str();
   train->add_option("--texture-scale", t->options.aam.texture_scale, "AAM reference frame size relative to the faces")
       ->capture_default_str();
   train->add_flag("!--no-pose-normalise", t->options.pose_normalise, "Keep per-sentence parameter means");

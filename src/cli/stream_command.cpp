@@ -5,14 +5,12 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <thread>
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
-#include "media/media.hpp"
 #include "pipeline/stream.hpp"
 
 namespace talkhead::cli {
@@ -27,7 +25,7 @@ struct StreamCommand {
 // Frames to standard output, flushed one by one; a closed pipe is an error, not a signal.
 class FrameWriter {
  public:
-  FrameWriter(bool cues, const std::vector<int>& ids) : cues_(cues), ids_(ids) {}
+  explicit FrameWriter(bool cues) : cues_(cues) {}
   void write(const std::vector<StreamFrame>& frames) {
     for (const auto& f : frames) {
       if (cues_) {
@@ -56,7 +54,6 @@ class FrameWriter {
       throw InputError("standard output", std::string("cannot be written (") + std::strerror(errno) + ")");
   }
   bool cues_;
-  const std::vector<int>& ids_;
   char last_ = 0;
   double end_ = 0;
 };
@@ -96,19 +93,6 @@ void stream_stdin(StreamAnimator& animator, FrameWriter& out, bool f32) {
                                                    bytes.size(), width));
 }
 
-// A media file in 40 ms pieces, paced at real time with `realtime`.
-void stream_file(StreamAnimator& animator, FrameWriter& out, const std::string& path, int rate, bool realtime) {
-  const Audio audio = decode_audio(path, rate);
-  const std::size_t piece = static_cast<std::size_t>(rate) / 25;
-  const auto start = std::chrono::steady_clock::now();
-  for (std::size_t at = 0; at < audio.samples.size(); at += piece) {
-    const std::size_t n = std::min(piece, audio.samples.size() - at);
-    if (realtime)
-      std::this_thread::sleep_until(start + std::chrono::microseconds(static_cast<long long>((at + n) * 1e6 / rate)));
-    out.write(animator.push(audio.samples.data() + at, n));
-  }
-}
-
 int run_stream(const StreamCommand& c) {
   if (c.format != "s16le" && c.format != "f32le") throw UsageError("--format must be s16le or f32le");
   if (c.output != "jsonl" && c.output != "cues") throw UsageError("--output must be jsonl or cues");
@@ -118,10 +102,13 @@ int run_stream(const StreamCommand& c) {
   ::signal(SIGPIPE, SIG_IGN);  // a closed reader is reported by the write that fails
   const TalkingHeadModel model = TalkingHeadModel::load(c.model);
   StreamAnimator animator(model);
-  FrameWriter out(c.output == "cues", animator.landmark_ids());
-  if (c.input == "-") stream_stdin(animator, out, c.format == "f32le");
-  else stream_file(animator, out, c.input, c.rate, c.realtime);
-  out.write(animator.finish());
+  FrameWriter out(c.output == "cues");
+  if (c.input == "-") {
+    stream_stdin(animator, out, c.format == "f32le");
+    out.write(animator.finish());
+  } else {
+    stream_media(animator, c.input, c.realtime, [&](const std::vector<StreamFrame>& f) { out.write(f); });
+  }
   out.close();
   return 0;
 }

@@ -1,10 +1,13 @@
 #include "pipeline/stream.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 #include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/frame_rate.hpp"
+#include "media/media.hpp"
 #include "pipeline/lip_sync.hpp"
 
 namespace talkhead {
@@ -110,6 +113,20 @@ std::vector<StreamFrame> StreamAnimator::finish() {
     ++emitted_;
   }
   return out;
+}
+
+void stream_media(StreamAnimator& animator, const std::filesystem::path& media, bool realtime,
+                  const std::function<void(const std::vector<StreamFrame>&)>& emit) {
+  const Audio audio = decode_audio(media, 16000);
+  const std::size_t piece = 16000 / 25;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t at = 0; at < audio.samples.size(); at += piece) {
+    const std::size_t n = std::min(piece, audio.samples.size() - at);
+    if (realtime)
+      std::this_thread::sleep_until(start + std::chrono::microseconds(static_cast<long long>((at + n) * 1e6 / 16000)));
+    emit(animator.push(audio.samples.data() + at, n));
+  }
+  emit(animator.finish());
 }
 
 }  // namespace talkhead

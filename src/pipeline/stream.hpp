@@ -11,6 +11,8 @@
 // is a std::logic_error. A StreamAnimator holds per-stream state: one per stream.
 #pragma once
 #include <deque>
+#include <filesystem>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -62,5 +64,11 @@ class StreamAnimator {
   double silence_c0_ = 0;                  // normalised c0 below which a quiet frame is X
   bool finished_ = false;
 };
+
+// A media file's audio through `animator` in 40 ms pieces, each piece's frames handed to
+// `emit` (then finish()'s); with `realtime`, a piece is pushed only when its audio would have
+// been heard. InputError naming the file when it cannot be decoded.
+void stream_media(StreamAnimator& animator, const std::filesystem::path& media, bool realtime,
+                  const std::function<void(const std::vector<StreamFrame>&)>& emit);
 
 }  // namespace talkhead
