@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
@@ -101,7 +102,13 @@ int run_stream(const StreamCommand& c) {
   if (c.realtime && c.input == "-") throw UsageError("--realtime paces a file given by --input");
   ::signal(SIGPIPE, SIG_IGN);  // a closed reader is reported by the write that fails
   const TalkingHeadModel model = TalkingHeadModel::load(c.model);
-  StreamAnimator animator(model);
+  std::unique_ptr<StreamAnimator> live;
+  try {
+    live = std::make_unique<StreamAnimator>(model);
+  } catch (const InputError& e) {
+    throw InputError(c.model, e.problem());  // a model without dnn-stream is named as the file
+  }
+  StreamAnimator& animator = *live;
   FrameWriter out(c.output == "cues");
   if (c.input == "-") {
     stream_stdin(animator, out, c.format == "f32le");
