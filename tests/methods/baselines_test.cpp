@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 
 #include "methods/baselines.hpp"
+#include "methods/stream_network.hpp"
 
 using namespace talkhead;
 
@@ -46,7 +48,7 @@ TEST(Baselines, TrainPredictAndPersist) {
     (s < 4 ? train : val).phones.push_back(ph);
   }
   BaselineOptions options;
-  for (auto* n : {&options.phone_network, &options.audio_network}) {
+  for (auto* n : {&options.phone_network, &options.audio_network, &options.stream_network}) {
     n->hidden = 32;
     n->depth = 2;
     n->dropout = 0.1;
@@ -54,8 +56,9 @@ TEST(Baselines, TrainPredictAndPersist) {
     n->batch = 16;
     n->max_epochs = 60;
   }
+  options.stream_lookahead = 1;
   auto models = train_baselines(train, val, options);
-  ASSERT_EQ(models.size(), 6u);
+  ASSERT_EQ(models.size(), 7u);
   EXPECT_EQ(models[0]->name(), "mean-face");
   EXPECT_EQ(models[1]->name(), "window-regression");
   EXPECT_EQ(models[2]->name(), "phone-regression");
@@ -70,13 +73,25 @@ TEST(Baselines, TrainPredictAndPersist) {
   // The networks: from phones, from audio; both well below the variance (about 0.55).
   EXPECT_EQ(models[4]->name(), "dnn-window");
   EXPECT_EQ(models[5]->name(), "dnn-window-audio");
-  for (int m : {4, 5}) {
+  EXPECT_EQ(models[6]->name(), "dnn-stream");
+  for (int m : {4, 5, 6}) {
     EXPECT_TRUE(models[m]->fits(2, 1));
     EXPECT_FALSE(models[m]->fits(2, 2));
     EXPECT_LT((models[m]->predict(val.audio[0], val.phones[0]) - val.visual[0]).squaredNorm() / 50, 0.45)
         << models[m]->name();
   }
   EXPECT_FALSE(models[5]->fits(3, 1));  // the audio network's input width
+  // dnn-stream: a frame from the rows it sees (edges replicated) is that frame of the sentence.
+  const auto& stream = dynamic_cast<const StreamNetwork&>(*models[6]);
+  EXPECT_EQ(stream.lookahead(), 1);
+  EXPECT_EQ(stream.past(), 3);
+  const Eigen::MatrixXd whole = stream.predict(val.audio[0], val.phones[0]);
+  for (int u : {0, 1, 20, 48, 49}) {
+    Eigen::MatrixXd window(stream.past() + stream.lookahead() + 1, val.audio[0].cols());
+    for (Eigen::Index j = 0; j < window.rows(); ++j)
+      window.row(j) = val.audio[0].row(std::clamp<Eigen::Index>(u - stream.past() + j, 0, 49));
+    EXPECT_NEAR((stream.predict_window(window) - whole.row(u)).cwiseAbs().maxCoeff(), 0.0, 1e-5) << "frame " << u;
+  }
   BinaryWriter w;
   for (const auto& m : models) m->write(w);
   const std::string bytes = w.bytes();
