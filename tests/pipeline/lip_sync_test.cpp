@@ -8,7 +8,7 @@
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
-#include "model/mini_training.hpp"
+#include "small_model.hpp"
 #include "test_paths.hpp"
 
 using namespace talkhead;
@@ -16,12 +16,7 @@ using namespace talkhead;
 namespace {
 
 const Animator& animator() {
-  static const Animator a = [] {
-    const auto [data, media] = test::mini_training(6);
-    TrainOptions o = test::quick_train_options();
-    o.aam.texture_scale = 0.25;
-    return Animator(TalkingHeadModel::train(data, media, o, Cache()));
-  }();
+  static const Animator a(test::small_model());
   return a;
 }
 

@@ -7,22 +7,14 @@
 #include "audio/mfcc.hpp"
 #include "core/error.hpp"
 #include "media/media.hpp"
-#include "model/mini_training.hpp"
+#include "small_model.hpp"
 #include "test_paths.hpp"
 
 using namespace talkhead;
 
 namespace {
 
-const TalkingHeadModel& model() {
-  static const TalkingHeadModel m = [] {
-    const auto [data, media] = test::mini_training(6);
-    TrainOptions o = test::quick_train_options();
-    o.aam.texture_scale = 0.25;
-    return TalkingHeadModel::train(data, media, o, Cache());
-  }();
-  return m;
-}
+const TalkingHeadModel& model() { return test::small_model(); }
 
 std::vector<StreamFrame> stream(const Audio& audio, std::size_t piece) {
   StreamAnimator s(model());
