@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
   try {
     cues.validate();
     const Animator animator = Animator::load(argv[1]);
-    const MouthRange range = speaker_mouth_range(animator.model());
+    const MouthRange& range = animator.mouth_range();
     const Corpus corpus = scan_corpus(argv[2]);
     std::vector<SentenceFiles> split;
     for (const auto& s : read_split(argv[3], corpus))

@@ -34,6 +34,11 @@ std::size_t Mfcc::frames_for(const Audio& audio) const {
   return static_cast<std::size_t>(std::ceil(audio.duration() / options_.hop_s - 1e-9));
 }
 
+std::size_t Mfcc::frames_for(std::size_t samples) const {
+  const double seconds = static_cast<double>(samples) / options_.sample_rate;
+  return static_cast<std::size_t>(std::ceil(seconds / options_.hop_s - 1e-9));
+}
+
 std::string Mfcc::settings_key() const {
   const auto& o = options_;
   std::ostringstream s;
@@ -67,8 +72,7 @@ FeatureMatrix Mfcc::compute(const Audio& audio, std::size_t frame_count, const s
   const long long total = (static_cast<long long>(frame_count) - 1) * hop + win;
   std::vector<int16> pcm(static_cast<std::size_t>(total));
   for (long long i = 0; i < total; ++i) {
-    double v = audio.samples[detail::mirror(i - lead, audio.samples.size())] * 32767.0;
-    pcm[static_cast<std::size_t>(i)] = static_cast<int16>(std::clamp(v, -32768.0, 32767.0));
+    pcm[static_cast<std::size_t>(i)] = detail::to_pcm(audio.samples[detail::mirror(i - lead, audio.samples.size())]);
   }
 
   const int ncep = o.include_c0 ? o.num_ceps : o.num_ceps + 1;

@@ -41,6 +41,8 @@ class Mfcc {
   FeatureMatrix compute(const Audio& audio, std::size_t frame_count, const std::string& origin) const;
   // Frame count for audio with no video: ceil(duration / hop).
   std::size_t frames_for(const Audio& audio) const;
+  // The same for `samples` samples at options().sample_rate.
+  std::size_t frames_for(std::size_t samples) const;
   const MfccOptions& options() const { return options_; }
   // A short string of every setting, for cache keys.
   std::string settings_key() const;

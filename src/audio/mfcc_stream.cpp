@@ -16,12 +16,6 @@ struct MfccStream::Front {
   int ncep = 0, first = 0;
 };
 
-namespace {
-
-short to_pcm(float s) { return static_cast<short>(std::clamp(s * 32767.0, -32768.0, 32767.0)); }
-
-}  // namespace
-
 MfccStream::MfccStream(MfccOptions options) : options_(std::move(options)), fe_(std::make_unique<Front>()) {
   options_.validate();
   if (options_.cepstral_mean_norm) throw InputError("options", "streamed MFCC cannot subtract a sentence mean");
@@ -72,16 +66,16 @@ FeatureMatrix MfccStream::push(const float* samples, std::size_t count) {
     peak_ = std::max(peak_, static_cast<double>(std::abs(s)));
     if (head_.size() < static_cast<std::size_t>(2 * win_)) head_.push_back(s);
     if (!started_) pending_.push_back(s);
-    else pcm.push_back(to_pcm(s));
-    tail_.push_back(to_pcm(s));
+    else pcm.push_back(detail::to_pcm(s));
+    tail_.push_back(detail::to_pcm(s));
   }
   samples_ += count;
   if (tail_.size() > static_cast<std::size_t>(2 * (win_ + 1))) tail_.erase(tail_.begin(), tail_.end() - (win_ + 1));
   // The mirrored lead needs samples 1..lead: until they have come nothing is fed.
   if (!started_ && samples_ > static_cast<std::size_t>(lead_)) {
     started_ = true;
-    for (long long i = 0; i < lead_; ++i) pcm.push_back(to_pcm(pending_[detail::mirror(i - lead_, pending_.size())]));
-    for (float s : pending_) pcm.push_back(to_pcm(s));
+    for (long long i = 0; i < lead_; ++i) pcm.push_back(detail::to_pcm(pending_[detail::mirror(i - lead_, pending_.size())]));
+    for (float s : pending_) pcm.push_back(detail::to_pcm(s));
     pending_.clear();
     pending_.shrink_to_fit();
   }
@@ -108,8 +102,7 @@ FeatureMatrix MfccStream::finish() {
     rows_ = static_cast<std::size_t>(all.rows());
     return rest;
   }
-  whole.samples.resize(samples_);  // only its duration is read
-  const auto frames = static_cast<long long>(mfcc.frames_for(whole));
+  const auto frames = static_cast<long long>(mfcc.frames_for(samples_));
   const long long total = (frames - 1) * hop_ + win_;
   const long long fed = lead_ + static_cast<long long>(samples_);
   std::vector<short> pcm;

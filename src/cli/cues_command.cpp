@@ -28,7 +28,7 @@ LipSync from_model(const CuesCommand& c, const LabelSource& source, const Labele
   o.fit_input_video = false;
   o.frontend.labeler = labeler;
   const Animation a = animator.animate(c.media, source, o);
-  return lip_sync_of_animation(a, animator.model(), speaker_mouth_range(animator.model()), c.cues);
+  return lip_sync_of_animation(a, animator.model(), animator.mouth_range(), c.cues);
 }
 
 int run_cues(const CuesCommand& c) {

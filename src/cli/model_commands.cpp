@@ -203,7 +203,7 @@ nlohmann::json synthesize_to_directory(const Animator& animator, const std::file
   animator.write(a, media, out);
   nlohmann::json files = nlohmann::json::array();
   if (!exports.names.empty()) {
-    const LipSync sync = lip_sync_of_animation(a, animator.model(), speaker_mouth_range(animator.model()), exports.cues);
+    const LipSync sync = lip_sync_of_animation(a, animator.model(), animator.mouth_range(), exports.cues);
     for (const auto& p : write_exports(sync, exports, media, out)) files.push_back(p.string());
   }
   nlohmann::json summary = {{"frames", a.params.rows()},

@@ -62,8 +62,8 @@ class Sgpdm {
   const ObsParams& visual_params() const { return pz_; }
   const SgpdmOptions& options() const { return options_; }
   const std::vector<int>& lengths() const { return lengths_; }
-  // The visual training vectors (rows), in their original units.
-  Matrix visual_data() const { return Z_.rowwise() + z_mean_; }
+  // Visual training vector i (0 <= i < size()), in its original units.
+  Eigen::RowVectorXd visual_vector(Eigen::Index i) const { return Z_.row(i) + z_mean_; }
 
   // Training latent point whose audio is nearest to y (scaled space), for initialisation.
   Eigen::VectorXd nearest_latent(const Eigen::VectorXd& y) const;

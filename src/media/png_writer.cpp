@@ -1,7 +1,7 @@
 // PNG encoding through FFmpeg's png encoder (RGB24 as it is: no conversion), so that the
 // program needs no image-codec library of its own.
-#include "core/atomic_file.hpp"
-#include "core/error.hpp"
+#include <stdexcept>
+
 #include "media/ffmpeg_util.hpp"
 #include "media/media.hpp"
 

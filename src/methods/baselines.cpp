@@ -12,7 +12,6 @@
 #include "methods/stream_network.hpp"
 #include "methods/voice_puppetry.hpp"
 #include "methods/window_networks.hpp"
-#include "methods/stream_network.hpp"
 
 namespace talkhead {
 namespace {

@@ -224,23 +224,22 @@ Eigen::MatrixXd TalkingHeadModel::to_params(const Eigen::MatrixXd& features) con
 }
 
 Eigen::MatrixXd TalkingHeadModel::reference_features(std::size_t max_frames) const {
-  std::vector<Eigen::MatrixXd> parts;
-  Eigen::Index rows = 0;
+  std::vector<const gp::Sgpdm*> trained;
+  std::size_t total = 0;
   for (const auto& m : models_)
     if (m) {
-      parts.push_back(m->visual_data());
-      rows += parts.back().rows();
+      trained.push_back(&*m);
+      total += static_cast<std::size_t>(m->size());
     }
-  Eigen::MatrixXd all(rows, aam_.params());
-  rows = 0;
-  for (const auto& p : parts) {
-    all.middleRows(rows, p.rows()) = p;
-    rows += p.rows();
+  const std::size_t n = max_frames == 0 || total <= max_frames ? total : max_frames;
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(n), aam_.params());
+  // Row k is training vector k * total / n, counted over the state models in state order.
+  std::size_t s = 0, first = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t g = k * total / n;
+    while (g >= first + static_cast<std::size_t>(trained[s]->size())) first += static_cast<std::size_t>(trained[s++]->size());
+    out.row(static_cast<Eigen::Index>(k)) = trained[s]->visual_vector(static_cast<Eigen::Index>(g - first));
   }
-  if (max_frames == 0 || static_cast<std::size_t>(all.rows()) <= max_frames) return all;
-  Eigen::MatrixXd out(static_cast<Eigen::Index>(max_frames), all.cols());
-  for (std::size_t k = 0; k < max_frames; ++k)
-    out.row(static_cast<Eigen::Index>(k)) = all.row(static_cast<Eigen::Index>(k * static_cast<std::size_t>(all.rows()) / max_frames));
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "pipeline/animator.hpp"
 
+#include "pipeline/lip_sync.hpp"
+
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "render/render.hpp"
@@ -28,6 +30,11 @@ std::pair<std::string, std::string> choose_method(const TalkingHeadModel& model,
 Animator::Animator(TalkingHeadModel model) : model_(std::move(model)) {}
 
 Animator Animator::load(const std::filesystem::path& model) { return Animator(TalkingHeadModel::load(model)); }
+
+const MouthRange& Animator::mouth_range() const {
+  std::call_once(range_->once, [&] { range_->range = speaker_mouth_range(model_); });
+  return range_->range;
+}
 
 Animation Animator::animate(const std::filesystem::path& media, const LabelSource& labels,
                             const AnimateOptions& o) const {

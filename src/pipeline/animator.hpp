@@ -9,11 +9,14 @@
 #pragma once
 #include <filesystem>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "cues/mouth_controls.hpp"
 #include "media/media.hpp"
 #include "eval/evaluate.hpp"
 #include "model/talking_head.hpp"
@@ -65,6 +68,9 @@ class Animator {
   const TalkingHeadModel& model() const { return model_; }
   // The model's methods (TalkingHeadModel::methods()).
   std::vector<std::string> methods() const { return model_.methods(); }
+  // The speaker's mouth range (lip_sync.hpp's speaker_mouth_range), computed once, on first
+  // use: every lip sync of this animator's animations is measured against it.
+  const MouthRange& mouth_range() const;
 
   Animation animate(const std::filesystem::path& media, const LabelSource& labels,
                     const AnimateOptions& options = {}) const;
@@ -78,6 +84,11 @@ class Animator {
 
  private:
   TalkingHeadModel model_;
+  struct Range {
+    std::once_flag once;
+    MouthRange range;
+  };
+  std::shared_ptr<Range> range_ = std::make_shared<Range>();  // shared: an Animator stays movable
 };
 
 }  // namespace talkhead

@@ -30,10 +30,7 @@ constexpr double kQuietC0 = -0.5;
 StreamAnimator::StreamAnimator(const TalkingHeadModel& model, const CueOptions& cues)
     : model_(model), network_(stream_network(model)), cues_(cues), range_(speaker_mouth_range(model)) {
   cues_.validate();
-  const auto& ids = model.aam().points().indices;
-  ids_.assign(ids.begin(), ids.end());
   model.normalise_audio(FeatureMatrix::Zero(1, mfcc_.options().num_ceps));  // the model's MFCC size, or InputError
-  silence_c0_ = kQuietC0;
 }
 
 double StreamAnimator::lookahead_ms() const {
@@ -83,7 +80,7 @@ StreamFrame StreamAnimator::frame(std::size_t u, double latency_ms) const {
   for (Eigen::Index i = 0; i < shape.rows(); ++i) f.landmarks.segment(2 * i, 2) = shape.row(i);
   const Eigen::RowVectorXd controls = normalise_mouth(mouth_measures(model_, pose_free), range_).row(0);
   const double open = controls[kLipOpening], round = controls[kLipRounding];
-  const bool quiet = row(static_cast<long long>(u))[0] < silence_c0_;
+  const bool quiet = row(static_cast<long long>(u))[0] < kQuietC0;
   f.cue = quiet && open < cues_.open_c ? (cues_.extended_shapes.find('X') != std::string::npos ? 'X' : 'A')
           : open < kClosed           ? 'A'
                                      : shape_of_mouth(open, round, cues_);
@@ -117,13 +114,14 @@ std::vector<StreamFrame> StreamAnimator::finish() {
 
 void stream_media(StreamAnimator& animator, const std::filesystem::path& media, bool realtime,
                   const std::function<void(const std::vector<StreamFrame>&)>& emit) {
-  const Audio audio = decode_audio(media, 16000);
-  const std::size_t piece = 16000 / 25;
+  const int rate = animator.sample_rate();
+  const Audio audio = decode_audio(media, rate);
+  const std::size_t piece = static_cast<std::size_t>(rate) / 25;
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t at = 0; at < audio.samples.size(); at += piece) {
     const std::size_t n = std::min(piece, audio.samples.size() - at);
     if (realtime)
-      std::this_thread::sleep_until(start + std::chrono::microseconds(static_cast<long long>((at + n) * 1e6 / 16000)));
+      std::this_thread::sleep_until(start + std::chrono::microseconds(static_cast<long long>((at + n) * 1e6 / rate)));
     emit(animator.push(audio.samples.data() + at, n));
   }
   emit(animator.finish());

@@ -42,8 +42,10 @@ class StreamAnimator {
   std::vector<StreamFrame> finish();
   // Audio after a frame's end needed to decide it, in milliseconds.
   double lookahead_ms() const;
+  // The rate push() takes samples at (the model's MFCC rate).
+  int sample_rate() const { return mfcc_.options().sample_rate; }
   // The dlib numbers of the landmarks' points.
-  const std::vector<int>& landmark_ids() const { return ids_; }
+  const std::vector<int>& landmark_ids() const { return model_.aam().points().indices; }
 
  private:
   StreamFrame frame(std::size_t u, double latency_ms) const;
@@ -56,12 +58,10 @@ class StreamAnimator {
   const StreamNetwork* network_ = nullptr;
   CueOptions cues_;
   MouthRange range_;
-  std::vector<int> ids_;
   MfccStream mfcc_;
   Eigen::RowVectorXd first_;               // row 0 (windows before the start replicate it)
   std::deque<Eigen::RowVectorXd> recent_;  // the last rows a window can reach
   std::size_t rows_ = 0, emitted_ = 0;
-  double silence_c0_ = 0;                  // normalised c0 below which a quiet frame is X
   bool finished_ = false;
 };
 
