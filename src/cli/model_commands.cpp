@@ -332,6 +332,24 @@ void add_network_options(CLI::App* train, BaselineOptions& b) {
   train->add_option("--stream-depth", b.stream_network.depth, "dnn-stream: hidden layers")->capture_default_str();
 }
 
+void add_sparse_options(CLI::App* train, BaselineOptions& b) {
+  auto& o = b.sparse_sgpdm;
+  train->add_flag("!--no-sparse-sgpdm", b.sparse_sgpdm_on, "Skip sgpdm-sparse, the whole-corpus sparse SGPDM");
+  train->add_option("--sparse-inducing", o.inducing, "sgpdm-sparse: inducing points")->capture_default_str();
+  train->add_option("--sparse-latent-dim", o.latent_dim, "sgpdm-sparse: latent dimension")->capture_default_str();
+  train->add_option("--sparse-iterations", o.iterations, "sgpdm-sparse: training iterations")->capture_default_str();
+  train->add_option("--sparse-inference-iterations", o.inference_iterations,
+                    "sgpdm-sparse: sequence optimisation iterations per sentence")
+      ->capture_default_str();
+  train->add_option("--sparse-audio-context", o.audio_context, "sgpdm-sparse sees MFCC frames t-K..t+K")
+      ->capture_default_str();
+  train->add_option("--sparse-label-context", o.label_context,
+                    "sgpdm-sparse also sees the visemes of frames t-K..t+K (0: audio alone)")
+      ->capture_default_str();
+  train->add_option("--sparse-label-step", o.label_step, "Frames between its label context's samples")
+      ->capture_default_str();
+}
+
 }  // namespace
 
 void add_model_commands(CLI::App& app, Actions& actions) {
@@ -370,7 +388,12 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   train->add_option("--dynamics-snr", t->options.sgpdm.dynamics_snr,
                     "Signal : noise variance of the latent dynamics (the paper's 100:1)")
       ->capture_default_str();
+  train->add_option("--inducing", t->options.sgpdm.inducing,
+                    "State models with more frames than this are sparse GPs with this many inducing points "
+                    "(0: exact, as the paper; with --max-frames, all of a state's data)")
+      ->capture_default_str();
   add_network_options(train, t->options.baselines);
+  add_sparse_options(train, t->options.baselines);
   train->add_option("--state-report", t->state_report,
                     "TSV of every state model: frames, optimiser iterations, convergence, objective");
   t->frontend.add_to(train);

@@ -72,7 +72,8 @@ AppearanceModel AppearanceModel::read(std::string_view in, std::size_t& pos, con
   m.combined_ = get_pca(r);
   m.shape_weight_ = r.real();
   r.matrix_into(m.reference_);
-  auto ntri = r.count(1u << 20);
+  // A triangulation of n points has at most 2n - 5 triangles.
+  auto ntri = r.count(2 * npoints);
   for (std::uint64_t t = 0; t < ntri; ++t) {
     Triangle tri{};
     for (int& v : tri) {
@@ -94,6 +95,10 @@ AppearanceModel AppearanceModel::read(std::string_view in, std::size_t& pos, con
       !(m.shape_weight_ > 0) || m.reference_.minCoeff() < 0 || m.reference_.col(0).maxCoeff() >= m.width_ ||
       m.reference_.col(1).maxCoeff() >= m.height_)
     r.fail("has inconsistent dimensions");
+  // The warp's tables cost O(width * height) per triangle's bounding box: bound the frame by the
+  // stored texture's pixels, so that a few bytes cannot ask for millions of pixels.
+  if (static_cast<double>(m.width_) * m.height_ > 64.0 * (m.texture_.mean.size() / 3.0) + 4096)
+    r.fail("has a reference frame far larger than its texture");
   m.finish();
   if (m.warp_.texture_size() != static_cast<std::size_t>(m.texture_.mean.size()) ||
       m.update_.cols() != m.texture_.mean.size())

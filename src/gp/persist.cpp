@@ -1,7 +1,8 @@
 // SGPDM binary format (little-endian, doubles as IEEE 754):
-//   "THSGPDM" '\0', u32 version (1), u64 payload bytes, payload, u64 FNV-1a of the payload.
-// Payload: options (latent_dim, dynamics, snr, inv width, linear, first var), lengths,
-// y_mean, z_mean, Y, Z, X, audio params, visual params. Predictors are rebuilt on load.
+//   "THSGPDM" '\0', u32 version (2), u64 payload bytes, payload, u64 FNV-1a of the payload.
+// Payload: options (latent_dim, dynamics, snr, inv width, linear, first var, inducing (v2)),
+// lengths, y_mean, z_mean, Y, Z, X, the inducing points U (v2; 0 rows when exact), audio
+// params, visual params. Predictors are rebuilt on load.
 #include <cstring>
 
 #include "core/atomic_file.hpp"
@@ -14,7 +15,7 @@ namespace talkhead::gp {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'H', 'S', 'G', 'P', 'D', 'M', '\0'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: inducing points
 
 }  // namespace
 
@@ -24,6 +25,7 @@ void Sgpdm::write(std::string& out) const {
   p.put<std::uint8_t>(options_.dynamics);
   for (double v : {options_.dynamics_snr, options_.dynamics_inv_width, options_.dynamics_linear, options_.first_point_var})
     p.put<double>(v);
+  p.put<std::int32_t>(options_.inducing);
   p.put<std::uint64_t>(lengths_.size());
   for (int l : lengths_) p.put<std::int32_t>(l);
   p.put_matrix(y_mean_);
@@ -31,6 +33,7 @@ void Sgpdm::write(std::string& out) const {
   p.put_matrix(Y_);
   p.put_matrix(Z_);
   p.put_matrix(X_);
+  p.put_matrix(U_);
   for (const ObsParams* o : {&py_, &pz_}) {
     p.put<double>(o->log_alpha);
     p.put<double>(o->log_gamma);
@@ -49,6 +52,7 @@ Sgpdm Sgpdm::read(std::string_view in, std::size_t& pos, const std::string& orig
   m.options_.dynamics_inv_width = r.real();
   m.options_.dynamics_linear = r.real();
   m.options_.first_point_var = r.real();
+  m.options_.inducing = r.get<std::int32_t>();
   auto nseq = r.count(1u << 24);
   for (std::uint64_t i = 0; i < nseq; ++i) m.lengths_.push_back(r.get<std::int32_t>());
   r.matrix_into(m.y_mean_);
@@ -56,6 +60,7 @@ Sgpdm Sgpdm::read(std::string_view in, std::size_t& pos, const std::string& orig
   r.matrix_into(m.Y_);
   r.matrix_into(m.Z_);
   r.matrix_into(m.X_);
+  r.matrix_into(m.U_);
   for (ObsParams* o : {&m.py_, &m.pz_}) {
     o->log_alpha = r.real();
     o->log_gamma = r.real();
@@ -67,13 +72,18 @@ Sgpdm Sgpdm::read(std::string_view in, std::size_t& pos, const std::string& orig
     if (l < 1) r.fail("has an empty or negative sequence length");
     total += l;
   }
-  if (m.options_.latent_dim < 1 || !(m.options_.dynamics_snr > 0) || !(m.options_.first_point_var > 0))
+  if (m.options_.latent_dim < 1 || !(m.options_.dynamics_snr > 0) || !(m.options_.first_point_var > 0) ||
+      m.options_.inducing < 0)
     r.fail("has bad options");
   const auto N = m.X_.rows();
   if (m.options_.latent_dim != m.X_.cols() || total != N || m.Y_.rows() != N || m.Z_.rows() != N ||
       m.y_mean_.size() != m.Y_.cols() || m.z_mean_.size() != m.Z_.cols() || m.py_.log_w.size() != m.Y_.cols() ||
-      m.pz_.log_w.size() != m.Z_.cols() || m.py_.log_w.cols() != 1 || m.pz_.log_w.cols() != 1)
+      m.pz_.log_w.size() != m.Z_.cols() || m.py_.log_w.cols() != 1 || m.pz_.log_w.cols() != 1 ||
+      (m.U_.rows() > 0 && (m.U_.cols() != m.X_.cols() || m.U_.rows() >= N)))
     r.fail("inconsistent dimensions");
+  // Rebuilding the predictors costs O(N^3): a record must pay for its N with audio and visual
+  // columns (a real model has both), or a few bytes of latent points could stall a load.
+  if (m.Y_.cols() < 1 || m.Z_.cols() < 1) r.fail("has no audio or no visual dimensions");
   m.dyn_ = {m.options_.dynamics, 1.0, m.options_.dynamics_inv_width, m.options_.dynamics_linear,
             1.0 / m.options_.dynamics_snr, m.options_.first_point_var};
   try {

@@ -19,6 +19,18 @@ GpPredictor::GpPredictor(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T, dou
   KinvT_.noalias() = Kinv_ * T;
 }
 
+GpPredictor GpPredictor::from_parts(Eigen::MatrixXd U, Eigen::MatrixXd variance_matrix, Eigen::MatrixXd mean_weights,
+                                    double alpha, double gamma, double noise) {
+  GpPredictor p;
+  p.X_ = std::move(U);
+  p.Kinv_ = std::move(variance_matrix);
+  p.KinvT_ = std::move(mean_weights);
+  p.alpha_ = alpha;
+  p.gamma_ = gamma;
+  p.noise_ = noise;
+  return p;
+}
+
 Eigen::VectorXd GpPredictor::kvec(const Eigen::VectorXd& x) const {
   Eigen::VectorXd d2 = (X_.rowwise() - x.transpose()).rowwise().squaredNorm();
   Eigen::VectorXd k = (alpha_ * (-0.5 * gamma_ * d2).array().exp()).matrix();

@@ -15,6 +15,11 @@ class GpPredictor {
   // Throws std::runtime_error if K cannot be factorised even with jitter.
   GpPredictor(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T, double alpha, double gamma, double noise,
               double linear = 0.0);
+  // A sparse GP's predictor (sparse_objective.hpp): the same formulas with the inducing inputs
+  // U in place of X, variance_matrix (K_mm^-1 - A^-1) in place of K^-1 and mean_weights in
+  // place of K^-1 T. Requires U, variance_matrix and mean_weights of matching sizes.
+  static GpPredictor from_parts(Eigen::MatrixXd U, Eigen::MatrixXd variance_matrix, Eigen::MatrixXd mean_weights,
+                                double alpha, double gamma, double noise);
 
   // Predictive mean (targets' dimension) and variance (shared by all dimensions) at x.
   Eigen::VectorXd mean(const Eigen::VectorXd& x) const;

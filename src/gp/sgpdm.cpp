@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "gp/sparse_objective.hpp"
 
 namespace talkhead::gp {
 namespace {
@@ -73,6 +74,9 @@ void SgpdmOptions::validate() const {
   if (!positive(first_point_var)) throw InputError("options", "first-point variance must be positive");
   if (!(dynamics_linear >= 0) || !std::isfinite(dynamics_linear))
     throw InputError("options", "linear dynamics variance must be >= 0");
+  if (inducing < 0) throw InputError("options", "the number of inducing points must be >= 0");
+  if (inducing > 0 && dynamics_linear > 0)
+    throw InputError("options", "sparse SGPDMs (inducing points) have no linear dynamics kernel");
   if (optimise.max_iterations < 0 || inference.max_iterations < 0)
     throw InputError("options", "iteration counts must be >= 0");
 }
@@ -86,6 +90,14 @@ std::vector<Eigen::Index> varying_columns(const Matrix& centred) {
   for (Eigen::Index c = 0; c < centred.cols(); ++c)
     if (centred.col(c).cwiseAbs().maxCoeff() > 1e-8) out.push_back(c);
   return out;
+}
+
+// M of the initial latent points, evenly spaced through the data (sentences in order), as the
+// inducing points' start.
+Matrix initial_inducing(const Matrix& X0, int M) {
+  Matrix U(M, X0.cols());
+  for (int i = 0; i < M; ++i) U.row(i) = X0.row(static_cast<Eigen::Index>((i + 0.5) * X0.rows() / M));
+  return U;
 }
 
 // Parameters of the varying columns' problem, widened to every column.
@@ -144,18 +156,31 @@ Sgpdm Sgpdm::train(const Matrix& Y, const Matrix& Z, const std::vector<int>& len
   const auto ya = varying_columns(m.Y_), za = varying_columns(m.Z_);
   if (ya.empty() || za.empty()) throw InputError(origin, "audio or visual data is constant");
   const Matrix Yv = m.Y_(Eigen::all, ya), Zv = m.Z_(Eigen::all, za);
-  SgpdmObjective objective(Yv, Zv, SequenceLayout(lengths), d, m.dyn_);
-  Vector p = objective.pack(X0, init_params(Yv), init_params(Zv));
-  Vector grad;
+  const bool sparse = options.inducing > 0 && Y.rows() > options.inducing;
   TrainReport r;
-  r.initial_objective = objective(p, grad);
-  if (!std::isfinite(r.initial_objective)) throw InputError(origin, "SGPDM objective is not finite at the initial point");
-  r.optimiser = minimise(options.optimiser, std::cref(objective), p, options.optimise);
-  r.final_objective = r.optimiser.f;
-  r.jitter_events = objective.jitter_events();
-  if (!p.allFinite() || !std::isfinite(r.final_objective)) throw InputError(origin, "SGPDM training diverged (non-finite parameters)");
   ObsParams py, pz;
-  objective.unpack(p, m.X_, py, pz);
+  auto run = [&](const auto& objective, Vector& p) {
+    Vector grad;
+    r.initial_objective = objective(p, grad);
+    if (!std::isfinite(r.initial_objective))
+      throw InputError(origin, "SGPDM objective is not finite at the initial point");
+    r.optimiser = minimise(options.optimiser, std::cref(objective), p, options.optimise);
+    r.final_objective = r.optimiser.f;
+    r.jitter_events = objective.jitter_events();
+    if (!p.allFinite() || !std::isfinite(r.final_objective))
+      throw InputError(origin, "SGPDM training diverged (non-finite parameters)");
+  };
+  if (sparse) {
+    SparseSgpdmObjective objective(Yv, Zv, SequenceLayout(lengths), d, options.inducing, m.dyn_);
+    Vector p = objective.pack(X0, initial_inducing(X0, options.inducing), init_params(Yv), init_params(Zv));
+    run(objective, p);
+    objective.unpack(p, m.X_, m.U_, py, pz);
+  } else {
+    SgpdmObjective objective(Yv, Zv, SequenceLayout(lengths), d, m.dyn_);
+    Vector p = objective.pack(X0, init_params(Yv), init_params(Zv));
+    run(objective, p);
+    objective.unpack(p, m.X_, py, pz);
+  }
   m.py_ = with_all_columns(py, ya, m.Y_.cols());
   m.pz_ = with_all_columns(pz, za, m.Z_.cols());
   m.build_predictors();
@@ -168,12 +193,19 @@ void Sgpdm::build_predictors() {
   // loaded (threaded BLAS sums in another order), so synthesis is reproducible.
   SerialBlas serial;
   Y_scaled_ = Y_ * py_.log_w.array().exp().matrix().asDiagonal();
-  auto make = [&](const Matrix& A, const ObsParams& p) {
-    Matrix scaled = A * p.log_w.array().exp().matrix().asDiagonal();
-    return GpPredictor(X_, scaled, std::exp(p.log_alpha), std::exp(p.log_gamma), std::exp(-p.log_beta));
+  auto make = [&](const Matrix& inputs, const Matrix& targets, double alpha, double gamma, double noise) {
+    if (U_.rows() == 0) return GpPredictor(inputs, targets, alpha, gamma, noise);
+    Matrix variance_matrix, mean_weights;
+    if (!sparse_predictor_parts(inputs, U_, targets, alpha, gamma, 1.0 / noise, variance_matrix, mean_weights))
+      throw std::runtime_error("sparse GP kernel matrix is not positive definite");
+    return GpPredictor::from_parts(U_, std::move(variance_matrix), std::move(mean_weights), alpha, gamma, noise);
   };
-  audio_ = make(Y_, py_);
-  visual_ = make(Z_, pz_);
+  auto observation = [&](const Matrix& A, const ObsParams& p) {
+    Matrix scaled = A * p.log_w.array().exp().matrix().asDiagonal();
+    return make(X_, scaled, std::exp(p.log_alpha), std::exp(p.log_gamma), std::exp(-p.log_beta));
+  };
+  audio_ = observation(Y_, py_);
+  visual_ = observation(Z_, pz_);
   dynamics_.reset();
   SequenceLayout layout(lengths_);
   if (dyn_.enabled && !layout.in_rows.empty()) {
@@ -182,7 +214,10 @@ void Sgpdm::build_predictors() {
       Xin.row(i) = X_.row(layout.in_rows[i]);
       Xout.row(i) = X_.row(layout.out_rows[i]);
     }
-    dynamics_.emplace(Xin, Xout, dyn_.alpha, dyn_.gamma, dyn_.noise, dyn_.linear);
+    if (U_.rows() == 0)
+      dynamics_.emplace(Xin, Xout, dyn_.alpha, dyn_.gamma, dyn_.noise, dyn_.linear);
+    else
+      dynamics_.emplace(make(Xin, Xout, dyn_.alpha, dyn_.gamma, dyn_.noise));
   }
 }
 

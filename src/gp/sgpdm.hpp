@@ -27,13 +27,17 @@ struct SgpdmOptions {
   double dynamics_inv_width = 1.0;
   double dynamics_linear = 0.0;  // > 0 adds a linear kernel of this variance to the dynamics
   double first_point_var = 1.0;
+  // > 0: when the data has more frames than this, the GPs are sparse with this many inducing
+  // points (Titsias 2009, sparse_objective.hpp), O(N M^2) instead of O(N^3). 0: exact, as the paper.
+  int inducing = 0;
   LatentInit init = LatentInit::pca;
   Optimiser optimiser = Optimiser::lbfgs;
   OptimiseOptions optimise{200, 1e-6, 1e-8};
   // Inference (point and sequence optimisation of latent points for new audio).
   OptimiseOptions inference{10, 1e-6, 1e-8};  // 50, 20, 10 gave equal validation ACC (README)
   // Throws InputError("options", ...) unless latent_dim is in 1..64, the variances and the
-  // width are positive and finite, and the iteration counts are >= 0.
+  // width are positive and finite, the iteration counts and `inducing` are >= 0, and a sparse
+  // model has no linear dynamics kernel.
   void validate() const;
 };
 
@@ -58,6 +62,8 @@ class Sgpdm {
   int latent_dim() const { return static_cast<int>(X_.cols()); }
   Eigen::Index size() const { return X_.rows(); }
   const Matrix& latent() const { return X_; }
+  // The inducing points of a sparse model (M x d); empty for an exact one.
+  const Matrix& inducing() const { return U_; }
   const ObsParams& audio_params() const { return py_; }
   const ObsParams& visual_params() const { return pz_; }
   const SgpdmOptions& options() const { return options_; }
@@ -103,6 +109,7 @@ class Sgpdm {
   Matrix Y_scaled_;                 // Y_ times the audio scaling W (nearest_latent's space)
   Eigen::RowVectorXd y_mean_, z_mean_;
   Matrix X_;
+  Matrix U_;  // inducing points (sparse models only)
   ObsParams py_, pz_;
   DynamicsParams dyn_;
   GpPredictor audio_, visual_;

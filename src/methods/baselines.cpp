@@ -137,6 +137,7 @@ void BaselineOptions::validate() const {
   phone_network.validate();
   audio_network.validate();
   stream_network.validate();
+  sparse_sgpdm.validate();
   if (stream_network.output_context != 0 || stream_lookahead < 0 || stream_lookahead > stream_network.input_context)
     throw InputError("options", "the stream network needs no output context and a look-ahead within its input context");
 }
@@ -157,6 +158,7 @@ std::vector<BaselinePtr> train_baselines(const BaselineData& train, const Baseli
   timed([&] { return train_regression("window-regression", train, validation); });
   timed([&] { return train_regression("phone-regression", train, validation); });
   timed([&] { return train_voice_puppetry(train, validation); });
+  if (options.sparse_sgpdm_on) timed([&] { return train_sparse_sgpdm(train, options.sparse_sgpdm); });
   if (options.networks) {
     // Each network trains on one core (window_network.hpp): two side by side.
     const int count = options.stream_network_on ? 3 : 2;
@@ -207,6 +209,7 @@ BaselinePtr read_baseline(BinaryReader& r) {
   if (name == "voice-puppetry") return read_voice_puppetry(r);
   if (name == "dnn-window" || name == "dnn-window-audio") return read_window_network(name, r);
   if (name == "dnn-stream") return read_stream_network(r);
+  if (name == "sgpdm-sparse") return read_sparse_sgpdm(r);
   r.fail("names an unknown baseline '" + name + "'");
 }
 

@@ -4,7 +4,8 @@
 //   phone-regression   the same from +-k one-hot phone labels;
 //   voice-puppetry     Brand's HMM (voice_puppetry.hpp);
 //   dnn-window, dnn-window-audio  sliding-window networks (window_networks.hpp).
-//   dnn-stream                     the causal network for live audio (stream_network.hpp).
+//   dnn-stream                     the causal network for live audio (stream_network.hpp);
+//   sgpdm-sparse       one whole-corpus SGPDM with inducing points (sparse_sgpdm.hpp).
 // Window half-width k and ridge penalty are chosen on validation sentences (the lowest MSE
 // over a grid), then the regression is refitted on all training sentences.
 //
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "methods/baseline.hpp"
+#include "methods/sparse_sgpdm.hpp"
 #include "nn/window_network.hpp"
 
 namespace talkhead {
@@ -40,6 +42,8 @@ struct BaselineOptions {
     return o;
   }();
   int stream_lookahead = 3;                // frames (120 ms)
+  bool sparse_sgpdm_on = true;             // train sgpdm-sparse
+  SparseSgpdmOptions sparse_sgpdm;
   void validate() const;
 };
 

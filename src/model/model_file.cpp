@@ -1,4 +1,4 @@
-// Talking-head model file: one binary record (core/binary.hpp), magic "THMODEL\0", version 3.
+// Talking-head model file: one binary record (core/binary.hpp), magic "THMODEL\0", version 4.
 // Payload: switching kind, pose-normalisation flag, audio and label context (v2), audio mean
 // and sd, visual scale, mean
 // offset, background frame (width, height, RGB bytes) and its pose, the VLMM as JSON text,
@@ -18,8 +18,9 @@
 namespace talkhead {
 namespace {
 constexpr char kMagic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
-// 2: the state models' audio and label context; 3: sliding-window networks, validation scores
-constexpr std::uint32_t kVersion = 3;
+// 2: the state models' audio and label context; 3: sliding-window networks, validation scores;
+// 4: SGPDM records with inducing points (version 2), the sgpdm-sparse method
+constexpr std::uint32_t kVersion = 4;
 }  // namespace
 
 void TalkingHeadModel::save(const std::filesystem::path& path) const {

@@ -17,6 +17,7 @@
 #include "model/filter.hpp"
 #include "model/talking_head.hpp"
 #include "phonetics/phones.hpp"
+#include "phonetics/viseme_context.hpp"
 #include "core/frame_rate.hpp"
 
 namespace talkhead {
@@ -30,30 +31,6 @@ Eigen::MatrixXd TalkingHeadModel::normalise_audio(const FeatureMatrix& audio) co
   return y.array().rowwise() / audio_sd_.array();
 }
 
-namespace {
-
-std::vector<int> context_offsets(int half_width, int step) {
-  std::vector<int> out;
-  if (half_width == 0) return out;
-  for (int o = -half_width; o <= half_width; o += step) out.push_back(o);
-  return out;
-}
-
-// Row t: one-hot visemes of the frames t + offset, for each offset (frames clamped at the ends).
-Eigen::MatrixXd viseme_context(const std::vector<FrameLabel>& labels, const std::vector<int>& offsets) {
-  const auto T = static_cast<Eigen::Index>(labels.size());
-  const auto V = static_cast<Eigen::Index>(viseme_classes().size());
-  std::vector<int> viseme(T);
-  for (Eigen::Index t = 0; t < T; ++t)
-    viseme[t] = viseme_of(is_phone(labels[t].phone) ? labels[t].phone : std::string("SIL"));
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(T, V * static_cast<Eigen::Index>(offsets.size()));
-  for (Eigen::Index t = 0; t < T; ++t)
-    for (std::size_t j = 0; j < offsets.size(); ++j)
-      out(t, V * j + viseme[std::clamp<Eigen::Index>(t + offsets[j], 0, T - 1)]) = 1.0;
-  return out;
-}
-
-}  // namespace
 
 Eigen::MatrixXd TalkingHeadModel::state_audio(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) const {
   Eigen::MatrixXd y = stack_context(normalise_audio(audio), audio_context_);
@@ -62,7 +39,9 @@ Eigen::MatrixXd TalkingHeadModel::state_audio(const FeatureMatrix& audio, const 
   if (labels.size() != static_cast<std::size_t>(y.rows()))
     throw InputError("synthesis input", "needs one label per audio frame");
   Eigen::MatrixXd out(y.rows(), y.cols() + static_cast<Eigen::Index>(offsets.size() * viseme_classes().size()));
-  out << y, viseme_context(labels, offsets);
+  std::vector<std::string> phones;
+  for (const auto& l : labels) phones.push_back(l.phone);
+  out << y, viseme_context(phones, offsets);
   return out;
 }
 

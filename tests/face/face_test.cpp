@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 #include <fstream>
 
+#include "core/binary.hpp"
 #include "core/error.hpp"
 #include "face/aam.hpp"
 #include "face/landmarks.hpp"
@@ -210,4 +211,41 @@ TEST(AppearanceModel, TooFewPrototypesIsAnError) {
   RgbImage im = gradient_image(50, 50);
   Shape s = Shape::Zero(68, 2);
   EXPECT_THROW(AppearanceModel::build({im, im}, {s, s}, {}), InputError);
+}
+
+// A three-point record asking for a 4096 x 4096 reference frame with a 1-pixel texture: its
+// warp tables would cost millions of pixel tests, so it is refused before they are built.
+TEST(AppearanceModel, ARecordWithAFrameFarLargerThanItsTextureIsRefused) {
+  BinaryWriter w;
+  w.put<std::uint64_t>(3);
+  for (int i = 0; i < 3; ++i) w.put<std::int32_t>(i);
+  w.put<double>(0.99);
+  w.put<double>(1.0);
+  w.put<std::int32_t>(0);
+  for (int rows : {6, 3, 2}) {  // shape, texture, combined PCA: one mode each
+    w.put_matrix(Eigen::MatrixXd::Zero(rows, 1));
+    w.put_matrix(Eigen::MatrixXd::Ones(rows, 1));
+    w.put_matrix(Eigen::MatrixXd::Ones(1, 1));
+    w.put<double>(1.0);
+  }
+  w.put<double>(1.0);
+  Eigen::MatrixXd reference(3, 2);
+  reference << 0, 0, 4000, 0, 0, 4000;
+  w.put_matrix(reference);
+  w.put<std::uint64_t>(1);
+  for (int i = 0; i < 3; ++i) w.put<std::int32_t>(i);
+  w.put<std::int32_t>(4096);
+  w.put<std::int32_t>(4096);
+  w.put_matrix(Eigen::MatrixXd::Zero(5, 3));
+  w.put_matrix(Eigen::MatrixXd::Zero(5, 1));
+  const char magic[8] = {'T', 'H', 'A', 'A', 'M', '\0', '\0', '\0'};
+  std::string record;
+  write_record(record, magic, 1, w.bytes());
+  std::size_t pos = 0;
+  try {
+    AppearanceModel::read(record, pos, "hostile.aam");
+    FAIL() << "read a frame far larger than its texture";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("far larger than its texture"), std::string::npos) << e.what();
+  }
 }

@@ -3,12 +3,14 @@
 #include <cmath>
 #include <random>
 
+#include "core/binary.hpp"
 #include "core/error.hpp"
 #include "gp/lapack.hpp"
 #include "gp/objective.hpp"
 #include "gp/optimise.hpp"
 #include "gp/predictor.hpp"
 #include "gp/sgpdm.hpp"
+#include "gp/sparse_objective.hpp"
 #include "synthetic.hpp"
 #include "test_paths.hpp"
 
@@ -89,6 +91,57 @@ INSTANTIATE_TEST_SUITE_P(Cases, SgpdmGradient,
                                            std::make_tuple(true, std::vector<int>{12}, 0.0),
                                            std::make_tuple(true, std::vector<int>{5, 4, 1, 6}, 0.0),
                                            std::make_tuple(true, std::vector<int>{7, 8}, 0.3)));
+
+// The sparse bound's analytic gradient against central differences, for the latent points,
+// the inducing points and every hyperparameter, with and without dynamics.
+TEST(SparseSgpdm, GradientMatchesFiniteDifferencesForEveryParameterGroup) {
+  for (bool dynamics : {false, true}) {
+    std::mt19937 rng(43);
+    const std::vector<int> lengths{7, 6, 1};
+    const int N = 14, d = 2, M = 5;
+    Problem pr = random_problem(rng, N, d);
+    Matrix U = random_matrix(rng, M, d, 0.7);
+    DynamicsParams dyn;
+    dyn.enabled = dynamics;
+    dyn.noise = 0.05;
+    SparseSgpdmObjective obj(pr.Y, pr.Z, SequenceLayout(lengths), d, M, dyn);
+    Vector p = obj.pack(pr.X, U, pr.py, pr.pz);
+    Objective f = std::cref(obj);
+    const Eigen::Index nx = N * d, nu = nx + M * d;
+    EXPECT_LT(gradient_error(f, p, 0, nx), 1e-5) << "latent X, dynamics " << dynamics;
+    EXPECT_LT(gradient_error(f, p, nx, nu), 1e-5) << "inducing U, dynamics " << dynamics;
+    EXPECT_LT(gradient_error(f, p, nu, nu + 3), 1e-5) << "audio kernel";
+    EXPECT_LT(gradient_error(f, p, nu + 3, nu + 7), 1e-5) << "audio scales W";
+    EXPECT_LT(gradient_error(f, p, nu + 7, nu + 10), 1e-5) << "visual kernel";
+    EXPECT_LT(gradient_error(f, p, nu + 10, nu + 13), 1e-5) << "visual scales W";
+  }
+}
+
+// With the inducing points at the training points, Q_nn = K_nn: the bound is the exact
+// objective, and so is its gradient for X (which then moves U as well).
+TEST(SparseSgpdm, EqualsTheExactObjectiveWhenTheInducingPointsAreTheData) {
+  std::mt19937 rng(44);
+  const std::vector<int> lengths{6, 6};
+  const int N = 12, d = 2;
+  Problem pr = random_problem(rng, N, d);
+  pr.X *= 3.0;  // well separated, so that K_mm's jitter is negligible
+  DynamicsParams dyn;
+  dyn.noise = 0.05;
+  SgpdmObjective exact(pr.Y, pr.Z, SequenceLayout(lengths), d, dyn);
+  SparseSgpdmObjective sparse(pr.Y, pr.Z, SequenceLayout(lengths), d, N, dyn);
+  Vector ge, gs;
+  const double fe = exact(exact.pack(pr.X, pr.py, pr.pz), ge);
+  const double fs = sparse(sparse.pack(pr.X, pr.X, pr.py, pr.pz), gs);
+  EXPECT_NEAR(fs, fe, 1e-4 * std::abs(fe));
+  const Eigen::Index nx = N * d;
+  Vector both = gs.head(nx) + gs.segment(nx, nx);  // X and U move together
+  EXPECT_LT((both - ge.head(nx)).norm(), 1e-3 * ge.head(nx).norm());
+  EXPECT_LT((gs.tail(13) - ge.tail(13)).norm(), 1e-3 * ge.tail(13).norm());  // hyperparameters
+  // Fewer inducing points can only lower the bound: the negated bound is larger.
+  SparseSgpdmObjective fewer(pr.Y, pr.Z, SequenceLayout(lengths), d, 4, dyn);
+  Matrix U = pr.X.topRows(4);
+  EXPECT_GT(fewer(fewer.pack(pr.X, U, pr.py, pr.pz), gs), fe);
+}
 
 TEST(GpPredictor, NllGradientMatchesFiniteDifferences) {
   std::mt19937 rng(5);
@@ -174,10 +227,10 @@ TEST(Sgpdm, SaveLoadRoundTripAndDamagedFiles) {
   flipped[bytes.size() / 2] ^= 0x40;
   std::size_t pos = 0;
   EXPECT_THROW(Sgpdm::read(flipped, pos, "flipped"), InputError);
-  std::string v2 = bytes;
-  v2[8] = 2;
+  std::string newer = bytes;
+  newer[8] = 3;
   pos = 0;
-  EXPECT_THROW(Sgpdm::read(v2, pos, "v2"), InputError);
+  EXPECT_THROW(Sgpdm::read(newer, pos, "newer"), InputError);
 }
 
 TEST(Sgpdm, BadTrainingInputsAreErrors) {
@@ -201,4 +254,80 @@ TEST(Sgpdm, InitialisationPcaAndCca) {
     EXPECT_TRUE(X.allFinite());
     EXPECT_GT(X.col(0).norm(), 1e-3);
   }
+}
+
+// A record of many latent points but no observation columns costs a few bytes per point, while
+// rebuilding its predictors would cost O(N^3): it is refused before any kernel is formed.
+TEST(Sgpdm, ARecordWithoutObservationColumnsIsRefusedBeforeItsKernels) {
+  const int N = 6000;
+  BinaryWriter p;
+  p.put<std::int32_t>(1);
+  p.put<std::uint8_t>(0);
+  for (double v : {100.0, 1.0, 0.0, 1.0}) p.put<double>(v);
+  p.put<std::int32_t>(0);
+  p.put<std::uint64_t>(1);
+  p.put<std::int32_t>(N);
+  p.put_matrix(Eigen::MatrixXd(1, 0));
+  p.put_matrix(Eigen::MatrixXd(1, 0));
+  p.put_matrix(Eigen::MatrixXd(N, 0));
+  p.put_matrix(Eigen::MatrixXd(N, 0));
+  p.put_matrix(Eigen::MatrixXd::Zero(N, 1));
+  p.put_matrix(Eigen::MatrixXd(0, 1));
+  for (int o = 0; o < 2; ++o) {
+    for (int k = 0; k < 3; ++k) p.put<double>(0.0);
+    p.put_matrix(Eigen::MatrixXd(0, 1));
+  }
+  const char magic[8] = {'T', 'H', 'S', 'G', 'P', 'D', 'M', '\0'};
+  std::string record;
+  write_record(record, magic, 2, p.bytes());
+  std::size_t pos = 0;
+  try {
+    Sgpdm::read(record, pos, "hostile.sgpdm");
+    FAIL() << "read a record without observation columns";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no audio or no visual"), std::string::npos) << e.what();
+  }
+}
+
+// A sparse SGPDM (20 inducing points for 150 frames) learns the synthetic data's structure:
+// held-out visual vectors are predicted from their audio; it saves and loads unchanged.
+TEST(SparseSgpdm, PredictsHeldOutVisualFromAudioAndRoundTrips) {
+  std::mt19937 rng(1234);
+  Matrix Ay = random_matrix(rng, 20, 3, 1.2), Az = random_matrix(rng, 30, 3, 1.2);
+  Synthetic train = make_synthetic(5, 30, 1, Ay, Az);
+  Synthetic test = make_synthetic(3, 30, 2, Ay, Az);
+  SgpdmOptions o;
+  o.latent_dim = 2;
+  o.inducing = 20;
+  o.optimise.max_iterations = 150;
+  TrainReport report;
+  Sgpdm m = Sgpdm::train(train.Y, train.Z, train.lengths, o, "synthetic", &report);
+  EXPECT_LT(report.final_objective, report.initial_objective);
+  ASSERT_EQ(m.inducing().rows(), 20);
+  EXPECT_TRUE(m.inducing().allFinite());
+  std::string bytes;
+  m.write(bytes);
+  std::size_t pos = 0;
+  Sgpdm back = Sgpdm::read(bytes, pos, "round trip");
+  for (int q = 0; q < 3; ++q) {
+    Matrix Yq = test.Y.middleRows(q * 30, 30), Zq = test.Z.middleRows(q * 30, 30);
+    Matrix X0(30, 2);
+    for (int t = 0; t < 30; ++t) X0.row(t) = m.nearest_latent(Yq.row(t).transpose()).transpose();
+    Matrix X = m.optimise_sequence(Yq, X0);
+    Matrix Zhat(30, 30);
+    for (int t = 0; t < 30; ++t) {
+      Zhat.row(t) = m.predict_visual(X.row(t).transpose()).transpose();
+      EXPECT_EQ((back.predict_visual(X.row(t).transpose()) - Zhat.row(t).transpose()).norm(), 0.0);
+    }
+    EXPECT_GE(mean_correlation(Zhat, Zq), 0.85) << "sequence " << q;
+  }
+}
+
+TEST(SparseSgpdm, LinearDynamicsAndNegativeCountsAreOptionErrors) {
+  SgpdmOptions o;
+  o.inducing = -1;
+  EXPECT_THROW(o.validate(), InputError);
+  o.inducing = 10;
+  o.dynamics_linear = 0.5;
+  EXPECT_THROW(o.validate(), InputError);
 }
