@@ -158,7 +158,6 @@ std::vector<BaselinePtr> train_baselines(const BaselineData& train, const Baseli
   timed([&] { return train_regression("window-regression", train, validation); });
   timed([&] { return train_regression("phone-regression", train, validation); });
   timed([&] { return train_voice_puppetry(train, validation); });
-  if (options.sparse_sgpdm_on) timed([&] { return train_sparse_sgpdm(train, options.sparse_sgpdm); });
   if (options.networks) {
     // Each network trains on one core (window_network.hpp): two side by side.
     const int count = options.stream_network_on ? 3 : 2;
@@ -187,6 +186,7 @@ std::vector<BaselinePtr> train_baselines(const BaselineData& train, const Baseli
       if (seconds) seconds->emplace_back(nets[k]->name(), net_seconds[k]);
     }
   }
+  if (options.sparse_sgpdm_on) timed([&] { return train_sparse_sgpdm(train, options.sparse_sgpdm); });
   return out;
 }
 

@@ -57,8 +57,13 @@ TEST(Baselines, TrainPredictAndPersist) {
     n->max_epochs = 60;
   }
   options.stream_lookahead = 1;
+  options.sparse_sgpdm.inducing = 40;
+  options.sparse_sgpdm.latent_dim = 3;
+  options.sparse_sgpdm.label_context = 2;
+  options.sparse_sgpdm.label_step = 1;
+  options.sparse_sgpdm.audio_context = 1;
   auto models = train_baselines(train, val, options);
-  ASSERT_EQ(models.size(), 7u);
+  ASSERT_EQ(models.size(), 8u);
   EXPECT_EQ(models[0]->name(), "mean-face");
   EXPECT_EQ(models[1]->name(), "window-regression");
   EXPECT_EQ(models[2]->name(), "phone-regression");
@@ -81,6 +86,11 @@ TEST(Baselines, TrainPredictAndPersist) {
         << models[m]->name();
   }
   EXPECT_FALSE(models[5]->fits(3, 1));  // the audio network's input width
+  // sgpdm-sparse: one sparse SGPDM over all 200 training frames, from the audio and visemes.
+  EXPECT_EQ(models[7]->name(), "sgpdm-sparse");
+  EXPECT_TRUE(models[7]->fits(2, 1));
+  EXPECT_FALSE(models[7]->fits(3, 1));
+  EXPECT_LT((models[7]->predict(val.audio[0], val.phones[0]) - val.visual[0]).squaredNorm() / 50, 0.45);
   // dnn-stream: a frame from the rows it sees (edges replicated) is that frame of the sentence.
   const auto& stream = dynamic_cast<const StreamNetwork&>(*models[6]);
   EXPECT_EQ(stream.lookahead(), 1);

@@ -30,6 +30,8 @@ inline void small_networks(BaselineOptions& b) {
     n->depth = 2;
     n->max_epochs = 4;
   }
+  b.sparse_sgpdm.inducing = 40;
+  b.sparse_sgpdm.iterations = 30;
 }
 
 // 30 frames per state, 15 optimiser iterations, 2 prototypes per phone, small networks.

@@ -27,7 +27,7 @@ std::string test_bytes(const std::filesystem::path& p) {
 TEST(TalkingHead, EvaluationReportsBothMethods) {
   const auto& t = tiny();
   Evaluation e = evaluate({&t.model}, t.test, t.test_media, {}, {}, Cache());
-  ASSERT_EQ(e.methods.size(), 9u);
+  ASSERT_EQ(e.methods.size(), 10u);
   EXPECT_EQ(e.methods[0].name, "ssgpdm-vlmm-optimise");
   EXPECT_EQ(e.methods[1].name, "ssgpdm-vlmm-predict");
   EXPECT_EQ(e.methods[2].name, "mean-face");
@@ -37,6 +37,7 @@ TEST(TalkingHead, EvaluationReportsBothMethods) {
   EXPECT_EQ(e.methods[6].name, "dnn-window");
   EXPECT_EQ(e.methods[7].name, "dnn-window-audio");
   EXPECT_EQ(e.methods[8].name, "dnn-stream");
+  EXPECT_EQ(e.methods[9].name, "sgpdm-sparse");
   // The networks, even small and briefly trained on 10 sentences, beat the constant face.
   for (int k : {6, 7, 8}) EXPECT_LT(e.methods[k].amse, e.methods[2].amse) << e.methods[k].name;
   for (const auto& m : e.methods) {
@@ -156,6 +157,34 @@ TEST(TalkingHead, AudioAndLabelContextOptionsTrainRepeatablyAndRoundTrip) {
   o.audio_context = 0;
   o.label_step = 0;
   EXPECT_THROW(o.validate(), InputError);
+}
+
+// Issue 14's lever (c): every frame of a state instead of a capped sample, the state models
+// with more frames than `inducing` sparse; repeatable and unchanged by the model file.
+TEST(TalkingHead, InducingPointOptionTrainsSparseStateModelsRepeatably) {
+  const auto [data, media] = test::mini_training(6);
+  TrainOptions o = test::quick_train_options();
+  o.max_frames_per_state = 100000;
+  o.sgpdm.inducing = 16;
+  o.baselines.networks = false;
+  TrainReport report;
+  TalkingHeadModel a = TalkingHeadModel::train(data, media, o, Cache(), &report);
+  TalkingHeadModel b = TalkingHeadModel::train(data, media, o, Cache());
+  int sparse = 0, exact = 0;
+  for (const auto& s : report.state_models) (s.frames > 16 ? sparse : exact)++;
+  EXPECT_GT(sparse, 0);
+  EXPECT_GT(exact, 0);
+  for (std::size_t s = 0; s < a.state_count(); ++s) {
+    const auto& gp = a.sgpdm(static_cast<int>(s));
+    EXPECT_EQ(gp.inducing().rows(), gp.size() > 16 ? 16 : 0) << "state " << s;
+  }
+  const auto& d = data[5];
+  auto ra = a.synthesize(d.audio, d.labels, {});
+  EXPECT_TRUE(ra.features.allFinite());
+  EXPECT_EQ(ra.features, b.synthesize(d.audio, d.labels, {}).features);
+  auto dir = test::temp_dir("inducing");
+  a.save(dir / "a.thm");
+  EXPECT_EQ(TalkingHeadModel::load(dir / "a.thm").synthesize(d.audio, d.labels, {}).features, ra.features);
 }
 
 TEST(TalkingHead, BadSynthesisInputs) {
