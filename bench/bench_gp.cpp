@@ -8,6 +8,7 @@
 #include "gp/objective.hpp"
 #include "gp/optimise.hpp"
 #include "gp/sgpdm.hpp"
+#include "gp/sparse_objective.hpp"
 
 using namespace talkhead::gp;
 
@@ -54,6 +55,22 @@ void BM_SgpdmObjectiveGradient(benchmark::State& state) {
 }
 BENCHMARK(BM_SgpdmObjectiveGradient)->Arg(100)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)
     ->Unit(benchmark::kMillisecond)->Complexity();
+
+// The sparse objective (150 inducing points) at the sizes of a whole corpus: linear in N.
+void BM_SparseSgpdmObjectiveGradient(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0)), M = 150;
+  Problem pr = make_problem(N);
+  SparseSgpdmObjective obj(pr.Y, pr.Z, SequenceLayout(pr.lengths), 6, M, DynamicsParams{});
+  ObsParams py{0, std::log(1.0 / 6), std::log(100.0), Vector::Zero(20)};
+  ObsParams pz{0, std::log(1.0 / 6), std::log(100.0), Vector::Zero(30)};
+  Matrix X = initial_latent(pr.Y, pr.Z, 6, LatentInit::pca), U(M, 6);
+  for (int i = 0; i < M; ++i) U.row(i) = X.row(static_cast<Eigen::Index>(i) * N / M);
+  Vector p = obj.pack(X, U, py, pz), g;
+  for (auto _ : state) benchmark::DoNotOptimize(obj(p, g));
+  state.SetComplexityN(N);
+}
+BENCHMARK(BM_SparseSgpdmObjectiveGradient)->Arg(1000)->Arg(4000)->Arg(18000)
+    ->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
 
 // Training a 300-frame model to the optimiser's tolerance; counters give iterations and the
 // final objective so the two optimisers can be compared at equal objective.

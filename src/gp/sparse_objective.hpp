@@ -21,10 +21,13 @@ namespace talkhead::gp {
 constexpr double kInducingJitter = 1e-6;
 
 // What one sparse GP term returns besides its value: gradients for its inputs, inducing points,
-// targets and hyperparameters.
+// targets and hyperparameters. It also holds the term's M x N and M x M intermediates, so that
+// an optimiser's repeated calls reuse their memory (fresh pages cost more than the products on
+// a virtual machine: measured 40% of the time in page faults before).
 struct SparseGradient {
   Matrix dX, dU, dT;
   double d_log_alpha = 0, d_log_gamma = 0, d_log_beta = 0;
+  Matrix D2mm, D2mn, Kmm, P, A, Kinv, Ainv, C, S, AC, B, KinvS, Gmm, Mmm, Gp;
 };
 
 // The negated bound for targets T (N x D) at inputs X (N x d), RBF kernel alpha, gamma, noise
@@ -57,6 +60,9 @@ class SparseSgpdmObjective {
   int d_, m_;
   DynamicsParams dyn_;
   mutable std::atomic<int> jitter_events_{0};
+  // Reused across calls (not thread-safe: one optimiser per objective).
+  mutable SparseGradient work_[3];
+  mutable Matrix targets_[3], inputs_;
 };
 
 }  // namespace talkhead::gp
