@@ -1,5 +1,6 @@
 #include "gp/objective.hpp"
 
+#include "core/parallel.hpp"
 #include "gp/lapack.hpp"
 
 #include <cmath>
@@ -16,61 +17,60 @@ Matrix gather_rows(const Matrix& X, const std::vector<int>& rows) {
   return out;
 }
 
-// Log-determinant and inverse of K, from its Cholesky factor (LAPACK).
-struct Factored {
-  bool ok = false;
-  double logdet = 0;
-  Matrix inverse;
-};
-
-Factored factor(const Matrix& K, std::atomic<int>& jitter_events) {
-  Factored f;
-  double jitter = 0;
-  f.ok = inverse_spd(K, f.inverse, &f.logdet, &jitter);
-  if (jitter > 0) ++jitter_events;
-  return f;
-}
-
-// Gradient of a kernel term with respect to its inputs, given A = dL/dK o K_rbf.
-void rbf_input_gradient(const Matrix& A, double gamma, const Matrix& X, Matrix& dX) {
-  dX.noalias() = -2.0 * gamma * (A.rowwise().sum().asDiagonal() * X - A * X);
-}
-
 struct ObsGradient {
   double d_log_alpha = 0, d_log_gamma = 0, d_log_beta = 0;
   Vector d_log_w;
   Matrix dX;
 };
 
-// -log P(Y | X) of eq. (5) and its gradient.
-double observation_term(const Matrix& X, const Matrix& D2, const Matrix& Y, const ObsParams& p, ObsGradient& g,
-                        std::atomic<int>& jitter_events) {
+// Gradient of a kernel term with respect to its inputs, given A = dL/dK o K_rbf.
+void rbf_input_gradient(const Matrix& A, double gamma, const Matrix& X, Matrix& dX) {
+  dX.resize(X.rows(), X.cols());
+  dX.noalias() = A * X;
+  dX -= A.rowwise().sum().asDiagonal() * X;
+  dX *= 2.0 * gamma;
+}
+
+// Fills the lower triangle of K with alpha exp(-gamma/2 D2) and mirrors it, into K's memory.
+void rbf_into(const Matrix& D2, double alpha, double gamma, Matrix& K) {
+  const Eigen::Index n = D2.rows();
+  K.resize(n, n);
+  for (Eigen::Index j = 0; j < n; ++j)
+    K.col(j).tail(n - j) = alpha * (-0.5 * gamma * D2.col(j).tail(n - j)).array().exp();
+  K.triangularView<Eigen::StrictlyUpper>() = K.transpose();
+}
+
+// -log P(Y | X) of eq. (5) and its gradient; w's matrices are reused between calls.
+double observation_term(const Matrix& X, const Matrix& D2, const Matrix& Y, const ObsParams& p, TermWorkspace& w,
+                        ObsGradient& g, std::atomic<int>& jitter_events) {
   const double alpha = std::exp(p.log_alpha), gamma = std::exp(p.log_gamma), beta = std::exp(p.log_beta);
   const Eigen::Index N = Y.rows(), D = Y.cols();
-  Matrix Krbf = rbf_from_distances(D2, alpha, gamma);
-  Matrix K = Krbf;
-  K.diagonal().array() += 1.0 / beta;
-  Factored f = factor(K, jitter_events);
-  if (!f.ok) return std::numeric_limits<double>::infinity();
-  Vector w = p.log_w.array().exp();
-  Matrix Yw = Y * w.asDiagonal();
-  Matrix KinvY = f.inverse * Yw;
-  Vector quad = Yw.cwiseProduct(KinvY).colwise().sum();  // per dimension: y_d' K^-1 y_d (scaled)
-  double value = 0.5 * D * f.logdet + 0.5 * quad.sum() - N * p.log_w.sum() + 0.5 * N * D * kLog2Pi;
-  Matrix G = 0.5 * D * f.inverse;
-  G.noalias() -= 0.5 * KinvY * KinvY.transpose();  // dL/dK
-  const Matrix A = G.cwiseProduct(Krbf);  // shared by the alpha, gamma and X gradients
-  g.d_log_alpha = A.sum();
-  g.d_log_gamma = -0.5 * gamma * A.cwiseProduct(D2).sum();
+  rbf_into(D2, alpha, gamma, w.Krbf);
+  w.K = w.Krbf;
+  w.K.diagonal().array() += 1.0 / beta;
+  double logdet = 0, jitter = 0;
+  if (!inverse_spd(w.K, w.Kinv, &logdet, &jitter)) return std::numeric_limits<double>::infinity();
+  if (jitter > 0) ++jitter_events;
+  w.T = Y * p.log_w.array().exp().matrix().asDiagonal();
+  w.KinvT.resize(N, D);
+  w.KinvT.noalias() = w.Kinv * w.T;
+  Vector quad = w.T.cwiseProduct(w.KinvT).colwise().sum();  // per dimension: y_d' K^-1 y_d (scaled)
+  double value = 0.5 * D * logdet + 0.5 * quad.sum() - N * p.log_w.sum() + 0.5 * N * D * kLog2Pi;
+  Matrix& G = w.K;  // K is no longer needed: dL/dK in its place
+  G = 0.5 * D * w.Kinv;
+  G.noalias() -= 0.5 * w.KinvT * w.KinvT.transpose();
   g.d_log_beta = -G.trace() / beta;
+  G.array() *= w.Krbf.array();  // A = dL/dK o K_rbf: shared by the alpha, gamma and X gradients
+  g.d_log_alpha = G.sum();
+  g.d_log_gamma = -0.5 * gamma * G.cwiseProduct(D2).sum();
   g.d_log_w = quad.array() - static_cast<double>(N);
-  rbf_input_gradient(A, gamma, X, g.dX);
+  rbf_input_gradient(G, gamma, X, g.dX);
   return value;
 }
 
 // -log P(X | dynamics) of eq. (7) plus the first-point prior, accumulating into dX.
-double dynamics_term(const Matrix& X, const SequenceLayout& layout, const DynamicsParams& dyn, Matrix& dX,
-                     std::atomic<int>& jitter_events) {
+double dynamics_term(const Matrix& X, const SequenceLayout& layout, const DynamicsParams& dyn, TermWorkspace& w,
+                     Matrix& dX, std::atomic<int>& jitter_events) {
   const Eigen::Index d = X.cols();
   double value = 0.0;
   for (int r : layout.first_rows) {
@@ -78,25 +78,36 @@ double dynamics_term(const Matrix& X, const SequenceLayout& layout, const Dynami
     dX.row(r) += X.row(r) / dyn.first_point_var;
   }
   if (!dyn.enabled || layout.in_rows.empty()) return value;
-  Matrix Xin = gather_rows(X, layout.in_rows), Xout = gather_rows(X, layout.out_rows);
+  const Matrix Xin = gather_rows(X, layout.in_rows), Xout = gather_rows(X, layout.out_rows);
   const Eigen::Index n = Xin.rows();
-  Matrix D2 = squared_distances(Xin, Xin);
-  Matrix Krbf = rbf_from_distances(D2, dyn.alpha, dyn.gamma);
-  Matrix K = Krbf;
-  if (dyn.linear > 0) K.noalias() += dyn.linear * Xin * Xin.transpose();
-  K.diagonal().array() += dyn.noise;
-  Factored f = factor(K, jitter_events);
-  if (!f.ok) return std::numeric_limits<double>::infinity();
-  Matrix KinvX = f.inverse * Xout;
-  value += 0.5 * d * f.logdet + 0.5 * Xout.cwiseProduct(KinvX).sum() + 0.5 * n * d * kLog2Pi;
-  Matrix G = 0.5 * d * f.inverse;
-  G.noalias() -= 0.5 * KinvX * KinvX.transpose();
+  w.D2 = squared_distances(Xin, Xin);
+  rbf_into(w.D2, dyn.alpha, dyn.gamma, w.Krbf);
+  w.K = w.Krbf;
+  if (dyn.linear > 0) w.K.noalias() += dyn.linear * Xin * Xin.transpose();
+  w.K.diagonal().array() += dyn.noise;
+  double logdet = 0, jitter = 0;
+  if (!inverse_spd(w.K, w.Kinv, &logdet, &jitter)) return std::numeric_limits<double>::infinity();
+  if (jitter > 0) ++jitter_events;
+  w.KinvT.resize(n, d);
+  w.KinvT.noalias() = w.Kinv * Xout;
+  value += 0.5 * d * logdet + 0.5 * Xout.cwiseProduct(w.KinvT).sum() + 0.5 * n * d * kLog2Pi;
+  Matrix& G = w.K;
+  G = 0.5 * d * w.Kinv;
+  G.noalias() -= 0.5 * w.KinvT * w.KinvT.transpose();
   Matrix dXin;
-  rbf_input_gradient(G.cwiseProduct(Krbf), dyn.gamma, Xin, dXin);
-  if (dyn.linear > 0) dXin.noalias() += 2.0 * dyn.linear * G * Xin;
+  if (dyn.linear > 0) {
+    dXin.noalias() = 2.0 * dyn.linear * G * Xin;
+    G.array() *= w.Krbf.array();
+    Matrix rbf_part;
+    rbf_input_gradient(G, dyn.gamma, Xin, rbf_part);
+    dXin += rbf_part;
+  } else {
+    G.array() *= w.Krbf.array();
+    rbf_input_gradient(G, dyn.gamma, Xin, dXin);
+  }
   for (Eigen::Index i = 0; i < n; ++i) {
     dX.row(layout.in_rows[i]) += dXin.row(i);
-    dX.row(layout.out_rows[i]) += KinvX.row(i);
+    dX.row(layout.out_rows[i]) += w.KinvT.row(i);
   }
   return value;
 }
@@ -178,23 +189,32 @@ double SgpdmObjective::operator()(const Vector& p, Vector& grad) const {
   Matrix X;
   ObsParams py, pz;
   unpack(p, X, py, pz);
-  Matrix D2 = squared_distances(X, X);
-  ObsGradient gy, gz;
-  double f = observation_term(X, D2, Y_, py, gy, jitter_events_);
-  f += observation_term(X, D2, Z_, pz, gz, jitter_events_);
+  work_[0].D2 = squared_distances(X, X);
+  const Matrix& D2 = work_[0].D2;
+  ObsGradient g[2];
+  double value[2];
+  const Matrix* data[2] = {&Y_, &Z_};
+  const ObsParams* obs[2] = {&py, &pz};
+  // The two observation terms are independent: one per thread, each with serial BLAS, so that
+  // the result does not depend on the number of threads (a threaded BLAS rounds differently).
+  // Inside an outer parallel loop (one model per state) this runs on that loop's thread.
+  SerialBlas serial;
+#pragma omp parallel for schedule(static, 1) num_threads(2)
+  for (int k = 0; k < 2; ++k) value[k] = observation_term(X, D2, *data[k], *obs[k], work_[k], g[k], jitter_events_);
+  double f = value[0] + value[1];
   grad.setZero(size());
   if (!std::isfinite(f)) return std::numeric_limits<double>::infinity();
-  Matrix dX = gy.dX + gz.dX;
-  f += dynamics_term(X, layout_, dyn_, dX, jitter_events_);
+  Matrix dX = g[0].dX + g[1].dX;
+  f += dynamics_term(X, layout_, dyn_, work_[2], dX, jitter_events_);
   Eigen::Index k = 0;
   for (Eigen::Index i = 0; i < X.rows(); ++i)
     for (Eigen::Index j = 0; j < d_; ++j) grad[k++] = dX(i, j);
-  for (const ObsGradient* g : {&gy, &gz}) {
-    grad[k++] = g->d_log_alpha;
-    grad[k++] = g->d_log_gamma;
-    grad[k++] = g->d_log_beta;
-    grad.segment(k, g->d_log_w.size()) = g->d_log_w;
-    k += g->d_log_w.size();
+  for (const ObsGradient* o : {&g[0], &g[1]}) {
+    grad[k++] = o->d_log_alpha;
+    grad[k++] = o->d_log_gamma;
+    grad[k++] = o->d_log_beta;
+    grad.segment(k, o->d_log_w.size()) = o->d_log_w;
+    k += o->d_log_w.size();
   }
   return f;
 }

@@ -42,6 +42,12 @@ struct SequenceLayout {
   int total() const;
 };
 
+// One kernel term's N x N intermediates, kept between an optimiser's calls: fresh pages of
+// that size cost more than the products on a virtual machine.
+struct TermWorkspace {
+  Matrix D2, Krbf, K, Kinv, T, KinvT;
+};
+
 class SgpdmObjective {
  public:
   // Y, Z: centred data, rows aligned; layout.total() == rows.
@@ -65,6 +71,7 @@ class SgpdmObjective {
   int d_;
   DynamicsParams dyn_;
   mutable std::atomic<int> jitter_events_{0};
+  mutable TermWorkspace work_[3];  // audio, visual, dynamics (not thread-safe: one optimiser each)
 };
 
 // RBF kernel alpha * exp(-gamma/2 * D2) of a symmetric squared-distance matrix: exp is the

@@ -1,5 +1,6 @@
 #include "gp/sparse_objective.hpp"
 
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
 
@@ -26,25 +27,42 @@ void distances_into(const Matrix& A, const Matrix& B, Matrix& D) {
   D = D.cwiseMax(0.0);
 }
 
-// The kernel blocks every sparse term starts from, into w: K_mm (with its jitter), P = K_mn,
-// K_mm^-1, A^-1 for A = K_mm + beta P P', C = P T, and their log-determinants.
+// The kernel blocks every sparse term starts from, in the whitened form that stays accurate
+// when K_mm is ill-conditioned (many inducing points close together): K_mm = L L',
+// V = L^-1 K_mn, Ã = I + beta V V' (eigenvalues >= 1), Ã^-1, and E = Ã^-1 V T. A = L Ã L', so
+// nothing of the size of beta K_mn K_nm is ever inverted or subtracted.
 bool factor_blocks(const Matrix& X, const Matrix& U, const Matrix& T, double alpha, double gamma, double beta,
-                   SparseGradient& w, double& logdet_kmm, double& logdet_a, std::atomic<int>* jitter_events) {
+                   SparseGradient& w, double& logdet_a_tilde, std::atomic<int>* jitter_events) {
+  const Eigen::Index M = U.rows();
   distances_into(U, U, w.D2mm);
   distances_into(U, X, w.D2mn);
   w.Kmm = alpha * (-0.5 * gamma * w.D2mm).array().exp();
   w.Kmm.diagonal().array() += kInducingJitter * alpha;
   w.P = alpha * (-0.5 * gamma * w.D2mn).array().exp();
-  w.S.resize(U.rows(), U.rows());
-  w.S.noalias() = w.P * w.P.transpose();
-  w.A = w.Kmm + beta * w.S;
-  double jitter = 0;
-  if (!inverse_spd(w.Kmm, w.Kinv, &logdet_kmm, &jitter)) return false;
-  if (jitter > 0 && jitter_events) ++*jitter_events;
-  if (!inverse_spd(w.A, w.Ainv, &logdet_a, &jitter)) return false;
-  if (jitter > 0 && jitter_events) ++*jitter_events;
-  w.C.resize(U.rows(), T.cols());
-  w.C.noalias() = w.P * T;
+  // Cholesky of K_mm, with more jitter only if the model's own does not suffice (counted).
+  for (double extra = 0; ; extra = extra == 0 ? 1e-6 * alpha : extra * 10) {
+    if (extra > 1e-2 * alpha) return false;
+    w.A = w.Kmm;
+    w.A.diagonal().array() += extra;
+    w.L.compute(w.A);
+    if (w.L.info() == Eigen::Success) {
+      if (extra > 0 && jitter_events) ++*jitter_events;
+      break;
+    }
+  }
+  w.V = w.P;
+  w.L.matrixL().solveInPlace(w.V);
+  w.S.resize(M, M);
+  w.S.noalias() = w.V * w.V.transpose();  // V V' = L^-1 K_mn K_nm L^-T
+  w.A = beta * w.S;
+  w.A.diagonal().array() += 1.0;
+  Eigen::LLT<Matrix> la(w.A);
+  if (la.info() != Eigen::Success) return false;
+  logdet_a_tilde = 2.0 * la.matrixLLT().diagonal().array().log().sum();
+  w.Ainv = la.solve(Matrix::Identity(M, M));
+  w.C.resize(M, T.cols());
+  w.C.noalias() = w.V * T;  // C~ = V T
+  w.AC = la.solve(w.C);     // E = Ã^-1 C~
   return true;
 }
 
@@ -54,28 +72,46 @@ double sparse_gp_term(const Matrix& X, const Matrix& U, const Matrix& T, double 
                       SparseGradient& g, std::atomic<int>& jitter_events) {
   const double N = static_cast<double>(X.rows()), D = static_cast<double>(T.cols());
   const Eigen::Index M = U.rows();
-  double logdet_kmm = 0, logdet_a = 0;
-  if (!factor_blocks(X, U, T, alpha, gamma, beta, g, logdet_kmm, logdet_a, &jitter_events))
+  double logdet_a_tilde = 0;
+  if (!factor_blocks(X, U, T, alpha, gamma, beta, g, logdet_a_tilde, &jitter_events))
     return std::numeric_limits<double>::infinity();
-  g.AC.resize(M, T.cols());
-  g.AC.noalias() = g.Ainv * g.C;
-  g.B.resize(M, M);
-  g.B.noalias() = g.AC * g.AC.transpose();
-  g.KinvS.resize(M, M);
-  g.KinvS.noalias() = g.Kinv * g.S;
-  const double tt = T.squaredNorm(), cac = g.C.cwiseProduct(g.AC).sum(), tr_kinv_s = g.KinvS.trace();
-  double value = 0.5 * D * (logdet_a - logdet_kmm - N * std::log(beta)) + 0.5 * beta * tt - 0.5 * beta * beta * cac +
+  const Matrix& E = g.AC;
+  const double tt = T.squaredNorm(), cac = g.C.cwiseProduct(E).sum(), tr_kinv_s = g.S.trace();
+  // log|A| - log|K_mm| = log|Ã|; C'A^-1 C = C~'Ã^-1 C~; tr(K_mm^-1 K_mn K_nm) = tr(V V').
+  double value = 0.5 * D * (logdet_a_tilde - N * std::log(beta)) + 0.5 * beta * tt - 0.5 * beta * beta * cac +
                  0.5 * D * beta * (N * alpha - tr_kinv_s) + 0.5 * N * D * kLog2Pi;
 
-  // dF/dK_mm and dF/dK_mn (both through A, C and the trace term), then chained to each parameter.
-  g.Gmm = 0.5 * D * (g.Ainv - g.Kinv) + 0.5 * beta * beta * g.B;
-  g.Gmm.noalias() += 0.5 * D * beta * g.KinvS * g.Kinv;
-  g.Mmm = D * beta * (g.Ainv - g.Kinv) + beta * beta * beta * g.B;
+  // dF/dK_mm = L^-T W_mm L^-1 and dF/dK_mn = L^-T W_p, with (in the whitened space)
+  //   W_mm = D/2 (Ã^-1 - I) + beta^2/2 E E' + D beta/2 V V',
+  //   W_p  = (D beta (Ã^-1 - I) + beta^3 E E') V - beta^2 E T'.
+  g.B.resize(M, M);
+  g.B.noalias() = E * E.transpose();
+  Matrix& AinvI = g.Ainv;
+  AinvI.diagonal().array() -= 1.0;  // Ã^-1 - I
+  // L^-T W_p = (L^-T M L^-1) K_mn - beta^2 (L^-T E) T' for M = D beta (Ã^-1 - I) + beta^3 E E':
+  // the M x M whitening costs O(M^3), not another O(N M^2) solve.
+  g.Mmm = D * beta * AinvI + beta * beta * beta * g.B;
+  g.L.matrixU().solveInPlace(g.Mmm);
+  g.Mmm.transposeInPlace();
+  g.L.matrixU().solveInPlace(g.Mmm);
+  Matrix LE = E;
+  g.L.matrixU().solveInPlace(LE);
   g.Gp.resize(M, X.rows());
   g.Gp.noalias() = g.Mmm * g.P;
-  g.Gp.noalias() -= beta * beta * g.AC * T.transpose();
+  g.Gp.noalias() -= beta * beta * LE * T.transpose();
+  g.Gmm = 0.5 * D * AinvI + 0.5 * beta * beta * g.B + 0.5 * D * beta * g.S;
+  g.L.matrixU().solveInPlace(g.Gmm);                                // L^-T W_mm
+  g.Gmm.transposeInPlace();                                          // W_mm' L^-1 = (L^-T W_mm)'
+  g.L.matrixU().solveInPlace(g.Gmm);                                 // L^-T W_mm L^-1 (symmetric)
   g.dT = beta * T;
-  g.dT.noalias() -= beta * beta * g.P.transpose() * g.AC;
+  g.dT.noalias() -= beta * beta * g.V.transpose() * E;  // P' A^-1 C = V' E
+
+  // d/d beta, from the whitened pieces: tr(A^-1 S) = tr(Ã^-1 V V'), tr(B S) = |V' E|^2.
+  const double tr_ainv_s = (AinvI.cwiseProduct(g.S)).sum() + tr_kinv_s;
+  const double bs = (g.V.transpose() * E).squaredNorm();
+  const double d_beta = 0.5 * D * tr_ainv_s - 0.5 * D * N / beta + 0.5 * tt - beta * cac + 0.5 * beta * beta * bs +
+                        0.5 * D * N * alpha - 0.5 * D * tr_kinv_s;
+  g.d_log_beta = beta * d_beta;
 
   const double jitter_part = kInducingJitter * alpha * g.Gmm.trace();  // K_mm's jitter scales with alpha
   g.Kmm.diagonal().array() -= kInducingJitter * alpha;  // K_mm's RBF part: what U moves
@@ -85,9 +121,6 @@ double sparse_gp_term(const Matrix& X, const Matrix& U, const Matrix& T, double 
   const auto& Hp = g.Gp;
   g.d_log_alpha = Hm.sum() + jitter_part + Hp.sum() + 0.5 * D * beta * N * alpha;
   g.d_log_gamma = -0.5 * gamma * (Hm.cwiseProduct(g.D2mm).sum() + Hp.cwiseProduct(g.D2mn).sum());
-  const double d_beta = 0.5 * D * g.Ainv.cwiseProduct(g.S).sum() - 0.5 * D * N / beta + 0.5 * tt - beta * cac +
-                        0.5 * beta * beta * g.B.cwiseProduct(g.S).sum() + 0.5 * D * N * alpha - 0.5 * D * tr_kinv_s;
-  g.d_log_beta = beta * d_beta;
   g.dX.resize(X.rows(), X.cols());
   g.dX.noalias() = Hp.transpose() * U;
   g.dX -= Hp.colwise().sum().transpose().asDiagonal() * X;
@@ -102,10 +135,16 @@ double sparse_gp_term(const Matrix& X, const Matrix& U, const Matrix& T, double 
 bool sparse_predictor_parts(const Matrix& X, const Matrix& U, const Matrix& T, double alpha, double gamma,
                             double beta, Matrix& variance_matrix, Matrix& mean_weights) {
   SparseGradient w;
-  double logdet_kmm = 0, logdet_a = 0;
-  if (!factor_blocks(X, U, T, alpha, gamma, beta, w, logdet_kmm, logdet_a, nullptr)) return false;
-  variance_matrix = w.Kinv - w.Ainv;
-  mean_weights.noalias() = beta * w.Ainv * w.C;
+  double logdet = 0;
+  if (!factor_blocks(X, U, T, alpha, gamma, beta, w, logdet, nullptr)) return false;
+  // K_mm^-1 - A^-1 = L^-T (I - Ã^-1) L^-1; beta A^-1 K_mn T = beta L^-T E.
+  variance_matrix = -w.Ainv;
+  variance_matrix.diagonal().array() += 1.0;
+  w.L.matrixU().solveInPlace(variance_matrix);
+  variance_matrix.transposeInPlace();
+  w.L.matrixU().solveInPlace(variance_matrix);
+  mean_weights = beta * w.AC;
+  w.L.matrixU().solveInPlace(mean_weights);
   return true;
 }
 

@@ -9,6 +9,7 @@
 // in SgpdmObjective's order. When U equals X the bound equals the exact objective (up to the
 // jitter kept on K_mm), which the tests check. Linear dynamics kernels are not supported.
 #pragma once
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <atomic>
 
@@ -27,7 +28,8 @@ constexpr double kInducingJitter = 1e-6;
 struct SparseGradient {
   Matrix dX, dU, dT;
   double d_log_alpha = 0, d_log_gamma = 0, d_log_beta = 0;
-  Matrix D2mm, D2mn, Kmm, P, A, Kinv, Ainv, C, S, AC, B, KinvS, Gmm, Mmm, Gp;
+  Matrix D2mm, D2mn, Kmm, P, A, V, Ainv, C, S, AC, B, Gmm, Mmm, Gp;
+  Eigen::LLT<Matrix> L;  // of K_mm
 };
 
 // The negated bound for targets T (N x D) at inputs X (N x d), RBF kernel alpha, gamma, noise
@@ -37,7 +39,8 @@ double sparse_gp_term(const Matrix& X, const Matrix& U, const Matrix& T, double 
 
 // What a sparse GP predictor needs: mean(x) = k(x, U)' mean_weights and
 // variance(x) = alpha + s^2 - k' variance_matrix k, with variance_matrix = K_mm^-1 - A^-1,
-// A = K_mm + beta K_mn K_nm, mean_weights = beta A^-1 K_mn T. False if a factor fails.
+// A = K_mm + beta K_mn K_nm, mean_weights = beta A^-1 K_mn T, both formed from the whitened
+// factors (never A itself). False if a factor fails.
 bool sparse_predictor_parts(const Matrix& X, const Matrix& U, const Matrix& T, double alpha, double gamma,
                             double beta, Matrix& variance_matrix, Matrix& mean_weights);
 
