@@ -2,6 +2,7 @@
 // against L-BFGS comparison on the same training problems.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <random>
 
 #include "gp/lapack.hpp"
@@ -71,6 +72,34 @@ void BM_SparseSgpdmObjectiveGradient(benchmark::State& state) {
 }
 BENCHMARK(BM_SparseSgpdmObjectiveGradient)->Arg(1000)->Arg(4000)->Arg(18000)
     ->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
+
+// Issue 19's ratio: the objective with its gradient against its floor, the three N x N
+// factorisations and inverses it needs (audio, visual, dynamics), timed in the same run.
+void BM_SgpdmObjectiveOverFloor(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  Problem pr = make_problem(N);
+  SgpdmObjective obj(pr.Y, pr.Z, SequenceLayout(pr.lengths), 6, DynamicsParams{});
+  ObsParams py{0, std::log(1.0 / 6), std::log(100.0), Vector::Zero(20)};
+  ObsParams pz{0, std::log(1.0 / 6), std::log(100.0), Vector::Zero(30)};
+  Vector p = obj.pack(initial_latent(pr.Y, pr.Z, 6, LatentInit::pca), py, pz), g;
+  Matrix A = Matrix::Random(N, N);
+  Matrix K = A * A.transpose(), inv;
+  K.diagonal().array() += N;
+  double objective_s = 0, floor_s = 0, logdet, jitter;
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(obj(p, g));
+    auto t1 = std::chrono::steady_clock::now();
+    for (int k = 0; k < 3; ++k) benchmark::DoNotOptimize(inverse_spd(K, inv, &logdet, &jitter));
+    auto t2 = std::chrono::steady_clock::now();
+    objective_s += std::chrono::duration<double>(t1 - t0).count();
+    floor_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  state.counters["objective_ms"] = 1e3 * objective_s / static_cast<double>(state.iterations());
+  state.counters["floor_ms"] = 1e3 * floor_s / static_cast<double>(state.iterations());
+  state.counters["ratio"] = objective_s / floor_s;
+}
+BENCHMARK(BM_SgpdmObjectiveOverFloor)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Training a 300-frame model to the optimiser's tolerance; counters give iterations and the
 // final objective so the two optimisers can be compared at equal objective.

@@ -334,7 +334,8 @@ void add_network_options(CLI::App* train, BaselineOptions& b) {
 
 void add_sparse_options(CLI::App* train, BaselineOptions& b) {
   auto& o = b.sparse_sgpdm;
-  train->add_flag("!--no-sparse-sgpdm", b.sparse_sgpdm_on, "Skip sgpdm-sparse, the whole-corpus sparse SGPDM");
+  train->add_flag("--sparse-sgpdm", b.sparse_sgpdm_on,
+                  "Also train sgpdm-sparse, one whole-corpus SGPDM with inducing points (issue 14)");
   train->add_option("--sparse-inducing", o.inducing, "sgpdm-sparse: inducing points")->capture_default_str();
   train->add_option("--sparse-latent-dim", o.latent_dim, "sgpdm-sparse: latent dimension")->capture_default_str();
   train->add_option("--sparse-iterations", o.iterations, "sgpdm-sparse: training iterations")->capture_default_str();

@@ -42,7 +42,9 @@ struct BaselineOptions {
     return o;
   }();
   int stream_lookahead = 3;                // frames (120 ms)
-  bool sparse_sgpdm_on = true;             // train sgpdm-sparse
+  // sgpdm-sparse: off by default (it loses on validation, README "Why the SSGPDM loses", and
+  // stores its training data: +37 MB on GRID's 250 sentences).
+  bool sparse_sgpdm_on = false;
   SparseSgpdmOptions sparse_sgpdm;
   void validate() const;
 };

@@ -7,6 +7,7 @@
 #include "core/parallel.hpp"
 #include "phonetics/phones.hpp"
 #include "phonetics/viseme_context.hpp"
+#include "spdlog/spdlog.h"
 
 namespace talkhead {
 namespace {
@@ -98,7 +99,14 @@ BaselinePtr train_sparse_sgpdm(const BaselineData& train, const SparseSgpdmOptio
   o.inducing = options.inducing;
   o.optimise.max_iterations = options.iterations;
   o.inference.max_iterations = options.inference_iterations;
-  return std::make_shared<SparseSgpdm>(options, gp::Sgpdm::train(Y, Z, lengths, o, "sgpdm-sparse"));
+  gp::TrainReport report;
+  gp::Sgpdm model = gp::Sgpdm::train(Y, Z, lengths, o, "sgpdm-sparse", &report);
+  spdlog::info("sgpdm-sparse: {} frames, {} inducing points; {} iterations, {} evaluations{}, objective {:.1f} -> {:.1f}, "
+               "{} factorisations needed more jitter",
+               rows, options.inducing, report.optimiser.iterations, report.optimiser.evaluations,
+               report.optimiser.converged ? " (converged)" : "", report.initial_objective, report.final_objective,
+               report.jitter_events);
+  return std::make_shared<SparseSgpdm>(options, std::move(model));
 }
 
 BaselinePtr read_sparse_sgpdm(BinaryReader& r) {

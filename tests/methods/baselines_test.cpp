@@ -57,6 +57,7 @@ TEST(Baselines, TrainPredictAndPersist) {
     n->max_epochs = 60;
   }
   options.stream_lookahead = 1;
+  options.sparse_sgpdm_on = true;
   options.sparse_sgpdm.inducing = 40;
   options.sparse_sgpdm.latent_dim = 3;
   options.sparse_sgpdm.label_context = 2;

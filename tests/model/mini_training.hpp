@@ -30,6 +30,7 @@ inline void small_networks(BaselineOptions& b) {
     n->depth = 2;
     n->max_epochs = 4;
   }
+  b.sparse_sgpdm_on = true;  // off by default; on here so that it survives the model file's tests
   b.sparse_sgpdm.inducing = 40;
   b.sparse_sgpdm.iterations = 30;
 }
