@@ -39,17 +39,21 @@ bool factor_blocks(const Matrix& X, const Matrix& U, const Matrix& T, double alp
   w.Kmm = alpha * (-0.5 * gamma * w.D2mm).array().exp();
   w.Kmm.diagonal().array() += kInducingJitter * alpha;
   w.P = alpha * (-0.5 * gamma * w.D2mn).array().exp();
-  // Cholesky of K_mm, with more jitter only if the model's own does not suffice (counted).
-  for (double extra = 0; ; extra = extra == 0 ? 1e-6 * alpha : extra * 10) {
-    if (extra > 1e-2 * alpha) return false;
+  // A line search may try hyperparameters whose kernel under- or overflows: no bound there.
+  if (!(alpha > 0) || !std::isfinite(alpha) || !(gamma >= 0) || !std::isfinite(gamma) || !(beta > 0) ||
+      !std::isfinite(beta))
+    return false;
+  // Cholesky of K_mm, with more jitter (1e-6 .. 1e-2 of alpha) only if the model's own does not
+  // suffice (counted); a fixed number of attempts.
+  bool factored = false;
+  for (int attempt = 0; attempt < 6 && !factored; ++attempt) {
     w.A = w.Kmm;
-    w.A.diagonal().array() += extra;
+    if (attempt > 0) w.A.diagonal().array() += 1e-6 * std::pow(10.0, attempt - 1) * alpha;
     w.L.compute(w.A);
-    if (w.L.info() == Eigen::Success) {
-      if (extra > 0 && jitter_events) ++*jitter_events;
-      break;
-    }
+    factored = w.L.info() == Eigen::Success;
+    if (factored && attempt > 0 && jitter_events) ++*jitter_events;
   }
+  if (!factored) return false;
   w.V = w.P;
   w.L.matrixL().solveInPlace(w.V);
   w.S.resize(M, M);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "core/binary.hpp"
@@ -330,4 +331,20 @@ TEST(SparseSgpdm, LinearDynamicsAndNegativeCountsAreOptionErrors) {
   o.inducing = 10;
   o.dynamics_linear = 0.5;
   EXPECT_THROW(o.validate(), InputError);
+}
+
+// A line search may try a kernel variance that underflows to 0 or overflows: the bound is then
+// +infinity (the search backs off), never a loop looking for enough jitter.
+TEST(SparseSgpdm, AnUnderflowingOrOverflowingKernelGivesAnInfiniteObjective) {
+  std::mt19937 rng(45);
+  const int N = 10, d = 2, M = 4;
+  Problem pr = random_problem(rng, N, d);
+  Matrix U = random_matrix(rng, M, d, 0.7);
+  SparseSgpdmObjective obj(pr.Y, pr.Z, SequenceLayout({N}), d, M, DynamicsParams{});
+  for (double log_alpha : {-1000.0, 1000.0}) {
+    ObsParams py = pr.py;
+    py.log_alpha = log_alpha;
+    Vector g;
+    EXPECT_EQ(obj(obj.pack(pr.X, U, py, pr.pz), g), std::numeric_limits<double>::infinity()) << log_alpha;
+  }
 }
