@@ -103,6 +103,10 @@ SentenceData deserialise(const std::string& bytes, const std::string& origin) {
   long long cols = 0, frames = 0;
   in >> frames >> cols >> d.label_source;
   if (!in || frames <= 0 || cols <= 0 || frames > 10'000'000 || cols > 1000) throw bad("has a bad header");
+  // Every value takes at least two characters and every label line four: a header may not ask
+  // for more than the entry holds (found by fuzz_model_files: a 38-byte entry asked for 3.6 GB).
+  if (frames * cols > static_cast<long long>(bytes.size() / 2) || frames > static_cast<long long>(bytes.size() / 4))
+    throw bad("claims more frames than it holds");
   d.frames = static_cast<std::size_t>(frames);
   d.audio.resize(frames, cols);
   for (Eigen::Index r = 0; r < frames; ++r)

@@ -54,6 +54,13 @@ TEST(FrontEnd, SerialisationRejectsDamage) {
   EXPECT_EQ(serialise(deserialise(text, "x")), text);
   EXPECT_THROW(deserialise(text.substr(0, text.size() / 2), "x"), InputError);
   EXPECT_THROW(deserialise("garbage", "x"), InputError);
+  // A 38-byte entry whose header asks for 9,999,999 x 45 values is refused before allocating.
+  try {
+    deserialise("talkhead-sentence 1\n\xff\xff\n9999999 45 align\n", "tiny.entry");
+    ADD_FAILURE() << "read an entry claiming more frames than it holds";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("claims more frames"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FrontEnd, PrepareSkipsBadSentencesOnlyWhenAsked) {
