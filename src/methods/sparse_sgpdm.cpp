@@ -77,6 +77,9 @@ void SparseSgpdmOptions::validate() const {
 
 BaselinePtr train_sparse_sgpdm(const BaselineData& train, const SparseSgpdmOptions& options) {
   options.validate();
+  // Serial BLAS throughout (the initial PCA included): a threaded BLAS rounds differently for
+  // another thread count, and the model must not depend on it (Determinism.* found it).
+  SerialBlas serial;
   std::vector<Eigen::MatrixXd> ys;
   std::vector<int> lengths;
   Eigen::Index rows = 0;
