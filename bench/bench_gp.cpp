@@ -44,13 +44,14 @@ Problem make_problem(int N) {
   return p;
 }
 
+// Training's starting hyperparameters for a D-dimensional space (d = 6).
+ObsParams start_params(int D) { return {0, std::log(1.0 / 6), std::log(100.0), Vector::Zero(D)}; }
+
 void BM_SgpdmObjectiveGradient(benchmark::State& state) {
   const int N = static_cast<int>(state.range(0));
   Problem pr = make_problem(N);
   SgpdmObjective obj(pr.Y, pr.Z, SequenceLayout(pr.lengths), 6, DynamicsParams{});
-  ObsParams py{0, std::log(1.0 / 6), std::log(100.0), Vector::Zero(20)};
-  ObsParams pz{0, std::log(1.0 / 6), std::log(100.0), Vector::Zero(30)};
-  Vector p = obj.pack(initial_latent(pr.Y, pr.Z, 6, LatentInit::pca), py, pz), g;
+  Vector p = obj.pack(initial_latent(pr.Y, pr.Z, 6, LatentInit::pca), start_params(20), start_params(30)), g;
   for (auto _ : state) benchmark::DoNotOptimize(obj(p, g));
   state.SetComplexityN(N);
 }
@@ -62,8 +63,7 @@ void BM_SparseSgpdmObjectiveGradient(benchmark::State& state) {
   const int N = static_cast<int>(state.range(0)), M = 150;
   Problem pr = make_problem(N);
   SparseSgpdmObjective obj(pr.Y, pr.Z, SequenceLayout(pr.lengths), 6, M, DynamicsParams{});
-  ObsParams py{0, std::log(1.0 / 6), std::log(100.0), Vector::Zero(20)};
-  ObsParams pz{0, std::log(1.0 / 6), std::log(100.0), Vector::Zero(30)};
+  const ObsParams py = start_params(20), pz = start_params(30);
   Matrix X = initial_latent(pr.Y, pr.Z, 6, LatentInit::pca), U(M, 6);
   for (int i = 0; i < M; ++i) U.row(i) = X.row(static_cast<Eigen::Index>(i) * N / M);
   Vector p = obj.pack(X, U, py, pz), g;
@@ -79,9 +79,7 @@ void BM_SgpdmObjectiveOverFloor(benchmark::State& state) {
   const int N = static_cast<int>(state.range(0));
   Problem pr = make_problem(N);
   SgpdmObjective obj(pr.Y, pr.Z, SequenceLayout(pr.lengths), 6, DynamicsParams{});
-  ObsParams py{0, std::log(1.0 / 6), std::log(100.0), Vector::Zero(20)};
-  ObsParams pz{0, std::log(1.0 / 6), std::log(100.0), Vector::Zero(30)};
-  Vector p = obj.pack(initial_latent(pr.Y, pr.Z, 6, LatentInit::pca), py, pz), g;
+  Vector p = obj.pack(initial_latent(pr.Y, pr.Z, 6, LatentInit::pca), start_params(20), start_params(30)), g;
   Matrix A = Matrix::Random(N, N);
   Matrix K = A * A.transpose(), inv;
   K.diagonal().array() += N;

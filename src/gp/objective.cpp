@@ -11,11 +11,6 @@ namespace {
 
 constexpr double kLog2Pi = 1.8378770664093453;
 
-Matrix gather_rows(const Matrix& X, const std::vector<int>& rows) {
-  Matrix out(rows.size(), X.cols());
-  for (std::size_t i = 0; i < rows.size(); ++i) out.row(i) = X.row(rows[i]);
-  return out;
-}
 
 struct ObsGradient {
   double d_log_alpha = 0, d_log_gamma = 0, d_log_beta = 0;
@@ -72,11 +67,7 @@ double observation_term(const Matrix& X, const Matrix& D2, const Matrix& Y, cons
 double dynamics_term(const Matrix& X, const SequenceLayout& layout, const DynamicsParams& dyn, TermWorkspace& w,
                      Matrix& dX, std::atomic<int>& jitter_events) {
   const Eigen::Index d = X.cols();
-  double value = 0.0;
-  for (int r : layout.first_rows) {
-    value += 0.5 * X.row(r).squaredNorm() / dyn.first_point_var + 0.5 * d * (kLog2Pi + std::log(dyn.first_point_var));
-    dX.row(r) += X.row(r) / dyn.first_point_var;
-  }
+  double value = first_point_prior(X, layout, dyn.first_point_var, dX);
   if (!dyn.enabled || layout.in_rows.empty()) return value;
   const Matrix Xin = gather_rows(X, layout.in_rows), Xout = gather_rows(X, layout.out_rows);
   const Eigen::Index n = Xin.rows();
@@ -113,6 +104,42 @@ double dynamics_term(const Matrix& X, const SequenceLayout& layout, const Dynami
 }
 
 }  // namespace
+
+Matrix gather_rows(const Matrix& X, const std::vector<int>& rows) {
+  Matrix out(rows.size(), X.cols());
+  for (std::size_t i = 0; i < rows.size(); ++i) out.row(i) = X.row(rows[i]);
+  return out;
+}
+
+double first_point_prior(const Matrix& X, const SequenceLayout& layout, double variance, Matrix& dX) {
+  double value = 0.0;
+  for (int r : layout.first_rows) {
+    value += 0.5 * X.row(r).squaredNorm() / variance + 0.5 * X.cols() * (kLog2Pi + std::log(variance));
+    dX.row(r) += X.row(r) / variance;
+  }
+  return value;
+}
+
+void put_observation_params(const ObsParams& y, const ObsParams& z, Vector& p, Eigen::Index& k) {
+  for (const ObsParams* o : {&y, &z}) {
+    p[k++] = o->log_alpha;
+    p[k++] = o->log_gamma;
+    p[k++] = o->log_beta;
+    p.segment(k, o->log_w.size()) = o->log_w;
+    k += o->log_w.size();
+  }
+}
+
+void get_observation_params(const Vector& p, Eigen::Index audio_dims, Eigen::Index visual_dims, ObsParams& y,
+                            ObsParams& z, Eigen::Index& k) {
+  for (auto [o, D] : {std::pair{&y, audio_dims}, std::pair{&z, visual_dims}}) {
+    o->log_alpha = p[k++];
+    o->log_gamma = p[k++];
+    o->log_beta = p[k++];
+    o->log_w = p.segment(k, D);
+    k += D;
+  }
+}
 
 SequenceLayout::SequenceLayout(std::vector<int> l) : lengths(std::move(l)) {
   int start = 0;
@@ -160,13 +187,7 @@ Vector SgpdmObjective::pack(const Matrix& X, const ObsParams& y, const ObsParams
   Eigen::Index k = 0;
   for (Eigen::Index i = 0; i < X.rows(); ++i)
     for (Eigen::Index j = 0; j < d_; ++j) p[k++] = X(i, j);
-  for (const ObsParams* o : {&y, &z}) {
-    p[k++] = o->log_alpha;
-    p[k++] = o->log_gamma;
-    p[k++] = o->log_beta;
-    p.segment(k, o->log_w.size()) = o->log_w;
-    k += o->log_w.size();
-  }
+  put_observation_params(y, z, p, k);
   return p;
 }
 
@@ -176,13 +197,7 @@ void SgpdmObjective::unpack(const Vector& p, Matrix& X, ObsParams& y, ObsParams&
   Eigen::Index k = 0;
   for (Eigen::Index i = 0; i < N; ++i)
     for (Eigen::Index j = 0; j < d_; ++j) X(i, j) = p[k++];
-  for (auto [o, D] : {std::pair{&y, Y_.cols()}, std::pair{&z, Z_.cols()}}) {
-    o->log_alpha = p[k++];
-    o->log_gamma = p[k++];
-    o->log_beta = p[k++];
-    o->log_w = p.segment(k, D);
-    k += D;
-  }
+  get_observation_params(p, Y_.cols(), Z_.cols(), y, z, k);
 }
 
 double SgpdmObjective::operator()(const Vector& p, Vector& grad) const {

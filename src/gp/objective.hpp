@@ -74,6 +74,15 @@ class SgpdmObjective {
   mutable TermWorkspace work_[3];  // audio, visual, dynamics (not thread-safe: one optimiser each)
 };
 
+// The parts of the parameter vector both objectives share (exact and sparse): the audio and
+// visual hyperparameters [log alpha, log gamma, log beta, log w] from index k on, k advanced.
+void put_observation_params(const ObsParams& y, const ObsParams& z, Vector& p, Eigen::Index& k);
+void get_observation_params(const Vector& p, Eigen::Index audio_dims, Eigen::Index visual_dims, ObsParams& y,
+                            ObsParams& z, Eigen::Index& k);
+// The isotropic prior on each sequence's first latent point: its value, gradient added to dX.
+double first_point_prior(const Matrix& X, const SequenceLayout& layout, double variance, Matrix& dX);
+Matrix gather_rows(const Matrix& X, const std::vector<int>& rows);
+
 // RBF kernel alpha * exp(-gamma/2 * D2) of a symmetric squared-distance matrix: exp is the
 // costliest elementwise step, so only the lower triangle is evaluated, in parallel, and mirrored.
 Matrix rbf_from_distances(const Matrix& D2, double alpha, double gamma);

@@ -12,11 +12,6 @@ namespace {
 
 constexpr double kLog2Pi = 1.8378770664093453;
 
-Matrix gather_rows(const Matrix& X, const std::vector<int>& rows) {
-  Matrix out(rows.size(), X.cols());
-  for (std::size_t i = 0; i < rows.size(); ++i) out.row(i) = X.row(rows[i]);
-  return out;
-}
 
 // Squared distances between the rows of A and B into D (no new allocation once sized).
 void distances_into(const Matrix& A, const Matrix& B, Matrix& D) {
@@ -164,13 +159,7 @@ Vector SparseSgpdmObjective::pack(const Matrix& X, const Matrix& U, const ObsPar
   for (const Matrix* A : {&X, &U})
     for (Eigen::Index i = 0; i < A->rows(); ++i)
       for (Eigen::Index j = 0; j < d_; ++j) p[k++] = (*A)(i, j);
-  for (const ObsParams* o : {&y, &z}) {
-    p[k++] = o->log_alpha;
-    p[k++] = o->log_gamma;
-    p[k++] = o->log_beta;
-    p.segment(k, o->log_w.size()) = o->log_w;
-    k += o->log_w.size();
-  }
+  put_observation_params(y, z, p, k);
   return p;
 }
 
@@ -181,13 +170,7 @@ void SparseSgpdmObjective::unpack(const Vector& p, Matrix& X, Matrix& U, ObsPara
   for (Matrix* A : {&X, &U})
     for (Eigen::Index i = 0; i < A->rows(); ++i)
       for (Eigen::Index j = 0; j < d_; ++j) (*A)(i, j) = p[k++];
-  for (auto [o, D] : {std::pair{&y, Y_.cols()}, std::pair{&z, Z_.cols()}}) {
-    o->log_alpha = p[k++];
-    o->log_gamma = p[k++];
-    o->log_beta = p[k++];
-    o->log_w = p.segment(k, D);
-    k += D;
-  }
+  get_observation_params(p, Y_.cols(), Z_.cols(), y, z, k);
 }
 
 double SparseSgpdmObjective::operator()(const Vector& p, Vector& grad) const {
@@ -227,10 +210,7 @@ double SparseSgpdmObjective::operator()(const Vector& p, Vector& grad) const {
     dU += g.dU;
     dw[term] = targets_[term].cwiseProduct(g.dT).colwise().sum().transpose().array() - static_cast<double>(X.rows());
   }
-  for (int r : layout_.first_rows) {
-    f += 0.5 * X.row(r).squaredNorm() / dyn_.first_point_var + 0.5 * d_ * (kLog2Pi + std::log(dyn_.first_point_var));
-    dX.row(r) += X.row(r) / dyn_.first_point_var;
-  }
+  f += first_point_prior(X, layout_, dyn_.first_point_var, dX);
   if (dynamics) {
     const SparseGradient& g = work_[2];
     for (std::size_t i = 0; i < layout_.in_rows.size(); ++i) {
