@@ -1,7 +1,8 @@
-// Talking-head model file: one binary record (core/binary.hpp), magic "THMODEL\0", version 4.
+// Talking-head model file: one binary record (core/binary.hpp), magic "THMODEL\0", version 5.
 // Payload: switching kind, pose-normalisation flag, audio and label context (v2), audio mean
 // and sd, visual scale, mean
-// offset, background frame (width, height, RGB bytes) and its pose, the VLMM as JSON text,
+// offset, background frame (width, height, RGB bytes), its pose and its 68 landmarks (v5: 0
+// or 68 rows), the VLMM as JSON text,
 // the AAM record, per state its fallback and (if trained) an SGPDM record, then the baselines
 // (name and parameters each), then the methods' validation scores (v3).
 #include <algorithm>
@@ -19,8 +20,9 @@ namespace talkhead {
 namespace {
 constexpr char kMagic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
 // 2: the state models' audio and label context; 3: sliding-window networks, validation scores;
-// 4: SGPDM records with inducing points (version 2), the sgpdm-sparse method
-constexpr std::uint32_t kVersion = 4;
+// 4: SGPDM records with inducing points (version 2), the sgpdm-sparse method;
+// 5: the background frame's 68 landmarks
+constexpr std::uint32_t kVersion = 5;
 }  // namespace
 
 void TalkingHeadModel::save(const std::filesystem::path& path) const {
@@ -38,6 +40,7 @@ void TalkingHeadModel::save(const std::filesystem::path& path) const {
   w.put<std::int32_t>(background_.height);
   w.put_string(std::string(background_.data.begin(), background_.data.end()));
   for (double v : {background_pose_.a, background_pose_.b, background_pose_.tx, background_pose_.ty}) w.put<double>(v);
+  w.put_matrix(Eigen::MatrixXd(background_landmarks_));
   w.put_string(vlmm_.to_json());
   std::string records;
   aam_.write(records);
@@ -122,6 +125,11 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
     r.fail("has a bad background frame");
   m.background_.data.assign(pixels.begin(), pixels.end());
   m.background_pose_ = {r.real(), r.real(), r.real(), r.real()};
+  Eigen::MatrixXd marks;
+  r.matrix_into(marks);
+  if (!(marks.rows() == 0 || (marks.rows() == 68 && marks.cols() == 2)) || !marks.allFinite())
+    r.fail("has bad background landmarks");
+  m.background_landmarks_ = marks;
   m.vlmm_ = Vlmm::from_json(r.string(), origin);
   const std::string_view aam = r.view();
   std::size_t apos = 0;

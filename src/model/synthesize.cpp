@@ -10,6 +10,7 @@
 // which is the continuity the paper asks of it (its formula names the previous state's GP and
 // point, which would make the factor a constant of the optimisation).
 #include <algorithm>
+#include <stdexcept>
 
 #include "audio/features.hpp"
 #include "core/error.hpp"
@@ -200,6 +201,15 @@ Eigen::MatrixXd TalkingHeadModel::to_params(const Eigen::MatrixXd& features) con
   // A crafted scale can overflow finite features (found by fuzz_model_content).
   if (!params.allFinite()) throw InputError(origin_, "AAM parameters are not finite (a damaged model?)");
   return params;
+}
+
+Shape TalkingHeadModel::landmarks68(const Eigen::RowVectorXd& params) const {
+  if (background_landmarks_.rows() != 68) throw std::logic_error("landmarks68: the model has no background landmarks");
+  const Shape moved = background_pose_.apply(aam_.shape_of(params.transpose()));
+  Shape all = background_landmarks_;
+  const auto& ids = aam_.points().indices;
+  for (std::size_t i = 0; i < ids.size(); ++i) all.row(ids[i]) = moved.row(static_cast<Eigen::Index>(i));
+  return all;
 }
 
 Eigen::MatrixXd TalkingHeadModel::reference_features(std::size_t max_frames) const {

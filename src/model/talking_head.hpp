@@ -169,6 +169,13 @@ class TalkingHeadModel {
   Eigen::MatrixXd predict_baseline(const Baseline& b, const FeatureMatrix& audio,
                                    const std::vector<FrameLabel>& labels) const;
   const Similarity& background_pose() const { return background_pose_; }
+  // The background frame's 68 points (dlib's markup at training), or no rows when no face was
+  // detected there. The model's own points move with the synthesis; the others stay here.
+  const Shape& background_landmarks() const { return background_landmarks_; }
+  // All 68 points of a synthesised frame on the background frame: `params` (with the face
+  // offset) drawn by the AAM at the background pose, the points the AAM lacks from
+  // background_landmarks(). Requires background_landmarks() to have 68 rows.
+  Shape landmarks68(const Eigen::RowVectorXd& params) const;
 
   void save(const std::filesystem::path& path) const;
   static TalkingHeadModel load(const std::filesystem::path& path);
@@ -199,6 +206,7 @@ class TalkingHeadModel {
   bool pose_normalise_ = true;
   RgbImage background_;
   Similarity background_pose_;
+  Shape background_landmarks_;                    // 68 x 2, or 0 rows
   std::vector<BaselinePtr> baselines_;
   std::vector<MethodScore> method_scores_;
   std::string origin_ = "model";  // the file it was loaded from, for errors

@@ -8,6 +8,7 @@
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "core/text.hpp"
+#include "face/landmarks.hpp"
 #include "model/talking_head.hpp"
 #include "phonetics/phones.hpp"
 #include "spdlog/spdlog.h"
@@ -127,6 +128,9 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   m.audio_sd_ = ((sq / static_cast<double>(frames)).array() - m.audio_mean_.array().square()).sqrt().max(1e-6);
   m.background_ = decode_video(media[0], {kFrameRate, true}).frames.at(0).image;
   m.background_pose_ = fits[0].poses[0];
+  // The points the AAM does not model stay where they are in the background frame (live
+  // animation gives all 68 points); an undetected face leaves them out.
+  if (auto marks = LandmarkDetector().detect(m.background_)) m.background_landmarks_ = *marks;
 
   // Baselines on the same features (issue 8), settings chosen on the validation sentences.
   BaselineData btrain, bval;

@@ -29,6 +29,12 @@ constexpr double kQuietC0 = -0.5;
 
 StreamAnimator::StreamAnimator(const TalkingHeadModel& model, const CueOptions& cues)
     : model_(model), network_(stream_network(model)), cues_(cues), range_(speaker_mouth_range(model)) {
+  if (model.background_landmarks().rows() == 68) {
+    ids_.resize(68);
+    for (int i = 0; i < 68; ++i) ids_[i] = i;
+  } else {
+    ids_ = model.aam().points().indices;
+  }
   cues_.validate();
   model.normalise_audio(FeatureMatrix::Zero(1, mfcc_.options().num_ceps));  // the model's MFCC size, or InputError
 }
@@ -75,7 +81,9 @@ StreamFrame StreamAnimator::frame(std::size_t u, double latency_ms) const {
   f.latency_ms = latency_ms;
   const Eigen::MatrixXd pose_free = model_.to_params(features);
   f.params = pose_free.row(0) + model_.mean_offset();
-  const Shape shape = model_.background_pose().apply(model_.aam().shape_of(f.params.transpose()));
+  const Shape shape = model_.background_landmarks().rows() == 68
+                          ? model_.landmarks68(f.params)
+                          : model_.background_pose().apply(model_.aam().shape_of(f.params.transpose()));
   f.landmarks.resize(2 * shape.rows());
   for (Eigen::Index i = 0; i < shape.rows(); ++i) f.landmarks.segment(2 * i, 2) = shape.row(i);
   const Eigen::RowVectorXd controls = normalise_mouth(mouth_measures(model_, pose_free), range_).row(0);

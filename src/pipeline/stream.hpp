@@ -30,7 +30,9 @@ struct StreamFrame {
   double latency_ms = 0;           // audio after the frame's end needed to decide it (lookahead_ms(),
                                    // less for the last frames of a stream)
   Eigen::RowVectorXd params;       // AAM parameters with the model's face offset (as params.csv)
-  Eigen::RowVectorXd landmarks;    // (x, y) per model point, in the background frame's pixels
+  Eigen::RowVectorXd landmarks;    // (x, y) per point of landmark_ids(), in the background frame's
+                                   // pixels: all 68 (those the AAM lacks as in the background
+                                   // frame), or the model's points for a model without them
   char cue = 'X';                  // Rhubarb's mouth shape of the frame
 };
 
@@ -44,8 +46,9 @@ class StreamAnimator {
   double lookahead_ms() const;
   // The rate push() takes samples at (the model's MFCC rate).
   int sample_rate() const { return mfcc_.options().sample_rate; }
-  // The dlib numbers of the landmarks' points.
-  const std::vector<int>& landmark_ids() const { return model_.aam().points().indices; }
+  // The dlib numbers of the landmarks' points: 0-67 for a model that stores its background
+  // frame's landmarks (every model this talkhead trains), else the AAM's points.
+  const std::vector<int>& landmark_ids() const { return ids_; }
 
  private:
   StreamFrame frame(std::size_t u, double latency_ms) const;
@@ -57,6 +60,7 @@ class StreamAnimator {
   const TalkingHeadModel& model_;
   const StreamNetwork* network_ = nullptr;
   CueOptions cues_;
+  std::vector<int> ids_;
   MouthRange range_;
   MfccStream mfcc_;
   Eigen::RowVectorXd first_;               // row 0 (windows before the start replicate it)

@@ -186,7 +186,7 @@ TEST(CliMethods, StreamGivesALinePerFrameWithinTheLookAheadAndClearErrors) {
     const auto j = nlohmann::json::parse(line);
     EXPECT_EQ(j["frame"], n);
     EXPECT_LE(j["latency_ms"].get<double>(), 200.0);
-    EXPECT_EQ(j["landmarks"].size(), 46u);  // the model's points (lower face)
+    EXPECT_EQ(j["landmarks"].size(), 68u);  // all 68: the lower face synthesised, the rest from the background
     EXPECT_EQ(std::string("ABCDEFGHX").find(j["cue"].get<std::string>()) == std::string::npos, false);
   }
   EXPECT_EQ(n, 75);  // 3 s: as many frames as synth gives

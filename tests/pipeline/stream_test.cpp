@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "audio/mfcc.hpp"
 #include "core/error.hpp"
 #include "media/media.hpp"
@@ -72,4 +74,32 @@ TEST(Stream, SilenceAndMisuseAreClearErrors) {
   EXPECT_THROW(s.push(zeros.data(), 1), std::logic_error);
   StreamAnimator empty(model());
   EXPECT_THROW(empty.finish(), InputError);
+}
+
+TEST(Stream, ALowerFaceModelStreamsAll68PointsTheRestFromItsBackgroundFrame) {
+  ASSERT_LT(model().aam().points().size(), 68u);  // the default point set: jaw, nose, lips
+  ASSERT_EQ(model().background_landmarks().rows(), 68);
+  const Audio audio = decode_audio(test::mini_corpus() / "video" / "bbaf3s.mpg", 16000);
+  StreamAnimator s(model());
+  auto frames = s.push(audio.samples.data(), audio.samples.size());
+  ASSERT_FALSE(frames.empty());
+  ASSERT_EQ(s.landmark_ids().size(), 68u);
+  EXPECT_EQ(s.landmark_ids().front(), 0);
+  EXPECT_EQ(s.landmark_ids().back(), 67);
+  const auto& ids = model().aam().points().indices;
+  const Shape drawn = model().background_pose().apply(model().aam().shape_of(frames[5].params.transpose()));
+  ASSERT_EQ(frames[5].landmarks.size(), 136);
+  for (int p = 0; p < 68; ++p) {
+    const auto at = std::find(ids.begin(), ids.end(), p);
+    const Eigen::RowVector2d expected = at == ids.end() ? Eigen::RowVector2d(model().background_landmarks().row(p))
+                                                        : Eigen::RowVector2d(drawn.row(at - ids.begin()));
+    EXPECT_NEAR(frames[5].landmarks[2 * p], expected[0], 1e-9) << "point " << p;
+    EXPECT_NEAR(frames[5].landmarks[2 * p + 1], expected[1], 1e-9) << "point " << p;
+  }
+  // Points of the face outline and the eyes lie where a face is: inside the frame.
+  const Eigen::RowVectorXd& l = frames[5].landmarks;
+  for (int p = 0; p < 68; ++p) {
+    EXPECT_GT(l[2 * p], 0.0);
+    EXPECT_LT(l[2 * p], model().background().width);
+  }
 }
