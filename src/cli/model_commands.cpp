@@ -389,6 +389,8 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   train->add_option("--dynamics-snr", t->options.sgpdm.dynamics_snr,
                     "Signal : noise variance of the latent dynamics (the paper's 100:1)")
       ->capture_default_str();
+  train->add_flag("--back-constraints", t->options.sgpdm.back_constraints,
+                  "State models' latent points as a kernel regression of their audio (eq. 8)");
   train->add_option("--inducing", t->options.sgpdm.inducing,
                     "State models with more frames than this are sparse GPs with this many inducing points "
                     "(0: exact, as the paper; with --max-frames, all of a state's data)")
@@ -418,6 +420,8 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   synth->add_option("--lowpass", s->options.lowpass_hz, "Zero-phase low-pass cutoff in Hz (0 = off)")
       ->capture_default_str();
   synth->add_flag("--no-smoothness", s->no_smoothness, "Drop the smoothness term across state switches");
+  synth->add_flag("--first-point-prior", s->options.first_point_prior,
+                  "Eq. 12's prior on each state run's first latent point (SSGPDM methods)");
   synth->add_option("--iterations", s->options.iterations, "Optimiser iterations per run (0 = the model's)")
       ->capture_default_str();
   synth->add_option("-o,--output", s->output, "Output directory")->required();
@@ -446,6 +450,8 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   ev->add_option("--lowpass", e->options.lowpass_hz, "Zero-phase low-pass cutoff in Hz (0 = off)")
       ->capture_default_str();
   ev->add_flag("--no-smoothness", e->no_smoothness, "Drop the smoothness term across state switches");
+  ev->add_flag("--first-point-prior", e->options.first_point_prior,
+               "Eq. 12's prior on each state run's first latent point (SSGPDM methods)");
   ev->add_option("--iterations", e->options.iterations, "Optimiser iterations per run (0 = the model's)")
       ->capture_default_str();
   e->frontend.add_to(ev);

@@ -1,8 +1,9 @@
 // SGPDM binary format (little-endian, doubles as IEEE 754):
-//   "THSGPDM" '\0', u32 version (2), u64 payload bytes, payload, u64 FNV-1a of the payload.
+//   "THSGPDM" '\0', u32 version (3), u64 payload bytes, payload, u64 FNV-1a of the payload.
 // Payload: options (latent_dim, dynamics, snr, inv width, linear, first var, inducing (v2)),
 // lengths, y_mean, z_mean, Y, Z, X, the inducing points U (v2; 0 rows when exact), audio
-// params, visual params. Predictors are rebuilt on load.
+// params, visual params, the back-constraint's inverse width and weights (v3; 0 and 0 rows
+// when none). Predictors are rebuilt on load.
 #include <cstring>
 
 #include "core/atomic_file.hpp"
@@ -15,7 +16,7 @@ namespace talkhead::gp {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'H', 'S', 'G', 'P', 'D', 'M', '\0'};
-constexpr std::uint32_t kVersion = 2;  // 2: inducing points
+constexpr std::uint32_t kVersion = 3;  // 2: inducing points; 3: back-constraints
 
 }  // namespace
 
@@ -40,6 +41,8 @@ void Sgpdm::write(std::string& out) const {
     p.put<double>(o->log_beta);
     p.put_matrix(o->log_w);
   }
+  p.put<double>(back_.gamma());
+  p.put_matrix(back_.weights());
   write_record(out, kMagic, kVersion, p.bytes());
 }
 
@@ -67,6 +70,9 @@ Sgpdm Sgpdm::read(std::string_view in, std::size_t& pos, const std::string& orig
     o->log_beta = r.real();
     r.matrix_into(o->log_w);
   }
+  const double back_gamma = r.real();
+  Matrix back_weights;
+  r.matrix_into(back_weights);
   long long total = 0;
   for (int l : m.lengths_) {
     if (l < 1) r.fail("has an empty or negative sequence length");
@@ -84,6 +90,11 @@ Sgpdm Sgpdm::read(std::string_view in, std::size_t& pos, const std::string& orig
   // Rebuilding the predictors costs O(N^3): a record must pay for its N with audio and visual
   // columns (a real model has both), or a few bytes of latent points could stall a load.
   if (m.Y_.cols() < 1 || m.Z_.cols() < 1) r.fail("has no audio or no visual dimensions");
+  if (back_gamma < 0 || (back_gamma > 0) != (back_weights.rows() > 0) ||
+      (back_gamma > 0 && (back_weights.rows() != N || back_weights.cols() != m.X_.cols() || m.U_.rows() > 0)))
+    r.fail("has a bad back-constraint");
+  if (back_gamma > 0) m.back_ = BackConstraint::from_parts(m.Y_, back_gamma, std::move(back_weights));
+  m.options_.back_constraints = back_gamma > 0;
   m.dyn_ = {m.options_.dynamics, 1.0, m.options_.dynamics_inv_width, m.options_.dynamics_linear,
             1.0 / m.options_.dynamics_snr, m.options_.first_point_var};
   try {

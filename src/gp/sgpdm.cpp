@@ -75,6 +75,8 @@ void SgpdmOptions::validate() const {
   if (!(dynamics_linear >= 0) || !std::isfinite(dynamics_linear))
     throw InputError("options", "linear dynamics variance must be >= 0");
   if (inducing < 0) throw InputError("options", "the number of inducing points must be >= 0");
+  if (inducing > 0 && back_constraints)
+    throw InputError("options", "back-constraints are for exact SGPDMs (no inducing points)");
   if (inducing > 0 && dynamics_linear > 0)
     throw InputError("options", "sparse SGPDMs (inducing points) have no linear dynamics kernel");
   if (optimise.max_iterations < 0 || inference.max_iterations < 0)
@@ -170,11 +172,29 @@ Sgpdm Sgpdm::train(const Matrix& Y, const Matrix& Z, const std::vector<int>& len
     if (!p.allFinite() || !std::isfinite(r.final_objective))
       throw InputError(origin, "SGPDM training diverged (non-finite parameters)");
   };
+  // With back-constraints the optimiser moves the weights A of X = K A instead of X.
+  struct Constrained {
+    const SgpdmObjective& inner;
+    Objective f;
+    double operator()(const Vector& q, Vector& g) const { return f(q, g); }
+    int jitter_events() const { return inner.jitter_events(); }
+  };
   if (sparse) {
     SparseSgpdmObjective objective(Yv, Zv, SequenceLayout(lengths), d, options.inducing, m.dyn_);
     Vector p = objective.pack(X0, initial_inducing(X0, options.inducing), init_params(Yv), init_params(Zv));
     run(objective, p);
     objective.unpack(p, m.X_, m.U_, py, pz);
+  } else if (options.back_constraints) {
+    SgpdmObjective objective(Yv, Zv, SequenceLayout(lengths), d, m.dyn_);
+    m.back_ = BackConstraint::over(m.Y_);
+    const Matrix A0 = m.back_.weights_for(X0);
+    Vector q = objective.pack(A0, init_params(Yv), init_params(Zv));  // A in X's place
+    const Objective inner = std::cref(objective);
+    run(Constrained{objective, m.back_.constrain(inner, d)}, q);
+    Matrix A;
+    objective.unpack(q, A, py, pz);
+    m.X_ = m.back_.latent(A);
+    m.back_.set_weights(std::move(A));
   } else {
     SgpdmObjective objective(Yv, Zv, SequenceLayout(lengths), d, m.dyn_);
     Vector p = objective.pack(X0, init_params(Yv), init_params(Zv));
@@ -206,6 +226,7 @@ void Sgpdm::build_predictors() {
   };
   audio_ = observation(Y_, py_);
   visual_ = observation(Z_, pz_);
+  build_first_point_prior();
   dynamics_.reset();
   SequenceLayout layout(lengths_);
   if (dyn_.enabled && !layout.in_rows.empty()) {
@@ -221,12 +242,40 @@ void Sgpdm::build_predictors() {
   }
 }
 
+void Sgpdm::build_first_point_prior() {
+  const Eigen::Index d = X_.cols();
+  Matrix starts(static_cast<Eigen::Index>(lengths_.size()), d);
+  Eigen::Index row = 0;
+  for (std::size_t s = 0; s < lengths_.size(); ++s) {
+    starts.row(static_cast<Eigen::Index>(s)) = X_.row(row);
+    row += lengths_[s];
+  }
+  first_mean_ = starts.colwise().mean().transpose();
+  const Eigen::VectorXd all_var =
+      (X_.rowwise() - X_.colwise().mean()).colwise().squaredNorm().transpose() / static_cast<double>(X_.rows());
+  Eigen::VectorXd var = (starts.rowwise() - first_mean_.transpose()).colwise().squaredNorm().transpose() /
+                        static_cast<double>(starts.rows());
+  var = var.cwiseMax(0.1 * all_var).cwiseMax(1e-6);
+  first_inv_var_ = var.cwiseInverse();
+}
+
+double Sgpdm::first_point_nll(const Eigen::VectorXd& x, Eigen::VectorXd* gx) const {
+  const Eigen::VectorXd r = x - first_mean_;
+  if (gx) *gx += r.cwiseProduct(first_inv_var_);
+  return 0.5 * r.cwiseProduct(first_inv_var_).dot(r);
+}
+
 Eigen::VectorXd Sgpdm::nearest_latent(const Eigen::VectorXd& y) const {
   Eigen::RowVectorXd w = py_.log_w.array().exp().transpose();
   Eigen::RowVectorXd target = (y.transpose() - y_mean_).cwiseProduct(w);
   Eigen::Index best;
   (Y_scaled_.rowwise() - target).rowwise().squaredNorm().minCoeff(&best);
   return X_.row(best).transpose();
+}
+
+Eigen::VectorXd Sgpdm::start_latent(const Eigen::VectorXd& y) const {
+  if (!back_.enabled()) return nearest_latent(y);
+  return back_.map(y - y_mean_.transpose());
 }
 
 double Sgpdm::audio_nll(const Eigen::VectorXd& x, const Eigen::VectorXd& y, Eigen::VectorXd* gx) const {
@@ -253,11 +302,12 @@ OptimiseOptions with_iterations(OptimiseOptions o, int iterations) {
 }  // namespace
 
 Eigen::VectorXd Sgpdm::optimise_point(const Eigen::VectorXd& y, const Eigen::VectorXd& x0,
-                                      const VisualConstraint* c, int iterations) const {
+                                      const VisualConstraint* c, int iterations, bool first_prior) const {
   Objective f = [&](const Vector& x, Vector& g) {
     g.setZero(x.size());
     double v = audio_nll(x, y, &g);
     if (c) v += visual_nll(x, c->z, &g);
+    if (first_prior) v += first_point_nll(x, &g);
     return v;
   };
   Vector x = x0;
@@ -266,7 +316,7 @@ Eigen::VectorXd Sgpdm::optimise_point(const Eigen::VectorXd& y, const Eigen::Vec
 }
 
 Matrix Sgpdm::optimise_sequence(const Matrix& Y, const Matrix& X0, const VisualConstraint* c,
-                                int iterations) const {
+                                int iterations, bool first_prior) const {
   const Eigen::Index T = Y.rows(), d = X_.cols();
   Objective f = [&](const Vector& p, Vector& g) {
     g.setZero(p.size());
@@ -275,6 +325,7 @@ Matrix Sgpdm::optimise_sequence(const Matrix& Y, const Matrix& X0, const VisualC
       Vector gx = Vector::Zero(d);
       v += audio_nll(p.segment(t * d, d), Y.row(t).transpose(), &gx);
       if (c && c->at == t) v += visual_nll(p.segment(t * d, d), c->z, &gx);
+      if (first_prior && t == 0) v += first_point_nll(p.segment(0, d), &gx);
       g.segment(t * d, d) += gx;
       if (t > 0 && dynamics_) {
         Vector gp = Vector::Zero(d), gn = Vector::Zero(d);

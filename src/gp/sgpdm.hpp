@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "gp/back_constraint.hpp"
 #include "gp/objective.hpp"
 #include "gp/optimise.hpp"
 #include "gp/predictor.hpp"
@@ -30,6 +31,9 @@ struct SgpdmOptions {
   // > 0: when the data has more frames than this, the GPs are sparse with this many inducing
   // points (Titsias 2009, sparse_objective.hpp), O(N M^2) instead of O(N^3). 0: exact, as the paper.
   int inducing = 0;
+  // Back-constraints (eq. 8): X a kernel regression of the audio, learnt as its weights;
+  // synthesis starts at the audio's mapped latent point. Exact models only.
+  bool back_constraints = false;
   LatentInit init = LatentInit::pca;
   Optimiser optimiser = Optimiser::lbfgs;
   OptimiseOptions optimise{200, 1e-6, 1e-8};
@@ -73,21 +77,32 @@ class Sgpdm {
 
   // Training latent point whose audio is nearest to y (scaled space), for initialisation.
   Eigen::VectorXd nearest_latent(const Eigen::VectorXd& y) const;
+  // Where inference starts for audio y: the back-constraint's latent point of y when the
+  // model has one, else nearest_latent(y).
+  Eigen::VectorXd start_latent(const Eigen::VectorXd& y) const;
+  const BackConstraint& back_constraint() const { return back_; }
   // -log p(y | x) and -log p(z | x) under the observation GPs (constant dropped); add gradients.
   double audio_nll(const Eigen::VectorXd& x, const Eigen::VectorXd& y, Eigen::VectorXd* gx) const;
   double visual_nll(const Eigen::VectorXd& x, const Eigen::VectorXd& z, Eigen::VectorXd* gx) const;
+  // -log N(x; mu, Sigma) of eq. (12), the prior on the first latent point of a run after a
+  // switch: mu and the diagonal Sigma are the mean and variance of this model's training
+  // sequences' first points (the variance floored at a tenth of the latent points' own, so a
+  // state with few sequences does not pin its runs to one point); adds its gradient.
+  double first_point_nll(const Eigen::VectorXd& x, Eigen::VectorXd* gx) const;
   // -log p(x_next | x_prev) under the dynamics GP; adds gradients for both points.
   double dynamics_nll(const Eigen::VectorXd& prev, const Eigen::VectorXd& next, Eigen::VectorXd* gprev,
                       Eigen::VectorXd* gnext) const;
 
-  // Point optimisation: argmax_x p(y | x) [ * p(c.z | x) ], started at x0.
-  // `iterations` > 0 overrides options().inference.max_iterations.
+  // Point optimisation: argmax_x p(y | x) [ * p(c.z | x) ] [ * eq. (12)'s p(x) when
+  // `first_prior` ], started at x0. `iterations` > 0 overrides options().inference.max_iterations.
   Eigen::VectorXd optimise_point(const Eigen::VectorXd& y, const Eigen::VectorXd& x0,
-                                 const VisualConstraint* c = nullptr, int iterations = 0) const;
+                                 const VisualConstraint* c = nullptr, int iterations = 0,
+                                 bool first_prior = false) const;
   // Sequence optimisation: argmax over x_1..x_T of prod p(y_t | x_t) prod p(x_t | x_t-1)
-  // [ * p(c.z | x_c.at) ], rows of Y are audio frames, rows of X0 the start.
+  // [ * p(c.z | x_c.at) ] [ * eq. (12)'s p(x_1) when `first_prior` ], rows of Y are audio
+  // frames, rows of X0 the start.
   Matrix optimise_sequence(const Matrix& Y, const Matrix& X0, const VisualConstraint* c = nullptr,
-                           int iterations = 0) const;
+                           int iterations = 0, bool first_prior = false) const;
 
   // Eq. (14): visual mean prediction at x, in the original units.
   Eigen::VectorXd predict_visual(const Eigen::VectorXd& x) const;
@@ -103,6 +118,7 @@ class Sgpdm {
 
  private:
   void build_predictors();
+  void build_first_point_prior();
   SgpdmOptions options_;
   std::vector<int> lengths_;
   Matrix Y_, Z_;                    // centred data
@@ -110,10 +126,12 @@ class Sgpdm {
   Eigen::RowVectorXd y_mean_, z_mean_;
   Matrix X_;
   Matrix U_;  // inducing points (sparse models only)
+  BackConstraint back_;
   ObsParams py_, pz_;
   DynamicsParams dyn_;
   GpPredictor audio_, visual_;
   std::optional<GpPredictor> dynamics_;
+  Eigen::VectorXd first_mean_, first_inv_var_;  // eq. (12), from X_ and lengths_
 };
 
 // Initial latent space: PCA of Y and of Z to d dimensions each (unit variance per

@@ -76,6 +76,14 @@ void SynthesisOptions::validate() const {
   if (iterations < 0) throw InputError("options", "iterations must be >= 0");
 }
 
+namespace {
+// A run's first (or only) latent point: the point problem started where the model maps the audio.
+Eigen::VectorXd first_point(const gp::Sgpdm& gp, const Eigen::VectorXd& y, const gp::VisualConstraint* c,
+                            const SynthesisOptions& o) {
+  return gp.optimise_point(y, gp.start_latent(y), c, o.iterations, o.first_point_prior);
+}
+}  // namespace
+
 SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels,
                                              const SynthesisOptions& options) const {
   options.validate();
@@ -106,14 +114,14 @@ SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const s
     gp::Matrix X(b - a, gp.latent_dim());
     if (options.method == SynthesisMethod::optimise) {
       if (b - a == 1) {
-        X.row(0) = gp.optimise_point(Y.row(a).transpose(), gp.nearest_latent(Y.row(a).transpose()), c, options.iterations).transpose();
+        X.row(0) = first_point(gp, Y.row(a).transpose(), c, options).transpose();
       } else {
         gp::Matrix X0(b - a, gp.latent_dim());
-        for (std::size_t t = a; t < b; ++t) X0.row(t - a) = gp.nearest_latent(Y.row(t).transpose()).transpose();
-        X = gp.optimise_sequence(Y.middleRows(a, b - a), X0, c, options.iterations);
+        for (std::size_t t = a; t < b; ++t) X0.row(t - a) = gp.start_latent(Y.row(t).transpose()).transpose();
+        X = gp.optimise_sequence(Y.middleRows(a, b - a), X0, c, options.iterations, options.first_point_prior);
       }
     } else {
-      X.row(0) = gp.optimise_point(Y.row(a).transpose(), gp.nearest_latent(Y.row(a).transpose()), c, options.iterations).transpose();
+      X.row(0) = first_point(gp, Y.row(a).transpose(), c, options).transpose();
       for (std::size_t t = a + 1; t < b; ++t) X.row(t - a) = gp.predict_next(X.row(t - a - 1).transpose()).transpose();
     }
     for (std::size_t t = a; t < b; ++t) Z.row(t) = gp.predict_visual(X.row(t - a).transpose()).transpose();

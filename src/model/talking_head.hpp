@@ -57,6 +57,9 @@ struct TrainOptions {
 struct SynthesisOptions {
   SynthesisMethod method = SynthesisMethod::optimise;
   bool smoothness = true;       // section 4.2.3's term across state switches
+  // Eq. (12): a run's first latent point has the prior N(mu, Sigma) of its state's training
+  // runs' first points (Sgpdm::first_point_nll). Off by default: no gain on validation (README).
+  bool first_point_prior = false;
   double lowpass_hz = 4.0;      // zero-phase low-pass cutoff; 0 = off
   int iterations = 0;           // optimiser iterations per point/sequence; 0 = the model's (10)
   // Throws InputError("options", ...) unless 0 <= lowpass_hz < 12.5 (the 25 Hz Nyquist rate)

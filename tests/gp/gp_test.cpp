@@ -229,9 +229,88 @@ TEST(Sgpdm, SaveLoadRoundTripAndDamagedFiles) {
   std::size_t pos = 0;
   EXPECT_THROW(Sgpdm::read(flipped, pos, "flipped"), InputError);
   std::string newer = bytes;
-  newer[8] = 3;
+  newer[8] = 4;
   pos = 0;
   EXPECT_THROW(Sgpdm::read(newer, pos, "newer"), InputError);
+}
+
+TEST(Sgpdm, FirstPointPriorIsCentredOnTheTrainingRunsFirstPoints) {
+  std::mt19937 rng(78);
+  Matrix Ay = random_matrix(rng, 20, 3), Az = random_matrix(rng, 30, 3);
+  Synthetic s = make_synthetic(4, 12, 3, Ay, Az);
+  SgpdmOptions o;
+  o.latent_dim = 2;
+  o.optimise.max_iterations = 20;
+  const Sgpdm m = Sgpdm::train(s.Y, s.Z, s.lengths, o, "x");
+  Vector mean = Vector::Zero(2);
+  for (int k = 0, row = 0; k < 4; row += s.lengths[k++]) mean += m.latent().row(row).transpose() / 4.0;
+  Vector g = Vector::Zero(2);
+  EXPECT_NEAR(m.first_point_nll(mean, &g), 0.0, 1e-12);  // its minimum: the runs' mean start
+  EXPECT_LT(g.norm(), 1e-9);
+  const Vector x = mean + Vector::Constant(2, 0.3);
+  g.setZero();
+  m.first_point_nll(x, &g);
+  for (int i = 0; i < 2; ++i) {
+    Vector a = x, b = x;
+    a[i] += 1e-6;
+    b[i] -= 1e-6;
+    EXPECT_NEAR(g[i], (m.first_point_nll(a, nullptr) - m.first_point_nll(b, nullptr)) / 2e-6, 1e-5);
+  }
+  // The prior pulls a point problem's answer towards the runs' mean start.
+  const Vector y = s.Y.row(30).transpose();
+  const Vector far = mean + Vector::Constant(2, 3.0);
+  const Vector free = m.optimise_point(y, far, nullptr, 50, false);
+  const Vector held = m.optimise_point(y, far, nullptr, 50, true);
+  EXPECT_LT((held - mean).norm(), (free - mean).norm());
+  // A round trip keeps it (it is derived from the stored latent points and run lengths).
+  std::string bytes;
+  m.write(bytes);
+  std::size_t pos = 0;
+  EXPECT_EQ(Sgpdm::read(bytes, pos, "x").first_point_nll(x, nullptr), m.first_point_nll(x, nullptr));
+}
+
+TEST(BackConstraint, GradientOfTheWeightsMatchesFiniteDifferences) {
+  std::mt19937 rng(79);
+  Problem pr = random_problem(rng, 14, 2);
+  SgpdmObjective objective(pr.Y, pr.Z, SequenceLayout({8, 6}), 2, DynamicsParams{});
+  const BackConstraint b = BackConstraint::over(pr.Y);
+  const Objective inner = std::cref(objective);
+  const Objective f = b.constrain(inner, 2);
+  const Vector q = objective.pack(random_matrix(rng, 14, 2, 0.5), pr.py, pr.pz);
+  EXPECT_LT(gradient_error(f, q, 0, q.size()), 1e-5);
+  // Its value is the inner objective at X = K A.
+  Matrix A, X;
+  ObsParams y, z;
+  objective.unpack(q, A, y, z);
+  Vector g;
+  EXPECT_DOUBLE_EQ(f(q, g), objective(objective.pack(b.latent(A), y, z), g));
+}
+
+TEST(Sgpdm, BackConstrainedLatentPointsAreTheirAudiosMapping) {
+  std::mt19937 rng(80);
+  Matrix Ay = random_matrix(rng, 20, 3), Az = random_matrix(rng, 30, 3);
+  Synthetic s = make_synthetic(3, 12, 3, Ay, Az);
+  SgpdmOptions o;
+  o.latent_dim = 2;
+  o.optimise.max_iterations = 30;
+  o.back_constraints = true;
+  const Sgpdm m = Sgpdm::train(s.Y, s.Z, s.lengths, o, "x");
+  ASSERT_TRUE(m.back_constraint().enabled());
+  // x_i = k(y_i, Y) A: a training frame's audio maps onto its own latent point.
+  for (int i : {0, 7, 20, 35}) {
+    const Vector x = m.start_latent(s.Y.row(i).transpose());
+    EXPECT_LT((x - m.latent().row(i).transpose()).norm(), 1e-8 * (1 + x.norm())) << i;
+  }
+  EXPECT_TRUE(m.latent().allFinite());
+  std::string bytes;
+  m.write(bytes);
+  std::size_t pos = 0;
+  const Sgpdm back = Sgpdm::read(bytes, pos, "x");
+  const Vector y = s.Y.row(5).transpose() * 1.1;
+  EXPECT_EQ(back.start_latent(y), m.start_latent(y));
+  EXPECT_TRUE(back.options().back_constraints);
+  o.inducing = 10;
+  EXPECT_THROW(o.validate(), InputError);
 }
 
 TEST(Sgpdm, BadTrainingInputsAreErrors) {
@@ -278,9 +357,11 @@ TEST(Sgpdm, ARecordWithoutObservationColumnsIsRefusedBeforeItsKernels) {
     for (int k = 0; k < 3; ++k) p.put<double>(0.0);
     p.put_matrix(Eigen::MatrixXd(0, 1));
   }
+  p.put<double>(0.0);                   // no back-constraint
+  p.put_matrix(Eigen::MatrixXd(0, 1));
   const char magic[8] = {'T', 'H', 'S', 'G', 'P', 'D', 'M', '\0'};
   std::string record;
-  write_record(record, magic, 2, p.bytes());
+  write_record(record, magic, 3, p.bytes());
   std::size_t pos = 0;
   try {
     Sgpdm::read(record, pos, "hostile.sgpdm");
