@@ -23,6 +23,7 @@ namespace {
 struct TrainCommand {
   std::string corpus, split, validation, output, switching = "vlmm", state_report, points = "lower-face";
   TrainOptions options;
+  bool paper = false;
   FrontEndArgs frontend;
 };
 
@@ -39,6 +40,7 @@ void write_state_report(const std::string& path, const TalkingHeadModel& model, 
 }
 
 int run_train(TrainCommand& c) {
+  if (c.paper) c.options.use_paper_configuration();  // CLI11 refuses the options it sets
   // One set of network options, two input windows, the model's seed.
   auto& nets = c.options.baselines;
   const int audio_context = nets.audio_network.input_context;
@@ -374,6 +376,11 @@ void add_model_commands(CLI::App& app, Actions& actions) {
       ->capture_default_str();
   train->add_option("--texture-scale", t->options.aam.texture_scale, "AAM reference frame size relative to the faces")
       ->capture_default_str();
+  train->add_option("--prototypes-per-phone", t->options.prototypes.per_phone,
+                    "AAM prototype frames drawn per phone (markup is automatic: hundreds are cheap)")
+      ->capture_default_str();
+  train->add_option("--prototypes-silence", t->options.prototypes.silence, "AAM prototype frames drawn from silence")
+      ->capture_default_str();
   train->add_flag("!--no-pose-normalise", t->options.pose_normalise, "Keep per-sentence parameter means");
   train->add_option("--audio-context", t->options.audio_context,
                     "State models see MFCC frames t-K..t+K (0: one frame, as the paper)")
@@ -395,6 +402,13 @@ void add_model_commands(CLI::App& app, Actions& actions) {
                     "State models with more frames than this are sparse GPs with this many inducing points "
                     "(0: exact, as the paper; with --max-frames, all of a state's data)")
       ->capture_default_str();
+  auto* paper = train->add_flag("--paper", t->paper,
+                                "The paper's configuration of the SSGPDM-VLMM (SCG, 4+1 prototypes per phone/silence, "
+                                "d = 6, SNR 100, one MFCC frame per state; README)");
+  for (const char* name : {"--switching", "--latent-dim", "--dynamics-snr", "--back-constraints", "--inducing",
+                           "--audio-context", "--label-context", "--label-step", "--prototypes-per-phone",
+                           "--prototypes-silence"})
+    paper->excludes(train->get_option(name));
   add_network_options(train, t->options.baselines);
   add_sparse_options(train, t->options.baselines);
   train->add_option("--state-report", t->state_report,

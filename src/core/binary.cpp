@@ -68,7 +68,7 @@ void write_record(std::string& out, const char (&magic)[8], std::uint32_t versio
 }
 
 BinaryReader read_record(std::string_view in, std::size_t& pos, const char (&magic)[8], std::uint32_t version,
-                         const std::string& origin, const std::string& kind) {
+                         const std::string& origin, const std::string& kind, bool verified) {
   if (pos > in.size() || in.size() - pos < 20 || std::memcmp(in.data() + pos, magic, 8) != 0)
     throw InputError(origin, "not a " + kind + " (bad magic)");
   BinaryReader head(in, pos + 8, in.size(), origin, kind);
@@ -81,7 +81,7 @@ BinaryReader read_record(std::string_view in, std::size_t& pos, const char (&mag
   if (size > in.size() - start || in.size() - start - size < 8) throw InputError(origin, kind + " truncated");
   std::uint64_t sum;
   std::memcpy(&sum, in.data() + start + size, 8);
-  if (sum != fnv1a64(std::string_view(in.data() + start, size)))
+  if (!verified && sum != fnv1a64(std::string_view(in.data() + start, size)))
     throw InputError(origin, kind + " damaged (checksum mismatch)");
   pos = start + size + 8;
   return BinaryReader(in, start, start + size, origin, kind);

@@ -74,7 +74,9 @@ void write_record(std::string& out, const char (&magic)[8], std::uint32_t versio
 
 // Checks the record at `pos` (magic, version, size, checksum) and returns a reader over its
 // payload; `pos` moves past the record. `kind` names the record in errors ("SGPDM model").
+// `verified`: the bytes lie inside a record whose checksum was already checked, so this
+// record's own is not computed again (its magic, version and size still are).
 BinaryReader read_record(std::string_view in, std::size_t& pos, const char (&magic)[8], std::uint32_t version,
-                         const std::string& origin, const std::string& kind);
+                         const std::string& origin, const std::string& kind, bool verified = false);
 
 }  // namespace talkhead

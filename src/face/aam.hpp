@@ -70,7 +70,9 @@ class AppearanceModel {
   void render(const Eigen::VectorXd& c, const Similarity& pose, RgbImage& canvas) const;
 
   void write(std::string& out) const;
-  static AppearanceModel read(std::string_view in, std::size_t& pos, const std::string& origin);
+  // `verified`: the bytes were checked by an enclosing record's checksum (read_record).
+  static AppearanceModel read(std::string_view in, std::size_t& pos, const std::string& origin,
+                              bool verified = false);
   void save(const std::filesystem::path& path) const;
   static AppearanceModel load(const std::filesystem::path& path);
 

@@ -54,8 +54,8 @@ void AppearanceModel::write(std::string& out) const {
   write_record(out, kMagic, kVersion, w.bytes());
 }
 
-AppearanceModel AppearanceModel::read(std::string_view in, std::size_t& pos, const std::string& origin) {
-  BinaryReader r = read_record(in, pos, kMagic, kVersion, origin, "appearance model");
+AppearanceModel AppearanceModel::read(std::string_view in, std::size_t& pos, const std::string& origin, bool verified) {
+  BinaryReader r = read_record(in, pos, kMagic, kVersion, origin, "appearance model", verified);
   AppearanceModel m;
   auto npoints = r.count(68);
   for (std::uint64_t i = 0; i < npoints; ++i) {

@@ -112,7 +112,8 @@ class Sgpdm {
 
   // Versioned, checksummed binary persistence.
   void write(std::string& out) const;
-  static Sgpdm read(std::string_view in, std::size_t& pos, const std::string& origin);
+  // `verified`: the bytes were checked by an enclosing record's checksum (read_record).
+  static Sgpdm read(std::string_view in, std::size_t& pos, const std::string& origin, bool verified = false);
   void save(const std::filesystem::path& path) const;
   static Sgpdm load(const std::filesystem::path& path);
 

@@ -86,7 +86,7 @@ std::vector<std::optional<gp::Sgpdm>> read_state_models(const std::vector<std::s
     if (records[s].empty()) continue;
     try {
       std::size_t pos = 0;
-      models[s] = gp::Sgpdm::read(records[s], pos, origin);
+      models[s] = gp::Sgpdm::read(records[s], pos, origin, /*verified=*/true);  // by the model's checksum
     } catch (...) {
       errors[s] = std::current_exception();
     }
@@ -133,7 +133,7 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
   m.vlmm_ = Vlmm::from_json(r.string(), origin);
   const std::string_view aam = r.view();
   std::size_t apos = 0;
-  m.aam_ = AppearanceModel::read(aam, apos, origin);
+  m.aam_ = AppearanceModel::read(aam, apos, origin, /*verified=*/true);
   auto states = r.count(1u << 24);
   if (states != m.vlmm_.state_count()) r.fail("has a state count that does not match its VLMM");
   std::vector<std::string_view> gps;

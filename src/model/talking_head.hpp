@@ -52,6 +52,14 @@ struct TrainOptions {
   // Every part's validate(), and 2 <= min_frames_per_state <= max_frames_per_state. Throws
   // InputError("options", ...). train() calls it before any work.
   void validate() const;
+  // Sets the paper's own configuration (sections 3-4), for reproducing it beside the best
+  // one: SCG (the paper's optimiser) for the state models, 4 prototypes per phone plus 1 of
+  // silence, VLMM switching, and, where the defaults already are the paper's, set again so
+  // that this stays the paper's if a default changes: 6-D latent space, dynamics SNR 100, PCA
+  // initialisation, one MFCC frame and no viseme context per state, no back-constraints,
+  // exact GPs. Other fields are left as they are (the paper does not say: the 100-frame cap
+  // per state model, the iteration budget, the seeds, the baselines).
+  void use_paper_configuration();
 };
 
 struct SynthesisOptions {

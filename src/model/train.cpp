@@ -64,6 +64,21 @@ int frames_of(const std::vector<SubSequence>& subs) {
 
 }  // namespace
 
+void TrainOptions::use_paper_configuration() {
+  TrainOptions& o = *this;
+  o.switching = Switching::vlmm;
+  o.sgpdm.optimiser = gp::Optimiser::scg;
+  o.sgpdm.latent_dim = 6;
+  o.sgpdm.dynamics_snr = 100.0;
+  o.sgpdm.init = gp::LatentInit::pca;
+  o.sgpdm.back_constraints = false;
+  o.sgpdm.inducing = 0;
+  o.prototypes.per_phone = 4;
+  o.prototypes.silence = 1;
+  o.audio_context = 0;
+  o.label_context = 0;
+}
+
 void TrainOptions::validate() const {
   vlmm.validate(phone_set().size());  // the alphabet is at most every phone and silence
   sgpdm.validate();

@@ -61,7 +61,11 @@ TEST(CliModel, OptionValuesOutOfRangeAreUsageErrorsBeforeAnyWork) {
         "aam build " + corpus + " -o /tmp/x.aam --per-phone 0", "synth --model /tmp/none.thm " + v + " -o /tmp/o --lowpass -3",
         "synth --model /tmp/none.thm " + v + " -o /tmp/o --lowpass inf", "synth --model /tmp/none.thm " + v + " -o /tmp/o --iterations -1",
         "eval --model /tmp/none.thm " + corpus + " --split x --lowpass 13", "mfcc " + v + " --window -1",
-        "mfcc " + v + " --hop nan", "vlmm train " + corpus + " -o /tmp/v.json --max-memory 0"}) {
+        "mfcc " + v + " --hop nan", "vlmm train " + corpus + " -o /tmp/v.json --max-memory 0",
+        "train " + corpus + " -o /tmp/x.thm --paper --latent-dim 3",  // --paper sets it
+        "train " + corpus + " -o /tmp/x.thm --paper --label-context 12",
+        "train " + corpus + " -o /tmp/x.thm --prototypes-per-phone 0",
+        "train " + corpus + " -o /tmp/x.thm --back-constraints --inducing 50"}) {
     auto r = run_talkhead(args);
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
     EXPECT_EQ(lines(r.err), 1) << args << "\n" << r.err;

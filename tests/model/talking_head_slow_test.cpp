@@ -186,6 +186,42 @@ TEST(TalkingHead, InducingPointOptionTrainsSparseStateModelsRepeatably) {
   EXPECT_EQ(TalkingHeadModel::load(dir / "a.thm").synthesize(d.audio, d.labels, {}).features, ra.features);
 }
 
+// Issue 14's levers (e) and 3: back-constraints, and the paper's own configuration (SCG, 4
+// prototypes per phone + 1 of silence); each trains repeatably and survives the model file.
+TEST(TalkingHead, BackConstraintsAndThePapersConfigurationTrainRepeatably) {
+  const auto [data, media] = test::mini_training(6);
+  for (const bool paper : {false, true}) {
+    SCOPED_TRACE(paper);
+    TrainOptions o = test::quick_train_options();
+    o.baselines.networks = false;
+    o.baselines.sparse_sgpdm_on = false;
+    if (paper) {
+      o.use_paper_configuration();
+      EXPECT_EQ(o.prototypes.per_phone, 4);
+      EXPECT_EQ(o.prototypes.silence, 1);
+    } else {
+      o.sgpdm.back_constraints = true;
+    }
+    const TalkingHeadModel a = TalkingHeadModel::train(data, media, o, Cache());
+    const TalkingHeadModel b = TalkingHeadModel::train(data, media, o, Cache());
+    for (std::size_t s = 0; s < a.state_count(); ++s) {
+      const auto& gp = a.sgpdm(static_cast<int>(s));
+      EXPECT_EQ(gp.back_constraint().enabled(), !paper) << "state " << s;
+      EXPECT_EQ(gp.options().optimiser, paper ? gp::Optimiser::scg : gp::Optimiser::lbfgs);
+    }
+    const auto& d = data[5];
+    SynthesisOptions so;
+    so.first_point_prior = true;
+    const auto ra = a.synthesize(d.audio, d.labels, so);
+    EXPECT_TRUE(ra.features.allFinite());
+    EXPECT_EQ(ra.features, b.synthesize(d.audio, d.labels, so).features);
+    EXPECT_NE(ra.features, a.synthesize(d.audio, d.labels, {}).features);  // the prior has a say
+    auto dir = test::temp_dir("levers");
+    a.save(dir / "a.thm");
+    EXPECT_EQ(TalkingHeadModel::load(dir / "a.thm").synthesize(d.audio, d.labels, so).features, ra.features);
+  }
+}
+
 TEST(TalkingHead, BadSynthesisInputs) {
   const auto& t = tiny();
   const auto& d = t.test[0];
