@@ -1,7 +1,9 @@
 #include "cli_runner.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -26,8 +28,17 @@ RunResult run_talkhead(const std::string& args, const std::filesystem::path& inp
   auto out = dir / ("out_" + tag), err = dir / ("err_" + tag);
   const std::string in = input.empty() ? std::string("/dev/null") : quote(input.string());
   std::string cmd = quote(TALKHEAD_BIN) + " " + args + " <" + in + " >" + quote(out) + " 2>" + quote(err);
-  int status = std::system(cmd.c_str());
+  // fork + wait4 rather than system(): wait4 reports the peak memory of this run alone.
+  int status = -1;
+  struct rusage usage {};
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  if (pid > 0) ::wait4(pid, &status, 0, &usage);
   RunResult r;
+  r.peak_rss_kb = usage.ru_maxrss;
   if (WIFEXITED(status)) {
     r.exit_code = WEXITSTATUS(status);
     r.signaled = r.exit_code > 128;  // the shell reports a signalled child as 128+n

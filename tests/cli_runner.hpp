@@ -8,6 +8,7 @@ struct RunResult {
   int exit_code = -1;  // -1 if killed by a signal
   bool signaled = false;
   std::string out, err;
+  long peak_rss_kb = 0;  // the largest resident set of the run (its shell and the binary)
 };
 // `args` is appended to the binary's path and run by /bin/sh; quote paths yourself. Standard
 // input is `input` (empty: /dev/null).

@@ -198,6 +198,7 @@ nlohmann::json synthesize_to_directory(const Animator& animator, const std::file
   options.method = method;
   options.synthesis = o;
   options.frontend = args.options();
+  options.render = false;  // write() draws the video as it encodes it: memory bounded by a batch
   const Animation a = animator.animate(media, source, options);
   if (a.synthesis.unseen_phone_frames)
     std::cerr << "talkhead: warning: " << a.synthesis.unseen_phone_frames

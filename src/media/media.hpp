@@ -5,6 +5,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <vector>
 #include "core/frame_rate.hpp"
 
@@ -57,6 +58,10 @@ Video decode_video(const std::filesystem::path& path, const VideoDecodeOptions& 
 // All frames must have one size; an odd width or height is stretched by one pixel (yuv420p).
 void write_mp4(const std::filesystem::path& path, const std::vector<RgbImage>& frames, double fps,
                const Audio* audio);
+// The same with frames made on demand: frame(k) is called once for k = 0, 1, ..., count - 1,
+// in order, as the encoder needs it, so a long video needs no more memory than one frame.
+void write_mp4(const std::filesystem::path& path, std::size_t count, const std::function<RgbImage(std::size_t)>& frame,
+               double fps, const Audio* audio);
 
 // The PNG file of an image (8-bit RGB, FFmpeg's encoder); std::invalid_argument when the
 // image's data does not match its size.

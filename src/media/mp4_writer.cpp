@@ -51,11 +51,23 @@ void write_mp4(const std::filesystem::path& target, const std::vector<RgbImage>&
                const Audio* audio) {
   const std::string tpath = target.string();
   if (frames.empty()) throw InputError(tpath, "no frames to write");
-  if (!(fps > 0)) throw InputError(tpath, "frame rate must be positive");
   const int w = frames[0].width, h = frames[0].height;
   for (const auto& f : frames)
     if (f.width != w || f.height != h || f.data.size() != static_cast<std::size_t>(w) * h * 3)
       throw InputError(tpath, "frames differ in size");
+  // One frame is copied at a time, as the encoder needs it.
+  write_mp4(target, frames.size(), [&](std::size_t k) { return frames[k]; }, fps, audio);
+}
+
+void write_mp4(const std::filesystem::path& target, std::size_t count, const std::function<RgbImage(std::size_t)>& make,
+               double fps, const Audio* audio) {
+  const std::string tpath = target.string();
+  if (count == 0) throw InputError(tpath, "no frames to write");
+  if (!(fps > 0)) throw InputError(tpath, "frame rate must be positive");
+  RgbImage current = make(0);
+  const int w = current.width, h = current.height;
+  if (w <= 0 || h <= 0 || current.data.size() != static_cast<std::size_t>(w) * h * 3)
+    throw InputError(tpath, "frame 0 has a bad size");
   const int ew = w + (w & 1), eh = h + (h & 1);  // yuv420p needs even sizes
 
   AtomicFile file(target);
@@ -129,14 +141,17 @@ void write_mp4(const std::filesystem::path& target, const std::vector<RgbImage>&
 
   std::size_t vi = 0, ai = 0;
   const std::size_t nsamples = audio ? audio->samples.size() : 0;
-  while (vi < frames.size() || ai < nsamples) {
-    double vt = vi < frames.size() ? vi / fps : INFINITY;
+  while (vi < count || ai < nsamples) {
+    double vt = vi < count ? vi / fps : INFINITY;
     double at = ai < nsamples ? static_cast<double>(ai) / audio->sample_rate : INFINITY;
     if (vt <= at) {
       check(av_frame_make_writable(vframe.get()), tpath, "out of memory");
+      if (vi > 0) current = make(vi);
+      if (current.width != w || current.height != h || current.data.size() != static_cast<std::size_t>(w) * h * 3)
+        throw InputError(tpath, "frames differ in size");
       // swscale reads past a tightly packed row: go through a padded RGB frame
       for (int y = 0; y < h; ++y)
-        std::copy_n(frames[vi].data.data() + static_cast<std::size_t>(y) * w * 3, w * 3,
+        std::copy_n(current.data.data() + static_cast<std::size_t>(y) * w * 3, w * 3,
                     rgb->data[0] + static_cast<std::ptrdiff_t>(y) * rgb->linesize[0]);
       sws_scale(sws.get(), rgb->data, rgb->linesize, 0, h, vframe->data, vframe->linesize);
       vframe->pts = static_cast<int64_t>(vi);

@@ -25,6 +25,38 @@ std::pair<std::string, std::string> choose_method(const TalkingHeadModel& model,
   return {model.default_method(origin), why};
 }
 
+// The synthesis drawn over the input's own video frames, at their fitted poses.
+std::vector<RgbImage> render_on_originals(const AppearanceModel& aam, const Animation& a) {
+  std::vector<RgbImage> frames = a.originals;
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index k = 0; k < a.params.rows(); ++k) aam.render(a.params.row(k).transpose(), a.poses[k], frames[k]);
+  return frames;
+}
+
+// Frames drawn on the background as the encoder asks for them, a batch at a time on every
+// core: a video of any length needs memory for one batch, not for all of its frames.
+class BackgroundFrames {
+ public:
+  BackgroundFrames(const AppearanceModel& aam, const Animation& a, const RgbImage& background)
+      : aam_(aam), a_(a), background_(background) {}
+  RgbImage operator()(std::size_t k) {
+    if (k < first_ || k >= first_ + batch_.size()) {
+      const auto n = std::min<Eigen::Index>(kBatch, a_.params.rows() - static_cast<Eigen::Index>(k));
+      batch_ = render_faces(aam_, a_.params.middleRows(static_cast<Eigen::Index>(k), n), {a_.poses[0]}, background_);
+      first_ = k;
+    }
+    return std::move(batch_[k - first_]);
+  }
+
+ private:
+  static constexpr Eigen::Index kBatch = 64;
+  const AppearanceModel& aam_;
+  const Animation& a_;
+  const RgbImage& background_;
+  std::vector<RgbImage> batch_;
+  std::size_t first_ = 0;
+};
+
 }  // namespace
 
 Animator::Animator(TalkingHeadModel model) : model_(std::move(model)) {}
@@ -76,9 +108,7 @@ Animation Animator::animate(const std::filesystem::path& media, const LabelSourc
   if (o.render) {
     report(o, "render", 0.7);
     if (a.truth) {
-      a.frames = a.originals;
-#pragma omp parallel for schedule(static)
-      for (Eigen::Index k = 0; k < a.params.rows(); ++k) aam.render(a.params.row(k).transpose(), a.poses[k], a.frames[k]);
+      a.frames = render_on_originals(aam, a);
     } else {
       a.frames = render_faces(aam, a.params, a.poses, model_.background());
     }
@@ -111,13 +141,21 @@ std::vector<std::filesystem::path> Animator::write(const Animation& a, const std
       rows.row(k * points + i) << k, a.landmark_ids[i], a.landmarks(k, 2 * i), a.landmarks(k, 2 * i + 1);
   write_csv(out / "landmarks.csv", {"frame", "point", "x", "y"}, rows);
   written.push_back(out / "landmarks.csv");
-  if (a.frames.empty()) return written;
   const Audio audio = decode_audio(media, 16000);  // once for both videos
-  write_mp4(out / "video.mp4", a.frames, kFrameRate, &audio);
+  const bool on_video = a.truth && a.originals.size() == static_cast<std::size_t>(a.params.rows());
+  std::vector<RgbImage> drawn;  // frames drawn here when the animation holds none
+  const std::vector<RgbImage>& frames = !a.frames.empty() ? a.frames : on_video ? (drawn = render_on_originals(aam, a)) : drawn;
+  if (!frames.empty()) {
+    write_mp4(out / "video.mp4", frames, kFrameRate, &audio);
+  } else {
+    BackgroundFrames background(aam, a, model_.background());
+    write_mp4(out / "video.mp4", static_cast<std::size_t>(a.params.rows()),
+              [&](std::size_t k) { return background(k); }, kFrameRate, &audio);
+  }
   written.push_back(out / "video.mp4");
-  if (a.truth && a.originals.size() == a.frames.size()) {
+  if (on_video && a.originals.size() == frames.size()) {
     std::vector<RgbImage> both;
-    for (std::size_t k = 0; k < a.frames.size(); ++k) both.push_back(side_by_side(a.originals[k], a.frames[k]));
+    for (std::size_t k = 0; k < frames.size(); ++k) both.push_back(side_by_side(a.originals[k], frames[k]));
     write_mp4(out / "compare.mp4", both, kFrameRate, &audio);
     write_png(out / "params.png",
               plot_series(a.synthesis.features, model_.ground_truth(*a.truth), 3, "synthesis", "ground truth"));

@@ -78,6 +78,9 @@ class Animator {
   // Into directory `out` (created): params.csv (AAM parameters, pose, VLMM state per frame),
   // landmarks.csv (frame, point, x, y), video.mp4 with the media's audio; when the animation
   // has the input's video also compare.mp4 (recording | synthesis), compare.png, params.png.
+  // The video comes from the animation's frames, or, when it was animated without them
+  // (AnimateOptions::render false), is drawn here; on the background (speech without video)
+  // frames are drawn and encoded a batch at a time, so memory does not grow with duration.
   // Returns the paths written.
   std::vector<std::filesystem::path> write(const Animation& a, const std::filesystem::path& media,
                                            const std::filesystem::path& out) const;

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <cstdint>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <nlohmann/json.hpp>
 
@@ -218,4 +219,59 @@ TEST(CliMethods, StreamGivesALinePerFrameWithinTheLookAheadAndClearErrors) {
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_EQ(slurp(dir / "code"), "1\n");
   EXPECT_NE(slurp(dir / "err").find("standard output"), std::string::npos) << slurp(dir / "err");
+}
+
+namespace {
+
+// A 16-bit mono WAV of at least `seconds` of speech: the embedded sentences one after another
+// (again from the first when they run out); returns the transcript and the duration.
+std::pair<std::string, double> long_speech(const std::filesystem::path& wav, double seconds) {
+  std::vector<std::int16_t> pcm;
+  std::string transcript;
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(mini_corpus() / "video")) names.push_back(e.path().stem());
+  std::sort(names.begin(), names.end());
+  for (std::size_t k = 0; pcm.size() < seconds * 16000; ++k) {
+    const std::string& name = names[k % names.size()];
+    const talkhead::Audio a = talkhead::decode_audio(mini_corpus() / "video" / (name + ".mpg"), 16000);
+    for (float s : a.samples) pcm.push_back(static_cast<std::int16_t>(std::clamp(s * 32767.0f, -32768.0f, 32767.0f)));
+    std::ifstream align(mini_corpus() / "align" / (name + ".align"));
+    for (std::string b, e, w; align >> b >> e >> w;)
+      if (w != "sil" && w != "sp") transcript += (transcript.empty() ? "" : " ") + w;
+  }
+  auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  auto u16 = [](std::uint16_t v) { return std::string(reinterpret_cast<const char*>(&v), 2); };
+  const auto bytes = static_cast<std::uint32_t>(pcm.size() * 2);
+  std::string file = "RIFF" + u32(36 + bytes) + "WAVEfmt " + u32(16) + u16(1) + u16(1) + u32(16000) + u32(32000) +
+                     u16(2) + u16(16) + "data" + u32(bytes);
+  file.append(reinterpret_cast<const char*>(pcm.data()), bytes);
+  put(wav, file);
+  return {transcript, static_cast<double>(pcm.size()) / 16000};
+}
+
+}  // namespace
+
+// Issue 19, item 4: a long line is drawn and encoded as it is made, so memory does not grow
+// with its duration (every frame kept would add ~0.3 MB per frame, 7.5 MB per second here).
+TEST(CliMethods, LongSpeechIsAnimatedInBoundedMemory) {
+  const auto& t = trained();
+  long peak[2] = {0, 0};
+  const double seconds[2] = {30, 150};
+  for (int i = 0; i < 2; ++i) {
+    const auto wav = t.dir / ("long" + std::to_string(i) + ".wav");
+    const auto [transcript, duration] = long_speech(wav, seconds[i]);
+    const auto out = t.dir / ("long-out" + std::to_string(i));
+    auto r = run_talkhead("-q synth --model " + quote(t.model.string()) + " " + quote(wav.string()) +
+                          " --transcript " + quote(transcript) + " -o " + quote(out.string()));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_NEAR(j["frames"].get<double>(), duration * 25, 2.0);
+    EXPECT_GT(std::filesystem::file_size(out / "video.mp4"), 10000u);
+    peak[i] = r.peak_rss_kb;
+    std::cerr << duration << " s of speech: peak " << r.peak_rss_kb / 1024 << " MiB\n";
+  }
+  // 120 s more speech: 3000 more frames, 900 MB if they were kept. Features, labels and
+  // parameters grow a little (a few MB); the video does not.
+  EXPECT_LT(peak[1] - peak[0], 100 * 1024) << peak[0] << " KB for 30 s, " << peak[1] << " KB for 150 s";
+  EXPECT_LT(peak[1], 400 * 1024) << peak[1] << " KB";
 }
