@@ -61,6 +61,20 @@ Problem random_problem(std::mt19937& rng, int N, int d) {
   return p;
 }
 
+// A small synthetic problem (the audio and visual maps drawn from `seed`) and quick options.
+struct SmallProblem {
+  Synthetic s;
+  SgpdmOptions o;
+};
+SmallProblem small_problem(unsigned seed, int sequences, int length, int iterations = 20) {
+  std::mt19937 rng(seed);
+  Matrix Ay = random_matrix(rng, 20, 3), Az = random_matrix(rng, 30, 3);
+  SmallProblem p{make_synthetic(sequences, length, 3, Ay, Az), {}};
+  p.o.latent_dim = 2;
+  p.o.optimise.max_iterations = iterations;
+  return p;
+}
+
 }  // namespace
 
 class SgpdmGradient : public ::testing::TestWithParam<std::tuple<bool, std::vector<int>, double>> {};
@@ -206,12 +220,7 @@ TEST(InverseSpd, AddsJitterOnlyWhenNeededAndInverts) {
 }
 
 TEST(Sgpdm, SaveLoadRoundTripAndDamagedFiles) {
-  std::mt19937 rng(77);
-  Matrix Ay = random_matrix(rng, 20, 3), Az = random_matrix(rng, 30, 3);
-  Synthetic s = make_synthetic(2, 15, 3, Ay, Az);
-  SgpdmOptions o;
-  o.latent_dim = 2;
-  o.optimise.max_iterations = 20;
+  auto [s, o] = small_problem(77, 2, 15);
   Sgpdm m = Sgpdm::train(s.Y, s.Z, s.lengths, o, "x");
   auto dir = test::temp_dir("gp");
   m.save(dir / "m.sgpdm");
@@ -245,12 +254,7 @@ TEST(Sgpdm, SaveLoadRoundTripAndDamagedFiles) {
 }
 
 TEST(Sgpdm, FirstPointPriorIsCentredOnTheTrainingRunsFirstPoints) {
-  std::mt19937 rng(78);
-  Matrix Ay = random_matrix(rng, 20, 3), Az = random_matrix(rng, 30, 3);
-  Synthetic s = make_synthetic(4, 12, 3, Ay, Az);
-  SgpdmOptions o;
-  o.latent_dim = 2;
-  o.optimise.max_iterations = 20;
+  auto [s, o] = small_problem(78, 4, 12);
   const Sgpdm m = Sgpdm::train(s.Y, s.Z, s.lengths, o, "x");
   Vector mean = Vector::Zero(2);
   for (int k = 0, row = 0; k < 4; row += s.lengths[k++]) mean += m.latent().row(row).transpose() / 4.0;
@@ -297,12 +301,7 @@ TEST(BackConstraint, GradientOfTheWeightsMatchesFiniteDifferences) {
 }
 
 TEST(Sgpdm, BackConstrainedLatentPointsAreTheirAudiosMapping) {
-  std::mt19937 rng(80);
-  Matrix Ay = random_matrix(rng, 20, 3), Az = random_matrix(rng, 30, 3);
-  Synthetic s = make_synthetic(3, 12, 3, Ay, Az);
-  SgpdmOptions o;
-  o.latent_dim = 2;
-  o.optimise.max_iterations = 30;
+  auto [s, o] = small_problem(80, 3, 12, 30);
   o.back_constraints = true;
   const Sgpdm m = Sgpdm::train(s.Y, s.Z, s.lengths, o, "x");
   ASSERT_TRUE(m.back_constraint().enabled());
