@@ -4,6 +4,7 @@
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "render/render.hpp"
 #include "core/frame_rate.hpp"
 
@@ -70,6 +71,10 @@ const MouthRange& Animator::mouth_range() const {
 
 Animation Animator::animate(const std::filesystem::path& media, const LabelSource& labels,
                             const AnimateOptions& o) const {
+  // One line's products are small (frames x a few hundred): BLAS threads would spend more
+  // time waking and yielding than computing (152 s of speech: 16.6 s wall and 26 s of CPU
+  // with them, 13.6 s and 15 s without).
+  SerialBlas serial;
   Animation a;
   a.labels = labels.kind == LabelSource::Kind::recognize ? LabelOrigin::recognised : LabelOrigin::aligned;
   std::tie(a.method, a.chosen_by) = choose_method(model_, o.method, a.labels);
@@ -119,6 +124,7 @@ Animation Animator::animate(const std::filesystem::path& media, const LabelSourc
 
 std::vector<std::filesystem::path> Animator::write(const Animation& a, const std::filesystem::path& media,
                                                    const std::filesystem::path& out) const {
+  SerialBlas serial;  // as animate()
   if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
     throw InputError(out.string(), "exists and is not a directory");
   std::filesystem::create_directories(out);

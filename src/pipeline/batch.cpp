@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "core/text.hpp"
 
 namespace talkhead {
@@ -58,6 +59,7 @@ std::vector<std::string> run_batch(const std::vector<BatchLine>& lines,
                                    const std::function<void(const BatchLine&)>& work) {
   std::vector<std::string> errors(lines.size());
   std::vector<std::exception_ptr> fatal(lines.size());
+  SerialBlas serial;  // the lines own the cores; one guard for all (the guards are global)
 #pragma omp parallel for schedule(dynamic)
   for (std::size_t i = 0; i < lines.size(); ++i) {
     try {
