@@ -297,6 +297,16 @@ int run_eval(const EvalCommand& c) {
   return 0;
 }
 
+// The SSGPDM's synthesis settings, shared by synth and eval.
+void add_synthesis_options(CLI::App* cmd, SynthesisOptions& o, bool& no_smoothness) {
+  cmd->add_option("--lowpass", o.lowpass_hz, "Zero-phase low-pass cutoff in Hz (0 = off)")->capture_default_str();
+  cmd->add_flag("--no-smoothness", no_smoothness, "Drop the smoothness term across state switches");
+  cmd->add_flag("--first-point-prior", o.first_point_prior,
+                "Eq. 12's prior on each state run's first latent point (SSGPDM methods)");
+  cmd->add_option("--iterations", o.iterations, "Optimiser iterations per run (0 = the model's)")
+      ->capture_default_str();
+}
+
 void add_methods_command(CLI::App& app, Actions& actions) {
   auto c = std::make_shared<MethodsCommand>();
   auto* cmd = app.add_subcommand("methods", "The synthesis methods a model holds, with their validation scores");
@@ -432,13 +442,7 @@ void add_model_commands(CLI::App& app, Actions& actions) {
                     "(Algorithm 2; 'predict'), mean-face, window-regression, phone-regression, voice-puppetry, "
                     "dnn-window, dnn-window-audio -- any the model holds ('talkhead methods' lists them). "
                     "Default: the one with the best validation ACC for the kind of labels given");
-  synth->add_option("--lowpass", s->options.lowpass_hz, "Zero-phase low-pass cutoff in Hz (0 = off)")
-      ->capture_default_str();
-  synth->add_flag("--no-smoothness", s->no_smoothness, "Drop the smoothness term across state switches");
-  synth->add_flag("--first-point-prior", s->options.first_point_prior,
-                  "Eq. 12's prior on each state run's first latent point (SSGPDM methods)");
-  synth->add_option("--iterations", s->options.iterations, "Optimiser iterations per run (0 = the model's)")
-      ->capture_default_str();
+  add_synthesis_options(synth, s->options, s->no_smoothness);
   synth->add_option("-o,--output", s->output, "Output directory")->required();
   synth->add_option("--export", s->exports,
                     "Lip-sync files into the output directory: a comma list of tsv, json, xml, dat, ovr "
@@ -462,13 +466,7 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   ev->add_option("--methods", e->methods, "Comma-separated method names (default: all the models provide)");
   ev->add_flag("--json", e->json, "Print JSON");
   ev->add_flag("--recognize", e->recognize, "Label test sentences by phone recognition instead of their files");
-  ev->add_option("--lowpass", e->options.lowpass_hz, "Zero-phase low-pass cutoff in Hz (0 = off)")
-      ->capture_default_str();
-  ev->add_flag("--no-smoothness", e->no_smoothness, "Drop the smoothness term across state switches");
-  ev->add_flag("--first-point-prior", e->options.first_point_prior,
-               "Eq. 12's prior on each state run's first latent point (SSGPDM methods)");
-  ev->add_option("--iterations", e->options.iterations, "Optimiser iterations per run (0 = the model's)")
-      ->capture_default_str();
+  add_synthesis_options(ev, e->options, e->no_smoothness);
   e->frontend.add_to(ev);
   actions.push_back({ev, [e] { return run_eval(*e); }});
 }

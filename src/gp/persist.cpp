@@ -3,8 +3,9 @@
 // Payload: options (latent_dim, dynamics, snr, inv width, linear, first var, inducing (v2)),
 // lengths, y_mean, z_mean, Y, Z, X, the inducing points U (v2; 0 rows when exact), audio
 // params, visual params, the back-constraint's inverse width and weights (v3; 0 and 0 rows
-// when none), the inference optimiser and its iteration budget (v3). Predictors are rebuilt on
-// load.
+// when none), the inference optimiser (v3). Predictors are rebuilt on load. The inference
+// budget is not stored (a loaded model infers with the default, or SynthesisOptions::iterations):
+// a crafted file could otherwise ask every frame for unbounded work.
 #include <cstring>
 
 #include "core/atomic_file.hpp"
@@ -45,7 +46,6 @@ void Sgpdm::write(std::string& out) const {
   p.put<double>(back_.gamma());
   p.put_matrix(back_.weights());
   p.put<std::uint8_t>(options_.optimiser == Optimiser::scg ? 1 : 0);
-  p.put<std::int32_t>(options_.inference.max_iterations);
   write_record(out, kMagic, kVersion, p.bytes());
 }
 
@@ -79,9 +79,6 @@ Sgpdm Sgpdm::read(std::string_view in, std::size_t& pos, const std::string& orig
   const auto optimiser = r.get<std::uint8_t>();
   if (optimiser > 1) r.fail("has an unknown optimiser");
   m.options_.optimiser = optimiser == 1 ? Optimiser::scg : Optimiser::lbfgs;
-  m.options_.inference.max_iterations = r.get<std::int32_t>();
-  if (m.options_.inference.max_iterations < 0 || m.options_.inference.max_iterations > 100000)
-    r.fail("has a bad inference iteration count");
   long long total = 0;
   for (int l : m.lengths_) {
     if (l < 1) r.fail("has an empty or negative sequence length");

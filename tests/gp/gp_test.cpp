@@ -227,14 +227,12 @@ TEST(Sgpdm, SaveLoadRoundTripAndDamagedFiles) {
   Sgpdm back = Sgpdm::load(dir / "m.sgpdm");
   Vector x = m.latent().row(3).transpose();
   EXPECT_EQ((back.predict_visual(x) - m.predict_visual(x)).norm(), 0.0);
-  // Inference runs as trained: the optimiser and its budget are stored.
+  // Inference runs with the optimiser it was trained with: it is stored.
   o.optimiser = Optimiser::scg;
-  o.inference.max_iterations = 7;
   const Sgpdm scg = Sgpdm::train(s.Y, s.Z, s.lengths, o, "x");
   scg.save(dir / "scg.sgpdm");
   const Sgpdm scg_back = Sgpdm::load(dir / "scg.sgpdm");
   EXPECT_EQ(scg_back.options().optimiser, Optimiser::scg);
-  EXPECT_EQ(scg_back.options().inference.max_iterations, 7);
   const Vector y = s.Y.row(4).transpose();
   EXPECT_EQ(scg_back.optimise_point(y, x), scg.optimise_point(y, x));
   std::string bytes;
@@ -368,8 +366,7 @@ TEST(Sgpdm, ARecordWithoutObservationColumnsIsRefusedBeforeItsKernels) {
   }
   p.put<double>(0.0);                   // no back-constraint
   p.put_matrix(Eigen::MatrixXd(0, 1));
-  p.put<std::uint8_t>(0);               // L-BFGS, 10 inference iterations
-  p.put<std::int32_t>(10);
+  p.put<std::uint8_t>(0);               // L-BFGS inference
   const char magic[8] = {'T', 'H', 'S', 'G', 'P', 'D', 'M', '\0'};
   std::string record;
   write_record(record, magic, 3, p.bytes());
