@@ -86,6 +86,7 @@ AppearanceModel AppearanceModel::read(std::string_view in, std::size_t& pos, con
   m.height_ = r.get<std::int32_t>();
   r.matrix_into(m.update_);
   r.matrix_into(m.step_);
+  if (!r.at_end()) r.fail("has bytes after its last field");
   const auto k = m.combined_.size();
   if (m.reference_.rows() != static_cast<Eigen::Index>(npoints) || m.reference_.cols() != 2 ||
       m.shape_.mean.size() != 2 * m.reference_.rows() || m.width_ < 3 || m.height_ < 3 || m.width_ > 4096 ||

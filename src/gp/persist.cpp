@@ -79,6 +79,7 @@ Sgpdm Sgpdm::read(std::string_view in, std::size_t& pos, const std::string& orig
   const auto optimiser = r.get<std::uint8_t>();
   if (optimiser > 1) r.fail("has an unknown optimiser");
   m.options_.optimiser = optimiser == 1 ? Optimiser::scg : Optimiser::lbfgs;
+  if (!r.at_end()) r.fail("has bytes after its last field");
   long long total = 0;
   for (int l : m.lengths_) {
     if (l < 1) r.fail("has an empty or negative sequence length");

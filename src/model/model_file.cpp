@@ -162,6 +162,7 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
     s.sentences = r.count(1u << 24);
     m.method_scores_.push_back(s);
   }
+  if (!r.at_end()) r.fail("has bytes after its last field");
   const auto k = m.aam_.params();
   if (m.audio_mean_.size() != m.audio_sd_.size() || m.mean_offset_.size() != k || !(m.visual_scale_ > 0) ||
       (m.audio_sd_.array() <= 0).any())

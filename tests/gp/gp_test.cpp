@@ -249,6 +249,17 @@ TEST(Sgpdm, SaveLoadRoundTripAndDamagedFiles) {
   newer[8] = 4;
   pos = 0;
   EXPECT_THROW(Sgpdm::read(newer, pos, "newer"), InputError);
+  // A consistent checksum over a payload with a byte after its last field is refused too.
+  const char magic[8] = {'T', 'H', 'S', 'G', 'P', 'D', 'M', '\0'};
+  std::string longer;
+  write_record(longer, magic, 3, bytes.substr(20, bytes.size() - 28) + "x");
+  pos = 0;
+  try {
+    Sgpdm::read(longer, pos, "longer");
+    ADD_FAILURE() << "read a record with a trailing byte";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bytes after its last field"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Sgpdm, FirstPointPriorIsCentredOnTheTrainingRunsFirstPoints) {
