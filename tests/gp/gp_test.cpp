@@ -75,6 +75,20 @@ SmallProblem small_problem(unsigned seed, int sequences, int length, int iterati
   return p;
 }
 
+// Expects Sgpdm::read to refuse an SGPDM record (current version) of `payload`, saying `problem`.
+void expect_refused(const std::string& payload, const std::string& problem) {
+  const char magic[8] = {'T', 'H', 'S', 'G', 'P', 'D', 'M', '\0'};
+  std::string record;
+  write_record(record, magic, 3, payload);
+  std::size_t pos = 0;
+  try {
+    Sgpdm::read(record, pos, "hostile.sgpdm");
+    ADD_FAILURE() << "read a record that should say '" << problem << "'";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 
 class SgpdmGradient : public ::testing::TestWithParam<std::tuple<bool, std::vector<int>, double>> {};
@@ -250,16 +264,7 @@ TEST(Sgpdm, SaveLoadRoundTripAndDamagedFiles) {
   pos = 0;
   EXPECT_THROW(Sgpdm::read(newer, pos, "newer"), InputError);
   // A consistent checksum over a payload with a byte after its last field is refused too.
-  const char magic[8] = {'T', 'H', 'S', 'G', 'P', 'D', 'M', '\0'};
-  std::string longer;
-  write_record(longer, magic, 3, bytes.substr(20, bytes.size() - 28) + "x");
-  pos = 0;
-  try {
-    Sgpdm::read(longer, pos, "longer");
-    ADD_FAILURE() << "read a record with a trailing byte";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("bytes after its last field"), std::string::npos) << e.what();
-  }
+  expect_refused(bytes.substr(20, bytes.size() - 28) + "x", "bytes after its last field");
 }
 
 TEST(Sgpdm, FirstPointPriorIsCentredOnTheTrainingRunsFirstPoints) {
@@ -378,16 +383,7 @@ TEST(Sgpdm, ARecordWithoutObservationColumnsIsRefusedBeforeItsKernels) {
   p.put<double>(0.0);                   // no back-constraint
   p.put_matrix(Eigen::MatrixXd(0, 1));
   p.put<std::uint8_t>(0);               // L-BFGS inference
-  const char magic[8] = {'T', 'H', 'S', 'G', 'P', 'D', 'M', '\0'};
-  std::string record;
-  write_record(record, magic, 3, p.bytes());
-  std::size_t pos = 0;
-  try {
-    Sgpdm::read(record, pos, "hostile.sgpdm");
-    FAIL() << "read a record without observation columns";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("no audio or no visual"), std::string::npos) << e.what();
-  }
+  expect_refused(p.bytes(), "no audio or no visual");
 }
 
 // A sparse SGPDM (20 inducing points for 150 frames) learns the synthetic data's structure:
