@@ -161,6 +161,95 @@ PhoneAlignment PhoneAligner::align_words(const Audio& audio, const Segments& wor
   return tidy(std::move(out));
 }
 
+namespace {
+
+// Long utterances are aligned window by window (AlignerOptions::single_pass_seconds):
+// PocketSphinx's FSG search visits every grammar state in every frame (fsg_history_end_frame),
+// so one pass over a long transcript costs its duration times its length; a window's grammar
+// holds only the words it can reach, so the cost is linear in the duration.
+constexpr int kWindowFrames = 1000;  // each window decodes 10 s ...
+constexpr int kCommitFrames = 600;   // ... and keeps what ends in its first 6 s
+constexpr int kWindowSlack = 300;    // a window ends at the quietest of the 3 s before its end
+
+// The frame of least energy (cepstrum c0) in [from, to).
+int quietest_frame(const detail::Cepstra& ceps, int from, int to) {
+  int best = std::max(from, 0);
+  for (int t = best; t < to; ++t)
+    if (ceps[t][0] < ceps[best][0]) best = t;
+  return best;
+}
+
+// A decoded run: the segments of frames [begin, end) and, for each, the index of its word
+// in the transcript (-1 for silence).
+struct WordRun {
+  std::vector<detail::DecodedSegment> segs;
+  std::vector<long> word_of;
+};
+
+// Grammar of words [first, last): all of them in order with optional silence between, or,
+// when `prefix`, any leading part of them (none at all included), so a window can end
+// wherever its audio does.
+std::string transcript_grammar(const std::vector<std::vector<Pronunciation>>& variants, std::size_t first,
+                               std::size_t last, bool prefix) {
+  if (!prefix) {
+    std::string body = "[ sil ]";
+    for (std::size_t w = first; w < last; ++w) body += ' ' + jsgf_alternatives(variants[w]) + " [ sil ]";
+    return jsgf(body);
+  }
+  std::string tail;
+  for (std::size_t w = last; w-- > first;) tail = "[ " + jsgf_alternatives(variants[w]) + " [ sil ] " + tail + "]";
+  return jsgf("[ sil ] " + tail);
+}
+
+// Names each decoded phone's word: the phones are one variant per word, in order, from word
+// `first` on (all of words [first, last) unless `prefix`). Empty `segs` when no parse exists.
+WordRun name_words(std::vector<detail::DecodedSegment> segs, const std::vector<std::vector<Pronunciation>>& variants,
+                   std::size_t first, std::size_t last, bool prefix) {
+  std::vector<std::size_t> speech;  // indices of non-silence segments
+  for (std::size_t i = 0; i < segs.size(); ++i)
+    if (!is_silence_word(segs[i].word)) speech.push_back(i);
+  std::vector<long> word_of_speech(speech.size());
+  std::function<bool(std::size_t, std::size_t)> parse = [&](std::size_t pos, std::size_t w) -> bool {
+    if (pos == speech.size() && (prefix || w == last)) return true;
+    if (w == last) return false;
+    for (const auto& v : variants[w]) {
+      if (pos + v.size() > speech.size()) continue;
+      bool match = true;
+      for (std::size_t j = 0; j < v.size() && match; ++j) match = to_upper(segs[speech[pos + j]].word) == v[j];
+      if (!match) continue;
+      for (std::size_t j = 0; j < v.size(); ++j) word_of_speech[pos + j] = static_cast<long>(w);
+      if (parse(pos + v.size(), w + 1)) return true;
+    }
+    return false;
+  };
+  if (!parse(0, first)) return {};
+  WordRun run;
+  run.word_of.assign(segs.size(), -1);
+  for (std::size_t k = 0; k < speech.size(); ++k) run.word_of[speech[k]] = word_of_speech[k];
+  run.segs = std::move(segs);
+  return run;
+}
+
+// How much of a window's run to keep: the segments before the cut (an index into run.segs).
+// The cut falls at the start of the last silence that begins before the window's commit
+// frame, else after the last word that ends before it; never inside or after the run's last
+// word, whose end the window's edge may have forced. 0: nothing can be kept.
+std::size_t commit_point(const WordRun& run, int commit_frame) {
+  long last_word = -1;
+  for (long w : run.word_of) last_word = std::max(last_word, w);
+  std::size_t cut = 0;
+  for (std::size_t i = 0; i < run.segs.size(); ++i) {
+    if (run.segs[i].first_frame >= commit_frame || run.word_of[i] == last_word) break;
+    const bool word_ends_here = run.word_of[i] >= 0 &&
+                                (i + 1 == run.segs.size() || run.word_of[i + 1] != run.word_of[i]);
+    if (run.word_of[i] < 0 && i > 0) cut = i;  // before this silence
+    if (word_ends_here && run.segs[i].last_frame < commit_frame) cut = i + 1;
+  }
+  return cut;
+}
+
+}  // namespace
+
 PhoneAlignment PhoneAligner::align_transcript(const Audio& audio, const std::vector<std::string>& words,
                                               const std::string& origin) {
   check_audio(audio, origin);
@@ -168,39 +257,53 @@ PhoneAlignment PhoneAligner::align_transcript(const Audio& audio, const std::vec
   auto variants = lookup(*dictionary_, words, origin);
   auto ceps = decoder_->cepstra(audio);
   if (ceps.empty()) throw InputError(origin, "audio too short for the acoustic front end");
-  std::string body = "[ sil ]";
-  for (const auto& alts : variants) {
-    body += ' ';
-    body += jsgf_alternatives(alts);
-    body += " [ sil ]";
-  }
-  auto segs = decoder_->decode_grammar(ceps, 0, static_cast<int>(ceps.size()), jsgf(body));
   stats_.words += words.size();
+  const int frames = static_cast<int>(ceps.size());
+  // Words a window may hold: twice the utterance's mean rate, and some.
+  const auto window_words =
+      static_cast<std::size_t>(2.0 * words.size() * kWindowFrames / std::max(frames, 1)) + 10;
 
-  // The decoded phones are one variant per word in order; find which, to name each phone's word.
-  std::vector<std::size_t> speech;  // indices of non-silence segments
-  for (std::size_t i = 0; i < segs.size(); ++i)
-    if (!is_silence_word(segs[i].word)) speech.push_back(i);
-  std::vector<std::size_t> word_of(speech.size());
-  std::function<bool(std::size_t, std::size_t)> parse = [&](std::size_t pos, std::size_t w) -> bool {
-    if (w == words.size()) return pos == speech.size();
-    for (const auto& v : variants[w]) {
-      if (pos + v.size() > speech.size()) continue;
-      bool match = true;
-      for (std::size_t j = 0; j < v.size() && match; ++j) match = to_upper(segs[speech[pos + j]].word) == v[j];
-      if (!match) continue;
-      for (std::size_t j = 0; j < v.size(); ++j) word_of[pos + j] = w;
-      if (parse(pos + v.size(), w + 1)) return true;
-    }
-    return false;
-  };
-  if (!parse(0, 0)) throw InputError(origin, "the transcript could not be aligned to the audio");
   PhoneAlignment out;
-  std::size_t s = 0;
-  for (std::size_t i = 0; i < segs.size(); ++i) {
-    bool sil = is_silence_word(segs[i].word);
-    out.push_back(to_phone(segs[i], sil ? "sil" : words[word_of[s]]));
-    if (!sil) ++s;
+  auto append = [&](const WordRun& run, std::size_t count) {
+    for (std::size_t i = 0; i < count; ++i)
+      out.push_back(to_phone(run.segs[i], run.word_of[i] < 0 ? "sil" : words[run.word_of[i]]));
+  };
+  auto decode = [&](int begin, int end, std::size_t first, std::size_t last, bool prefix) {
+    return name_words(decoder_->decode_grammar(ceps, begin, end, transcript_grammar(variants, first, last, prefix)),
+                      variants, first, last, prefix);
+  };
+  const int single_pass = static_cast<int>(std::lround(options_.single_pass_seconds * kDecoderRate));
+  int begin = 0;
+  std::size_t next_word = 0;
+  while (next_word < words.size()) {
+    if (frames - begin <= (begin == 0 ? std::max(single_pass, kWindowFrames) : kWindowFrames + kWindowSlack)) break;
+    const std::size_t last = std::min(words.size(), next_word + window_words);
+    // The search must end at a word boundary on the window's last frame: end it at the
+    // quietest frame near the nominal end, and later if no path gets there.
+    WordRun run;
+    for (int nominal : {begin + kWindowFrames, begin + kWindowFrames + kWindowSlack}) {
+      const int end = quietest_frame(ceps, nominal - kWindowSlack, std::min(nominal, frames)) + 1;
+      run = decode(begin, end, next_word, last, true);
+      if (!run.segs.empty()) break;
+    }
+    const std::size_t cut = run.segs.empty() ? 0 : commit_point(run, begin + kCommitFrames);
+    if (cut > 0) {
+      append(run, cut);
+      for (std::size_t i = 0; i < cut; ++i) next_word = std::max<std::size_t>(next_word, run.word_of[i] + 1);
+      begin = run.segs[cut].first_frame;
+    } else if (!run.segs.empty() && run.word_of.front() < 0 && run.segs.front().last_frame >= begin + kCommitFrames) {
+      out.push_back({begin / kDecoderRate, (begin + kCommitFrames) / kDecoderRate, "SIL", "sil"});  // a long pause
+      begin += kCommitFrames;
+    } else {
+      break;  // no window decodes from here: the rest in one pass
+    }
+  }
+  if (next_word == words.size()) {  // the words ended before the audio
+    out.push_back({begin / kDecoderRate, frames / kDecoderRate, "SIL", "sil"});
+  } else {
+    const WordRun rest = decode(begin, frames, next_word, words.size(), false);
+    if (rest.segs.empty()) throw InputError(origin, "the transcript could not be aligned to the audio");
+    append(rest, rest.segs.size());
   }
   return tidy(std::move(out));
 }

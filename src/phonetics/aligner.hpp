@@ -24,6 +24,9 @@ struct AlignerOptions {
   std::filesystem::path acoustic_model;  // empty: the installed en-us model
   // Frames added on each side of a word's span when its first decoding fails (100 Hz frames).
   int retry_margin_frames = 5;
+  // A transcript of a longer utterance is aligned in overlapping 10 s windows, each keeping
+  // what ends in its first 6 s (time linear in the duration; one pass grows with its square).
+  double single_pass_seconds = 20.0;
 };
 
 // What happened while aligning, summed over calls.
@@ -45,7 +48,7 @@ class PhoneAligner {
   // of the audio, or silent audio.
   PhoneAlignment align_words(const Audio& audio, const Segments& words, const std::string& origin);
   // Aligns a transcript over the whole utterance: the words in order, each as its variants,
-  // optional silence between them.
+  // optional silence between them (in windows past options.single_pass_seconds).
   PhoneAlignment align_transcript(const Audio& audio, const std::vector<std::string>& words,
                                   const std::string& origin);
 

@@ -84,6 +84,17 @@ TEST(Dictionary, RejectsBadFiles) {
   EXPECT_THROW(PronouncingDictionary::load(dir / "missing.dict"), InputError);
   auto ok = PronouncingDictionary::load(write("ok.dict", "hello HH AH0 L OW1\nhello(2) HH EH0 L OW1\n"));
   EXPECT_EQ(ok.pronunciations("HELLO").size(), 2u);
+  EXPECT_EQ(ok.size(), 1u);
+  ok.add("Hello", {"HH", "AH", "L", "OW"});  // already there: no new variant, no new word
+  ok.add("world", {"W", "ER", "L", "D"});
+  EXPECT_EQ(ok.pronunciations("hello").size(), 2u);
+  EXPECT_EQ(ok.pronunciations("WORLD"), (std::vector<Pronunciation>{{"W", "ER", "L", "D"}}));
+  EXPECT_EQ(ok.size(), 2u);
+  // Sorted lookup: words out of order in the file, variants kept in file order.
+  auto mixed = PronouncingDictionary::load(write("mixed.dict", "zoo Z UW1\nab AE1 B\nzoo(2) Z OW1\naa AA1\n"));
+  EXPECT_EQ(mixed.pronunciations("zoo"), (std::vector<Pronunciation>{{"Z", "UW"}, {"Z", "OW"}}));
+  EXPECT_EQ(mixed.pronunciations("aa"), (std::vector<Pronunciation>{{"AA"}}));
+  EXPECT_EQ(mixed.size(), 3u);
 }
 
 TEST(FrameLabels, WordMajorityThenItsPhone) {
@@ -194,4 +205,84 @@ TEST(PhoneLabels, LabFileIsReadAsPhones) {
   EXPECT_EQ(phones[2].phone, "IH");
   EXPECT_EQ(phones[2].word, "-");
   EXPECT_EQ(phones[3].phone, "SIL");
+}
+
+namespace {
+
+// The embedded sentences' audio one after another, their transcript, and GRID's word spans
+// shifted to where each sentence lies in the whole.
+struct LongSpeech {
+  Audio audio;
+  std::vector<std::string> words;
+  Segments spans;
+};
+
+LongSpeech long_speech(double seconds) {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(test::mini_corpus() / "video"))
+    names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  LongSpeech s;
+  for (std::size_t k = 0; s.audio.duration() < seconds; ++k) {
+    const std::string& name = names[k % names.size()];
+    const double offset = s.audio.duration();
+    Audio a = decode_audio(test::mini_video(name), 16000);
+    s.audio.samples.insert(s.audio.samples.end(), a.samples.begin(), a.samples.end());
+    for (auto w : read_grid_align(mini_align(name))) {
+      if (w.label == "sil" || w.label == "sp") continue;
+      s.words.push_back(w.label);
+      w.start += offset;
+      w.end += offset;
+      s.spans.push_back(w);
+    }
+  }
+  return s;
+}
+
+// The phone of each 10 ms frame.
+std::vector<std::string> phone_per_frame(const PhoneAlignment& a, double seconds) {
+  std::vector<std::string> out(static_cast<std::size_t>(seconds * 100), "SIL");
+  for (const auto& p : a)
+    for (auto t = static_cast<std::size_t>(p.start * 100); t < out.size() && t < p.end * 100; ++t) out[t] = p.phone;
+  return out;
+}
+
+}  // namespace
+
+// Issue 19, item 4: a long transcript is aligned in windows (linear time); the windows must
+// find the same words where one pass over the whole does, and near GRID's own timings.
+TEST(PhoneAligner, LongTranscriptIsAlignedInWindowsLikeInOnePass) {
+  const LongSpeech speech = long_speech(45);
+  PhoneAligner one_pass(shared_dictionary(), AlignerOptions{{}, 5, 1000.0});
+  PhoneAligner windowed(shared_dictionary(), AlignerOptions{{}, 5, 0.0});  // 10 s windows from the start
+  const auto whole = one_pass.align_transcript(speech.audio, speech.words, "long.wav");
+  const auto parts = windowed.align_transcript(speech.audio, speech.words, "long.wav");
+  expect_tidy(parts);
+  // Every word, in order.
+  const auto spoken = words_and_phones(parts);
+  ASSERT_EQ(spoken.size(), speech.words.size());
+  for (std::size_t i = 0; i < spoken.size(); ++i) EXPECT_EQ(spoken[i].first, speech.words[i]) << i;
+  // The same phone in nearly every frame as one pass.
+  const auto a = phone_per_frame(whole, speech.audio.duration());
+  const auto b = phone_per_frame(parts, speech.audio.duration());
+  std::size_t same = 0;
+  for (std::size_t t = 0; t < a.size(); ++t) same += a[t] == b[t];
+  EXPECT_GT(static_cast<double>(same) / a.size(), 0.97) << same << " of " << a.size() << " frames";
+  // Each word's middle inside GRID's span of it (50 ms tolerance), for all but a few.
+  std::size_t inside = 0, word = 0;
+  std::vector<std::pair<double, double>> found;  // each spoken word's first and last time
+  for (const auto& p : parts) {
+    if (p.phone == "SIL") continue;
+    if (found.size() == word) found.push_back({p.start, p.end});
+    found.back().second = p.end;
+    if (&p == &parts.back() || (&p)[1].phone == "SIL" || (&p)[1].word != p.word) ++word;
+  }
+  ASSERT_EQ(found.size(), speech.spans.size());
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    const double mid = 0.5 * (found[i].first + found[i].second);
+    inside += mid > speech.spans[i].start - 0.05 && mid < speech.spans[i].end + 0.05;
+  }
+  EXPECT_GE(static_cast<double>(inside) / found.size(), 0.95) << inside << " of " << found.size() << " words";
+  std::cerr << speech.audio.duration() << " s: " << same << " of " << a.size() << " frames as one pass, " << inside
+            << " of " << found.size() << " words inside GRID's spans\n";
 }
