@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/atomic_file.hpp"
+#include "core/binary.hpp"
 #include "core/text.hpp"
 #include "fuzz_common.hpp"
 #include "model/talking_head.hpp"
@@ -51,7 +52,7 @@ void fix_checksums(std::string& b, const std::vector<std::size_t>& records) {
     const std::size_t r = *it;
     const std::uint64_t n = payload_size(b, r);
     if (n > b.size() || r + kHeader + n + 8 > b.size()) continue;
-    const std::uint64_t sum = fnv1a64(std::string_view(b.data() + r + kHeader, n));
+    const std::uint64_t sum = record_checksum(std::string_view(b.data() + r + kHeader, n));
     std::memcpy(b.data() + r + kHeader + n, &sum, sizeof sum);
   }
 }

@@ -1,11 +1,16 @@
 #include "core/binary.hpp"
 
+#include <xxhash.h>
+
 #include <cmath>
 
 #include "core/error.hpp"
 #include "core/text.hpp"
 
 namespace talkhead {
+
+std::uint64_t record_checksum(std::string_view payload) { return XXH3_64bits(payload.data(), payload.size()); }
+
 
 void BinaryWriter::put_string(std::string_view s) {
   put<std::uint64_t>(s.size());
@@ -63,7 +68,7 @@ void write_record(std::string& out, const char (&magic)[8], std::uint32_t versio
   w.put<std::uint32_t>(version);
   w.put<std::uint64_t>(payload.size());
   w.put_bytes(payload);
-  w.put<std::uint64_t>(fnv1a64(payload));
+  w.put<std::uint64_t>(record_checksum(payload));
   out += w.bytes();
 }
 
@@ -81,7 +86,7 @@ BinaryReader read_record(std::string_view in, std::size_t& pos, const char (&mag
   if (size > in.size() - start || in.size() - start - size < 8) throw InputError(origin, kind + " truncated");
   std::uint64_t sum;
   std::memcpy(&sum, in.data() + start + size, 8);
-  if (!verified && sum != fnv1a64(std::string_view(in.data() + start, size)))
+  if (!verified && sum != record_checksum(std::string_view(in.data() + start, size)))
     throw InputError(origin, kind + " damaged (checksum mismatch)");
   pos = start + size + 8;
   return BinaryReader(in, start, start + size, origin, kind);

@@ -1,7 +1,7 @@
 // Little-endian binary records for talkhead's model files.
 //
-// A record is: 8-byte magic, u32 version, u64 payload size, payload, u64 FNV-1a of the
-// payload. Records nest and follow each other in one file. Readers check every size against
+// A record is: 8-byte magic, u32 version, u64 payload size, payload, u64 XXH3-64 of the
+// payload (record_checksum). Records nest and follow each other in one file. Readers check every size against
 // the bytes left and every number for finiteness, so a damaged or hostile file gives an
 // InputError naming it, never a crash or a huge allocation.
 #pragma once
@@ -68,6 +68,10 @@ class BinaryReader {
   std::size_t pos_, end_;
   std::string origin_, what_;
 };
+
+// A record's checksum: XXH3-64 of its payload (FNV-1a, byte by byte, was a tenth of a model's
+// load time at ~1 GB/s).
+std::uint64_t record_checksum(std::string_view payload);
 
 // Appends a record with `payload` to `out`.
 void write_record(std::string& out, const char (&magic)[8], std::uint32_t version, const std::string& payload);

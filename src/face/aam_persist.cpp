@@ -1,4 +1,5 @@
-// Appearance model file: one binary record (core/binary.hpp), magic "THAAM\0\0\0", version 1.
+// Appearance model file: one binary record (core/binary.hpp), magic "THAAM\0\0\0", version 2
+// (1: the same payload with an FNV-1a checksum).
 // Payload: point indices, options, the three PCAs (mean, basis, variances, total), shape
 // weight, reference shape, triangles, reference frame size, update matrix.
 #include "core/atomic_file.hpp"
@@ -10,7 +11,7 @@ namespace talkhead {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'H', 'A', 'A', 'M', '\0', '\0', '\0'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
 
 void put_pca(BinaryWriter& w, const Pca& p) {
   w.put_matrix(p.mean);

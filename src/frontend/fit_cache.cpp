@@ -10,6 +10,7 @@ namespace talkhead {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'H', 'F', 'I', 'T', '\0', '\0', '\0'};
+constexpr std::uint32_t kFitVersion = 2;  // 2: XXH3 checksum
 
 std::string serialise_fit(const SentenceFit& f) {
   BinaryWriter w;
@@ -24,13 +25,13 @@ std::string serialise_fit(const SentenceFit& f) {
   w.put<double>(f.psnr_db);
   w.put<std::uint64_t>(f.detections);
   std::string out;
-  write_record(out, kMagic, 1, w.bytes());
+  write_record(out, kMagic, kFitVersion, w.bytes());
   return out;
 }
 
 SentenceFit deserialise_fit(const std::string& bytes, const std::string& origin) {
   std::size_t pos = 0;
-  BinaryReader r = read_record(bytes, pos, kMagic, 1, origin, "cached fit");
+  BinaryReader r = read_record(bytes, pos, kMagic, kFitVersion, origin, "cached fit");
   SentenceFit f;
   r.matrix_into(f.params);
   auto n = r.count(1u << 24);

@@ -1,12 +1,16 @@
 // SGPDM binary format (little-endian, doubles as IEEE 754):
-//   "THSGPDM" '\0', u32 version (3), u64 payload bytes, payload, u64 FNV-1a of the payload.
+//   "THSGPDM" '\0', u32 version (4), u64 payload bytes, payload, u64 XXH3-64 of the payload.
 // Payload: options (latent_dim, dynamics, snr, inv width, linear, first var, inducing (v2)),
 // lengths, y_mean, z_mean, Y, Z, X, the inducing points U (v2; 0 rows when exact), audio
 // params, visual params, the back-constraint's inverse width and weights (v3; 0 and 0 rows
-// when none), the inference optimiser (v3). Predictors are rebuilt on load. The inference
+// when none), the inference optimiser (v3), then the predictors as built at training (v4):
+// for audio, visual and (u8 flag) dynamics, K^-1 (or the sparse variance matrix) and K^-1 T.
+// Rebuilding them was three quarters of a model's load time. The inference
 // budget is not stored (a loaded model infers with the default, or SynthesisOptions::iterations):
 // a crafted file could otherwise ask every frame for unbounded work.
 #include <cstring>
+#include <optional>
+#include <stdexcept>
 
 #include "core/atomic_file.hpp"
 #include "core/binary.hpp"
@@ -18,7 +22,12 @@ namespace talkhead::gp {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'H', 'S', 'G', 'P', 'D', 'M', '\0'};
-constexpr std::uint32_t kVersion = 3;  // 2: inducing points; 3: back-constraints
+constexpr std::uint32_t kVersion = 4;  // 2: inducing points; 3: back-constraints; 4: predictors
+
+void put_predictor(BinaryWriter& w, const GpPredictor& p) {
+  w.put_matrix(p.variance_matrix());
+  w.put_matrix(p.mean_weights());
+}
 
 }  // namespace
 
@@ -46,6 +55,10 @@ void Sgpdm::write(std::string& out) const {
   p.put<double>(back_.gamma());
   p.put_matrix(back_.weights());
   p.put<std::uint8_t>(options_.optimiser == Optimiser::scg ? 1 : 0);
+  put_predictor(p, audio_);
+  put_predictor(p, visual_);
+  p.put<std::uint8_t>(dynamics_.has_value());
+  if (dynamics_) put_predictor(p, *dynamics_);
   write_record(out, kMagic, kVersion, p.bytes());
 }
 
@@ -79,6 +92,15 @@ Sgpdm Sgpdm::read(std::string_view in, std::size_t& pos, const std::string& orig
   const auto optimiser = r.get<std::uint8_t>();
   if (optimiser > 1) r.fail("has an unknown optimiser");
   m.options_.optimiser = optimiser == 1 ? Optimiser::scg : Optimiser::lbfgs;
+  auto get_predictor = [&r] {
+    PredictorParts p;
+    r.matrix_into(p.variance);
+    r.matrix_into(p.weights);
+    return p;
+  };
+  PredictorParts audio = get_predictor(), visual = get_predictor();
+  std::optional<PredictorParts> dynamics;
+  if (r.get<std::uint8_t>() != 0) dynamics = get_predictor();
   if (!r.at_end()) r.fail("has bytes after its last field");
   long long total = 0;
   for (int l : m.lengths_) {
@@ -94,8 +116,6 @@ Sgpdm Sgpdm::read(std::string_view in, std::size_t& pos, const std::string& orig
       m.pz_.log_w.size() != m.Z_.cols() || m.py_.log_w.cols() != 1 || m.pz_.log_w.cols() != 1 ||
       (m.U_.rows() > 0 && (m.U_.cols() != m.X_.cols() || m.U_.rows() >= N)))
     r.fail("inconsistent dimensions");
-  // Rebuilding the predictors costs O(N^3): a record must pay for its N with audio and visual
-  // columns (a real model has both), or a few bytes of latent points could stall a load.
   if (m.Y_.cols() < 1 || m.Z_.cols() < 1) r.fail("has no audio or no visual dimensions");
   if (back_gamma < 0 || (back_gamma > 0) != (back_weights.rows() > 0) ||
       (back_gamma > 0 && (back_weights.rows() != N || back_weights.cols() != m.X_.cols() || m.U_.rows() > 0)))
@@ -105,9 +125,9 @@ Sgpdm Sgpdm::read(std::string_view in, std::size_t& pos, const std::string& orig
   m.dyn_ = {m.options_.dynamics, 1.0, m.options_.dynamics_inv_width, m.options_.dynamics_linear,
             1.0 / m.options_.dynamics_snr, m.options_.first_point_var};
   try {
-    m.build_predictors();
-  } catch (const std::runtime_error&) {
-    r.fail("describes a singular kernel");
+    m.adopt_predictors(std::move(audio), std::move(visual), std::move(dynamics));
+  } catch (const std::invalid_argument& e) {
+    r.fail(e.what());
   }
   return m;
 }

@@ -20,7 +20,7 @@ GpPredictor::GpPredictor(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T, dou
 }
 
 GpPredictor GpPredictor::from_parts(Eigen::MatrixXd U, Eigen::MatrixXd variance_matrix, Eigen::MatrixXd mean_weights,
-                                    double alpha, double gamma, double noise) {
+                                    double alpha, double gamma, double noise, double linear) {
   GpPredictor p;
   p.X_ = std::move(U);
   p.Kinv_ = std::move(variance_matrix);
@@ -28,6 +28,7 @@ GpPredictor GpPredictor::from_parts(Eigen::MatrixXd U, Eigen::MatrixXd variance_
   p.alpha_ = alpha;
   p.gamma_ = gamma;
   p.noise_ = noise;
+  p.linear_ = linear;
   return p;
 }
 

@@ -18,8 +18,9 @@ class GpPredictor {
   // A sparse GP's predictor (sparse_objective.hpp): the same formulas with the inducing inputs
   // U in place of X, variance_matrix (K_mm^-1 - A^-1) in place of K^-1 and mean_weights in
   // place of K^-1 T. Requires U, variance_matrix and mean_weights of matching sizes.
+  // Also a stored predictor (gp/persist.cpp): X, K^-1 and K^-1 T as they were built.
   static GpPredictor from_parts(Eigen::MatrixXd U, Eigen::MatrixXd variance_matrix, Eigen::MatrixXd mean_weights,
-                                double alpha, double gamma, double noise);
+                                double alpha, double gamma, double noise, double linear = 0.0);
 
   // Predictive mean (targets' dimension) and variance (shared by all dimensions) at x.
   Eigen::VectorXd mean(const Eigen::VectorXd& x) const;
@@ -32,6 +33,8 @@ class GpPredictor {
              Eigen::VectorXd* gt) const;
 
   const Eigen::MatrixXd& inputs() const { return X_; }
+  const Eigen::MatrixXd& variance_matrix() const { return Kinv_; }
+  const Eigen::MatrixXd& mean_weights() const { return KinvT_; }
   Eigen::Index size() const { return X_.rows(); }
 
  private:

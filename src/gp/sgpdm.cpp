@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -228,18 +229,55 @@ void Sgpdm::build_predictors() {
   visual_ = observation(Z_, pz_);
   build_first_point_prior();
   dynamics_.reset();
+  Matrix Xin;
+  const Matrix Xout = dynamics_targets(&Xin);
+  if (Xout.rows() == 0) return;
+  if (U_.rows() == 0)
+    dynamics_.emplace(Xin, Xout, dyn_.alpha, dyn_.gamma, dyn_.noise, dyn_.linear);
+  else
+    dynamics_.emplace(make(Xin, Xout, dyn_.alpha, dyn_.gamma, dyn_.noise));
+}
+
+// The dynamics' training pairs (x_t-1 into *inputs, x_t returned); none without dynamics.
+Matrix Sgpdm::dynamics_targets(Matrix* inputs) const {
   SequenceLayout layout(lengths_);
-  if (dyn_.enabled && !layout.in_rows.empty()) {
-    Matrix Xin(layout.in_rows.size(), X_.cols()), Xout(layout.in_rows.size(), X_.cols());
-    for (std::size_t i = 0; i < layout.in_rows.size(); ++i) {
-      Xin.row(i) = X_.row(layout.in_rows[i]);
-      Xout.row(i) = X_.row(layout.out_rows[i]);
-    }
-    if (U_.rows() == 0)
-      dynamics_.emplace(Xin, Xout, dyn_.alpha, dyn_.gamma, dyn_.noise, dyn_.linear);
-    else
-      dynamics_.emplace(make(Xin, Xout, dyn_.alpha, dyn_.gamma, dyn_.noise));
+  if (!dyn_.enabled || layout.in_rows.empty()) {
+    inputs->resize(0, X_.cols());
+    return Matrix(0, X_.cols());
   }
+  const auto n = static_cast<Eigen::Index>(layout.in_rows.size());
+  inputs->resize(n, X_.cols());
+  Matrix out(n, X_.cols());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    inputs->row(i) = X_.row(layout.in_rows[i]);
+    out.row(i) = X_.row(layout.out_rows[i]);
+  }
+  return out;
+}
+
+void Sgpdm::adopt_predictors(PredictorParts audio, PredictorParts visual, std::optional<PredictorParts> dynamics) {
+  Y_scaled_ = Y_ * py_.log_w.array().exp().matrix().asDiagonal();
+  build_first_point_prior();
+  const bool sparse = U_.rows() > 0;
+  auto adopt = [&](PredictorParts& p, const Matrix& inputs, Eigen::Index targets, double alpha, double gamma,
+                   double noise, double linear) {
+    const Matrix& basis = sparse ? U_ : inputs;
+    if (p.variance.rows() != basis.rows() || p.variance.cols() != basis.rows() || p.weights.rows() != basis.rows() ||
+        p.weights.cols() != targets)
+      throw std::invalid_argument("has a predictor of another size than its data");
+    return GpPredictor::from_parts(basis, std::move(p.variance), std::move(p.weights), alpha, gamma, noise, linear);
+  };
+  auto observation = [&](PredictorParts& p, const ObsParams& o, Eigen::Index targets) {
+    return adopt(p, X_, targets, std::exp(o.log_alpha), std::exp(o.log_gamma), std::exp(-o.log_beta), 0.0);
+  };
+  audio_ = observation(audio, py_, Y_.cols());
+  visual_ = observation(visual, pz_, Z_.cols());
+  dynamics_.reset();
+  Matrix Xin;
+  const Matrix Xout = dynamics_targets(&Xin);
+  if ((Xout.rows() > 0) != dynamics.has_value()) throw std::invalid_argument("has a dynamics predictor that does not match its options");
+  if (dynamics)
+    dynamics_.emplace(adopt(*dynamics, Xin, X_.cols(), dyn_.alpha, dyn_.gamma, dyn_.noise, sparse ? 0.0 : dyn_.linear));
 }
 
 void Sgpdm::build_first_point_prior() {

@@ -118,7 +118,15 @@ class Sgpdm {
   static Sgpdm load(const std::filesystem::path& path);
 
  private:
+  // A predictor as stored (persist.cpp): K^-1 (or a sparse model's variance matrix) and K^-1 T.
+  struct PredictorParts {
+    Matrix variance, weights;
+  };
   void build_predictors();
+  // Installs stored predictors; std::invalid_argument("has ...") when their sizes do not fit
+  // the model's data or its dynamics.
+  void adopt_predictors(PredictorParts audio, PredictorParts visual, std::optional<PredictorParts> dynamics);
+  Matrix dynamics_targets(Matrix* inputs) const;
   void build_first_point_prior();
   SgpdmOptions options_;
   std::vector<int> lengths_;

@@ -1,4 +1,4 @@
-// Talking-head model file: one binary record (core/binary.hpp), magic "THMODEL\0", version 5.
+// Talking-head model file: one binary record (core/binary.hpp), magic "THMODEL\0", version 6.
 // Payload: switching kind, pose-normalisation flag, audio and label context (v2), audio mean
 // and sd, visual scale, mean
 // offset, background frame (width, height, RGB bytes), its pose and its 68 landmarks (v5: 0
@@ -21,8 +21,9 @@ namespace {
 constexpr char kMagic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
 // 2: the state models' audio and label context; 3: sliding-window networks, validation scores;
 // 4: SGPDM records with inducing points (version 2), the sgpdm-sparse method;
-// 5: the background frame's 68 landmarks
-constexpr std::uint32_t kVersion = 5;
+// 5: the background frame's 68 landmarks; 6: XXH3 checksums, SGPDM records with predictors
+// (version 4)
+constexpr std::uint32_t kVersion = 6;
 }  // namespace
 
 void TalkingHeadModel::save(const std::filesystem::path& path) const {

@@ -79,7 +79,7 @@ SmallProblem small_problem(unsigned seed, int sequences, int length, int iterati
 void expect_refused(const std::string& payload, const std::string& problem) {
   const char magic[8] = {'T', 'H', 'S', 'G', 'P', 'D', 'M', '\0'};
   std::string record;
-  write_record(record, magic, 3, payload);
+  write_record(record, magic, 4, payload);
   std::size_t pos = 0;
   try {
     Sgpdm::read(record, pos, "hostile.sgpdm");
@@ -260,7 +260,7 @@ TEST(Sgpdm, SaveLoadRoundTripAndDamagedFiles) {
   std::size_t pos = 0;
   EXPECT_THROW(Sgpdm::read(flipped, pos, "flipped"), InputError);
   std::string newer = bytes;
-  newer[8] = 4;
+  newer[8] = 5;
   pos = 0;
   EXPECT_THROW(Sgpdm::read(newer, pos, "newer"), InputError);
   // A consistent checksum over a payload with a byte after its last field is refused too.
@@ -361,7 +361,7 @@ TEST(Sgpdm, InitialisationPcaAndCca) {
 
 // A record of many latent points but no observation columns costs a few bytes per point, while
 // rebuilding its predictors would cost O(N^3): it is refused before any kernel is formed.
-TEST(Sgpdm, ARecordWithoutObservationColumnsIsRefusedBeforeItsKernels) {
+TEST(Sgpdm, ARecordWithoutObservationColumnsIsRefused) {
   const int N = 6000;
   BinaryWriter p;
   p.put<std::int32_t>(1);
@@ -383,7 +383,30 @@ TEST(Sgpdm, ARecordWithoutObservationColumnsIsRefusedBeforeItsKernels) {
   p.put<double>(0.0);                   // no back-constraint
   p.put_matrix(Eigen::MatrixXd(0, 1));
   p.put<std::uint8_t>(0);               // L-BFGS inference
+  for (int k = 0; k < 4; ++k) p.put_matrix(Eigen::MatrixXd(0, 0));  // audio and visual predictors
+  p.put<std::uint8_t>(0);                                           // no dynamics predictor
   expect_refused(p.bytes(), "no audio or no visual");
+}
+
+// The predictors are stored, not rebuilt: one that does not fit its model's data is refused,
+// as is a dynamics predictor the options do not call for.
+TEST(Sgpdm, StoredPredictorsMustFitTheirData) {
+  auto [s, o] = small_problem(91, 2, 10, 5);
+  const Sgpdm m = Sgpdm::train(s.Y, s.Z, s.lengths, o, "x");
+  std::string bytes;
+  m.write(bytes);
+  std::string payload = bytes.substr(20, bytes.size() - 28);
+  // The last field is the dynamics predictor's K^-1 T (18 x 2 doubles, after its u64 shape).
+  const std::size_t weights = payload.size() - (16 + 18 * 2 * 8);
+  std::uint64_t rows = 0;
+  std::memcpy(&rows, payload.data() + weights, 8);
+  ASSERT_EQ(rows, 18u);  // 20 frames in 2 runs: 18 transitions
+  std::string shorter = payload.substr(0, weights);
+  BinaryWriter w;
+  w.put_matrix(Eigen::MatrixXd::Zero(17, 2));
+  expect_refused(shorter + w.bytes(), "predictor of another size");
+  std::string no_dynamics = payload.substr(0, weights - (16 + 18 * 18 * 8) - 1);
+  expect_refused(no_dynamics + std::string(1, '\0'), "dynamics predictor that does not match");
 }
 
 // A sparse SGPDM (20 inducing points for 150 frames) learns the synthetic data's structure:

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "core/binary.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "eval/evaluate.hpp"
@@ -98,7 +99,7 @@ TEST(TalkingHead, ConsistentChecksumWithInconsistentSizesIsALoadError) {
   auto rechecksum = [](std::string b) {  // the outer record: 20-byte header, payload, checksum
     std::uint64_t n = 0;
     std::memcpy(&n, b.data() + 12, 8);
-    const std::uint64_t sum = fnv1a64(std::string_view(b.data() + 20, n));
+    const std::uint64_t sum = record_checksum(std::string_view(b.data() + 20, n));
     std::memcpy(b.data() + 20 + n, &sum, 8);
     return b;
   };
