@@ -72,7 +72,9 @@ function(talkhead_module name)
 endfunction()
 
 talkhead_module(core spdlog::spdlog fmt::fmt OpenMP::OpenMP_CXX Eigen3::Eigen ${OPENBLAS_LIBRARY} PkgConfig::XXHASH)
-talkhead_module(media th_core PkgConfig::FFMPEG)
+# FFmpeg is opened on first use (media/ffmpeg_library.hpp), not linked: its headers only.
+talkhead_module(media th_core ${CMAKE_DL_LIBS})
+target_include_directories(th_media SYSTEM PUBLIC ${FFMPEG_INCLUDE_DIRS})
 talkhead_module(corpus th_media)
 talkhead_module(audio th_media sphinx Eigen3::Eigen)
 talkhead_module(phonetics th_corpus sphinx Eigen3::Eigen)

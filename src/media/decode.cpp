@@ -14,27 +14,27 @@ namespace {
 // Sends one packet (or nullptr to flush) and hands every decoded frame to `sink`.
 template <typename Sink>
 void decode_packet(AVCodecContext* dec, AVPacket* pkt, AVFrame* frame, const std::string& path, Sink&& sink) {
-  int err = avcodec_send_packet(dec, pkt);
+  int err = ffmpeg::lib().avcodec_send_packet(dec, pkt);
   if (err < 0 && err != AVERROR_EOF && err != AVERROR(EAGAIN))
     throw InputError(path, "corrupt stream (" + error_text(err) + ")");
   while (true) {
-    err = avcodec_receive_frame(dec, frame);
+    err = ffmpeg::lib().avcodec_receive_frame(dec, frame);
     if (err == AVERROR(EAGAIN) || err == AVERROR_EOF) return;
     if (err < 0) throw InputError(path, "corrupt stream (" + error_text(err) + ")");
     sink(frame);
-    av_frame_unref(frame);
+    ffmpeg::lib().av_frame_unref(frame);
   }
 }
 
 // Reads all packets of one stream through the decoder, then flushes it.
 template <typename Sink>
 void for_each_frame(AVFormatContext* fmt, AVCodecContext* dec, int stream, const std::string& path, Sink&& sink) {
-  PacketPtr pkt(av_packet_alloc());
-  FramePtr frame(av_frame_alloc());
+  PacketPtr pkt(ffmpeg::lib().av_packet_alloc());
+  FramePtr frame(ffmpeg::lib().av_frame_alloc());
   int err;
-  while ((err = av_read_frame(fmt, pkt.get())) >= 0) {
+  while ((err = ffmpeg::lib().av_read_frame(fmt, pkt.get())) >= 0) {
     if (pkt->stream_index == stream) decode_packet(dec, pkt.get(), frame.get(), path, sink);
-    av_packet_unref(pkt.get());
+    ffmpeg::lib().av_packet_unref(pkt.get());
   }
   if (err != AVERROR_EOF) throw InputError(path, "truncated or corrupt file (" + error_text(err) + ")");
   decode_packet(dec, nullptr, frame.get(), path, sink);
@@ -52,25 +52,25 @@ Audio decode_audio(const std::filesystem::path& file, int sample_rate) {
   AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
   AVChannelLayout in_layout;
   if (dec->ch_layout.order == AV_CHANNEL_ORDER_UNSPEC || dec->ch_layout.nb_channels == 0)
-    av_channel_layout_default(&in_layout, std::max(1, dec->ch_layout.nb_channels));
+    ffmpeg::lib().av_channel_layout_default(&in_layout, std::max(1, dec->ch_layout.nb_channels));
   else
-    av_channel_layout_copy(&in_layout, &dec->ch_layout);
+    ffmpeg::lib().av_channel_layout_copy(&in_layout, &dec->ch_layout);
   SwrContext* raw = nullptr;
-  int err = swr_alloc_set_opts2(&raw, &mono, AV_SAMPLE_FMT_FLT, sample_rate, &in_layout, dec->sample_fmt,
+  int err = ffmpeg::lib().swr_alloc_set_opts2(&raw, &mono, AV_SAMPLE_FMT_FLT, sample_rate, &in_layout, dec->sample_fmt,
                                 dec->sample_rate, 0, nullptr);
-  av_channel_layout_uninit(&in_layout);
+  ffmpeg::lib().av_channel_layout_uninit(&in_layout);
   SwrPtr swr(raw);
-  if (err < 0 || swr_init(swr.get()) < 0) throw InputError(path, "unsupported audio format");
+  if (err < 0 || ffmpeg::lib().swr_init(swr.get()) < 0) throw InputError(path, "unsupported audio format");
 
   Audio audio;
   audio.sample_rate = sample_rate;
   auto convert = [&](const uint8_t** in, int in_count) {
-    int cap = swr_get_out_samples(swr.get(), in_count);
+    int cap = ffmpeg::lib().swr_get_out_samples(swr.get(), in_count);
     if (cap <= 0) return;
     std::size_t at = audio.samples.size();
     audio.samples.resize(at + cap);
     uint8_t* out = reinterpret_cast<uint8_t*>(audio.samples.data() + at);
-    int got = swr_convert(swr.get(), &out, cap, in, in_count);
+    int got = ffmpeg::lib().swr_convert(swr.get(), &out, cap, in, in_count);
     if (got < 0) throw InputError(path, "audio resampling failed");
     audio.samples.resize(at + got);
   };
@@ -85,12 +85,12 @@ Audio decode_audio(const std::filesystem::path& file, int sample_rate) {
 
 bool has_audio_stream(const std::filesystem::path& file) {
   FormatPtr fmt = open_input(file.string());
-  return av_find_best_stream(fmt.get(), AVMEDIA_TYPE_AUDIO, -1, -1, nullptr, 0) >= 0;
+  return ffmpeg::lib().av_find_best_stream(fmt.get(), AVMEDIA_TYPE_AUDIO, -1, -1, nullptr, 0) >= 0;
 }
 
 bool has_video_stream(const std::filesystem::path& file) {
   FormatPtr fmt = open_input(file.string());
-  return av_find_best_stream(fmt.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0) >= 0;
+  return ffmpeg::lib().av_find_best_stream(fmt.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0) >= 0;
 }
 
 std::size_t media_frame_count(const std::filesystem::path& path, double audio_seconds, double fps) {
@@ -160,17 +160,17 @@ Video decode_video(const std::filesystem::path& file, const VideoDecodeOptions& 
       // swscale's SIMD paths write past a tightly packed row, so convert into a padded
       // frame and copy the rows out.
       if (!rgb || rgb->width != f->width || rgb->height != f->height) {
-        rgb.reset(av_frame_alloc());
+        rgb.reset(ffmpeg::lib().av_frame_alloc());
         rgb->format = AV_PIX_FMT_RGB24;
         rgb->width = f->width;
         rgb->height = f->height;
-        if (av_frame_get_buffer(rgb.get(), 64) < 0) throw InputError(path, "out of memory");
+        if (ffmpeg::lib().av_frame_get_buffer(rgb.get(), 64) < 0) throw InputError(path, "out of memory");
       }
-      sws.reset(sws_getCachedContext(sws.release(), f->width, f->height, static_cast<AVPixelFormat>(f->format),
+      sws.reset(ffmpeg::lib().sws_getCachedContext(sws.release(), f->width, f->height, static_cast<AVPixelFormat>(f->format),
                                      f->width, f->height, AV_PIX_FMT_RGB24, SWS_BILINEAR, nullptr, nullptr,
                                      nullptr));
       if (!sws) throw InputError(path, "unsupported pixel format");
-      sws_scale(sws.get(), f->data, f->linesize, 0, f->height, rgb->data, rgb->linesize);
+      ffmpeg::lib().sws_scale(sws.get(), f->data, f->linesize, 0, f->height, rgb->data, rgb->linesize);
       out.image.width = f->width;
       out.image.height = f->height;
       out.image.data.resize(static_cast<std::size_t>(f->width) * f->height * 3);

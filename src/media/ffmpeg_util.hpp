@@ -1,14 +1,6 @@
 // RAII holders and error text for FFmpeg objects (internal to the media module).
 #pragma once
-extern "C" {
-#include <libavcodec/avcodec.h>
-#include <libavformat/avformat.h>
-#include <libavutil/channel_layout.h>
-#include <libavutil/error.h>
-#include <libavutil/opt.h>
-#include <libswresample/swresample.h>
-#include <libswscale/swscale.h>
-}
+#include "media/ffmpeg_library.hpp"
 #include <memory>
 #include <string>
 
@@ -16,12 +8,12 @@ namespace talkhead::ffmpeg {
 
 std::string error_text(int err);
 
-struct FormatCloser { void operator()(AVFormatContext* c) const { avformat_close_input(&c); } };
-struct CodecFreer { void operator()(AVCodecContext* c) const { avcodec_free_context(&c); } };
-struct FrameFreer { void operator()(AVFrame* f) const { av_frame_free(&f); } };
-struct PacketFreer { void operator()(AVPacket* p) const { av_packet_free(&p); } };
-struct SwrFreer { void operator()(SwrContext* s) const { swr_free(&s); } };
-struct SwsFreer { void operator()(SwsContext* s) const { sws_freeContext(s); } };
+struct FormatCloser { void operator()(AVFormatContext* c) const { ffmpeg::lib().avformat_close_input(&c); } };
+struct CodecFreer { void operator()(AVCodecContext* c) const { ffmpeg::lib().avcodec_free_context(&c); } };
+struct FrameFreer { void operator()(AVFrame* f) const { ffmpeg::lib().av_frame_free(&f); } };
+struct PacketFreer { void operator()(AVPacket* p) const { ffmpeg::lib().av_packet_free(&p); } };
+struct SwrFreer { void operator()(SwrContext* s) const { ffmpeg::lib().swr_free(&s); } };
+struct SwsFreer { void operator()(SwsContext* s) const { ffmpeg::lib().sws_freeContext(s); } };
 
 using FormatPtr = std::unique_ptr<AVFormatContext, FormatCloser>;
 using CodecPtr = std::unique_ptr<AVCodecContext, CodecFreer>;

@@ -16,8 +16,8 @@ struct Output {
   AVFormatContext* fmt = nullptr;
   ~Output() {
     if (fmt) {
-      if (fmt->pb) avio_closep(&fmt->pb);
-      avformat_free_context(fmt);
+      if (fmt->pb) ffmpeg::lib().avio_closep(&fmt->pb);
+      ffmpeg::lib().avformat_free_context(fmt);
     }
   }
 };
@@ -28,21 +28,21 @@ void check(int err, const std::string& path, const char* what) {
 
 // Drains every packet the encoder has ready into the muxer.
 void drain(AVCodecContext* enc, AVStream* st, AVFormatContext* fmt, const std::string& path) {
-  PacketPtr pkt(av_packet_alloc());
+  PacketPtr pkt(ffmpeg::lib().av_packet_alloc());
   while (true) {
-    int err = avcodec_receive_packet(enc, pkt.get());
+    int err = ffmpeg::lib().avcodec_receive_packet(enc, pkt.get());
     if (err == AVERROR(EAGAIN) || err == AVERROR_EOF) return;
     check(err, path, "encoding failed");
-    av_packet_rescale_ts(pkt.get(), enc->time_base, st->time_base);
+    ffmpeg::lib().av_packet_rescale_ts(pkt.get(), enc->time_base, st->time_base);
     pkt->stream_index = st->index;
-    check(av_interleaved_write_frame(fmt, pkt.get()), path, "writing failed");
+    check(ffmpeg::lib().av_interleaved_write_frame(fmt, pkt.get()), path, "writing failed");
   }
 }
 
 CodecPtr make_encoder(AVCodecID id, const std::string& path) {
-  const AVCodec* codec = avcodec_find_encoder(id);
-  if (!codec) throw InputError(path, std::string("no encoder for ") + avcodec_get_name(id) + " in this FFmpeg");
-  return CodecPtr(avcodec_alloc_context3(codec));
+  const AVCodec* codec = ffmpeg::lib().avcodec_find_encoder(id);
+  if (!codec) throw InputError(path, std::string("no encoder for ") + ffmpeg::lib().avcodec_get_name(id) + " in this FFmpeg");
+  return CodecPtr(ffmpeg::lib().avcodec_alloc_context3(codec));
 }
 
 }  // namespace
@@ -73,10 +73,10 @@ void write_mp4(const std::filesystem::path& target, std::size_t count, const std
   AtomicFile file(target);
   const std::string path = file.temp_path().string();
   Output out;
-  check(avformat_alloc_output_context2(&out.fmt, nullptr, "mp4", path.c_str()), tpath, "cannot create MP4");
+  check(ffmpeg::lib().avformat_alloc_output_context2(&out.fmt, nullptr, "mp4", path.c_str()), tpath, "cannot create MP4");
 
   CodecPtr venc = make_encoder(AV_CODEC_ID_H264, tpath);
-  AVRational vtb = av_d2q(1.0 / fps, 100000);
+  AVRational vtb = ffmpeg::lib().av_d2q(1.0 / fps, 100000);
   venc->width = ew;
   venc->height = eh;
   venc->pix_fmt = AV_PIX_FMT_YUV420P;
@@ -87,13 +87,13 @@ void write_mp4(const std::filesystem::path& target, std::size_t count, const std
   // when asked to be), so the encoder may use both cores while frames are drawn.
   venc->thread_count = 2;
   if (out.fmt->oformat->flags & AVFMT_GLOBALHEADER) venc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-  av_opt_set(venc->priv_data, "preset", "veryfast", 0);
-  av_opt_set(venc->priv_data, "crf", "20", 0);
-  check(avcodec_open2(venc.get(), venc->codec, nullptr), tpath, "cannot open H.264 encoder");
-  AVStream* vst = avformat_new_stream(out.fmt, nullptr);
+  ffmpeg::lib().av_opt_set(venc->priv_data, "preset", "veryfast", 0);
+  ffmpeg::lib().av_opt_set(venc->priv_data, "crf", "20", 0);
+  check(ffmpeg::lib().avcodec_open2(venc.get(), venc->codec, nullptr), tpath, "cannot open H.264 encoder");
+  AVStream* vst = ffmpeg::lib().avformat_new_stream(out.fmt, nullptr);
   vst->time_base = vtb;
   vst->avg_frame_rate = venc->framerate;
-  avcodec_parameters_from_context(vst->codecpar, venc.get());
+  ffmpeg::lib().avcodec_parameters_from_context(vst->codecpar, venc.get());
 
   CodecPtr aenc;
   AVStream* ast = nullptr;
@@ -105,42 +105,42 @@ void write_mp4(const std::filesystem::path& target, std::size_t count, const std
     aenc->ch_layout = AV_CHANNEL_LAYOUT_MONO;
     aenc->bit_rate = 64000;
     // The fast coder: the default two-loop search was a sixth of a long line's CPU time.
-    av_opt_set(aenc->priv_data, "aac_coder", "fast", 0);
+    ffmpeg::lib().av_opt_set(aenc->priv_data, "aac_coder", "fast", 0);
     aenc->time_base = {1, audio->sample_rate};
     if (out.fmt->oformat->flags & AVFMT_GLOBALHEADER) aenc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-    check(avcodec_open2(aenc.get(), aenc->codec, nullptr), tpath, "cannot open AAC encoder");
-    ast = avformat_new_stream(out.fmt, nullptr);
+    check(ffmpeg::lib().avcodec_open2(aenc.get(), aenc->codec, nullptr), tpath, "cannot open AAC encoder");
+    ast = ffmpeg::lib().avformat_new_stream(out.fmt, nullptr);
     ast->time_base = aenc->time_base;
-    avcodec_parameters_from_context(ast->codecpar, aenc.get());
+    ffmpeg::lib().avcodec_parameters_from_context(ast->codecpar, aenc.get());
   }
 
-  check(avio_open(&out.fmt->pb, path.c_str(), AVIO_FLAG_WRITE), tpath, "cannot open for writing");
-  check(avformat_write_header(out.fmt, nullptr), tpath, "cannot write MP4 header");
+  check(ffmpeg::lib().avio_open(&out.fmt->pb, path.c_str(), AVIO_FLAG_WRITE), tpath, "cannot open for writing");
+  check(ffmpeg::lib().avformat_write_header(out.fmt, nullptr), tpath, "cannot write MP4 header");
 
-  SwsPtr sws(sws_getContext(w, h, AV_PIX_FMT_RGB24, ew, eh, AV_PIX_FMT_YUV420P, SWS_BICUBIC, nullptr, nullptr,
+  SwsPtr sws(ffmpeg::lib().sws_getContext(w, h, AV_PIX_FMT_RGB24, ew, eh, AV_PIX_FMT_YUV420P, SWS_BICUBIC, nullptr, nullptr,
                             nullptr));
-  FramePtr vframe(av_frame_alloc());
+  FramePtr vframe(ffmpeg::lib().av_frame_alloc());
   vframe->format = AV_PIX_FMT_YUV420P;
   vframe->width = ew;
   vframe->height = eh;
-  check(av_frame_get_buffer(vframe.get(), 0), tpath, "out of memory");
+  check(ffmpeg::lib().av_frame_get_buffer(vframe.get(), 0), tpath, "out of memory");
 
-  FramePtr rgb(av_frame_alloc());
+  FramePtr rgb(ffmpeg::lib().av_frame_alloc());
   rgb->format = AV_PIX_FMT_RGB24;
   rgb->width = w;
   rgb->height = h;
-  check(av_frame_get_buffer(rgb.get(), 64), tpath, "out of memory");
+  check(ffmpeg::lib().av_frame_get_buffer(rgb.get(), 64), tpath, "out of memory");
 
   FramePtr aframe;
   int asize = 0;
   if (aenc) {
     asize = aenc->frame_size > 0 ? aenc->frame_size : 1024;
-    aframe.reset(av_frame_alloc());
+    aframe.reset(ffmpeg::lib().av_frame_alloc());
     aframe->format = AV_SAMPLE_FMT_FLTP;
     aframe->sample_rate = audio->sample_rate;
     aframe->nb_samples = asize;
-    av_channel_layout_copy(&aframe->ch_layout, &aenc->ch_layout);
-    check(av_frame_get_buffer(aframe.get(), 0), tpath, "out of memory");
+    ffmpeg::lib().av_channel_layout_copy(&aframe->ch_layout, &aenc->ch_layout);
+    check(ffmpeg::lib().av_frame_get_buffer(aframe.get(), 0), tpath, "out of memory");
   }
 
   std::size_t vi = 0, ai = 0;
@@ -149,7 +149,7 @@ void write_mp4(const std::filesystem::path& target, std::size_t count, const std
     double vt = vi < count ? vi / fps : INFINITY;
     double at = ai < nsamples ? static_cast<double>(ai) / audio->sample_rate : INFINITY;
     if (vt <= at) {
-      check(av_frame_make_writable(vframe.get()), tpath, "out of memory");
+      check(ffmpeg::lib().av_frame_make_writable(vframe.get()), tpath, "out of memory");
       if (vi > 0) current = make(vi);
       if (current.width != w || current.height != h || current.data.size() != static_cast<std::size_t>(w) * h * 3)
         throw InputError(tpath, "frames differ in size");
@@ -157,32 +157,32 @@ void write_mp4(const std::filesystem::path& target, std::size_t count, const std
       for (int y = 0; y < h; ++y)
         std::copy_n(current.data.data() + static_cast<std::size_t>(y) * w * 3, w * 3,
                     rgb->data[0] + static_cast<std::ptrdiff_t>(y) * rgb->linesize[0]);
-      sws_scale(sws.get(), rgb->data, rgb->linesize, 0, h, vframe->data, vframe->linesize);
+      ffmpeg::lib().sws_scale(sws.get(), rgb->data, rgb->linesize, 0, h, vframe->data, vframe->linesize);
       vframe->pts = static_cast<int64_t>(vi);
-      check(avcodec_send_frame(venc.get(), vframe.get()), tpath, "encoding failed");
+      check(ffmpeg::lib().avcodec_send_frame(venc.get(), vframe.get()), tpath, "encoding failed");
       drain(venc.get(), vst, out.fmt, tpath);
       ++vi;
     } else {
-      check(av_frame_make_writable(aframe.get()), tpath, "out of memory");
+      check(ffmpeg::lib().av_frame_make_writable(aframe.get()), tpath, "out of memory");
       int n = static_cast<int>(std::min<std::size_t>(asize, nsamples - ai));
       float* dst = reinterpret_cast<float*>(aframe->data[0]);
       std::copy_n(audio->samples.data() + ai, n, dst);
       std::fill(dst + n, dst + asize, 0.0f);
       aframe->nb_samples = n == asize ? asize : n;
       aframe->pts = static_cast<int64_t>(ai);
-      check(avcodec_send_frame(aenc.get(), aframe.get()), tpath, "encoding failed");
+      check(ffmpeg::lib().avcodec_send_frame(aenc.get(), aframe.get()), tpath, "encoding failed");
       drain(aenc.get(), ast, out.fmt, tpath);
       ai += n;
     }
   }
-  check(avcodec_send_frame(venc.get(), nullptr), tpath, "encoding failed");
+  check(ffmpeg::lib().avcodec_send_frame(venc.get(), nullptr), tpath, "encoding failed");
   drain(venc.get(), vst, out.fmt, tpath);
   if (aenc) {
-    check(avcodec_send_frame(aenc.get(), nullptr), tpath, "encoding failed");
+    check(ffmpeg::lib().avcodec_send_frame(aenc.get(), nullptr), tpath, "encoding failed");
     drain(aenc.get(), ast, out.fmt, tpath);
   }
-  check(av_write_trailer(out.fmt), tpath, "cannot finish MP4");
-  avio_closep(&out.fmt->pb);
+  check(ffmpeg::lib().av_write_trailer(out.fmt), tpath, "cannot finish MP4");
+  ffmpeg::lib().avio_closep(&out.fmt->pb);
   file.commit();
 }
 

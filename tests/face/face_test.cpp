@@ -240,7 +240,7 @@ TEST(AppearanceModel, ARecordWithAFrameFarLargerThanItsTextureIsRefused) {
   w.put_matrix(Eigen::MatrixXd::Zero(5, 1));
   const char magic[8] = {'T', 'H', 'A', 'A', 'M', '\0', '\0', '\0'};
   std::string record;
-  write_record(record, magic, 1, w.bytes());
+  write_record(record, magic, 2, w.bytes());
   std::size_t pos = 0;
   try {
     AppearanceModel::read(record, pos, "hostile.aam");
