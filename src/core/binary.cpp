@@ -20,8 +20,7 @@ void BinaryWriter::put_string(std::string_view s) {
 void BinaryWriter::put_matrix(const Eigen::MatrixXd& m) {
   put<std::uint64_t>(m.rows());
   put<std::uint64_t>(m.cols());
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = m;
-  out_.append(reinterpret_cast<const char*>(rows.data()), static_cast<std::size_t>(rows.size()) * sizeof(double));
+  out_.append(reinterpret_cast<const char*>(m.data()), static_cast<std::size_t>(m.size()) * sizeof(double));
 }
 
 BinaryReader::BinaryReader(std::string_view data, std::size_t pos, std::size_t end, std::string origin,
@@ -54,12 +53,12 @@ std::string_view BinaryReader::view() {
 Eigen::MatrixXd BinaryReader::matrix() {
   auto r = get<std::uint64_t>(), c = get<std::uint64_t>();
   if (r > (1u << 26) || c > (1u << 26) || (c && r > (end_ - pos_) / 8 / c)) fail("holds an implausible matrix size");
-  // Stored row by row: one copy into a row-major matrix, then one check of every number.
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows(r, c);
-  if (r * c) std::memcpy(rows.data(), data_.data() + pos_, r * c * sizeof(double));
-  if (!rows.allFinite()) fail("holds a non-finite number");
+  // Stored column by column, as Eigen keeps it: one copy, then one check of every number.
+  Eigen::MatrixXd m(r, c);
+  if (r * c) std::memcpy(m.data(), data_.data() + pos_, r * c * sizeof(double));
+  if (!m.allFinite()) fail("holds a non-finite number");
   pos_ += r * c * sizeof(double);
-  return rows;
+  return m;
 }
 
 void write_record(std::string& out, const char (&magic)[8], std::uint32_t version, const std::string& payload) {

@@ -1,14 +1,15 @@
 // Little-endian binary records for talkhead's model files.
 //
 // A record is: 8-byte magic, u32 version, u64 payload size, payload, u64 XXH3-64 of the
-// payload (record_checksum). Records nest and follow each other in one file. Readers check every size against
-// the bytes left and every number for finiteness, so a damaged or hostile file gives an
-// InputError naming it, never a crash or a huge allocation.
+// payload (record_checksum). Records nest and follow each other in one file. Readers check
+// every size against the bytes left and every number for finiteness, so a damaged or hostile
+// file gives an InputError naming it, never a crash or a huge allocation.
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <type_traits>
 #include <string_view>
 
 namespace talkhead {
@@ -21,6 +22,7 @@ class BinaryWriter {
     out_.append(reinterpret_cast<const char*>(&v), sizeof v);
   }
   void put_string(std::string_view s);
+  // u64 rows, u64 cols, then the doubles column by column (Eigen's order: read with one copy).
   void put_matrix(const Eigen::MatrixXd& m);
   void put_bytes(std::string_view s) { out_.append(s); }
   const std::string& bytes() const { return out_; }
@@ -56,7 +58,10 @@ class BinaryReader {
     if ((M::RowsAtCompileTime != Eigen::Dynamic && m.rows() != M::RowsAtCompileTime) ||
         (M::ColsAtCompileTime != Eigen::Dynamic && m.cols() != M::ColsAtCompileTime))
       fail("has a matrix of the wrong shape");
-    out = m;
+    if constexpr (std::is_same_v<M, Eigen::MatrixXd>)
+      out = std::move(m);
+    else
+      out = m;
   }
   std::size_t pos() const { return pos_; }
   bool at_end() const { return pos_ == end_; }

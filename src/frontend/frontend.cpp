@@ -42,7 +42,9 @@ std::string FrontEnd::key_of(const SentenceFiles& s, const LabelSource& source) 
   return std::string("sentence1|") + file_checksum(s.media) + "|" + source.describe() + "|" +
          Mfcc(options_.mfcc).settings_key() + "|" + l.dictionary.string() + "|" + l.aligner.acoustic_model.string() +
          "|" + std::to_string(l.aligner.retry_margin_frames) + "|" + l.recognizer.phone_lm.string() +
-         (l.recognizer.context_independent ? "|ci" : "|cd");
+         (l.recognizer.context_independent ? "|ci" : "|cd") +
+         // A transcript longer than this is aligned in windows (since issue 19).
+         (source.kind == LabelSource::Kind::transcript ? "|w" + std::to_string(l.aligner.single_pass_seconds) : "");
 }
 
 SentenceData FrontEnd::compute(const std::filesystem::path& media, const LabelSource& source, const std::string& name) {

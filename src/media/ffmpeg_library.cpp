@@ -19,7 +19,7 @@ struct Handles {
 // libNAME.so.MAJOR: the ABI the headers describe.
 void* open_library(const char* name, int major) {
   const std::string soname = std::string("lib") + name + ".so." + std::to_string(major);
-  void* h = dlopen(soname.c_str(), RTLD_NOW | RTLD_LOCAL);
+  void* h = dlopen(soname.c_str(), RTLD_LAZY | RTLD_LOCAL);
   if (!h) throw std::runtime_error("FFmpeg: cannot load " + soname + " (" + dlerror() + ")");
   return h;
 }

@@ -75,25 +75,16 @@ TalkingHeadModel TalkingHeadModel::load(const std::filesystem::path& path) {
 
 namespace {
 
-// The state models, in parallel (each parse, checksum and predictor build is its own); the
-// first damaged one in state order is the error, whatever the thread count.
+// The state models, one after another: with their predictors stored (SGPDM record v4) a
+// record is only copied and checked, memory-bound work that two threads did not speed up.
 std::vector<std::optional<gp::Sgpdm>> read_state_models(const std::vector<std::string_view>& records,
                                                         const std::string& origin) {
   std::vector<std::optional<gp::Sgpdm>> models(records.size());
-  std::vector<std::exception_ptr> errors(records.size());
-  SerialBlas serial;  // the same factors for any thread count
-#pragma omp parallel for schedule(dynamic)
   for (std::size_t s = 0; s < records.size(); ++s) {
     if (records[s].empty()) continue;
-    try {
-      std::size_t pos = 0;
-      models[s] = gp::Sgpdm::read(records[s], pos, origin, /*verified=*/true);  // by the model's checksum
-    } catch (...) {
-      errors[s] = std::current_exception();
-    }
+    std::size_t pos = 0;
+    models[s] = gp::Sgpdm::read(records[s], pos, origin, /*verified=*/true);  // by the model's checksum
   }
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
   return models;
 }
 
