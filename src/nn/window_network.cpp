@@ -78,19 +78,15 @@ std::vector<Sample> input_windows(const Eigen::MatrixXd& x, int K) {
   return out;
 }
 
-// The mean of every output window covering each frame.
-Eigen::MatrixXd average_windows(const std::vector<Sample>& outputs, Eigen::Index P, int M) {
-  const Eigen::Index T = static_cast<Eigen::Index>(outputs.size());
-  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(T, P);
-  Eigen::VectorXd n = Eigen::VectorXd::Zero(T);
-  for (Eigen::Index t = 0; t < T; ++t)
-    for (int j = -M; j <= M; ++j) {
-      const Eigen::Index u = t + j;
-      if (u < 0 || u >= T) continue;
-      for (Eigen::Index c = 0; c < P; ++c) sum(u, c) += outputs[t]((j + M) * P + c);
-      n(u) += 1;
-    }
-  return sum.array().colwise() / n.array();
+// Adds output window `out` of frame t to the sums of the frames it covers (T frames, P
+// values each, M frames each side): a frame's prediction is the mean of its windows.
+void add_window(const Sample& out, Eigen::Index t, Eigen::Index P, int M, Eigen::MatrixXd& sum, Eigen::VectorXd& n) {
+  for (int j = -M; j <= M; ++j) {
+    const Eigen::Index u = t + j;
+    if (u < 0 || u >= sum.rows()) continue;
+    for (Eigen::Index c = 0; c < P; ++c) sum(u, c) += out((j + M) * P + c);
+    n(u) += 1;
+  }
 }
 
 std::uint64_t parameter_count(Eigen::Index inputs, Eigen::Index outputs, int hidden, int depth) {
@@ -120,10 +116,24 @@ void WindowNetworkOptions::validate() const {
 
 namespace {
 
-// Standardised predictions of a sentence by one network.
+// Standardised predictions of a sentence by one network, a chunk of frames at a time: a long
+// line's windows (2K+1 frames of inputs each, ~6 KB a frame) need not all exist at once. The
+// chunks are whole batches, so the batches, and the numbers, are those of one pass.
 template <typename Net>
 Eigen::MatrixXd run(Net& net, const Eigen::MatrixXd& x, const WindowNetworkOptions& o, Eigen::Index P) {
-  return average_windows(net(input_windows(x, o.input_context), 256), P, o.output_context);
+  constexpr Eigen::Index kBatch = 256, kChunk = 8 * kBatch;
+  const Eigen::Index T = x.rows();
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(T, P);
+  Eigen::VectorXd n = Eigen::VectorXd::Zero(T);
+  std::vector<Sample> windows;
+  for (Eigen::Index first = 0; first < T; first += kChunk) {
+    const Eigen::Index last = std::min(T, first + kChunk);
+    windows.clear();
+    for (Eigen::Index t = first; t < last; ++t) windows.push_back(input_window(x, t, o.input_context));
+    const auto outputs = net(windows, kBatch);
+    for (Eigen::Index t = first; t < last; ++t) add_window(outputs[t - first], t, P, o.output_context, sum, n);
+  }
+  return sum.array().colwise() / n.array();
 }
 
 }  // namespace

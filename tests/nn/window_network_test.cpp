@@ -96,6 +96,15 @@ TEST(WindowNetwork, AveragesOverlappingOutputWindowsAndRoundTrips) {
   for (const auto& x : p.hx) EXPECT_EQ(back.predict(x), net.predict(x));
   // A one-frame sentence still gets one prediction (windows clamp at the ends).
   EXPECT_EQ(net.predict(p.hx[0].topRows(1)).rows(), 1);
+  // A long line is predicted a chunk of frames at a time (issue 19: bounded memory): moved by
+  // one batch (256 frames) against the chunks, its frames away from the ends are predicted
+  // the same, those that straddle a chunk's edge included.
+  Eigen::MatrixXd line(5000, p.hx[0].cols());
+  for (Eigen::Index t = 0; t < line.rows(); ++t) line.row(t) = p.hx[0].row(t % p.hx[0].rows()) * (1.0 + 1e-4 * (t % 7));
+  const Eigen::MatrixXd whole = net.predict(line), moved = net.predict(line.bottomRows(line.rows() - 256));
+  const int margin = 2 * (o.input_context + o.output_context) + 2;
+  for (Eigen::Index t = 256 + margin; t < line.rows() - margin; ++t)
+    ASSERT_EQ(whole.row(t), moved.row(t - 256)) << "frame " << t;
 }
 
 TEST(WindowNetwork, SameSeedSameNetworkOtherSeedAnother) {
