@@ -174,7 +174,7 @@ int run_synth(const SynthCommand& c) {
   const bool short_name = c.method == "optimise" || c.method == "predict";
   if (!c.method.empty() && !short_name && !known(method_names(), c.method))
     throw UsageError("--method: no method is called '" + c.method + "'; methods:" + list(method_names()));
-  const Animator animator = Animator::load(c.model);
+  const Animator animator = Animator::load(c.model, c.frontend.options());
   // The SSGPDM's algorithms by their short names, as before issue 15.
   const auto methods = animator.methods();
   const std::string method = short_name ? methods[c.method == "optimise" ? 0 : 1] : c.method;

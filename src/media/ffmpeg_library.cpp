@@ -49,3 +49,7 @@ const Library& lib() {
 }
 
 }  // namespace talkhead::ffmpeg
+
+namespace talkhead {
+void load_media_libraries() { ffmpeg::lib(); }
+}  // namespace talkhead

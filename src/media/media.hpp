@@ -67,6 +67,10 @@ void write_mp4(const std::filesystem::path& path, std::size_t count, const std::
 // image's data does not match its size.
 std::string encode_png(const RgbImage& image);
 
+// Loads FFmpeg's libraries now instead of at the first media call (they are opened on first
+// use, so commands without media start fast); std::runtime_error if they cannot be loaded.
+void load_media_libraries();
+
 // True if the file has an audio stream (no decoding).
 bool has_audio_stream(const std::filesystem::path& path);
 bool has_video_stream(const std::filesystem::path& path);

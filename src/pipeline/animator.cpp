@@ -1,8 +1,11 @@
 #include "pipeline/animator.hpp"
 
+#include <thread>
+
 #include "pipeline/lip_sync.hpp"
 
 #include "core/csv.hpp"
+#include "phonetics/labeler.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "render/render.hpp"
@@ -63,6 +66,21 @@ class BackgroundFrames {
 Animator::Animator(TalkingHeadModel model) : model_(std::move(model)) {}
 
 Animator Animator::load(const std::filesystem::path& model) { return Animator(TalkingHeadModel::load(model)); }
+
+Animator Animator::load(const std::filesystem::path& model, const FrontEndOptions& frontend) {
+  std::thread warm([dictionary = frontend.labeler.dictionary] {
+    try {
+      load_media_libraries();
+      shared_dictionary(dictionary);
+    } catch (...) {  // first use reports it, with its own context
+    }
+  });
+  struct Join {
+    std::thread& t;
+    ~Join() { t.join(); }
+  } join{warm};
+  return load(model);
+}
 
 const MouthRange& Animator::mouth_range() const {
   std::call_once(range_->once, [&] { range_->range = speaker_mouth_range(model_); });

@@ -64,6 +64,10 @@ class Animator {
   explicit Animator(TalkingHeadModel model);
   // The model file; InputError naming it when it cannot be read.
   static Animator load(const std::filesystem::path& model);
+  // The same; meanwhile, on a second thread, what a first line needs before any work of its
+  // own: the pronouncing dictionary of `frontend` and FFmpeg's libraries, so one line waits
+  // for the slower of the two, not their sum. A failure there is left for first use to report.
+  static Animator load(const std::filesystem::path& model, const FrontEndOptions& frontend);
 
   const TalkingHeadModel& model() const { return model_; }
   // The model's methods (TalkingHeadModel::methods()).

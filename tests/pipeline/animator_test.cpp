@@ -92,3 +92,26 @@ TEST(Animator, DefaultMethodProgressCancellationAndFiles) {
   std::ofstream(dir / "file") << "x";
   EXPECT_THROW(a.write(r, video("bbaf3s"), dir / "file"), InputError);
 }
+
+// Loading with a warm-up (issue 19: the dictionary and FFmpeg's libraries load beside the
+// model) loads the same animator; a dictionary that cannot be read does not fail the load
+// but the first line that needs it, which names the file.
+TEST(Animator, LoadingWithAWarmUpLeavesErrorsToFirstUse) {
+  const auto dir = test::temp_dir("animator-load");
+  animator().model().save(dir / "m.thm");
+  FrontEndOptions missing;
+  missing.labeler.dictionary = dir / "missing.dict";
+  const Animator warmed = Animator::load(dir / "m.thm", missing);
+  const Animator plain = Animator::load(dir / "m.thm");
+  EXPECT_EQ(warmed.methods(), plain.methods());
+  const LabelSource words{LabelSource::Kind::transcript, "bin blue at f three soon"};
+  EXPECT_EQ(warmed.animate(video("bbaf3s"), words).params, plain.animate(video("bbaf3s"), words).params);
+  AnimateOptions o;
+  o.frontend = missing;
+  try {
+    warmed.animate(video("bbaf3s"), words, o);
+    ADD_FAILURE() << "a missing dictionary went unnoticed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.dict"), std::string::npos) << e.what();
+  }
+}
