@@ -74,8 +74,8 @@ class BinaryReader {
   std::string origin_, what_;
 };
 
-// A record's checksum: XXH3-64 of its payload (FNV-1a, byte by byte, was a tenth of a model's
-// load time at ~1 GB/s).
+// A record's checksum: XXH3-64 of its payload (FNV-1a, byte by byte, was 5-6 % of a model
+// load's CPU samples under perf).
 std::uint64_t record_checksum(std::string_view payload);
 
 // Appends a record with `payload` to `out`.

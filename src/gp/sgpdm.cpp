@@ -213,7 +213,7 @@ void Sgpdm::build_predictors() {
   // Serial BLAS: the factorisations come out bit-identical wherever the model is built or
   // loaded (threaded BLAS sums in another order), so synthesis is reproducible.
   SerialBlas serial;
-  Y_scaled_ = Y_ * py_.log_w.array().exp().matrix().asDiagonal();
+  build_data_views();
   auto make = [&](const Matrix& inputs, const Matrix& targets, double alpha, double gamma, double noise) {
     if (U_.rows() == 0) return GpPredictor(inputs, targets, alpha, gamma, noise);
     Matrix variance_matrix, mean_weights;
@@ -227,7 +227,6 @@ void Sgpdm::build_predictors() {
   };
   audio_ = observation(Y_, py_);
   visual_ = observation(Z_, pz_);
-  build_first_point_prior();
   dynamics_.reset();
   Matrix Xin;
   const Matrix Xout = dynamics_targets(&Xin);
@@ -255,9 +254,14 @@ Matrix Sgpdm::dynamics_targets(Matrix* inputs) const {
   return out;
 }
 
-void Sgpdm::adopt_predictors(PredictorParts audio, PredictorParts visual, std::optional<PredictorParts> dynamics) {
+// What inference reads besides the predictors, cheap to derive from the data (not stored).
+void Sgpdm::build_data_views() {
   Y_scaled_ = Y_ * py_.log_w.array().exp().matrix().asDiagonal();
   build_first_point_prior();
+}
+
+void Sgpdm::adopt_predictors(PredictorParts audio, PredictorParts visual, std::optional<PredictorParts> dynamics) {
+  build_data_views();
   const bool sparse = U_.rows() > 0;
   auto adopt = [&](PredictorParts& p, const Matrix& inputs, Eigen::Index targets, double alpha, double gamma,
                    double noise, double linear) {

@@ -127,6 +127,7 @@ class Sgpdm {
   // the model's data or its dynamics.
   void adopt_predictors(PredictorParts audio, PredictorParts visual, std::optional<PredictorParts> dynamics);
   Matrix dynamics_targets(Matrix* inputs) const;
+  void build_data_views();
   void build_first_point_prior();
   SgpdmOptions options_;
   std::vector<int> lengths_;

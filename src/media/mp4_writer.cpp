@@ -104,7 +104,8 @@ void write_mp4(const std::filesystem::path& target, std::size_t count, const std
     aenc->sample_rate = audio->sample_rate;
     aenc->ch_layout = AV_CHANNEL_LAYOUT_MONO;
     aenc->bit_rate = 64000;
-    // The fast coder: the default two-loop search was a sixth of a long line's CPU time.
+    // The fast coder: libavcodec outside x264 (its symbols unresolved; AAC is the only other
+    // codec of a WAV-to-MP4 run) was 16 % of a long line's perf samples with the default coder.
     ffmpeg::lib().av_opt_set(aenc->priv_data, "aac_coder", "fast", 0);
     aenc->time_base = {1, audio->sample_rate};
     if (out.fmt->oformat->flags & AVFMT_GLOBALHEADER) aenc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;

@@ -117,7 +117,7 @@ void WindowNetworkOptions::validate() const {
 namespace {
 
 // Standardised predictions of a sentence by one network, a chunk of frames at a time: a long
-// line's windows (2K+1 frames of inputs each, ~6 KB a frame) need not all exist at once. The
+// line's windows (2K+1 frames of inputs each) need not all exist at once. The
 // chunks are whole batches, so the batches, and the numbers, are those of one pass.
 template <typename Net>
 Eigen::MatrixXd run(Net& net, const Eigen::MatrixXd& x, const WindowNetworkOptions& o, Eigen::Index P) {

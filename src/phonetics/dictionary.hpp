@@ -32,7 +32,7 @@ class PronouncingDictionary {
 
  private:
   // CMUdict has 134k entries: kept as strings in maps they took 45 MB and 0.25 s to load (a
-  // quarter of a one-line synth), so the file's words live in one arena, their phones as
+  // fifth of a one-line synth), so the file's words live in one arena, their phones as
   // phone_set() indices in one array, the entries sorted by word.
   struct Entry {
     std::uint32_t word = 0, word_size = 0;  // into words_

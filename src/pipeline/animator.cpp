@@ -68,17 +68,13 @@ Animator::Animator(TalkingHeadModel model) : model_(std::move(model)) {}
 Animator Animator::load(const std::filesystem::path& model) { return Animator(TalkingHeadModel::load(model)); }
 
 Animator Animator::load(const std::filesystem::path& model, const FrontEndOptions& frontend) {
-  std::thread warm([dictionary = frontend.labeler.dictionary] {
+  const std::jthread warm([dictionary = frontend.labeler.dictionary] {  // joined on return
     try {
       load_media_libraries();
       shared_dictionary(dictionary);
     } catch (...) {  // first use reports it, with its own context
     }
   });
-  struct Join {
-    std::thread& t;
-    ~Join() { t.join(); }
-  } join{warm};
   return load(model);
 }
 
