@@ -5,7 +5,7 @@
 // must be a clean InputError or finite output, never a crash or a sanitizer report.
 //
 // Input: a list of edits, each 1 byte target (0: the model record's payload; n > 0: the payload
-// of nested record n-1 — the AAM and every SGPDM), 4 bytes offset (modulo that payload's size),
+// of record n-1 after it — the AAM inside it, and every SGPDM after it), 4 bytes offset (modulo that payload's size),
 // 1 byte length (1..8), then that many bytes written at the offset.
 #include <algorithm>
 #include <cmath>
@@ -45,8 +45,8 @@ std::uint64_t payload_size(const std::string& b, std::size_t record) {
   return n;
 }
 
-// Recomputes the checksum of every record whose size field still frames it, innermost first
-// (the nested records lie inside the outer one's payload).
+// Recomputes the checksum of every record whose size field still frames it, last first (the
+// AAM lies inside the model record's payload; the state models follow it, each on its own).
 void fix_checksums(std::string& b, const std::vector<std::size_t>& records) {
   for (auto it = records.rbegin(); it != records.rend(); ++it) {
     const std::size_t r = *it;

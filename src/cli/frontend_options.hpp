@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "corpus/labels.hpp"
 #include "frontend/frontend.hpp"
 
 namespace talkhead::cli {
@@ -41,7 +42,7 @@ struct FrontEndArgs {
 // The label-source options of `label` and `synth`: at most one of them; `label` needs one,
 // `synth` falls back to phone recognition.
 struct LabelArgs {
-  std::string align, lab, textgrid, transcript;
+  std::string align, lab, textgrid, transcript, transcript_file;
   bool recognize = false;
 
   void add_to(CLI::App* cmd) {
@@ -49,14 +50,22 @@ struct LabelArgs {
     cmd->add_option("--lab", lab, "HTK phone label file (read as is)");
     cmd->add_option("--textgrid", textgrid, "TextGrid with a phone tier (read as is)");
     cmd->add_option("--transcript", transcript, "Text spoken: forced alignment over the whole utterance");
+    cmd->add_option("--transcript-file", transcript_file,
+                    "File of the text spoken (as --transcript; for text too long for a command line)");
     cmd->add_flag("--recognize", recognize, "No text: PocketSphinx phone recognition");
   }
   LabelSource source(bool required) const {
-    int given = !align.empty() + !lab.empty() + !textgrid.empty() + !transcript.empty() + recognize;
+    int given = !align.empty() + !lab.empty() + !textgrid.empty() + !transcript.empty() + !transcript_file.empty() +
+                recognize;
     if (given > 1 || (required && given == 0))
       throw UsageError(std::string("give ") + (required ? "exactly" : "at most") +
-                       " one of --align, --lab, --textgrid, --transcript, --recognize");
+                       " one of --align, --lab, --textgrid, --transcript, --transcript-file, --recognize");
     if (!transcript.empty()) return {LabelSource::Kind::transcript, transcript};
+    if (!transcript_file.empty()) {
+      std::string text;
+      for (const auto& w : read_transcript(transcript_file)) text += w + " ";  // InputError naming the file
+      return {LabelSource::Kind::transcript, text};
+    }
     if (!align.empty()) return {LabelSource::Kind::align, align};
     if (!lab.empty()) return {LabelSource::Kind::lab, lab};
     if (!textgrid.empty()) return {LabelSource::Kind::textgrid, textgrid};

@@ -173,27 +173,45 @@ std::string read_file(const std::filesystem::path& path) {
   return bytes;
 }
 
-MappedFile::MappedFile(const std::filesystem::path& path) {
+OpenFile::OpenFile(const std::filesystem::path& path) : path_(path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path.string(), "no such file");
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path.string(), "is not a regular file");
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw InputError(path.string(), "cannot open for reading");
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd_ < 0) throw InputError(path.string(), "cannot open for reading");
   struct stat st {};
-  if (::fstat(fd, &st) != 0) {
-    ::close(fd);
+  if (::fstat(fd_, &st) != 0) {
+    ::close(fd_);
     throw InputError(path.string(), "cannot tell its size");
   }
-  size_ = static_cast<std::size_t>(st.st_size);
+  size_ = static_cast<std::uint64_t>(st.st_size);
+}
+
+OpenFile::~OpenFile() { ::close(fd_); }
+
+std::string OpenFile::read(std::uint64_t offset, std::size_t size) const {
+  std::string bytes(size, '\0');
+  std::size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::pread(fd_, bytes.data() + done, size - done, static_cast<off_t>(offset + done));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw InputError(path_.string(), "read failed (the file was cut short since it was opened?)");
+    done += static_cast<std::size_t>(n);
+  }
+  return bytes;
+}
+
+MappedFile::MappedFile(const std::filesystem::path& path) : MappedFile(OpenFile(path)) {}
+
+MappedFile::MappedFile(const OpenFile& file) {
+  size_ = static_cast<std::size_t>(file.size_);
   if (size_ > 0) {
-    data_ = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
+    data_ = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, file.fd_, 0);
     if (data_ == MAP_FAILED) {
       data_ = nullptr;
-      ::close(fd);
-      throw InputError(path.string(), "cannot be mapped for reading");
+      throw InputError(file.path_.string(), "cannot be mapped for reading");
     }
   }
-  ::close(fd);
 }
 
 MappedFile::~MappedFile() {

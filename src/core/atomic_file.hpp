@@ -5,6 +5,7 @@
 // by the destructor; if the process receives SIGINT, SIGTERM or SIGHUP, install_signal_cleanup()
 // makes the handler remove every temporary still open before exiting with 128+signal.
 #pragma once
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -43,11 +44,35 @@ bool is_stray_temporary(const std::filesystem::path& path);
 // Reads a whole file; throws InputError naming it if it cannot be read.
 std::string read_file(const std::filesystem::path& path);
 
+// A regular file held open for reading at any offset, later (the same errors as read_file on
+// opening): parts of a model read on first use. A file renamed over it meanwhile (as
+// write_file_atomic does) leaves these bytes readable; a file cut short in place makes read()
+// throw InputError naming it. Reads may run concurrently.
+class OpenFile {
+ public:
+  explicit OpenFile(const std::filesystem::path& path);
+  ~OpenFile();
+  OpenFile(const OpenFile&) = delete;
+  OpenFile& operator=(const OpenFile&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::uint64_t size() const { return size_; }
+  // `size` bytes from `offset`.
+  std::string read(std::uint64_t offset, std::size_t size) const;
+
+ private:
+  friend class MappedFile;
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::uint64_t size_ = 0;
+};
+
 // A regular file mapped read-only (the same errors as read_file): large files such as models
 // are parsed where the page cache holds them, without a copy.
 class MappedFile {
  public:
   explicit MappedFile(const std::filesystem::path& path);
+  // The bytes of a file already open (the same file read() reads, whatever its path holds now).
+  explicit MappedFile(const OpenFile& file);
   ~MappedFile();
   MappedFile(const MappedFile&) = delete;
   MappedFile& operator=(const MappedFile&) = delete;

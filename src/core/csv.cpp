@@ -1,6 +1,8 @@
 #include "core/csv.hpp"
 
+#include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -20,17 +22,54 @@ std::vector<std::string> numbered_columns(const std::string& prefix, Eigen::Inde
   return out;
 }
 
+struct CsvWriter::Impl {
+  AtomicFile file;
+  std::ofstream out;
+  std::size_t columns;
+  std::vector<char> buffer = std::vector<char>(1 << 16);
+  Impl(const std::filesystem::path& path, std::size_t n) : file(path), columns(n) {
+    out.rdbuf()->pubsetbuf(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    out.open(file.temp_path(), std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path.string(), "cannot open for writing");
+  }
+};
+
+CsvWriter::CsvWriter(const std::filesystem::path& path, const std::vector<std::string>& header, bool exact)
+    : impl_(std::make_unique<Impl>(path, header.size())) {
+  impl_->out.precision(exact ? 17 : 9);
+  for (std::size_t c = 0; c < header.size(); ++c) impl_->out << (c ? "," : "") << header[c];
+  impl_->out << '\n';
+}
+
+CsvWriter::~CsvWriter() = default;
+
+void CsvWriter::row(const double* values, std::size_t count) {
+  if (count != impl_->columns)
+    throw std::invalid_argument("CsvWriter: a row of " + std::to_string(count) + " values for " +
+                                std::to_string(impl_->columns) + " columns");
+  auto& out = impl_->out;
+  for (std::size_t c = 0; c < count; ++c) {
+    if (c) out << ',';
+    out << values[c];
+  }
+  out << '\n';
+}
+
+void CsvWriter::commit() {
+  impl_->out.close();
+  if (!impl_->out) throw InputError(impl_->file.target().string(), "write failed (disk full?)");
+  impl_->file.commit();
+}
+
 void write_csv(const std::filesystem::path& path, const std::vector<std::string>& header,
                const Eigen::MatrixXd& values, bool exact) {
-  std::ostringstream out;
-  out.precision(exact ? 17 : 9);
-  for (std::size_t c = 0; c < header.size(); ++c) out << (c ? "," : "") << header[c];
-  out << '\n';
-  for (Eigen::Index r = 0; r < values.rows(); ++r) {
-    for (Eigen::Index c = 0; c < values.cols(); ++c) out << (c ? "," : "") << values(r, c);
-    out << '\n';
-  }
-  write_file_atomic(path, out.str());
+  if (values.cols() != static_cast<Eigen::Index>(header.size()))
+    throw std::invalid_argument("write_csv: " + std::to_string(values.cols()) + " columns for " +
+                                std::to_string(header.size()) + " names");
+  CsvWriter out(path, header, exact);
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = values;
+  for (Eigen::Index r = 0; r < rows.rows(); ++r) out.row(rows.row(r).data(), static_cast<std::size_t>(rows.cols()));
+  out.commit();
 }
 
 CsvTable read_csv(const std::filesystem::path& path) {

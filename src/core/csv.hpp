@@ -6,6 +6,8 @@
 #pragma once
 #include <Eigen/Core>
 #include <filesystem>
+#include <initializer_list>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,25 @@ struct CsvTable {
 
 void write_csv(const std::filesystem::path& path, const std::vector<std::string>& header,
                const Eigen::MatrixXd& values, bool exact = false);
+
+// The same a row at a time, for tables too long to hold: rows go to a temporary file that
+// commit() renames over `path` (nothing is left at `path` if commit() is not reached). The
+// bytes equal write_csv's for the same rows. InputError naming `path` when it cannot write.
+class CsvWriter {
+ public:
+  CsvWriter(const std::filesystem::path& path, const std::vector<std::string>& header, bool exact = false);
+  ~CsvWriter();
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
+  // One row of `header.size()` values (std::invalid_argument for another count).
+  void row(const double* values, std::size_t count);
+  void row(std::initializer_list<double> values) { row(values.begin(), values.size()); }
+  void commit();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 CsvTable read_csv(const std::filesystem::path& path);
 
 // "prefix0", "prefix1", ...

@@ -55,8 +55,9 @@ SentenceData FrontEnd::compute(const std::filesystem::path& media, const LabelSo
   d.frames = media_frame_count(media, audio.duration());
   d.seconds = audio.duration();
   d.audio = Mfcc(options_.mfcc).compute(audio, d.frames, media.string());
-  Audio speech = options_.mfcc.sample_rate == 16000 ? audio : decode_audio(media, 16000);
-  d.labels = frame_labels(labeler_.label(speech, source, media.string()), d.frames);
+  std::optional<Audio> resampled;  // the labeller's rate, when the MFCC's is another
+  if (options_.mfcc.sample_rate != 16000) resampled = decode_audio(media, 16000);
+  d.labels = frame_labels(labeler_.label(resampled ? *resampled : audio, source, media.string()), d.frames);
   return d;
 }
 

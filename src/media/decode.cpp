@@ -42,47 +42,6 @@ void for_each_frame(AVFormatContext* fmt, AVCodecContext* dec, int stream, const
 
 }  // namespace
 
-Audio decode_audio(const std::filesystem::path& file, int sample_rate) {
-  const std::string path = file.string();
-  if (sample_rate <= 0) throw InputError(path, "requested sample rate must be positive");
-  FormatPtr fmt = open_input(path);
-  int stream = -1;
-  CodecPtr dec = open_decoder(fmt.get(), AVMEDIA_TYPE_AUDIO, path, &stream);
-
-  AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
-  AVChannelLayout in_layout;
-  if (dec->ch_layout.order == AV_CHANNEL_ORDER_UNSPEC || dec->ch_layout.nb_channels == 0)
-    ffmpeg::lib().av_channel_layout_default(&in_layout, std::max(1, dec->ch_layout.nb_channels));
-  else
-    ffmpeg::lib().av_channel_layout_copy(&in_layout, &dec->ch_layout);
-  SwrContext* raw = nullptr;
-  int err = ffmpeg::lib().swr_alloc_set_opts2(&raw, &mono, AV_SAMPLE_FMT_FLT, sample_rate, &in_layout, dec->sample_fmt,
-                                dec->sample_rate, 0, nullptr);
-  ffmpeg::lib().av_channel_layout_uninit(&in_layout);
-  SwrPtr swr(raw);
-  if (err < 0 || ffmpeg::lib().swr_init(swr.get()) < 0) throw InputError(path, "unsupported audio format");
-
-  Audio audio;
-  audio.sample_rate = sample_rate;
-  auto convert = [&](const uint8_t** in, int in_count) {
-    int cap = ffmpeg::lib().swr_get_out_samples(swr.get(), in_count);
-    if (cap <= 0) return;
-    std::size_t at = audio.samples.size();
-    audio.samples.resize(at + cap);
-    uint8_t* out = reinterpret_cast<uint8_t*>(audio.samples.data() + at);
-    int got = ffmpeg::lib().swr_convert(swr.get(), &out, cap, in, in_count);
-    if (got < 0) throw InputError(path, "audio resampling failed");
-    audio.samples.resize(at + got);
-  };
-  for_each_frame(fmt.get(), dec.get(), stream, path,
-                 [&](AVFrame* f) { convert(const_cast<const uint8_t**>(f->extended_data), f->nb_samples); });
-  convert(nullptr, 0);  // drain the resampler
-  if (audio.samples.empty()) throw InputError(path, "audio stream holds no samples");
-  for (float& s : audio.samples)
-    if (!std::isfinite(s)) throw InputError(path, "audio decodes to non-finite samples");
-  return audio;
-}
-
 bool has_audio_stream(const std::filesystem::path& file) {
   FormatPtr fmt = open_input(file.string());
   return ffmpeg::lib().av_find_best_stream(fmt.get(), AVMEDIA_TYPE_AUDIO, -1, -1, nullptr, 0) >= 0;

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
+#include <string>
 #include <vector>
 #include "core/frame_rate.hpp"
 
@@ -49,6 +51,27 @@ struct VideoDecodeOptions {
 // Decodes the first audio stream, downmixed to mono and resampled to `sample_rate`.
 Audio decode_audio(const std::filesystem::path& path, int sample_rate = 16000);
 
+// The same samples as decode_audio, a piece at a time: memory for one packet, not the track.
+// Errors as decode_audio's (InputError naming the file), each from the read() that meets it.
+class AudioReader {
+ public:
+  explicit AudioReader(const std::filesystem::path& path, int sample_rate = 16000);
+  // Samples already in memory (`audio` must outlive the reader); `name` is for errors.
+  explicit AudioReader(const Audio& audio, std::string name = "audio");
+  ~AudioReader();
+  AudioReader(AudioReader&&) noexcept;
+  int sample_rate() const;
+  const std::string& name() const;
+  // The duration the container states (0 when it states none): a hint, not a promise.
+  double expected_seconds() const;
+  // Up to `max` samples into `out`, fewer only at the end of the track (0 once it has ended).
+  std::size_t read(float* out, std::size_t max);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 // Decodes the first video stream to RGB frames at target_fps: a source at exactly twice the
 // target keeps every other frame (as the paper did for 50 fps); any other rate is resampled
 // by taking, for each output time k/target_fps, the source frame nearest in time.
@@ -62,6 +85,10 @@ void write_mp4(const std::filesystem::path& path, const std::vector<RgbImage>& f
 // in order, as the encoder needs it, so a long video needs no more memory than one frame.
 void write_mp4(const std::filesystem::path& path, std::size_t count, const std::function<RgbImage(std::size_t)>& frame,
                double fps, const Audio* audio);
+// The same with the audio track read as it is encoded (nullptr: no audio): a long video and
+// its sound need memory for a frame and a packet.
+void write_mp4(const std::filesystem::path& path, std::size_t count, const std::function<RgbImage(std::size_t)>& frame,
+               double fps, AudioReader* audio);
 
 // The PNG file of an image (8-bit RGB, FFmpeg's encoder); std::invalid_argument when the
 // image's data does not match its size.

@@ -61,6 +61,14 @@ void write_mp4(const std::filesystem::path& target, const std::vector<RgbImage>&
 
 void write_mp4(const std::filesystem::path& target, std::size_t count, const std::function<RgbImage(std::size_t)>& make,
                double fps, const Audio* audio) {
+  if (!audio) return write_mp4(target, count, make, fps, static_cast<AudioReader*>(nullptr));
+  if (audio->samples.empty()) throw InputError(target.string(), "audio track is empty");
+  AudioReader reader(*audio, target.string());
+  write_mp4(target, count, make, fps, &reader);
+}
+
+void write_mp4(const std::filesystem::path& target, std::size_t count, const std::function<RgbImage(std::size_t)>& make,
+               double fps, AudioReader* audio) {
   const std::string tpath = target.string();
   if (count == 0) throw InputError(tpath, "no frames to write");
   if (!(fps > 0)) throw InputError(tpath, "frame rate must be positive");
@@ -98,16 +106,15 @@ void write_mp4(const std::filesystem::path& target, std::size_t count, const std
   CodecPtr aenc;
   AVStream* ast = nullptr;
   if (audio) {
-    if (audio->samples.empty()) throw InputError(tpath, "audio track is empty");
     aenc = make_encoder(AV_CODEC_ID_AAC, tpath);
     aenc->sample_fmt = AV_SAMPLE_FMT_FLTP;
-    aenc->sample_rate = audio->sample_rate;
+    aenc->sample_rate = audio->sample_rate();
     aenc->ch_layout = AV_CHANNEL_LAYOUT_MONO;
     aenc->bit_rate = 64000;
     // The fast coder: libavcodec outside x264 (its symbols unresolved; AAC is the only other
     // codec of a WAV-to-MP4 run) was 16 % of a long line's perf samples with the default coder.
     ffmpeg::lib().av_opt_set(aenc->priv_data, "aac_coder", "fast", 0);
-    aenc->time_base = {1, audio->sample_rate};
+    aenc->time_base = {1, audio->sample_rate()};
     if (out.fmt->oformat->flags & AVFMT_GLOBALHEADER) aenc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
     check(ffmpeg::lib().avcodec_open2(aenc.get(), aenc->codec, nullptr), tpath, "cannot open AAC encoder");
     ast = ffmpeg::lib().avformat_new_stream(out.fmt, nullptr);
@@ -138,17 +145,17 @@ void write_mp4(const std::filesystem::path& target, std::size_t count, const std
     asize = aenc->frame_size > 0 ? aenc->frame_size : 1024;
     aframe.reset(ffmpeg::lib().av_frame_alloc());
     aframe->format = AV_SAMPLE_FMT_FLTP;
-    aframe->sample_rate = audio->sample_rate;
+    aframe->sample_rate = audio->sample_rate();
     aframe->nb_samples = asize;
     ffmpeg::lib().av_channel_layout_copy(&aframe->ch_layout, &aenc->ch_layout);
     check(ffmpeg::lib().av_frame_get_buffer(aframe.get(), 0), tpath, "out of memory");
   }
 
   std::size_t vi = 0, ai = 0;
-  const std::size_t nsamples = audio ? audio->samples.size() : 0;
-  while (vi < count || ai < nsamples) {
+  bool audio_left = audio != nullptr;
+  while (vi < count || audio_left) {
     double vt = vi < count ? vi / fps : INFINITY;
-    double at = ai < nsamples ? static_cast<double>(ai) / audio->sample_rate : INFINITY;
+    double at = audio_left ? static_cast<double>(ai) / audio->sample_rate() : INFINITY;
     if (vt <= at) {
       check(ffmpeg::lib().av_frame_make_writable(vframe.get()), tpath, "out of memory");
       if (vi > 0) current = make(vi);
@@ -165,9 +172,13 @@ void write_mp4(const std::filesystem::path& target, std::size_t count, const std
       ++vi;
     } else {
       check(ffmpeg::lib().av_frame_make_writable(aframe.get()), tpath, "out of memory");
-      int n = static_cast<int>(std::min<std::size_t>(asize, nsamples - ai));
       float* dst = reinterpret_cast<float*>(aframe->data[0]);
-      std::copy_n(audio->samples.data() + ai, n, dst);
+      const int n = static_cast<int>(audio->read(dst, static_cast<std::size_t>(asize)));
+      if (n < asize) audio_left = false;  // the track has ended
+      if (n == 0) {
+        if (ai == 0) throw InputError(tpath, "audio track is empty");
+        continue;
+      }
       std::fill(dst + n, dst + asize, 0.0f);
       aframe->nb_samples = n == asize ? asize : n;
       aframe->pts = static_cast<int64_t>(ai);

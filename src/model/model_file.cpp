@@ -1,10 +1,14 @@
-// Talking-head model file: one binary record (core/binary.hpp), magic "THMODEL\0", version 6.
-// Payload: switching kind, pose-normalisation flag, audio and label context (v2), audio mean
+// Talking-head model file (version 7): one binary record (core/binary.hpp), magic
+// "THMODEL\0", then the state models' SGPDM records one after another, each with its own
+// checksum (the file ends with the last), so that a load checks the model record's bytes and
+// leaves the state models, four fifths of the file, for their first use. The model record's
+// payload: switching kind, pose-normalisation flag, audio and label context (v2), audio mean
 // and sd, visual scale, mean
 // offset, background frame (width, height, RGB bytes), its pose and its 68 landmarks (v5: 0
 // or 68 rows), the VLMM as JSON text,
-// the AAM record, per state its fallback and (if trained) an SGPDM record, then the baselines
-// (name and parameters each), then the methods' validation scores (v3).
+// the AAM record, per state its fallback and the size of its SGPDM record after the model record
+// (0: untrained), then the baselines (name and parameters each), then the methods' validation
+// scores (v3).
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -22,8 +26,8 @@ constexpr char kMagic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
 // 2: the state models' audio and label context; 3: sliding-window networks, validation scores;
 // 4: SGPDM records with inducing points (version 2), the sgpdm-sparse method;
 // 5: the background frame's 68 landmarks; 6: XXH3 checksums, SGPDM records with predictors
-// (version 4)
-constexpr std::uint32_t kVersion = 6;
+// (version 4); 7: the state models' records after the model record, each checked on its own
+constexpr std::uint32_t kVersion = 7;
 }  // namespace
 
 void TalkingHeadModel::save(const std::filesystem::path& path) const {
@@ -46,12 +50,14 @@ void TalkingHeadModel::save(const std::filesystem::path& path) const {
   std::string records;
   aam_.write(records);
   w.put_string(records);
-  w.put<std::uint64_t>(models_.size());
-  for (std::size_t s = 0; s < models_.size(); ++s) {
+  const auto& models = models_.all();
+  w.put<std::uint64_t>(models.size());
+  std::string state_records;
+  for (std::size_t s = 0; s < models.size(); ++s) {
     w.put<std::int32_t>(fallback_[s]);
-    std::string gp;
-    if (models_[s]) models_[s]->write(gp);
-    w.put_string(gp);
+    const std::size_t before = state_records.size();
+    if (models[s]) models[s]->write(state_records);
+    w.put<std::uint64_t>(state_records.size() - before);
   }
   w.put<std::uint64_t>(baselines_.size());
   for (const auto& b : baselines_) b->write(w);
@@ -65,32 +71,24 @@ void TalkingHeadModel::save(const std::filesystem::path& path) const {
   }
   std::string out;
   write_record(out, kMagic, kVersion, w.bytes());
-  write_file_atomic(path, out);
+  write_file_atomic(path, out + state_records);
 }
+
 
 TalkingHeadModel TalkingHeadModel::load(const std::filesystem::path& path) {
-  const MappedFile file(path);
-  return read(file.bytes(), path.string());
+  const auto file = std::make_shared<const OpenFile>(path);
+  const MappedFile bytes(*file);
+  return read(bytes.bytes(), path.string(), file);
 }
-
-namespace {
-
-// The state models, one after another: with their predictors stored (SGPDM record v4) a
-// record is only copied and checked, memory-bound work that two threads did not speed up.
-std::vector<std::optional<gp::Sgpdm>> read_state_models(const std::vector<std::string_view>& records,
-                                                        const std::string& origin) {
-  std::vector<std::optional<gp::Sgpdm>> models(records.size());
-  for (std::size_t s = 0; s < records.size(); ++s) {
-    if (records[s].empty()) continue;
-    std::size_t pos = 0;
-    models[s] = gp::Sgpdm::read(records[s], pos, origin, /*verified=*/true);  // by the model's checksum
-  }
-  return models;
-}
-
-}  // namespace
 
 TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& origin) {
+  TalkingHeadModel m = read(in, origin, nullptr);
+  m.models_.all();  // every check now, as the contract says
+  return m;
+}
+
+TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& origin,
+                                        const std::shared_ptr<const OpenFile>& file) {
   std::size_t pos = 0;
   BinaryReader r = read_record(in, pos, kMagic, kVersion, origin, "talkhead model");
   TalkingHeadModel m;
@@ -128,16 +126,20 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
   m.aam_ = AppearanceModel::read(aam, apos, origin, /*verified=*/true);
   auto states = r.count(1u << 24);
   if (states != m.vlmm_.state_count()) r.fail("has a state count that does not match its VLMM");
-  std::vector<std::string_view> gps;
+  std::vector<StateModels::Extent> records;
   for (std::uint64_t s = 0; s < states; ++s) {
     int f = r.get<std::int32_t>();
     if (f < 0 || static_cast<std::uint64_t>(f) >= states) r.fail("has a bad fallback state");
     m.fallback_.push_back(f);
-    gps.push_back(r.view());
+    const std::uint64_t size = r.get<std::uint64_t>();
+    const std::uint64_t offset = records.empty() ? pos : records.back().offset + records.back().size;
+    if (size > in.size() - offset) r.fail("is truncated (its state models)");
+    records.push_back({offset, size});
   }
-  m.models_ = read_state_models(gps, origin);
+  if ((records.empty() ? pos : records.back().offset + records.back().size) != in.size())
+    throw InputError(origin, "talkhead model has bytes after its last state model");
   for (std::uint64_t s = 0; s < states; ++s)
-    if (!m.models_[m.fallback_[s]]) r.fail("has a state whose fallback has no model");
+    if (records[m.fallback_[s]].size == 0) r.fail("has a state whose fallback has no model");
   auto nb = r.count(64);
   for (std::uint64_t b = 0; b < nb; ++b) m.baselines_.push_back(read_baseline(r));
   const auto methods = m.methods();
@@ -159,10 +161,25 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
   if (m.audio_mean_.size() != m.audio_sd_.size() || m.mean_offset_.size() != k || !(m.visual_scale_ > 0) ||
       (m.audio_sd_.array() <= 0).any())
     r.fail("has inconsistent normalisations");
-  for (const auto& g : m.models_)
-    if (g && (g->visual_params().log_w.size() != k ||
-              g->audio_params().log_w.size() != m.state_audio_width()))
-      r.fail("has a state model of another audio or visual size");
+  // Each state model, when it is read, must fit the audio and visual sizes checked here.
+  StateModels::Check fits = [k, audio = m.state_audio_width(), origin](const gp::Sgpdm& g) {
+    if (g.visual_params().log_w.size() != k || g.audio_params().log_w.size() != audio)
+      throw InputError(origin, "talkhead model has a state model of another audio or visual size");
+  };
+  if (file) {
+    m.models_ = StateModels(file, std::move(records), std::move(fits));
+  } else {  // the records' bytes are the caller's: read them now, from `in`
+    StateModels::Models models(records.size());
+    for (std::size_t s = 0; s < records.size(); ++s) {
+      if (records[s].size == 0) continue;
+      std::size_t at = 0;
+      const std::string_view record = in.substr(records[s].offset, records[s].size);
+      models[s] = gp::Sgpdm::read(record, at, origin);
+      if (at != record.size()) throw InputError(origin, "talkhead model has a state model of the wrong size");
+      fits(*models[s]);
+    }
+    m.models_ = StateModels(std::move(models));
+  }
   for (const auto& b : m.baselines_)
     if (!b->fits(m.audio_mean_.size(), k)) r.fail("has a baseline '" + b->name() + "' of another size");
   if (!std::isfinite(m.background_pose_.a) || (m.background_pose_.a == 0 && m.background_pose_.b == 0))

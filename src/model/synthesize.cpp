@@ -223,7 +223,7 @@ Shape TalkingHeadModel::landmarks68(const Eigen::RowVectorXd& params) const {
 Eigen::MatrixXd TalkingHeadModel::reference_features(std::size_t max_frames) const {
   std::vector<const gp::Sgpdm*> trained;
   std::size_t total = 0;
-  for (const auto& m : models_)
+  for (const auto& m : models_.all())
     if (m) {
       trained.push_back(&*m);
       total += static_cast<std::size_t>(m->size());

@@ -11,11 +11,13 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "face/aam.hpp"
 #include "gp/sgpdm.hpp"
+#include "model/state_models.hpp"
 #include "methods/baselines.hpp"
 #include "frontend/frontend.hpp"
 #include "frontend/visual.hpp"
@@ -171,7 +173,9 @@ class TalkingHeadModel {
   std::size_t state_count() const { return models_.size(); }
   // The state whose SGPDM serves state s (s itself when it has one).
   int model_of(int state) const { return fallback_[state]; }
-  const gp::Sgpdm& sgpdm(int state) const { return models_[fallback_[state]].value(); }
+  // Read from the model file on first use (state_models.hpp): InputError naming the file when
+  // a state's record turns out damaged then.
+  const gp::Sgpdm& sgpdm(int state) const { return models_.at(static_cast<std::size_t>(fallback_[state])); }
   // Mean of the training sentences' pose means: the face offset for speech without video.
   const Eigen::RowVectorXd& mean_offset() const { return mean_offset_; }
   const RgbImage& background() const { return background_; }
@@ -189,13 +193,20 @@ class TalkingHeadModel {
   Shape landmarks68(const Eigen::RowVectorXd& params) const;
 
   void save(const std::filesystem::path& path) const;
+  // The model file (its whole checksum checked); the state models' records are left in the
+  // file, held open, and read on first use (state_models.hpp), with the checks read() makes.
   static TalkingHeadModel load(const std::filesystem::path& path);
-  // The same from a model file's bytes; errors name `origin`. Every index and size synthesis
+  // A model file's bytes, every part read now; errors name `origin`. Every index and size synthesis
   // relies on is checked here (states against models and fallbacks, AAM triangles against its
   // points, predictor, baseline and normalisation sizes, finite numbers), so a file that
   // loads can be synthesised from without reading out of bounds; a model whose numbers still
   // give non-finite output makes synthesize() throw InputError naming the file.
   static TalkingHeadModel read(std::string_view bytes, const std::string& origin);
+
+ private:
+  // read(), the state models' records left in `file` (whose bytes `bytes` are) when it is given.
+  static TalkingHeadModel read(std::string_view bytes, const std::string& origin,
+                               const std::shared_ptr<const OpenFile>& file);
 
  private:
   std::vector<int> frame_states(const std::vector<FrameLabel>& labels, std::size_t* unseen) const;
@@ -207,7 +218,7 @@ class TalkingHeadModel {
   Switching switching_ = Switching::vlmm;
   Vlmm vlmm_;
   AppearanceModel aam_;
-  std::vector<std::optional<gp::Sgpdm>> models_;  // per state
+  StateModels models_;                            // per state
   std::vector<int> fallback_;                     // per state
   Eigen::RowVectorXd audio_mean_, audio_sd_;
   double visual_scale_ = 1;                       // AAM params / scale = features

@@ -189,7 +189,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   std::vector<std::size_t> todo;
   for (std::size_t s = 0; s < S; ++s)
     if (frames_of(subs[s]) >= options.min_frames_per_state && subs[s].size() >= 2) todo.push_back(s);
-  m.models_.assign(S, std::nullopt);
+  StateModels::Models models(S);
   std::vector<std::exception_ptr> errors(S);
   std::vector<Eigen::MatrixXd> inputs(sentences.size());  // what the state models see, per sentence
   for (std::size_t i = 0; i < sentences.size(); ++i) inputs[i] = m.state_audio(sentences[i].audio, sentences[i].labels);
@@ -216,7 +216,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
           lengths.push_back(static_cast<int>(sub.end - sub.start));
         }
         gp::TrainReport gr;
-        m.models_[s] = gp::Sgpdm::train(Y, Z, lengths, options.sgpdm, "state " + m.vlmm_.context_text(s), &gr);
+        models[s] = gp::Sgpdm::train(Y, Z, lengths, options.sgpdm, "state " + m.vlmm_.context_text(s), &gr);
         state_reports[s] = StateTrainReport{static_cast<int>(s), n, static_cast<int>(lengths.size()),
                                             gr.optimiser.iterations, gr.optimiser.evaluations, gr.optimiser.converged,
                                             gr.initial_objective, gr.final_objective};
@@ -227,7 +227,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     }
   }
   const double sgpdm_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_states).count();
-  if (!m.models_[Vlmm::kStart]) {
+  if (!models[Vlmm::kStart]) {
     if (errors[Vlmm::kStart]) std::rethrow_exception(errors[Vlmm::kStart]);
     throw InputError("training data", "too little data to train the start state's model");
   }
@@ -236,7 +236,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   m.fallback_.assign(S, Vlmm::kStart);
   std::size_t fallen = 0;
   for (std::size_t s = 0; s < S; ++s) {
-    if (m.models_[s]) {
+    if (models[s]) {
       m.fallback_[s] = static_cast<int>(s);
       continue;
     }
@@ -244,13 +244,14 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     while (!ctx.empty()) {
       ctx.erase(ctx.begin());
       int t = m.vlmm_.find_state(ctx);
-      if (t >= 0 && m.models_[t]) {
+      if (t >= 0 && models[t]) {
         m.fallback_[s] = t;
         break;
       }
     }
     ++fallen;
   }
+  m.models_ = StateModels(std::move(models));
 
   if (report) {
     report->sentences = sentences.size();

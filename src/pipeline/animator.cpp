@@ -144,39 +144,47 @@ std::vector<std::filesystem::path> Animator::write(const Animation& a, const std
   std::filesystem::create_directories(out);
   std::vector<std::filesystem::path> written;
   const auto& aam = model_.aam();
+  // Both tables a row at a time: an hour of frames is 90,000 rows.
   std::vector<std::string> header = numbered_columns("c", aam.params());
   for (const char* h : {"pose_a", "pose_b", "pose_tx", "pose_ty", "state"}) header.push_back(h);
-  Eigen::MatrixXd table(a.params.rows(), a.params.cols() + 5);
-  table.leftCols(a.params.cols()) = a.params;
+  CsvWriter params(out / "params.csv", header, true);
+  std::vector<double> row(header.size());
   for (Eigen::Index k = 0; k < a.params.rows(); ++k) {
     const auto& p = a.poses[a.poses.size() == 1 ? 0 : k];
-    table.row(k).tail(5) << p.a, p.b, p.tx, p.ty, a.synthesis.frame_state[k];
+    Eigen::Map<Eigen::RowVectorXd>(row.data(), a.params.cols()) = a.params.row(k);
+    const double tail[] = {p.a, p.b, p.tx, p.ty, static_cast<double>(a.synthesis.frame_state[k])};
+    std::copy(std::begin(tail), std::end(tail), row.end() - 5);
+    params.row(row.data(), row.size());
   }
-  write_csv(out / "params.csv", header, table, true);
+  params.commit();
   written.push_back(out / "params.csv");
-  const Eigen::Index points = static_cast<Eigen::Index>(a.landmark_ids.size());
-  Eigen::MatrixXd rows(a.landmarks.rows() * points, 4);
+  CsvWriter landmarks(out / "landmarks.csv", {"frame", "point", "x", "y"});
   for (Eigen::Index k = 0; k < a.landmarks.rows(); ++k)
-    for (Eigen::Index i = 0; i < points; ++i)
-      rows.row(k * points + i) << k, a.landmark_ids[i], a.landmarks(k, 2 * i), a.landmarks(k, 2 * i + 1);
-  write_csv(out / "landmarks.csv", {"frame", "point", "x", "y"}, rows);
+    for (std::size_t i = 0; i < a.landmark_ids.size(); ++i)
+      landmarks.row({static_cast<double>(k), static_cast<double>(a.landmark_ids[i]), a.landmarks(k, 2 * i),
+                     a.landmarks(k, 2 * i + 1)});
+  landmarks.commit();
   written.push_back(out / "landmarks.csv");
-  const Audio audio = decode_audio(media, 16000);  // once for both videos
+  // The audio track is read as it is encoded, once per video.
+  auto audio = [&] { return AudioReader(media, 16000); };
   const bool on_video = a.truth && a.originals.size() == static_cast<std::size_t>(a.params.rows());
   std::vector<RgbImage> drawn;  // frames drawn here when the animation holds none
   const std::vector<RgbImage>& frames = !a.frames.empty() ? a.frames : on_video ? (drawn = render_on_originals(aam, a)) : drawn;
   if (!frames.empty()) {
-    write_mp4(out / "video.mp4", frames, kFrameRate, &audio);
+    AudioReader sound = audio();
+    write_mp4(out / "video.mp4", frames.size(), [&](std::size_t k) { return frames[k]; }, kFrameRate, &sound);
   } else {
     BackgroundFrames background(aam, a, model_.background());
+    AudioReader sound = audio();
     write_mp4(out / "video.mp4", static_cast<std::size_t>(a.params.rows()),
-              [&](std::size_t k) { return background(k); }, kFrameRate, &audio);
+              [&](std::size_t k) { return background(k); }, kFrameRate, &sound);
   }
   written.push_back(out / "video.mp4");
   if (on_video && a.originals.size() == frames.size()) {
     std::vector<RgbImage> both;
     for (std::size_t k = 0; k < frames.size(); ++k) both.push_back(side_by_side(a.originals[k], frames[k]));
-    write_mp4(out / "compare.mp4", both, kFrameRate, &audio);
+    AudioReader sound = audio();
+    write_mp4(out / "compare.mp4", both.size(), [&](std::size_t k) { return both[k]; }, kFrameRate, &sound);
     write_png(out / "params.png",
               plot_series(a.synthesis.features, model_.ground_truth(*a.truth), 3, "synthesis", "ground truth"));
     write_png(out / "compare.png", both[both.size() / 2]);

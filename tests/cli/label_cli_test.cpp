@@ -33,6 +33,27 @@ TEST(CliLabel, WritesHtkLabAndReadsItBack) {
   EXPECT_NE(back.out.find("\tB\t-"), std::string::npos);  // .lab has no words
 }
 
+TEST(CliLabel, TranscriptFromAFileLabelsAsOnTheCommandLine) {
+  auto dir = temp_dir("cli-label-transcript-file");
+  put(dir / "t.txt", "Bin blue, at F\nthree soon.\n");
+  auto file = run_talkhead("label " + video("bbaf3s") + " --transcript-file " + quote((dir / "t.txt").string()) +
+                           " --frames");
+  ASSERT_EQ(file.exit_code, 0) << file.err;
+  auto line = run_talkhead("label " + video("bbaf3s") + " --transcript 'bin blue at f three soon' --frames");
+  ASSERT_EQ(line.exit_code, 0) << line.err;
+  EXPECT_EQ(file.out, line.out);
+  put(dir / "empty.txt", " \n");
+  expect_input_error(run_talkhead("label " + video("bbaf3s") + " --transcript-file " +
+                                  quote((dir / "empty.txt").string())),
+                     "empty.txt");
+  expect_input_error(run_talkhead("label " + video("bbaf3s") + " --transcript-file " +
+                                  quote((dir / "missing.txt").string())),
+                     "missing.txt");
+  EXPECT_EQ(run_talkhead("label " + video("bbaf3s") + " --transcript bin --transcript-file " +
+                         quote((dir / "t.txt").string())).exit_code,
+            2);
+}
+
 TEST(CliLabel, RecognizeNeedsNoText) {
   auto r = run_talkhead("label " + video("bbaf3s") + " --recognize --frames");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -151,3 +151,17 @@ TEST(BinaryRecords, MatricesMustFitTheirTargetsShape) {
   r.matrix_into(two);
   EXPECT_EQ(two.rows(), 5);
 }
+
+TEST(OpenFile, ReadsAtOffsetsTheFileItOpened) {
+  auto dir = test::temp_dir("open-file");
+  write_file_atomic(dir / "f.bin", "0123456789");
+  const OpenFile f(dir / "f.bin");
+  EXPECT_EQ(f.size(), 10u);
+  EXPECT_EQ(f.read(3, 4), "3456");
+  EXPECT_EQ(MappedFile(f).bytes(), "0123456789");
+  write_file_atomic(dir / "f.bin", "replaced");  // renamed over: the opened file stays readable
+  EXPECT_EQ(f.read(0, 10), "0123456789");
+  EXPECT_THROW(f.read(8, 5), InputError);  // past its end
+  EXPECT_THROW(OpenFile(dir / "missing.bin"), InputError);
+  EXPECT_THROW(OpenFile{dir}, InputError);
+}

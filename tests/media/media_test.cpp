@@ -141,3 +141,63 @@ TEST_F(BadMedia, VideoWithoutAudioIsAudioError) {
     EXPECT_NE(std::string(e.what()).find("no decodable audio"), std::string::npos);
   }
 }
+
+// The streaming reader hands out decode_audio's samples, whatever the pieces asked for.
+TEST(AudioReader, PiecesOfAnySizeAreTheWholeDecode) {
+  const auto media = test::mini_video("bbaf3s");
+  for (int rate : {16000, 8000}) {
+    const Audio whole = decode_audio(media, rate);
+    AudioReader reader(media, rate);
+    EXPECT_EQ(reader.sample_rate(), rate);
+    EXPECT_NEAR(reader.expected_seconds(), whole.duration(), 0.1);
+    std::vector<float> got, piece(4096);
+    std::size_t ask = 1;
+    while (const std::size_t n = reader.read(piece.data(), ask)) {
+      ASSERT_LE(n, ask);
+      got.insert(got.end(), piece.begin(), piece.begin() + static_cast<std::ptrdiff_t>(n));
+      if (n < ask) {  // fewer only at the end
+        EXPECT_EQ(reader.read(piece.data(), 7), 0u);
+        break;
+      }
+      ask = ask * 3 % 4093 + 1;
+    }
+    EXPECT_EQ(got, whole.samples) << rate;
+    AudioReader memory(whole);
+    std::vector<float> again(whole.samples.size() + 10);
+    EXPECT_EQ(memory.read(again.data(), again.size()), whole.samples.size());
+    EXPECT_EQ(memory.read(again.data(), 5), 0u);
+  }
+}
+
+TEST(WriteMp4, AudioReadAsItIsEncodedGivesTheSameFile) {
+  const auto media = test::mini_video("bbaf3s");
+  RgbImage img{32, 32, std::vector<std::uint8_t>(32 * 32 * 3, 90)};
+  auto frame = [&](std::size_t k) {
+    RgbImage f = img;
+    f.data[k % f.data.size()] = 255;
+    return f;
+  };
+  auto dir = test::temp_dir("media-stream");
+  const Audio audio = decode_audio(media);
+  write_mp4(dir / "held.mp4", 75, frame, 25.0, &audio);
+  AudioReader reader(media);
+  write_mp4(dir / "streamed.mp4", 75, frame, 25.0, &reader);
+  std::ifstream a(dir / "held.mp4", std::ios::binary), b(dir / "streamed.mp4", std::ios::binary);
+  const std::string held((std::istreambuf_iterator<char>(a)), {}), streamed((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_FALSE(held.empty());
+  EXPECT_TRUE(held == streamed);
+  EXPECT_NEAR(decode_audio(dir / "streamed.mp4").duration(), audio.duration(), 0.1);
+}
+
+TEST_F(BadMedia, AudioReaderErrorsNameTheFile) {
+  for (const auto& p : {dir / "missing.wav", make("empty.wav", ""), make("text.wav", "not audio\n")}) {
+    try {
+      AudioReader r(p);
+      std::vector<float> s(100);
+      r.read(s.data(), s.size());
+      ADD_FAILURE() << "no error for " << p;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), p.string());
+    }
+  }
+}

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "core/atomic_file.hpp"
 #include "core/binary.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
@@ -79,14 +80,65 @@ TEST(TalkingHead, ModelFileRoundTripGivesIdenticalSynthesis) {
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
     }
   };
+  std::uint64_t payload = 0;  // the model record: 20-byte header, payload, checksum
+  std::memcpy(&payload, bytes.data() + 12, 8);
   std::string damaged = bytes;
-  damaged[damaged.size() / 3] ^= 1;
+  damaged[20 + payload / 2] ^= 1;
   expect_bad("damaged.thm", damaged, "checksum");
   std::string version = bytes;
   version[8] = 9;  // u32 version after the magic
   expect_bad("version.thm", version, "version 9");
   expect_bad("truncated.thm", bytes.substr(0, 100), "truncated");
   expect_bad("aam.thm", "THAAM\0\0\0" + std::string(40, 'x'), "bad magic");
+}
+
+// The state models are read on first use (model file v7): a load checks the model record,
+// the first use of a state model checks every state record, from the file as it was opened.
+TEST(TalkingHead, StateModelsAreReadOnFirstUseAndCheckedThen) {
+  const auto& t = tiny();
+  auto dir = test::temp_dir("thm-lazy");
+  t.model.save(dir / "m.thm");
+  const std::string bytes = test_bytes(dir / "m.thm");
+  std::uint64_t payload = 0;
+  std::memcpy(&payload, bytes.data() + 12, 8);
+  const std::size_t states_at = 20 + payload + 8;
+  ASSERT_EQ(bytes.compare(states_at, 7, "THSGPDM"), 0);
+  const auto& d = t.test[0];
+  const Eigen::MatrixXd ridge = t.model.animate("window-regression", d.audio, d.labels).features;
+  const Eigen::MatrixXd paper = t.model.synthesize(d.audio, d.labels, {}).features;
+
+  std::string damaged = bytes;
+  damaged[states_at + 40] ^= 1;  // inside the first state model's payload
+  std::ofstream(dir / "state.thm", std::ios::binary) << damaged;
+  const TalkingHeadModel lazy = TalkingHeadModel::load(dir / "state.thm");
+  EXPECT_EQ(lazy.animate("window-regression", d.audio, d.labels).features, ridge);  // needs no state model
+  for (int attempt = 0; attempt < 2; ++attempt) {  // reported at every use, not once
+    try {
+      lazy.sgpdm(0);
+      ADD_FAILURE() << "a damaged state model was used";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("state.thm"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(TalkingHeadModel::read(damaged, "state.thm"), InputError);  // from bytes: all at once
+  EXPECT_THROW(TalkingHeadModel::load(dir / "state.thm").synthesize(d.audio, d.labels, {}), InputError);
+
+  std::ofstream(dir / "short.thm", std::ios::binary) << bytes.substr(0, bytes.size() - 10);
+  EXPECT_THROW(TalkingHeadModel::load(dir / "short.thm"), InputError);
+  std::ofstream(dir / "long.thm", std::ios::binary) << bytes + "x";
+  EXPECT_THROW(TalkingHeadModel::load(dir / "long.thm"), InputError);
+
+  // Replaced after the load (as write_file_atomic does): the model reads the file it opened.
+  std::ofstream(dir / "replaced.thm", std::ios::binary) << bytes;
+  const TalkingHeadModel replaced = TalkingHeadModel::load(dir / "replaced.thm");
+  write_file_atomic(dir / "replaced.thm", "not a model any more");
+  EXPECT_EQ(replaced.synthesize(d.audio, d.labels, {}).features, paper);
+  // Cut short in place after the load: an InputError at first use, not a crash.
+  std::ofstream(dir / "cut.thm", std::ios::binary) << bytes;
+  const TalkingHeadModel cut = TalkingHeadModel::load(dir / "cut.thm");
+  std::filesystem::resize_file(dir / "cut.thm", states_at + 100);
+  EXPECT_THROW(cut.sgpdm(0), InputError);
 }
 
 // A crafted file with a correct checksum: sizes that disagree with each other are load errors

@@ -1,0 +1,171 @@
+// Audio decoded a piece at a time: demuxer, decoder and resampler advanced only as far as the
+// samples asked for, so a long file needs memory for one packet, not for its whole track.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/error.hpp"
+#include "media/ffmpeg_util.hpp"
+#include "media/media.hpp"
+
+namespace talkhead {
+using namespace ffmpeg;
+
+struct AudioReader::Impl {
+  std::string path;
+  int sample_rate = 16000;
+  // In-memory source (AudioReader(const Audio&)).
+  const Audio* memory = nullptr;
+  std::size_t memory_at = 0;
+  // File source.
+  FormatPtr fmt;
+  CodecPtr dec;
+  SwrPtr swr;
+  PacketPtr pkt;
+  FramePtr frame;
+  int stream = -1;
+  bool demuxed = false, flushed = false, drained = false;
+  std::vector<float> pending;  // converted samples not yet handed out
+  std::size_t pending_at = 0;
+  std::size_t delivered = 0;
+
+  void convert(const uint8_t** in, int in_count) {
+    const int cap = ffmpeg::lib().swr_get_out_samples(swr.get(), in_count);
+    if (cap <= 0) return;
+    const std::size_t at = pending.size();
+    pending.resize(at + static_cast<std::size_t>(cap));
+    auto* out = reinterpret_cast<uint8_t*>(pending.data() + at);
+    const int got = ffmpeg::lib().swr_convert(swr.get(), &out, cap, in, in_count);
+    if (got < 0) throw InputError(path, "audio resampling failed");
+    pending.resize(at + static_cast<std::size_t>(got));
+    for (std::size_t k = at; k < pending.size(); ++k)
+      if (!std::isfinite(pending[k])) throw InputError(path, "audio decodes to non-finite samples");
+  }
+
+  // Every frame the decoder has ready, converted.
+  void receive() {
+    while (true) {
+      const int err = ffmpeg::lib().avcodec_receive_frame(dec.get(), frame.get());
+      if (err == AVERROR(EAGAIN) || err == AVERROR_EOF) return;
+      if (err < 0) throw InputError(path, "corrupt stream (" + error_text(err) + ")");
+      convert(const_cast<const uint8_t**>(frame->extended_data), frame->nb_samples);
+      ffmpeg::lib().av_frame_unref(frame.get());
+    }
+  }
+
+  void send(AVPacket* p) {
+    const int err = ffmpeg::lib().avcodec_send_packet(dec.get(), p);
+    if (err < 0 && err != AVERROR_EOF && err != AVERROR(EAGAIN))
+      throw InputError(path, "corrupt stream (" + error_text(err) + ")");
+    receive();
+  }
+
+  // Decodes until some samples are pending or the stream has ended; false at the end.
+  bool refill() {
+    pending.clear();
+    pending_at = 0;
+    while (pending.empty()) {
+      if (!demuxed) {
+        const int err = ffmpeg::lib().av_read_frame(fmt.get(), pkt.get());
+        if (err == AVERROR_EOF) {
+          demuxed = true;
+        } else if (err < 0) {
+          throw InputError(path, "truncated or corrupt file (" + error_text(err) + ")");
+        } else {
+          if (pkt->stream_index == stream) send(pkt.get());
+          ffmpeg::lib().av_packet_unref(pkt.get());
+        }
+      } else if (!flushed) {
+        flushed = true;
+        send(nullptr);
+      } else if (!drained) {
+        drained = true;
+        convert(nullptr, 0);  // what the resampler still holds
+      } else {
+        return false;
+      }
+    }
+    return true;
+  }
+};
+
+AudioReader::AudioReader(const std::filesystem::path& file, int sample_rate) : impl_(std::make_unique<Impl>()) {
+  Impl& d = *impl_;
+  d.path = file.string();
+  if (sample_rate <= 0) throw InputError(d.path, "requested sample rate must be positive");
+  d.sample_rate = sample_rate;
+  d.fmt = open_input(d.path);
+  d.dec = open_decoder(d.fmt.get(), AVMEDIA_TYPE_AUDIO, d.path, &d.stream);
+  AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
+  AVChannelLayout in_layout;
+  if (d.dec->ch_layout.order == AV_CHANNEL_ORDER_UNSPEC || d.dec->ch_layout.nb_channels == 0)
+    ffmpeg::lib().av_channel_layout_default(&in_layout, std::max(1, d.dec->ch_layout.nb_channels));
+  else
+    ffmpeg::lib().av_channel_layout_copy(&in_layout, &d.dec->ch_layout);
+  SwrContext* raw = nullptr;
+  const int err = ffmpeg::lib().swr_alloc_set_opts2(&raw, &mono, AV_SAMPLE_FMT_FLT, sample_rate, &in_layout,
+                                                    d.dec->sample_fmt, d.dec->sample_rate, 0, nullptr);
+  ffmpeg::lib().av_channel_layout_uninit(&in_layout);
+  d.swr.reset(raw);
+  if (err < 0 || ffmpeg::lib().swr_init(d.swr.get()) < 0) throw InputError(d.path, "unsupported audio format");
+  d.pkt.reset(ffmpeg::lib().av_packet_alloc());
+  d.frame.reset(ffmpeg::lib().av_frame_alloc());
+}
+
+AudioReader::AudioReader(const Audio& audio, std::string name) : impl_(std::make_unique<Impl>()) {
+  impl_->path = std::move(name);
+  impl_->sample_rate = audio.sample_rate;
+  impl_->memory = &audio;
+}
+
+AudioReader::~AudioReader() = default;
+AudioReader::AudioReader(AudioReader&&) noexcept = default;
+
+int AudioReader::sample_rate() const { return impl_->sample_rate; }
+const std::string& AudioReader::name() const { return impl_->path; }
+
+double AudioReader::expected_seconds() const {
+  const Impl& d = *impl_;
+  if (d.memory) return d.memory->duration();
+  const AVStream* st = d.fmt->streams[d.stream];
+  if (st->duration != AV_NOPTS_VALUE && st->duration > 0) return static_cast<double>(st->duration) * av_q2d(st->time_base);
+  if (d.fmt->duration != AV_NOPTS_VALUE && d.fmt->duration > 0) return static_cast<double>(d.fmt->duration) / AV_TIME_BASE;
+  return 0;
+}
+
+std::size_t AudioReader::read(float* out, std::size_t max) {
+  Impl& d = *impl_;
+  if (d.memory) {
+    const std::size_t n = std::min(max, d.memory->samples.size() - d.memory_at);
+    std::copy_n(d.memory->samples.data() + d.memory_at, n, out);
+    d.memory_at += n;
+    return n;
+  }
+  std::size_t done = 0;
+  while (done < max) {
+    if (d.pending_at == d.pending.size() && !d.refill()) break;
+    const std::size_t n = std::min(max - done, d.pending.size() - d.pending_at);
+    std::memcpy(out + done, d.pending.data() + d.pending_at, n * sizeof(float));
+    d.pending_at += n;
+    done += n;
+  }
+  d.delivered += done;
+  if (done == 0 && max > 0 && d.delivered == 0) throw InputError(d.path, "audio stream holds no samples");
+  return done;
+}
+
+Audio decode_audio(const std::filesystem::path& file, int sample_rate) {
+  AudioReader reader(file, sample_rate);
+  Audio audio;
+  audio.sample_rate = sample_rate;
+  // The container's duration, a little over: one allocation for the whole track (growing by
+  // doubling held up to three copies of a long file's samples at once).
+  const double expected = reader.expected_seconds();
+  if (expected > 0 && expected < 24 * 3600) audio.samples.reserve(static_cast<std::size_t>(expected * sample_rate * 1.01) + 4096);
+  std::vector<float> piece(1 << 16);
+  while (const std::size_t got = reader.read(piece.data(), piece.size()))
+    audio.samples.insert(audio.samples.end(), piece.begin(), piece.begin() + static_cast<std::ptrdiff_t>(got));
+  return audio;
+}
+
+}  // namespace talkhead

@@ -1,0 +1,52 @@
+#include "model/state_models.hpp"
+
+#include <mutex>
+#include <stdexcept>
+
+#include "core/error.hpp"
+
+namespace talkhead {
+
+StateModels::StateModels(Models models) { source_->models = std::move(models); }
+
+StateModels::StateModels(std::shared_ptr<const OpenFile> file, std::vector<Extent> records, Check check) {
+  source_->file = std::move(file);
+  source_->records = std::move(records);
+  source_->check = std::move(check);
+}
+
+std::size_t StateModels::size() const {
+  return source_->file ? source_->records.size() : source_->models.size();
+}
+
+bool StateModels::has(std::size_t state) const {
+  if (state >= size()) return false;
+  return source_->file ? source_->records[state].size > 0 : source_->models[state].has_value();
+}
+
+const StateModels::Models& StateModels::all() const {
+  Source& s = *source_;
+  if (!s.file) return s.models;
+  // A throw leaves the flag unset: each use reports the damage again.
+  std::call_once(s.once, [&s] {
+    const std::string origin = s.file->path().string();
+    Models models(s.records.size());
+    for (std::size_t k = 0; k < s.records.size(); ++k) {
+      if (s.records[k].size == 0) continue;
+      const std::string bytes = s.file->read(s.records[k].offset, s.records[k].size);
+      std::size_t pos = 0;
+      models[k] = gp::Sgpdm::read(bytes, pos, origin);  // its own checksum: the file may have changed
+      if (pos != bytes.size()) throw InputError(origin, "talkhead model has a state model of the wrong size");
+      if (s.check) s.check(*models[k]);
+    }
+    s.models = std::move(models);
+  });
+  return s.models;
+}
+
+const gp::Sgpdm& StateModels::at(std::size_t state) const {
+  if (!has(state)) throw std::logic_error("StateModels::at: state " + std::to_string(state) + " has no model");
+  return *all()[state];
+}
+
+}  // namespace talkhead

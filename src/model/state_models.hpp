@@ -1,0 +1,55 @@
+// The VLMM states' SGPDMs of a talking-head model, read from the model file on first use.
+//
+// Why: they are four fifths of a model file, and only the SSGPDM methods (and the mouth range
+// of lip-sync exports) need them; a line animated by a network or a baseline never reads them,
+// so loading the model costs neither their copies nor their memory.
+//
+// Contract: has() answers without reading; the first at() or all() of a model loaded from a
+// file reads every state's record (each checked by its own checksum) once, from the file as
+// it was opened, and throws InputError naming the file when a record is damaged, does not fit
+// the model (`check`), or the file was cut short since. Copies share what was read; at() and
+// all() may be called concurrently.
+#pragma once
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/atomic_file.hpp"
+#include "gp/sgpdm.hpp"
+
+namespace talkhead {
+
+class StateModels {
+ public:
+  using Models = std::vector<std::optional<gp::Sgpdm>>;
+  // Where a state's record lies in the file (size 0: the state has no model).
+  struct Extent {
+    std::uint64_t offset = 0, size = 0;
+  };
+  // Throws InputError(file, problem) when a model read does not fit the model holding it.
+  using Check = std::function<void(const gp::Sgpdm&)>;
+
+  StateModels() = default;
+  explicit StateModels(Models models);
+  StateModels(std::shared_ptr<const OpenFile> file, std::vector<Extent> records, Check check);
+
+  std::size_t size() const;
+  bool has(std::size_t state) const;
+  const gp::Sgpdm& at(std::size_t state) const;  // requires has(state)
+  const Models& all() const;
+
+ private:
+  struct Source {
+    std::shared_ptr<const OpenFile> file;
+    std::vector<Extent> records;
+    Check check;
+    std::once_flag once;
+    Models models;
+  };
+  std::shared_ptr<Source> source_ = std::make_shared<Source>();
+};
+
+}  // namespace talkhead
