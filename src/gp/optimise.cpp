@@ -57,6 +57,9 @@ OptimiseResult minimise_scg(const Objective& fun, Eigen::VectorXd& x, const Opti
       fun(xplus, gplus);
       ++r.evaluations;
       gamma = d.dot(gplus - grad) / sigma;
+      // No curvature where the objective is not finite: the step is then the trust region's
+      // alone (delta = lambda kappa), and shrinks as lambda grows, instead of NaN for ever.
+      if (!std::isfinite(gamma)) gamma = 0;
     }
     delta = gamma + lambda * kappa;  // scaled curvature along d
     if (delta <= 0) {
@@ -68,7 +71,9 @@ OptimiseResult minimise_scg(const Objective& fun, Eigen::VectorXd& x, const Opti
     double fnew = fun(xnew, gnew);
     ++r.evaluations;
     double Delta = 2 * (fnew - fold) / (alpha * mu);  // comparison ratio
-    if (std::isfinite(fnew) && Delta >= 0) {
+    // A step is taken only to a point whose value and gradient are finite: one non-finite
+    // gradient would make every later direction NaN.
+    if (std::isfinite(fnew) && Delta >= 0 && gnew.allFinite() && xnew.allFinite()) {
       success = true;
       ++nsuccess;
       double step = (alpha * d).cwiseAbs().maxCoeff();
@@ -85,8 +90,8 @@ OptimiseResult minimise_scg(const Objective& fun, Eigen::VectorXd& x, const Opti
     } else {
       success = false;
     }
-    if (Delta < 0.25 || !std::isfinite(fnew)) lambda = std::min(4.0 * lambda, lambda_max);
-    if (Delta > 0.75) lambda = std::max(0.5 * lambda, lambda_min);
+    if (!success || Delta < 0.25) lambda = std::min(4.0 * lambda, lambda_max);
+    if (success && Delta > 0.75) lambda = std::max(0.5 * lambda, lambda_min);
     if (success) {
       if (nsuccess == n) {  // restart every n successful steps
         d = -grad;

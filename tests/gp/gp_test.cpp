@@ -219,6 +219,29 @@ TEST(Optimisers, BothMinimiseTheRosenbrockFunction) {
   }
 }
 
+// Where an objective's gradient is not finite (a kernel matrix that failed to factor, say)
+// SCG must not step: it used to accept such a point and then stall there, every later
+// direction NaN, for all its iterations.
+TEST(Optimisers, ScgStepsOnlyToPointsWithAFiniteGradient) {
+  int bad_calls = 0;
+  auto bad = [](const Vector& x) { return (x.array() > 0.0 && x.array() < 0.6).any(); };
+  Objective f = [&](const Vector& x, Vector& g) {
+    g = 4 * (x.array() - 1).cube().matrix();  // sum (x - 1)^4 from -5: the band lies on the way
+    if (bad(x)) {
+      g.setConstant(std::numeric_limits<double>::quiet_NaN());
+      ++bad_calls;
+    }
+    return (x.array() - 1).pow(4).sum();
+  };
+  Vector x = Vector::Constant(3, -5.0);
+  const OptimiseResult r = minimise(Optimiser::scg, f, x, {500, 1e-12, 1e-14});
+  EXPECT_GT(bad_calls, 0) << "the test never reached the region it is about";
+  EXPECT_TRUE(x.allFinite());
+  EXPECT_FALSE(bad(x)) << x.transpose();
+  EXPECT_LT(r.f, 3 * 1.01);  // at the band's near edge, x = 0 (f = 3), from f(-5) = 3888
+  EXPECT_LT(r.iterations, 500);  // converged there, not stalled
+}
+
 TEST(InverseSpd, AddsJitterOnlyWhenNeededAndInverts) {
   Matrix inv;
   double logdet, jitter;
