@@ -7,8 +7,9 @@
 // offset, background frame (width, height, RGB bytes), its pose and its 68 landmarks (v5: 0
 // or 68 rows), the VLMM as JSON text,
 // the AAM record, per state its fallback and the size of its SGPDM record after the model record
-// (0: untrained), then the baselines (name and parameters each), then the methods' validation
-// scores (v3).
+// (0: untrained), then the baselines (name and parameters each), the methods' validation
+// scores (v3), and a sample of the state models' training frames (v7: the speaker's mouth
+// range without reading the state models).
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -69,6 +70,7 @@ void TalkingHeadModel::save(const std::filesystem::path& path) const {
     w.put<double>(m.amse);
     w.put<std::uint64_t>(m.sentences);
   }
+  w.put_matrix(reference_);
   std::string out;
   write_record(out, kMagic, kVersion, w.bytes());
   write_file_atomic(path, out + state_records);
@@ -156,6 +158,10 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
     s.sentences = r.count(1u << 24);
     m.method_scores_.push_back(s);
   }
+  r.matrix_into(m.reference_);
+  if (m.reference_.rows() < 1 || m.reference_.rows() > static_cast<Eigen::Index>(kReferenceFrames) ||
+      m.reference_.cols() != m.aam_.params())
+    r.fail("has a bad sample of training frames");
   if (!r.at_end()) r.fail("has bytes after its last field");
   const auto k = m.aam_.params();
   if (m.audio_mean_.size() != m.audio_sd_.size() || m.mean_offset_.size() != k || !(m.visual_scale_ > 0) ||

@@ -220,7 +220,9 @@ Shape TalkingHeadModel::landmarks68(const Eigen::RowVectorXd& params) const {
   return all;
 }
 
-Eigen::MatrixXd TalkingHeadModel::reference_features(std::size_t max_frames) const {
+const Eigen::MatrixXd& TalkingHeadModel::reference_features() const { return reference_; }
+
+Eigen::MatrixXd TalkingHeadModel::sample_training_frames(std::size_t max_frames) const {
   std::vector<const gp::Sgpdm*> trained;
   std::size_t total = 0;
   for (const auto& m : models_.all())

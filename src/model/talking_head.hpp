@@ -162,8 +162,10 @@ class TalkingHeadModel {
   Eigen::MatrixXd to_params(const Eigen::MatrixXd& features) const;
 
   // Visual features (normalised units) of the state models' training frames: a sample of the
-  // speaker's training video, thinned evenly to at most max_frames rows (0: all).
-  Eigen::MatrixXd reference_features(std::size_t max_frames = 4000) const;
+  // speaker's training video, thinned evenly to at most kReferenceFrames rows. Kept in the
+  // model file, so it needs no state model read.
+  static constexpr std::size_t kReferenceFrames = 4000;
+  const Eigen::MatrixXd& reference_features() const;
 
   const AppearanceModel& aam() const { return aam_; }
   const Vlmm& vlmm() const { return vlmm_; }
@@ -214,6 +216,8 @@ class TalkingHeadModel {
   // the viseme context (label_context_, label_step_) when it is on.
   Eigen::MatrixXd state_audio(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) const;
   Eigen::Index state_audio_width() const;
+  // reference_features() drawn from the state models: at most max_frames rows (0: all).
+  Eigen::MatrixXd sample_training_frames(std::size_t max_frames) const;
 
   Switching switching_ = Switching::vlmm;
   Vlmm vlmm_;
@@ -231,6 +235,7 @@ class TalkingHeadModel {
   Shape background_landmarks_;                    // 68 x 2, or 0 rows
   std::vector<BaselinePtr> baselines_;
   std::vector<MethodScore> method_scores_;
+  Eigen::MatrixXd reference_;                     // reference_features()
   std::string origin_ = "model";  // the file it was loaded from, for errors
 };
 

@@ -252,6 +252,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     ++fallen;
   }
   m.models_ = StateModels(std::move(models));
+  m.reference_ = m.sample_training_frames(kReferenceFrames);
 
   if (report) {
     report->sentences = sentences.size();

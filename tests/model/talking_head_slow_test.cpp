@@ -112,6 +112,8 @@ TEST(TalkingHead, StateModelsAreReadOnFirstUseAndCheckedThen) {
   std::ofstream(dir / "state.thm", std::ios::binary) << damaged;
   const TalkingHeadModel lazy = TalkingHeadModel::load(dir / "state.thm");
   EXPECT_EQ(lazy.animate("window-regression", d.audio, d.labels).features, ridge);  // needs no state model
+  EXPECT_EQ(lazy.reference_features(), t.model.reference_features());           // nor does the mouth range's sample
+  EXPECT_EQ(t.model.reference_features().cols(), t.model.aam().params());
   for (int attempt = 0; attempt < 2; ++attempt) {  // reported at every use, not once
     try {
       lazy.sgpdm(0);
