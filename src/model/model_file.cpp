@@ -76,7 +76,6 @@ void TalkingHeadModel::save(const std::filesystem::path& path) const {
   write_file_atomic(path, out + state_records);
 }
 
-
 TalkingHeadModel TalkingHeadModel::load(const std::filesystem::path& path) {
   const auto file = std::make_shared<const OpenFile>(path);
   const MappedFile bytes(*file);
