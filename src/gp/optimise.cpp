@@ -115,14 +115,23 @@ OptimiseResult minimise_lbfgs(const Objective& fun, Eigen::VectorXd& x, const Op
   dlib_vector cached_x;
   double cached_f = 0;
   Eigen::VectorXd cached_g;
+  // The best point evaluated whose value and gradient were finite: what is returned if dlib
+  // ends at a point that is not (seen: a 20-frame state model of a sanitizer build ended at
+  // NaN parameters). Anywhere else dlib's own end point stands.
+  constexpr double kSubstitute = 1e100;
+  Eigen::VectorXd best_x = x;
+  double best_f = std::numeric_limits<double>::infinity();
   auto eval = [&](const dlib_vector& p) {
     if (cached_x.size() == p.size() && dlib::max(dlib::abs(cached_x - p)) == 0) return;
     for (Eigen::Index i = 0; i < xe.size(); ++i) xe[i] = p(i);
     cached_f = fun(xe, ge);
     // dlib rejects non-finite values; a huge value makes its line search back off instead
-    if (!std::isfinite(cached_f) || !ge.allFinite()) {
-      cached_f = 1e100;
+    if (!std::isfinite(cached_f) || !ge.allFinite() || !xe.allFinite()) {
+      cached_f = kSubstitute;
       ge.setZero();
+    } else if (cached_f < best_f) {
+      best_f = cached_f;
+      best_x = xe;
     }
     cached_g = ge;
     cached_x = p;
@@ -142,6 +151,10 @@ OptimiseResult minimise_lbfgs(const Objective& fun, Eigen::VectorXd& x, const Op
                                p, -std::numeric_limits<double>::infinity());
   for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = p(i);
   r.f = best;
+  if (!x.allFinite() || !(best < kSubstitute)) {  // dlib ended where nothing was finite
+    x = best_x;
+    r.f = best_f;
+  }
   r.iterations = std::max(0, iters - 1);
   r.converged = iters <= o.max_iterations;
   return r;
