@@ -23,10 +23,12 @@ std::vector<std::string> numbered_columns(const std::string& prefix, Eigen::Inde
 }
 
 struct CsvWriter::Impl {
+  // In this order: the stream, destroyed first, flushes into its buffer and closes the
+  // temporary before the buffer is freed and the temporary (if not committed) removed.
   AtomicFile file;
+  std::vector<char> buffer = std::vector<char>(1 << 16);
   std::ofstream out;
   std::size_t columns;
-  std::vector<char> buffer = std::vector<char>(1 << 16);
   Impl(const std::filesystem::path& path, std::size_t n) : file(path), columns(n) {
     out.rdbuf()->pubsetbuf(buffer.data(), static_cast<std::streamsize>(buffer.size()));
     out.open(file.temp_path(), std::ios::binary | std::ios::trunc);
