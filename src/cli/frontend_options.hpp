@@ -4,7 +4,6 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "corpus/labels.hpp"
 #include "frontend/frontend.hpp"
 
 namespace talkhead::cli {
@@ -61,11 +60,7 @@ struct LabelArgs {
       throw UsageError(std::string("give ") + (required ? "exactly" : "at most") +
                        " one of --align, --lab, --textgrid, --transcript, --transcript-file, --recognize");
     if (!transcript.empty()) return {LabelSource::Kind::transcript, transcript};
-    if (!transcript_file.empty()) {
-      std::string text;
-      for (const auto& w : read_transcript(transcript_file)) text += w + " ";  // InputError naming the file
-      return {LabelSource::Kind::transcript, text};
-    }
+    if (!transcript_file.empty()) return LabelSource::from_transcript_file(transcript_file);
     if (!align.empty()) return {LabelSource::Kind::align, align};
     if (!lab.empty()) return {LabelSource::Kind::lab, lab};
     if (!textgrid.empty()) return {LabelSource::Kind::textgrid, textgrid};

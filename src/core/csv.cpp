@@ -1,7 +1,6 @@
 #include "core/csv.hpp"
 
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "core/atomic_file.hpp"
@@ -69,8 +68,11 @@ void write_csv(const std::filesystem::path& path, const std::vector<std::string>
     throw std::invalid_argument("write_csv: " + std::to_string(values.cols()) + " columns for " +
                                 std::to_string(header.size()) + " names");
   CsvWriter out(path, header, exact);
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = values;
-  for (Eigen::Index r = 0; r < rows.rows(); ++r) out.row(rows.row(r).data(), static_cast<std::size_t>(rows.cols()));
+  std::vector<double> row(header.size());
+  for (Eigen::Index r = 0; r < values.rows(); ++r) {
+    Eigen::Map<Eigen::RowVectorXd>(row.data(), values.cols()) = values.row(r);
+    out.row(row.data(), row.size());
+  }
   out.commit();
 }
 

@@ -25,11 +25,7 @@ const char* kind_name(LabelSource::Kind k) {
 
 std::optional<LabelSource> label_source_of(const SentenceFiles& s, bool recognize_unlabelled) {
   if (s.lab || s.textgrid || s.align) return LabelSource::from_file(best_label_file(s));
-  if (s.transcript) {
-    std::string text;
-    for (const auto& w : read_transcript(*s.transcript)) text += w + " ";
-    return LabelSource{LabelSource::Kind::transcript, text};
-  }
+  if (s.transcript) return LabelSource::from_transcript_file(*s.transcript);
   if (recognize_unlabelled) return LabelSource{LabelSource::Kind::recognize, ""};
   return std::nullopt;
 }

@@ -122,7 +122,6 @@ AudioReader::~AudioReader() = default;
 AudioReader::AudioReader(AudioReader&&) noexcept = default;
 
 int AudioReader::sample_rate() const { return impl_->sample_rate; }
-const std::string& AudioReader::name() const { return impl_->path; }
 
 double AudioReader::expected_seconds() const {
   const Impl& d = *impl_;
@@ -135,19 +134,18 @@ double AudioReader::expected_seconds() const {
 
 std::size_t AudioReader::read(float* out, std::size_t max) {
   Impl& d = *impl_;
-  if (d.memory) {
-    const std::size_t n = std::min(max, d.memory->samples.size() - d.memory_at);
-    std::copy_n(d.memory->samples.data() + d.memory_at, n, out);
-    d.memory_at += n;
-    return n;
-  }
   std::size_t done = 0;
-  while (done < max) {
-    if (d.pending_at == d.pending.size() && !d.refill()) break;
-    const std::size_t n = std::min(max - done, d.pending.size() - d.pending_at);
-    std::memcpy(out + done, d.pending.data() + d.pending_at, n * sizeof(float));
-    d.pending_at += n;
-    done += n;
+  if (d.memory) {
+    done = std::min(max, d.memory->samples.size() - d.memory_at);
+    std::copy_n(d.memory->samples.data() + d.memory_at, done, out);
+    d.memory_at += done;
+  } else {
+    while (done < max && (d.pending_at < d.pending.size() || d.refill())) {
+      const std::size_t n = std::min(max - done, d.pending.size() - d.pending_at);
+      std::memcpy(out + done, d.pending.data() + d.pending_at, n * sizeof(float));
+      d.pending_at += n;
+      done += n;
+    }
   }
   d.delivered += done;
   if (done == 0 && max > 0 && d.delivered == 0) throw InputError(d.path, "audio stream holds no samples");

@@ -56,12 +56,12 @@ Audio decode_audio(const std::filesystem::path& path, int sample_rate = 16000);
 class AudioReader {
  public:
   explicit AudioReader(const std::filesystem::path& path, int sample_rate = 16000);
-  // Samples already in memory (`audio` must outlive the reader); `name` is for errors.
+  // Samples already in memory (`audio` must outlive the reader); `name` is for errors (no
+  // samples at all is the same InputError at the first read).
   explicit AudioReader(const Audio& audio, std::string name = "audio");
   ~AudioReader();
   AudioReader(AudioReader&&) noexcept;
   int sample_rate() const;
-  const std::string& name() const;
   // The duration the container states (0 when it states none): a hint, not a promise.
   double expected_seconds() const;
   // Up to `max` samples into `out`, fewer only at the end of the track (0 once it has ended).

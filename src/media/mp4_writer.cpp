@@ -175,10 +175,7 @@ void write_mp4(const std::filesystem::path& target, std::size_t count, const std
       float* dst = reinterpret_cast<float*>(aframe->data[0]);
       const int n = static_cast<int>(audio->read(dst, static_cast<std::size_t>(asize)));
       if (n < asize) audio_left = false;  // the track has ended
-      if (n == 0) {
-        if (ai == 0) throw InputError(tpath, "audio track is empty");
-        continue;
-      }
+      if (n == 0) continue;  // (an empty track is the reader's error, at its first read)
       std::fill(dst + n, dst + asize, 0.0f);
       aframe->nb_samples = n == asize ? asize : n;
       aframe->pts = static_cast<int64_t>(ai);

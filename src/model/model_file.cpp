@@ -73,7 +73,8 @@ void TalkingHeadModel::save(const std::filesystem::path& path) const {
   w.put_matrix(reference_);
   std::string out;
   write_record(out, kMagic, kVersion, w.bytes());
-  write_file_atomic(path, out + state_records);
+  out += state_records;
+  write_file_atomic(path, out);
 }
 
 TalkingHeadModel TalkingHeadModel::load(const std::filesystem::path& path) {
@@ -128,16 +129,17 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
   auto states = r.count(1u << 24);
   if (states != m.vlmm_.state_count()) r.fail("has a state count that does not match its VLMM");
   std::vector<StateModels::Extent> records;
+  std::uint64_t end = pos;  // of the state records read so far
   for (std::uint64_t s = 0; s < states; ++s) {
     int f = r.get<std::int32_t>();
     if (f < 0 || static_cast<std::uint64_t>(f) >= states) r.fail("has a bad fallback state");
     m.fallback_.push_back(f);
     const std::uint64_t size = r.get<std::uint64_t>();
-    const std::uint64_t offset = records.empty() ? pos : records.back().offset + records.back().size;
-    if (size > in.size() - offset) r.fail("is truncated (its state models)");
-    records.push_back({offset, size});
+    if (size > in.size() - end) r.fail("is truncated (its state models)");
+    records.push_back({end, size});
+    end += size;
   }
-  if ((records.empty() ? pos : records.back().offset + records.back().size) != in.size())
+  if (end != in.size())
     throw InputError(origin, "talkhead model has bytes after its last state model");
   for (std::uint64_t s = 0; s < states; ++s)
     if (records[m.fallback_[s]].size == 0) r.fail("has a state whose fallback has no model");
@@ -175,14 +177,9 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
     m.models_ = StateModels(file, std::move(records), std::move(fits));
   } else {  // the records' bytes are the caller's: read them now, from `in`
     StateModels::Models models(records.size());
-    for (std::size_t s = 0; s < records.size(); ++s) {
-      if (records[s].size == 0) continue;
-      std::size_t at = 0;
-      const std::string_view record = in.substr(records[s].offset, records[s].size);
-      models[s] = gp::Sgpdm::read(record, at, origin);
-      if (at != record.size()) throw InputError(origin, "talkhead model has a state model of the wrong size");
-      fits(*models[s]);
-    }
+    for (std::size_t s = 0; s < records.size(); ++s)
+      if (records[s].size > 0)
+        models[s] = StateModels::read_record(in.substr(records[s].offset, records[s].size), origin, fits);
     m.models_ = StateModels(std::move(models));
   }
   for (const auto& b : m.baselines_)

@@ -15,6 +15,14 @@ StateModels::StateModels(std::shared_ptr<const OpenFile> file, std::vector<Exten
   source_->check = std::move(check);
 }
 
+gp::Sgpdm StateModels::read_record(std::string_view record, const std::string& origin, const Check& check) {
+  std::size_t pos = 0;
+  gp::Sgpdm model = gp::Sgpdm::read(record, pos, origin);  // its own checksum: the file may have changed
+  if (pos != record.size()) throw InputError(origin, "talkhead model has a state model of the wrong size");
+  if (check) check(model);
+  return model;
+}
+
 std::size_t StateModels::size() const {
   return source_->file ? source_->records.size() : source_->models.size();
 }
@@ -33,11 +41,7 @@ const StateModels::Models& StateModels::all() const {
     Models models(s.records.size());
     for (std::size_t k = 0; k < s.records.size(); ++k) {
       if (s.records[k].size == 0) continue;
-      const std::string bytes = s.file->read(s.records[k].offset, s.records[k].size);
-      std::size_t pos = 0;
-      models[k] = gp::Sgpdm::read(bytes, pos, origin);  // its own checksum: the file may have changed
-      if (pos != bytes.size()) throw InputError(origin, "talkhead model has a state model of the wrong size");
-      if (s.check) s.check(*models[k]);
+      models[k] = read_record(s.file->read(s.records[k].offset, s.records[k].size), origin, s.check);
     }
     s.models = std::move(models);
   });

@@ -15,6 +15,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/atomic_file.hpp"
@@ -31,6 +32,10 @@ class StateModels {
   };
   // Throws InputError(file, problem) when a model read does not fit the model holding it.
   using Check = std::function<void(const gp::Sgpdm&)>;
+
+  // One state's record (an SGPDM record, nothing after it), checked by its own checksum and
+  // by `check`; InputError naming `origin` otherwise.
+  static gp::Sgpdm read_record(std::string_view record, const std::string& origin, const Check& check);
 
   StateModels() = default;
   explicit StateModels(Models models);

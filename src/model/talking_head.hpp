@@ -195,8 +195,9 @@ class TalkingHeadModel {
   Shape landmarks68(const Eigen::RowVectorXd& params) const;
 
   void save(const std::filesystem::path& path) const;
-  // The model file (its whole checksum checked); the state models' records are left in the
-  // file, held open, and read on first use (state_models.hpp), with the checks read() makes.
+  // The model file, its model record checked by its checksum; the state models' records are
+  // left in the file, held open, and read on first use (state_models.hpp), each checked by its
+  // own checksum and the checks read() makes.
   static TalkingHeadModel load(const std::filesystem::path& path);
   // A model file's bytes, every part read now; errors name `origin`. Every index and size synthesis
   // relies on is checked here (states against models and fallbacks, AAM triangles against its

@@ -43,6 +43,13 @@ LabelSource LabelSource::from_file(const std::filesystem::path& path) {
   return s;
 }
 
+LabelSource LabelSource::from_transcript_file(const std::filesystem::path& path) {
+  LabelSource s;
+  s.kind = Kind::transcript;
+  for (const auto& w : read_transcript(path)) s.value += w + " ";
+  return s;
+}
+
 std::string LabelSource::describe() const {
   static const char* names[] = {"align", "lab", "textgrid", "transcript", "recognize"};
   std::string content;

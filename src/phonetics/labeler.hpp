@@ -19,6 +19,8 @@ struct LabelSource {
 
   // A label file: kind from its extension (.align, .lab, .TextGrid).
   static LabelSource from_file(const std::filesystem::path& path);
+  // A plain transcript file's words (read_transcript: InputError naming it when it has none).
+  static LabelSource from_transcript_file(const std::filesystem::path& path);
   // Stable text identifying the source's kind and content, for cache keys.
   std::string describe() const;
 };
