@@ -152,6 +152,13 @@ std::size_t AudioReader::read(float* out, std::size_t max) {
   return done;
 }
 
+double AudioReader::skip_to_end() {
+  std::vector<float> piece(1 << 14);
+  while (read(piece.data(), piece.size()) > 0) {
+  }
+  return static_cast<double>(impl_->delivered) / impl_->sample_rate;
+}
+
 Audio decode_audio(const std::filesystem::path& file, int sample_rate) {
   AudioReader reader(file, sample_rate);
   Audio audio;

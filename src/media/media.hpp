@@ -66,6 +66,8 @@ class AudioReader {
   double expected_seconds() const;
   // Up to `max` samples into `out`, fewer only at the end of the track (0 once it has ended).
   std::size_t read(float* out, std::size_t max);
+  // Reads and drops what is left; returns the duration of the whole track (every sample read).
+  double skip_to_end();
 
  private:
   struct Impl;

@@ -19,12 +19,20 @@ constexpr double kDecoderRate = 100.0;    // PocketSphinx frames per second
 constexpr double kEndTolerance = 0.04;    // labels may overrun the audio by one video frame
 
 
-void check_audio(const Audio& audio, const std::string& origin) {
-  if (audio.sample_rate != 16000) throw InputError(origin, "alignment needs 16 kHz audio");
-  if (audio.samples.empty()) throw InputError(origin, "no audio samples");
-  float peak = 0;
-  for (float s : audio.samples) peak = std::max(peak, std::abs(s));
-  if (peak < 1.0f / 32768) throw InputError(origin, "audio is silent (all samples zero)");
+void check_rate(const AudioReader& audio, const std::string& origin) {
+  if (audio.sample_rate() != 16000) throw InputError(origin, "alignment needs 16 kHz audio");
+}
+
+// The utterance's cepstra, read from `audio` a piece at a time, after the checks every
+// labeller makes of what it read.
+detail::Cepstra checked_cepstra(detail::SphinxDecoder& decoder, AudioReader& audio, const std::string& origin,
+                                detail::AudioSummary* summary) {
+  check_rate(audio, origin);
+  detail::Cepstra ceps = decoder.cepstra(audio, summary);
+  if (summary->samples == 0) throw InputError(origin, "no audio samples");
+  if (summary->peak < 1.0f / 32768) throw InputError(origin, "audio is silent (all samples zero)");
+  if (ceps.empty()) throw InputError(origin, "audio too short for the acoustic front end");
+  return ceps;
 }
 
 // "( b ih n | b iy n )": a word's variants as a JSGF alternative.
@@ -98,23 +106,28 @@ PhoneAligner::PhoneAligner(std::shared_ptr<const PronouncingDictionary> dictiona
 PhoneAligner::~PhoneAligner() = default;
 
 PhoneAlignment PhoneAligner::align_words(const Audio& audio, const Segments& words, const std::string& origin) {
-  check_audio(audio, origin);
+  AudioReader reader(audio, origin);
+  return align_words(reader, words, origin);
+}
+
+PhoneAlignment PhoneAligner::align_words(AudioReader& audio, const Segments& words, const std::string& origin) {
+  check_rate(audio, origin);
   std::vector<std::string> spoken;
   for (const auto& w : words)
-    if (!is_silence_word(w.label)) {
-      spoken.push_back(w.label);
-      if (w.end > audio.duration() + kEndTolerance)
-        throw InputError(origin, "word '" + w.label + "' ends at " + std::to_string(w.end) +
-                                     " s, after the audio's end (" + std::to_string(audio.duration()) + " s)");
-    }
+    if (!is_silence_word(w.label)) spoken.push_back(w.label);
   auto variants = lookup(*dictionary_, spoken, origin);
-  auto ceps = decoder_->cepstra(audio);
-  if (ceps.empty()) throw InputError(origin, "audio too short for the acoustic front end");
+  detail::AudioSummary summary;
+  const auto ceps = checked_cepstra(*decoder_, audio, origin, &summary);
+  const double duration = summary.duration();
+  for (const auto& w : words)
+    if (!is_silence_word(w.label) && w.end > duration + kEndTolerance)
+      throw InputError(origin, "word '" + w.label + "' ends at " + std::to_string(w.end) +
+                                   " s, after the audio's end (" + std::to_string(duration) + " s)");
 
   PhoneAlignment out;
   std::size_t k = 0;
   for (const auto& w : words) {
-    double end = std::min(w.end, audio.duration());
+    double end = std::min(w.end, duration);
     if (is_silence_word(w.label)) {
       out.push_back({w.start, end, "SIL", "sil"});
       continue;
@@ -175,7 +188,7 @@ constexpr int kWindowSlack = 300;    // a window ends at the quietest of the 3 s
 int quietest_frame(const detail::Cepstra& ceps, int from, int to) {
   int best = std::max(from, 0);
   for (int t = best; t < to; ++t)
-    if (ceps[t][0] < ceps[best][0]) best = t;
+    if (ceps.row(t)[0] < ceps.row(best)[0]) best = t;
   return best;
 }
 
@@ -252,13 +265,19 @@ std::size_t commit_point(const WordRun& run, int commit_frame) {
 
 PhoneAlignment PhoneAligner::align_transcript(const Audio& audio, const std::vector<std::string>& words,
                                               const std::string& origin) {
-  check_audio(audio, origin);
+  AudioReader reader(audio, origin);
+  return align_transcript(reader, words, origin);
+}
+
+PhoneAlignment PhoneAligner::align_transcript(AudioReader& audio, const std::vector<std::string>& words,
+                                              const std::string& origin) {
+  check_rate(audio, origin);
   if (words.empty()) throw InputError(origin, "empty transcript");
   auto variants = lookup(*dictionary_, words, origin);
-  auto ceps = decoder_->cepstra(audio);
-  if (ceps.empty()) throw InputError(origin, "audio too short for the acoustic front end");
+  detail::AudioSummary summary;
+  const auto ceps = checked_cepstra(*decoder_, audio, origin, &summary);
   stats_.words += words.size();
-  const int frames = static_cast<int>(ceps.size());
+  const int frames = ceps.frames();
   // Words a window may hold: twice the utterance's mean rate, and some.
   const auto window_words =
       static_cast<std::size_t>(2.0 * words.size() * kWindowFrames / std::max(frames, 1)) + 10;
@@ -319,11 +338,15 @@ PhoneRecognizer::PhoneRecognizer(RecognizerOptions options) {
 PhoneRecognizer::~PhoneRecognizer() = default;
 
 PhoneAlignment PhoneRecognizer::recognize(const Audio& audio, const std::string& origin) {
-  check_audio(audio, origin);
-  auto ceps = decoder_->cepstra(audio);
-  if (ceps.empty()) throw InputError(origin, "audio too short for the acoustic front end");
+  AudioReader reader(audio, origin);
+  return recognize(reader, origin);
+}
+
+PhoneAlignment PhoneRecognizer::recognize(AudioReader& audio, const std::string& origin) {
+  detail::AudioSummary summary;
+  const auto ceps = checked_cepstra(*decoder_, audio, origin, &summary);
   PhoneAlignment out;
-  for (const auto& d : decoder_->decode_phones(ceps, 0, static_cast<int>(ceps.size()))) {
+  for (const auto& d : decoder_->decode_phones(ceps, 0, ceps.frames())) {
     PhoneSegment p = to_phone(d, "-");
     if (!is_phone(p.phone)) p.phone = "SIL";  // +NSN+, +SPN+ and other fillers
     if (p.phone == "SIL") p.word = "sil";

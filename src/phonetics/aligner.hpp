@@ -47,9 +47,14 @@ class PhoneAligner {
   // Throws InputError(origin, ...) for a word missing from the dictionary, words past the end
   // of the audio, or silent audio.
   PhoneAlignment align_words(const Audio& audio, const Segments& words, const std::string& origin);
+  // The same, the audio read a piece at a time (16 kHz): memory for the utterance's cepstra,
+  // 5 KB a second, not for its samples.
+  PhoneAlignment align_words(AudioReader& audio, const Segments& words, const std::string& origin);
   // Aligns a transcript over the whole utterance: the words in order, each as its variants,
   // optional silence between them (in windows past options.single_pass_seconds).
   PhoneAlignment align_transcript(const Audio& audio, const std::vector<std::string>& words,
+                                  const std::string& origin);
+  PhoneAlignment align_transcript(AudioReader& audio, const std::vector<std::string>& words,
                                   const std::string& origin);
 
   const AlignStats& stats() const { return stats_; }
@@ -75,6 +80,7 @@ class PhoneRecognizer {
   ~PhoneRecognizer();
   // Phones with word "-"; fillers (noise, breath) become SIL.
   PhoneAlignment recognize(const Audio& audio, const std::string& origin);
+  PhoneAlignment recognize(AudioReader& audio, const std::string& origin);
 
  private:
   std::unique_ptr<detail::SphinxDecoder> decoder_;

@@ -64,6 +64,11 @@ Labeler::~Labeler() = default;
 const AlignStats& Labeler::align_stats() const { return aligner_ ? aligner_->stats() : no_stats_; }
 
 PhoneAlignment Labeler::label(const Audio& audio, const LabelSource& source, const std::string& media_origin) {
+  AudioReader reader(audio, media_origin);
+  return label(reader, source, media_origin);
+}
+
+PhoneAlignment Labeler::label(AudioReader& audio, const LabelSource& source, const std::string& media_origin) {
   using Kind = LabelSource::Kind;
   auto aligner = [&]() -> PhoneAligner& {
     if (!aligner_) {

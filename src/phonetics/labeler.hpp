@@ -36,6 +36,9 @@ class Labeler {
   explicit Labeler(LabelerOptions options = {});
   ~Labeler();
   PhoneAlignment label(const Audio& audio, const LabelSource& source, const std::string& media_origin);
+  // The same, the audio (16 kHz) read a piece at a time: memory for the decoder's cepstra
+  // (5 KB per second of speech), not for the samples. A label file's source reads none.
+  PhoneAlignment label(AudioReader& audio, const LabelSource& source, const std::string& media_origin);
   const AlignStats& align_stats() const;
 
  private:

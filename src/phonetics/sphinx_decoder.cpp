@@ -3,12 +3,14 @@
 #include <pocketsphinx.h>
 #include <sphinxbase/err.h>
 #include <sphinxbase/fe.h>
+#include <sphinxbase/ckd_alloc.h>
 #include <sphinxbase/feat.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <mutex>
 #include <type_traits>
 
@@ -98,35 +100,53 @@ SphinxDecoder::~SphinxDecoder() {
   if (ps_) ps_free(ps_);
 }
 
-Cepstra SphinxDecoder::cepstra(const Audio& audio) {
+Cepstra SphinxDecoder::cepstra(AudioReader& audio, AudioSummary* summary) {
   rebuild_if_used();
   used_ = true;
-  std::vector<int16> pcm(audio.samples.size());
-  for (std::size_t i = 0; i < pcm.size(); ++i)
-    pcm[i] = static_cast<int16>(std::clamp(std::lround(audio.samples[i] * 32767.0), -32768L, 32767L));
+  *summary = AudioSummary{0, audio.sample_rate(), 0.0f};
   fe_t* fe = ps_get_fe(ps_);
-  mfcc_t** block = nullptr;
-  int32 nframes = 0;
+  Cepstra out;
+  out.ncep = ncep_;
+  // 100 frames a second of the duration the container states: one allocation, as a rule.
+  out.values.reserve(static_cast<std::size_t>(std::max(0.0, audio.expected_seconds()) * 100.0 + 2) * ncep_);
+  constexpr std::size_t kPiece = 16000;  // samples read at a time
+  constexpr int kRows = 128;             // frames computed at a time
+  std::vector<float> samples(kPiece);
+  std::vector<int16> pcm(kPiece);
+  std::unique_ptr<mfcc_t*, void (*)(mfcc_t**)> rows(
+      static_cast<mfcc_t**>(ckd_calloc_2d(kRows, ncep_, sizeof(mfcc_t))),  // sphinxbase's own 2-D layout
+      [](mfcc_t** r) { ckd_free_2d(reinterpret_cast<void**>(r)); });
+  bool failed = false;
   fe_start_utt(fe);
-  int rc = fe_process_utt(fe, pcm.data(), pcm.size(), &block, &nframes);
+  while (const std::size_t n = audio.read(samples.data(), kPiece)) {
+    for (std::size_t i = 0; i < n; ++i) {
+      summary->peak = std::max(summary->peak, std::abs(samples[i]));
+      pcm[i] = static_cast<int16>(std::clamp(std::lround(samples[i] * 32767.0), -32768L, 32767L));
+    }
+    summary->samples += n;
+    const int16* p = pcm.data();
+    std::size_t left = n;
+    while (left > 0 && !failed) {
+      int32 got = kRows, index = 0;
+      if (fe_process_frames(fe, &p, &left, rows.get(), &got, &index) < 0) failed = true;
+      for (int32 t = 0; t < got; ++t) out.values.insert(out.values.end(), rows.get()[t], rows.get()[t] + ncep_);
+      if (got == 0) break;  // what is left waits inside fe for the next piece
+    }
+  }
   std::vector<mfcc_t> rest(ncep_);
   int32 nrest = 0;
-  fe_end_utt(fe, rest.data(), &nrest);
-  if (rc < 0 || nframes <= 0) {
-    if (block) fe_free_2d(block);
-    return {};
-  }
-  Cepstra out(nframes, std::vector<float>(ncep_));
+  fe_end_utt(fe, rest.data(), &nrest);  // a last partial frame: not part of the utterance
+  if (failed) out.values.clear();
+  const int frames = out.frames();
+  if (frames == 0) return out;
   std::vector<double> mean(ncep_, 0.0);
-  for (int t = 0; t < nframes; ++t)
-    for (int c = 0; c < ncep_; ++c) {
-      out[t][c] = block[t][c];
-      mean[c] += block[t][c];
-    }
-  fe_free_2d(block);
-  for (auto& m : mean) m /= nframes;
-  for (auto& row : out)
-    for (int c = 0; c < ncep_; ++c) row[c] = static_cast<float>(row[c] - mean[c]);
+  for (int t = 0; t < frames; ++t)
+    for (int c = 0; c < ncep_; ++c) mean[c] += out.row(t)[c];
+  for (auto& m : mean) m /= frames;
+  for (int t = 0; t < frames; ++t) {
+    float* r = out.values.data() + static_cast<std::size_t>(t) * ncep_;
+    for (int c = 0; c < ncep_; ++c) r[c] = static_cast<float>(r[c] - mean[c]);
+  }
   return out;
 }
 
@@ -143,11 +163,11 @@ std::vector<DecodedSegment> SphinxDecoder::decode_phones(const Cepstra& ceps, in
 
 std::vector<DecodedSegment> SphinxDecoder::run(const Cepstra& ceps, int begin, int end) {
   begin = std::max(begin, 0);
-  end = std::min<int>(end, static_cast<int>(ceps.size()));
+  end = std::min(end, ceps.frames());
   if (end - begin < 1) return {};
   used_ = true;
   std::vector<mfcc_t*> rows(end - begin);
-  for (int t = begin; t < end; ++t) rows[t - begin] = const_cast<mfcc_t*>(ceps[t].data());
+  for (int t = begin; t < end; ++t) rows[t - begin] = const_cast<mfcc_t*>(ceps.row(t));
   ps_start_utt(ps_);
   ps_process_cep(ps_, rows.data(), static_cast<int>(rows.size()), FALSE, TRUE);
   ps_end_utt(ps_);

@@ -12,8 +12,23 @@ struct ps_decoder_s;
 
 namespace talkhead::detail {
 
-// Sphinx cepstra of a whole utterance at 100 frames/s, mean-normalised over the utterance.
-using Cepstra = std::vector<std::vector<float>>;
+// Sphinx cepstra of a whole utterance at 100 frames/s, mean-normalised over the utterance,
+// kept flat (13 floats a frame: 5.2 KB per second of speech, 19 MB an hour).
+struct Cepstra {
+  int ncep = 13;
+  std::vector<float> values;  // frames x ncep, row-major
+  int frames() const { return ncep > 0 ? static_cast<int>(values.size() / static_cast<std::size_t>(ncep)) : 0; }
+  bool empty() const { return values.empty(); }
+  const float* row(int t) const { return values.data() + static_cast<std::size_t>(t) * ncep; }
+};
+
+// What the cepstra were computed from, for the checks the labellers make.
+struct AudioSummary {
+  std::size_t samples = 0;
+  int sample_rate = 0;
+  float peak = 0;  // largest |sample|
+  double duration() const { return sample_rate > 0 ? static_cast<double>(samples) / sample_rate : 0.0; }
+};
 
 struct DecodedSegment {
   int first_frame = 0;  // 100 Hz frames, inclusive
@@ -42,7 +57,9 @@ class SphinxDecoder {
   // PocketSphinx carries state from one utterance to the next (a sentence's labels were
   // measured to change with what the same decoder had decoded before: tests/phonetics/
   // history_test.cpp). Costs one model load (README), none for a decoder's first utterance.
-  Cepstra cepstra(const Audio& audio);
+  // The audio is read a piece at a time (memory for a piece and the cepstra, not the track);
+  // `summary` receives its sample count, rate and peak. The reader's InputErrors pass through.
+  Cepstra cepstra(AudioReader& audio, AudioSummary* summary);
   // Decodes frames [begin, end) against the JSGF grammar (phone-words "aa".."zh", "sil").
   // Returns an empty vector when no path reaches the grammar's end.
   std::vector<DecodedSegment> decode_grammar(const Cepstra& ceps, int begin, int end, const std::string& jsgf);
