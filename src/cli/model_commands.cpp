@@ -199,27 +199,30 @@ nlohmann::json synthesize_to_directory(const Animator& animator, const std::file
   options.synthesis = o;
   options.frontend = args.options();
   options.render = false;  // write() draws the video as it encodes it: memory bounded by a batch
-  const Animation a = animator.animate(media, source, options);
-  if (a.synthesis.unseen_phone_frames)
-    std::cerr << "talkhead: warning: " << a.synthesis.unseen_phone_frames
-              << " frames have phones the model never saw; they use the start state's model\n";
-  animator.write(a, media, out);
+  AnimationSummary s;
   nlohmann::json files = nlohmann::json::array();
-  if (!exports.names.empty()) {
+  if (exports.names.empty()) {
+    s = animator.animate_to(media, source, options, out);  // speech of any length in bounded memory
+  } else {  // the exports are made of the whole animation
+    const Animation a = animator.animate(media, source, options);
+    s = summary_of(a, animator.write(a, media, out));
     const LipSync sync = lip_sync_of_animation(a, animator.model(), animator.mouth_range(), exports.cues);
     for (const auto& p : write_exports(sync, exports, media, out)) files.push_back(p.string());
   }
-  nlohmann::json summary = {{"frames", a.params.rows()},
-                            {"method", a.method},
-                            {"method_chosen_by", a.chosen_by},
-                            {"labels", to_string(a.labels)},
-                            {"unseen_phone_frames", a.synthesis.unseen_phone_frames},
+  if (s.unseen_phone_frames)
+    std::cerr << "talkhead: warning: " << s.unseen_phone_frames
+              << " frames have phones the model never saw; they use the start state's model\n";
+  nlohmann::json summary = {{"frames", s.frames},
+                            {"method", s.method},
+                            {"method_chosen_by", s.chosen_by},
+                            {"labels", to_string(s.labels)},
+                            {"unseen_phone_frames", s.unseen_phone_frames},
                             {"video", (out / "video.mp4").string()}};
   if (!files.empty()) summary["exports"] = files;
-  if (a.score) {
-    summary["mse"] = a.score->mse;
-    summary["cc"] = a.score->cc;
-    summary["lip_rmse_px"] = a.score->lip_rmse_px;
+  if (s.score) {
+    summary["mse"] = s.score->mse;
+    summary["cc"] = s.score->cc;
+    summary["lip_rmse_px"] = s.score->lip_rmse_px;
     summary["compare"] = (out / "compare.mp4").string();
   }
   return summary;

@@ -31,6 +31,10 @@ class Baseline {
   // Whether the baseline's sizes match a model of `audio_dims` coefficients and `params` visual
   // parameters (what predict() relies on; checked when a model file is loaded).
   virtual bool fits(Eigen::Index audio_dims, Eigen::Index params) const = 0;
+  // How far predict()'s frame t looks: it depends only on the inputs of frames t-c..t+c (c the
+  // value returned), so a long sentence can be predicted a piece at a time, each with c frames
+  // of margin, and give the same frames. -1: on the whole sentence (a sequence model).
+  virtual int context_frames() const { return -1; }
 };
 
 using BaselinePtr = std::shared_ptr<const Baseline>;

@@ -42,6 +42,7 @@ class MeanFace : public Baseline {
   Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>&) const override {
     return mean_.replicate(audio.rows(), 1);
   }
+  int context_frames() const override { return 0; }
   void write(BinaryWriter& w) const override {
     w.put_string(name());
     w.put_matrix(mean_);
@@ -66,6 +67,7 @@ class WindowRegression : public Baseline {
   Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones) const override {
     return apply(W_, stack_context(frame_inputs(audio, phones, alphabet_, uses_phones()), k_));
   }
+  int context_frames() const override { return k_; }
   void write(BinaryWriter& w) const override {
     w.put_string(name_);
     w.put<std::uint64_t>(alphabet_.size());

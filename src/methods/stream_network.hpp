@@ -8,6 +8,8 @@
 // replicated: rows clamp(u - past() + j, 0, T - 1)) equals row u of predict() up to float
 // rounding of the batched product, and depends on nothing else.
 #pragma once
+#include <algorithm>
+
 #include "methods/baseline.hpp"
 #include "nn/window_network.hpp"
 
@@ -21,6 +23,7 @@ class StreamNetwork : public Baseline {
   bool fits(Eigen::Index audio_dims, Eigen::Index params) const override;
   Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones) const override;
   void write(BinaryWriter& w) const override;
+  int context_frames() const override { return std::max(past(), lookahead()); }
 
   int lookahead() const { return lookahead_; }
   int past() const { return 2 * net_.options().input_context - lookahead_; }

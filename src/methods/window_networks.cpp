@@ -30,6 +30,8 @@ class WindowNetworkMethod : public Baseline {
   Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones) const override {
     return net_.predict(network_inputs(audio, phones, alphabet_, uses_phones(), with_audio_));
   }
+  // A frame is the mean of the 2M+1 output windows over it, each of 2K+1 input frames.
+  int context_frames() const override { return net_.options().input_context + net_.options().output_context; }
   void write(BinaryWriter& w) const override {
     w.put_string(name_);
     w.put<std::uint64_t>(alphabet_.size());

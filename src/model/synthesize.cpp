@@ -167,6 +167,16 @@ std::string TalkingHeadModel::default_method(LabelOrigin labels) const {
   return best ? best->method : methods().front();
 }
 
+namespace {
+
+InputError no_such_method(const std::string& method, const std::vector<std::string>& names) {
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  return InputError("method", "the model has no method '" + method + "' (it has " + list + ")");
+}
+
+}  // namespace
+
 SynthesisResult TalkingHeadModel::animate(const std::string& method, const FeatureMatrix& audio,
                                           const std::vector<FrameLabel>& labels,
                                           const SynthesisOptions& options) const {
@@ -188,9 +198,15 @@ SynthesisResult TalkingHeadModel::animate(const std::string& method, const Featu
       r.params = to_params(r.features);
       return r;
     }
-  std::string list;
-  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-  throw InputError("method", "the model has no method '" + method + "' (it has " + list + ")");
+  throw no_such_method(method, names);
+}
+
+int TalkingHeadModel::context_frames(const std::string& method) const {
+  for (const auto& b : baselines_)
+    if (b->name() == method) return b->context_frames();
+  const auto names = methods();
+  if (method == names[0] || method == names[1]) return -1;
+  throw no_such_method(method, names);
 }
 
 Eigen::MatrixXd TalkingHeadModel::predict_baseline(const Baseline& b, const FeatureMatrix& audio,

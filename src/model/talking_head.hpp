@@ -140,6 +140,15 @@ class TalkingHeadModel {
   // `options`, the baselines ignore it. InputError("method", ...) for a name it does not hold.
   SynthesisResult animate(const std::string& method, const FeatureMatrix& audio,
                           const std::vector<FrameLabel>& labels, const SynthesisOptions& options = {}) const;
+  // The frames either side a method's frame t depends on (Baseline::context_frames): a
+  // sentence animated a piece at a time with this margin gives the same frames, except for
+  // SynthesisResult::frame_state, which needs the labels before the piece (frame_states()).
+  // -1 for a method that needs the whole sentence (the SSGPDM's, sequence models);
+  // InputError("method", ...) as animate() for a name the model does not hold.
+  int context_frames(const std::string& method) const;
+  // Per frame, the VLMM state of the labels (SynthesisResult::frame_state); `unseen` receives
+  // the number of frames whose phone the model never saw.
+  std::vector<int> frame_states(const std::vector<FrameLabel>& labels, std::size_t* unseen) const;
   // Every method's name: "ssgpdm-<vlmm|phoneme>-<optimise|predict>", then the baselines'.
   std::vector<std::string> methods() const;
   // Validation scores stored at training (empty for a model trained without validation).
@@ -212,7 +221,6 @@ class TalkingHeadModel {
                                const std::shared_ptr<const OpenFile>& file);
 
  private:
-  std::vector<int> frame_states(const std::vector<FrameLabel>& labels, std::size_t* unseen) const;
   // What the state models see: normalised audio in its context window (audio_context_), then
   // the viseme context (label_context_, label_step_) when it is on.
   Eigen::MatrixXd state_audio(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) const;

@@ -5,6 +5,7 @@
 #include <sphinxbase/fe.h>
 #include <sphinxbase/ckd_alloc.h>
 #include <sphinxbase/feat.h>
+#include <sphinxbase/jsgf.h>
 
 #include <algorithm>
 #include <cctype>
@@ -152,7 +153,16 @@ Cepstra SphinxDecoder::cepstra(AudioReader& audio, AudioSummary* summary) {
 
 std::vector<DecodedSegment> SphinxDecoder::decode_grammar(const Cepstra& ceps, int begin, int end,
                                                           const std::string& jsgf) {
-  if (ps_set_jsgf_string(ps_, "align", jsgf.c_str()) < 0 || ps_set_search(ps_, "align") < 0)
+  // What ps_set_jsgf_string does, with the parsed grammar freed: Debian's PocketSphinx
+  // (5prealpha) leaks it, 40 KB a window of a long transcript (heaptrack: 4.9 MB in 10 min).
+  std::unique_ptr<jsgf_t, void (*)(jsgf_t*)> grammar(jsgf_parse_string(jsgf.c_str(), nullptr),
+                                                     [](jsgf_t* g) { jsgf_grammar_free(g); });
+  jsgf_rule_t* rule = grammar ? jsgf_get_public_rule(grammar.get()) : nullptr;
+  if (!rule) throw std::logic_error("PocketSphinx rejected a generated grammar: " + jsgf);
+  fsg_model_t* fsg = jsgf_build_fsg(grammar.get(), rule, ps_get_logmath(ps_), cmd_ln_float32_r(ps_get_config(ps_), "-lw"));
+  const int set = fsg ? ps_set_fsg(ps_, "align", fsg) : -1;
+  if (fsg) fsg_model_free(fsg);  // the search holds its own reference
+  if (set < 0 || ps_set_search(ps_, "align") < 0)
     throw std::logic_error("PocketSphinx rejected a generated grammar: " + jsgf);
   return run(ceps, begin, end);
 }

@@ -2,9 +2,9 @@
 
 #include <thread>
 
+#include "pipeline/animator_parts.hpp"
 #include "pipeline/lip_sync.hpp"
 
-#include "core/csv.hpp"
 #include "phonetics/labeler.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -13,21 +13,6 @@
 
 namespace talkhead {
 namespace {
-
-void report(const AnimateOptions& o, const std::string& stage, double fraction) {
-  if (o.progress && !o.progress(stage, fraction)) throw Cancelled();
-}
-
-// The method asked for, or the model's best for labels of this origin.
-std::pair<std::string, std::string> choose_method(const TalkingHeadModel& model, const std::string& asked,
-                                                  LabelOrigin origin) {
-  // An unknown name is TalkingHeadModel::animate's InputError("method", ...), listing the methods.
-  if (!asked.empty()) return {asked, "--method"};
-  const std::string why = model.method_scores().empty()
-                              ? std::string("the paper's method (the model holds no validation scores)")
-                              : std::string("best validation ACC with ") + to_string(origin) + " labels";
-  return {model.default_method(origin), why};
-}
 
 // The synthesis drawn over the input's own video frames, at their fitted poses.
 std::vector<RgbImage> render_on_originals(const AppearanceModel& aam, const Animation& a) {
@@ -92,16 +77,16 @@ Animation Animator::animate(const std::filesystem::path& media, const LabelSourc
   Animation a;
   a.labels = labels.kind == LabelSource::Kind::recognize ? LabelOrigin::recognised : LabelOrigin::aligned;
   std::tie(a.method, a.chosen_by) = choose_method(model_, o.method, a.labels);
-  report(o, "labels", 0.0);
+  report_progress(o, "labels", 0.0);
   FrontEnd frontend(o.frontend, Cache());
   a.input = frontend.media(media, labels);
-  report(o, "synthesis", 0.3);
+  report_progress(o, "synthesis", 0.3);
   a.synthesis = model_.animate(a.method, a.input.audio, a.input.labels, o.synthesis);
   const auto& aam = model_.aam();
 
   // Placement: the input's own video (its fitted poses and face offset) when it has one.
   if (o.fit_input_video && has_video_stream(media)) {
-    report(o, "fit", 0.4);
+    report_progress(o, "fit", 0.4);
     Video v = decode_video(media, {kFrameRate, true});
     for (auto& f : v.frames) a.originals.push_back(std::move(f.image));
     LandmarkDetector detector;
@@ -116,23 +101,21 @@ Animation Animator::animate(const std::filesystem::path& media, const LabelSourc
 
   const auto& set = aam.points().indices;
   a.landmark_ids.assign(set.begin(), set.end());
-  a.landmarks.resize(a.params.rows(), 2 * static_cast<Eigen::Index>(set.size()));
-  for (Eigen::Index k = 0; k < a.params.rows(); ++k) {
-    const Shape s = a.poses[a.poses.size() == 1 ? 0 : k].apply(aam.shape_of(a.params.row(k).transpose()));
-    for (std::size_t i = 0; i < set.size(); ++i) {
-      a.landmarks(k, 2 * i) = s(i, 0);
-      a.landmarks(k, 2 * i + 1) = s(i, 1);
-    }
-  }
+  // Row-major, so that a frame's points are one run of memory for landmark_row.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> marks(a.params.rows(),
+                                                                              2 * static_cast<Eigen::Index>(set.size()));
+  for (Eigen::Index k = 0; k < a.params.rows(); ++k)
+    landmark_row(aam, a.params.row(k), a.poses[a.poses.size() == 1 ? 0 : k], marks.row(k).data());
+  a.landmarks = marks;
   if (o.render) {
-    report(o, "render", 0.7);
+    report_progress(o, "render", 0.7);
     if (a.truth) {
       a.frames = render_on_originals(aam, a);
     } else {
       a.frames = render_faces(aam, a.params, a.poses, model_.background());
     }
   }
-  report(o, "done", 1.0);
+  report_progress(o, "done", 1.0);
   return a;
 }
 
@@ -144,26 +127,11 @@ std::vector<std::filesystem::path> Animator::write(const Animation& a, const std
   std::filesystem::create_directories(out);
   std::vector<std::filesystem::path> written;
   const auto& aam = model_.aam();
-  // Both tables a row at a time: an hour of frames is 90,000 rows.
-  std::vector<std::string> header = numbered_columns("c", aam.params());
-  for (const char* h : {"pose_a", "pose_b", "pose_tx", "pose_ty", "state"}) header.push_back(h);
-  CsvWriter params(out / "params.csv", header, true);
-  std::vector<double> row(header.size());
-  for (Eigen::Index k = 0; k < a.params.rows(); ++k) {
-    const auto& p = a.poses[a.poses.size() == 1 ? 0 : k];
-    Eigen::Map<Eigen::RowVectorXd>(row.data(), a.params.cols()) = a.params.row(k);
-    const double tail[] = {p.a, p.b, p.tx, p.ty, static_cast<double>(a.synthesis.frame_state[k])};
-    std::copy(std::begin(tail), std::end(tail), row.end() - 5);
-    params.row(row.data(), row.size());
-  }
-  params.commit();
+  FrameTables tables(aam, out);  // a row at a time: an hour of frames is 90,000 rows
+  for (Eigen::Index k = 0; k < a.params.rows(); ++k)
+    tables.add(a.params.row(k), a.poses[a.poses.size() == 1 ? 0 : k], a.synthesis.frame_state[k]);
+  tables.commit();
   written.push_back(out / "params.csv");
-  CsvWriter landmarks(out / "landmarks.csv", {"frame", "point", "x", "y"});
-  for (Eigen::Index k = 0; k < a.landmarks.rows(); ++k)
-    for (std::size_t i = 0; i < a.landmark_ids.size(); ++i)
-      landmarks.row({static_cast<double>(k), static_cast<double>(a.landmark_ids[i]), a.landmarks(k, 2 * i),
-                     a.landmarks(k, 2 * i + 1)});
-  landmarks.commit();
   written.push_back(out / "landmarks.csv");
   // The audio track is read as it is encoded, once per video.
   auto audio = [&] { return AudioReader(media, 16000); };

@@ -59,6 +59,19 @@ struct Animation {
   std::optional<SentenceScore> score;    // synthesis against that fit
 };
 
+// What Animator::animate_to() made.
+struct AnimationSummary {
+  std::string method, chosen_by;  // as Animation's
+  LabelOrigin labels = LabelOrigin::aligned;
+  std::size_t frames = 0;
+  std::size_t unseen_phone_frames = 0;  // frames whose phone the model never saw
+  bool in_pieces = false;               // animated a piece at a time (speech without video)
+  std::optional<SentenceScore> score;   // against the input's video, when it has one
+  std::vector<std::filesystem::path> written;
+};
+// The summary of an animation written whole (in_pieces false).
+AnimationSummary summary_of(const Animation& a, std::vector<std::filesystem::path> written);
+
 class Animator {
  public:
   explicit Animator(TalkingHeadModel model);
@@ -88,6 +101,21 @@ class Animator {
   // Returns the paths written.
   std::vector<std::filesystem::path> write(const Animation& a, const std::filesystem::path& media,
                                            const std::filesystem::path& out) const;
+
+  // animate() then write(), for a caller that needs only the files. Speech without video is
+  // animated a piece of kPieceFrames at a time, each piece's rows and frames written before the
+  // next is made: the audio is read a piece at a time (once to label, once for the MFCC, once
+  // into the video), and what is held for the whole line is its per-frame phones and states
+  // (a few bytes a frame), so memory does not grow with the duration. The files are those
+  // write() makes of animate()'s Animation; a method whose frame depends only on the frames
+  // near it (TalkingHeadModel::context_frames >= 0) is synthesised with that margin on both
+  // sides of each piece, so its frames are animate()'s; one that needs the whole sentence (the
+  // SSGPDM's, voice-puppetry) is synthesised in one piece, the rest still streamed. An input
+  // with video, or MFCC options streaming cannot give (a sentence mean, a rate other than
+  // the labeller's 16 kHz), goes through animate() and write().
+  AnimationSummary animate_to(const std::filesystem::path& media, const LabelSource& labels,
+                              const AnimateOptions& options, const std::filesystem::path& out) const;
+  static constexpr std::size_t kPieceFrames = 1500;  // 60 s at 25 Hz
 
  private:
   TalkingHeadModel model_;

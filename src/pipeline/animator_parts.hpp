@@ -1,0 +1,42 @@
+// Internal to the pipeline: what Animator's whole-line and piece-at-a-time paths share.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <utility>
+
+#include "core/csv.hpp"
+#include "face/aam.hpp"
+#include "pipeline/animator.hpp"
+
+namespace talkhead {
+
+// Calls the options' progress hook; throws Cancelled when it asks to stop.
+void report_progress(const AnimateOptions& o, const std::string& stage, double fraction);
+
+// The method asked for, or the model's best for labels of this origin, with why it was chosen.
+std::pair<std::string, std::string> choose_method(const TalkingHeadModel& model, const std::string& asked,
+                                                  LabelOrigin origin);
+
+// An animation's two tables, params.csv and landmarks.csv, written a frame at a time, so that
+// a line of any length needs memory for one row, not for the tables. add() frames in order;
+// commit() renames both files into place; destroyed before commit(), it leaves neither file.
+class FrameTables {
+ public:
+  FrameTables(const AppearanceModel& aam, const std::filesystem::path& out_dir);
+  // The next frame: AAM parameters with the face offset added, the pose it is drawn at, and
+  // the VLMM state of its labels. Landmarks are the AAM's points of `params` at `pose`.
+  void add(const Eigen::RowVectorXd& params, const Similarity& pose, int state);
+  void commit();
+
+ private:
+  const AppearanceModel& aam_;
+  CsvWriter params_, landmarks_;
+  std::vector<double> row_;
+  long long frame_ = 0;
+};
+
+// The AAM's points of `params` drawn at `pose`, flattened (x0, y0, x1, y1, ...).
+void landmark_row(const AppearanceModel& aam, const Eigen::RowVectorXd& params, const Similarity& pose,
+                  double* out);
+
+}  // namespace talkhead
