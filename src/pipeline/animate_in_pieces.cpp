@@ -136,7 +136,7 @@ AnimationSummary Animator::animate_to(const std::filesystem::path& media, const 
   std::filesystem::create_directories(out);
   const auto& aam = model_.aam();
   const Similarity& pose = model_.background_pose();
-  const std::size_t piece = context < 0 ? s.frames : kPieceFrames;
+  const std::size_t piece = context < 0 ? s.frames : std::max<std::size_t>(1, o.piece_frames);
   const std::size_t margin = context < 0 ? 0 : static_cast<std::size_t>(context);
   FrameTables tables(aam, out);
   MfccWindow mfcc(media, mfcc_options, s.frames);

@@ -41,6 +41,8 @@ struct AnimateOptions {
   bool fit_input_video = true; // fit the AAM to an input video: its poses place the face, and
                                // the synthesis is scored against it
   ProgressHook progress;       // may be empty
+  // Animator::animate_to: frames synthesised at a time (60 s); >= 1.
+  std::size_t piece_frames = 1500;
 };
 
 struct Animation {
@@ -103,7 +105,7 @@ class Animator {
                                            const std::filesystem::path& out) const;
 
   // animate() then write(), for a caller that needs only the files. Speech without video is
-  // animated a piece of kPieceFrames at a time, each piece's rows and frames written before the
+  // animated a piece of options.piece_frames at a time, each piece's rows and frames written before the
   // next is made: the audio is read a piece at a time (once to label, once for the MFCC, once
   // into the video), and what is held for the whole line is its per-frame phones and states
   // (a few bytes a frame), so memory does not grow with the duration. The files are those
@@ -115,7 +117,6 @@ class Animator {
   // the labeller's 16 kHz), goes through animate() and write().
   AnimationSummary animate_to(const std::filesystem::path& media, const LabelSource& labels,
                               const AnimateOptions& options, const std::filesystem::path& out) const;
-  static constexpr std::size_t kPieceFrames = 1500;  // 60 s at 25 Hz
 
  private:
   TalkingHeadModel model_;

@@ -251,8 +251,10 @@ std::pair<std::string, double> long_speech(const std::filesystem::path& wav, dou
 
 }  // namespace
 
-// Issue 19, item 4: a long line is drawn and encoded as it is made, so memory does not grow
-// with its duration (every frame kept would add ~0.3 MB per frame, 7.5 MB per second here).
+// Issue 19, item 4: a long line is labelled from its audio read a piece at a time, then
+// synthesised, drawn and encoded a piece at a time, so memory does not grow with its duration
+// (every frame kept would add ~0.3 MB per frame, 7.5 MB per second here; the whole line's
+// features and parameters, as before pieces, 0.1 MB per second).
 TEST(CliMethods, LongSpeechIsAnimatedInBoundedMemory) {
   const auto& t = trained();
   long peak[2] = {0, 0};
@@ -262,7 +264,7 @@ TEST(CliMethods, LongSpeechIsAnimatedInBoundedMemory) {
     const auto [transcript, duration] = long_speech(wav, seconds[i]);
     const auto out = t.dir / ("long-out" + std::to_string(i));
     auto r = run_talkhead("-q synth --model " + quote(t.model.string()) + " " + quote(wav.string()) +
-                          " --transcript " + quote(transcript) + " -o " + quote(out.string()));
+                          " --method dnn-window --transcript " + quote(transcript) + " -o " + quote(out.string()));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     auto j = nlohmann::json::parse(r.out);
     EXPECT_NEAR(j["frames"].get<double>(), duration * 25, 2.0);
@@ -270,8 +272,9 @@ TEST(CliMethods, LongSpeechIsAnimatedInBoundedMemory) {
     peak[i] = r.peak_rss_kb;
     std::cerr << duration << " s of speech: peak " << r.peak_rss_kb / 1024 << " MiB\n";
   }
-  // 120 s more speech: 3000 more frames, 900 MB if they were kept. Features, labels and
-  // parameters grow a little (a few MB); the video does not.
-  EXPECT_LT(peak[1] - peak[0], 100 * 1024) << peak[0] << " KB for 30 s, " << peak[1] << " KB for 150 s";
+  // 120 s more speech: 3000 more frames, 900 MB if they were kept, 12 MB if the line's
+  // features and parameters were. What is kept for the whole line: its cepstra while it is
+  // labelled (5 KB a second, 0.6 MB here) and a few bytes a frame.
+  EXPECT_LT(peak[1] - peak[0], 6 * 1024) << peak[0] << " KB for 30 s, " << peak[1] << " KB for 150 s";
   EXPECT_LT(peak[1], 400 * 1024) << peak[1] << " KB";
 }

@@ -3,8 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <fstream>
+#include <sstream>
 
+#include "core/csv.hpp"
 #include "core/error.hpp"
 #include "small_model.hpp"
 #include "test_paths.hpp"
@@ -21,6 +25,26 @@ const Animator& animator() {
 std::filesystem::path video(const std::string& name) { return test::mini_corpus() / "video" / (name + ".mpg"); }
 LabelSource align(const std::string& name) {
   return LabelSource::from_file(test::mini_corpus() / "align" / (name + ".align"));
+}
+
+std::string bytes_of(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A 16-bit mono WAV of `audio`: speech without video.
+void write_wav(const std::filesystem::path& path, const Audio& audio) {
+  std::vector<std::int16_t> pcm;
+  for (float s : audio.samples) pcm.push_back(static_cast<std::int16_t>(std::clamp(s * 32767.0f, -32768.0f, 32767.0f)));
+  auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  auto u16 = [](std::uint16_t v) { return std::string(reinterpret_cast<const char*>(&v), 2); };
+  const auto n = static_cast<std::uint32_t>(pcm.size() * 2);
+  const auto rate = static_cast<std::uint32_t>(audio.sample_rate);
+  std::ofstream(path, std::ios::binary) << "RIFF" << u32(36 + n) << "WAVEfmt " << u32(16) << u16(1) << u16(1) << u32(rate)
+                                        << u32(2 * rate) << u16(2) << u16(16) << "data" << u32(n)
+                                        << std::string(reinterpret_cast<const char*>(pcm.data()), n);
 }
 
 }  // namespace
@@ -114,4 +138,81 @@ TEST(Animator, LoadingWithAWarmUpLeavesErrorsToFirstUse) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("missing.dict"), std::string::npos) << e.what();
   }
+}
+
+// Issue 19, item 4: speech without video animated a piece at a time gives the tables the whole
+// animation gives, by every method: here pieces of 20 frames (a 75-frame line, margins of up
+// to 14 frames), so every piece boundary and both ends are crossed. Equal to rounding: BLAS
+// sums a product's terms in an order that can depend on how many rows it has (4e-6 of
+// dnn-window-audio's float network here; 1e-14 of the ridge baselines' doubles). A piece
+// without its margin, or one frame off, differs by the motion itself.
+TEST(Animator, AnimatedInPiecesWritesWhatTheWholeAnimationWrites) {
+  const auto& a = animator();
+  const auto dir = test::temp_dir("animator-pieces");
+  const auto wav = dir / "bbaf3s.wav";
+  write_wav(wav, decode_audio(video("bbaf3s"), 16000));
+  for (const auto& method : a.methods()) {
+    SCOPED_TRACE(method);
+    AnimateOptions o;
+    o.method = method;
+    o.render = false;
+    const Animation whole = a.animate(wav, align("bbaf3s"), o);
+    a.write(whole, wav, dir / method / "whole");
+    o.piece_frames = 20;
+    const AnimationSummary s = a.animate_to(wav, align("bbaf3s"), o, dir / method / "pieces");
+    EXPECT_TRUE(s.in_pieces);
+    EXPECT_EQ(s.method, method);
+    EXPECT_EQ(s.frames, 75u);
+    EXPECT_EQ(s.unseen_phone_frames, whole.synthesis.unseen_phone_frames);
+    ASSERT_EQ(s.written.size(), 3u);
+    for (const char* f : {"params.csv", "landmarks.csv"}) {
+      const CsvTable w = read_csv(dir / method / "whole" / f), p = read_csv(dir / method / "pieces" / f);
+      EXPECT_EQ(w.header, p.header);
+      ASSERT_EQ(w.values.rows(), p.values.rows()) << f;
+      ASSERT_EQ(w.values.cols(), p.values.cols()) << f;
+      const double scale = w.values.cwiseAbs().maxCoeff();
+      EXPECT_LE((w.values - p.values).cwiseAbs().maxCoeff(), 1e-5 * scale) << f;
+    }
+    // The state column (VLMM states from the labels before each piece, not only its margin).
+    const CsvTable w = read_csv(dir / method / "whole" / "params.csv"), p = read_csv(dir / method / "pieces" / "params.csv");
+    EXPECT_EQ(w.values.col(w.column("state")), p.values.col(p.column("state")));
+    EXPECT_GT(std::filesystem::file_size(dir / method / "pieces" / "video.mp4"), 1000u);
+  }
+  // A video input goes the whole way, through animate() and write().
+  AnimateOptions o;
+  o.method = "mean-face";
+  const AnimationSummary v = a.animate_to(video("bbaf3s"), align("bbaf3s"), o, dir / "video");
+  EXPECT_FALSE(v.in_pieces);
+  EXPECT_TRUE(v.score.has_value());
+  EXPECT_EQ(v.written.size(), 6u);
+}
+
+// Bad input before any work leaves no directory; a line stopped midway leaves no file.
+TEST(Animator, AnimatedInPiecesFailsWithNothingHalfWritten) {
+  const auto& a = animator();
+  const auto dir = test::temp_dir("animator-pieces-bad");
+  const auto wav = dir / "bbaf3s.wav";
+  write_wav(wav, decode_audio(video("bbaf3s"), 16000));
+  AnimateOptions unknown;
+  unknown.method = "dnn-windw";
+  EXPECT_THROW(a.animate_to(wav, align("bbaf3s"), unknown, dir / "unknown"), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "unknown"));
+  const LabelSource bad_word{LabelSource::Kind::transcript, "bin blue qzxv"};
+  try {
+    a.animate_to(wav, bad_word, {}, dir / "word");
+    ADD_FAILURE() << "a word missing from the dictionary animated";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.problem().find("qzxv"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "word"));
+  EXPECT_THROW(a.animate_to(dir / "missing.wav", align("bbaf3s"), {}, dir / "missing"), InputError);
+  std::ofstream(dir / "file") << "x";
+  EXPECT_THROW(a.animate_to(wav, align("bbaf3s"), {}, dir / "file"), InputError);
+  AnimateOptions stop;
+  stop.method = "dnn-window";
+  stop.piece_frames = 20;
+  stop.progress = [](const std::string& stage, double f) { return stage != "synthesis" || f < 0.5; };
+  EXPECT_THROW(a.animate_to(wav, align("bbaf3s"), stop, dir / "stopped"), Cancelled);
+  ASSERT_TRUE(std::filesystem::is_directory(dir / "stopped"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir / "stopped"));
 }
