@@ -13,6 +13,8 @@ StateModels::StateModels(std::shared_ptr<const OpenFile> file, std::vector<Exten
   source_->file = std::move(file);
   source_->records = std::move(records);
   source_->check = std::move(check);
+  source_->once = std::make_unique<std::once_flag[]>(source_->records.size());
+  source_->models.resize(source_->records.size());
 }
 
 gp::Sgpdm StateModels::read_record(std::string_view record, const std::string& origin, const Check& check) {
@@ -32,25 +34,26 @@ bool StateModels::has(std::size_t state) const {
   return source_->file ? source_->records[state].size > 0 : source_->models[state].has_value();
 }
 
-const StateModels::Models& StateModels::all() const {
+const gp::Sgpdm& StateModels::read(std::size_t state) const {
   Source& s = *source_;
-  if (!s.file) return s.models;
   // A throw leaves the flag unset: each use reports the damage again.
-  std::call_once(s.once, [&s] {
-    const std::string origin = s.file->path().string();
-    Models models(s.records.size());
-    for (std::size_t k = 0; k < s.records.size(); ++k) {
-      if (s.records[k].size == 0) continue;
-      models[k] = read_record(s.file->read(s.records[k].offset, s.records[k].size), origin, s.check);
-    }
-    s.models = std::move(models);
+  std::call_once(s.once[state], [&s, state] {
+    const auto& e = s.records[state];
+    s.models[state] = read_record(s.file->read(e.offset, e.size), s.file->path().string(), s.check);
   });
-  return s.models;
+  return *s.models[state];
+}
+
+const StateModels::Models& StateModels::all() const {
+  if (source_->file)
+    for (std::size_t k = 0; k < size(); ++k)
+      if (has(k)) read(k);
+  return source_->models;
 }
 
 const gp::Sgpdm& StateModels::at(std::size_t state) const {
   if (!has(state)) throw std::logic_error("StateModels::at: state " + std::to_string(state) + " has no model");
-  return *all()[state];
+  return source_->file ? read(state) : *source_->models[state];
 }
 
 }  // namespace talkhead

@@ -4,11 +4,11 @@
 // of lip-sync exports) need them; a line animated by a network or a baseline never reads them,
 // so loading the model costs neither their copies nor their memory.
 //
-// Contract: has() answers without reading; the first at() or all() of a model loaded from a
-// file reads every state's record (each checked by its own checksum) once, from the file as
-// it was opened, and throws InputError naming the file when a record is damaged, does not fit
-// the model (`check`), or the file was cut short since. Copies share what was read; at() and
-// all() may be called concurrently.
+// Contract: has() answers without reading; the first at(s) of a model loaded from a file reads
+// state s's record (checked by its own checksum) once, and the first all() every record, from
+// the file as it was opened; either throws InputError naming the file when a record it reads
+// is damaged, does not fit the model (`check`), or was cut short since (and again at the next
+// use). Copies share what was read; at() and all() may be called concurrently.
 #pragma once
 #include <functional>
 #include <memory>
@@ -51,9 +51,10 @@ class StateModels {
     std::shared_ptr<const OpenFile> file;
     std::vector<Extent> records;
     Check check;
-    std::once_flag once;
-    Models models;
+    std::unique_ptr<std::once_flag[]> once;  // per record: a line reads only the states it visits
+    Models models;                           // sized to the records; each filled in its once
   };
+  const gp::Sgpdm& read(std::size_t state) const;
   std::shared_ptr<Source> source_ = std::make_shared<Source>();
 };
 

@@ -1,6 +1,7 @@
 // The talking head's slower tests: each trains the small model (about 10 s) in its own process.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 
@@ -93,7 +94,8 @@ TEST(TalkingHead, ModelFileRoundTripGivesIdenticalSynthesis) {
 }
 
 // The state models are read on first use (model file v7): a load checks the model record,
-// the first use of a state model checks every state record, from the file as it was opened.
+// the first use of a state's model reads and checks that state's record, from the file as it
+// was opened.
 TEST(TalkingHead, StateModelsAreReadOnFirstUseAndCheckedThen) {
   const auto& t = tiny();
   auto dir = test::temp_dir("thm-lazy");
@@ -105,7 +107,8 @@ TEST(TalkingHead, StateModelsAreReadOnFirstUseAndCheckedThen) {
   ASSERT_EQ(bytes.compare(states_at, 7, "THSGPDM"), 0);
   const auto& d = t.test[0];
   const Eigen::MatrixXd ridge = t.model.animate("window-regression", d.audio, d.labels).features;
-  const Eigen::MatrixXd paper = t.model.synthesize(d.audio, d.labels, {}).features;
+  const SynthesisResult paper_result = t.model.synthesize(d.audio, d.labels, {});
+  const Eigen::MatrixXd& paper = paper_result.features;
 
   std::string damaged = bytes;
   damaged[states_at + 40] ^= 1;  // inside the first state model's payload
@@ -123,8 +126,21 @@ TEST(TalkingHead, StateModelsAreReadOnFirstUseAndCheckedThen) {
       EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
     }
   }
+  // Every other state's model reads as it is: each record is read, and checked, on its own.
+  int others = 0;
+  for (std::size_t s = 1; s < t.model.state_count(); ++s)
+    if (t.model.model_of(static_cast<int>(s)) == static_cast<int>(s)) {
+      EXPECT_EQ(lazy.sgpdm(static_cast<int>(s)).size(), t.model.sgpdm(static_cast<int>(s)).size());
+      ++others;
+    }
+  EXPECT_GT(others, 0);
   EXPECT_THROW(TalkingHeadModel::read(damaged, "state.thm"), InputError);  // from bytes: all at once
-  EXPECT_THROW(TalkingHeadModel::load(dir / "state.thm").synthesize(d.audio, d.labels, {}), InputError);
+  // A synthesis fails if, and only if, it uses the damaged state's model.
+  const auto& used = paper_result.model_state;
+  if (std::find(used.begin(), used.end(), 0) != used.end())
+    EXPECT_THROW(TalkingHeadModel::load(dir / "state.thm").synthesize(d.audio, d.labels, {}), InputError);
+  else
+    EXPECT_EQ(TalkingHeadModel::load(dir / "state.thm").synthesize(d.audio, d.labels, {}).features, paper);
 
   std::ofstream(dir / "short.thm", std::ios::binary) << bytes.substr(0, bytes.size() - 10);
   EXPECT_THROW(TalkingHeadModel::load(dir / "short.thm"), InputError);
