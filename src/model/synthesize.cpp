@@ -100,16 +100,29 @@ SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const s
   r.frame_state = frame_states(labels, &r.unseen_phone_frames);
   r.model_state.resize(T);
   for (std::size_t k = 0; k < T; ++k) r.model_state[k] = fallback_[r.frame_state[k]];
-  const Eigen::MatrixXd Y = state_audio(audio, labels);
-  Eigen::MatrixXd Z(T, aam_.params());
+  const Eigen::MatrixXd Z = synthesise_runs(state_audio(audio, labels), r.frame_state, nullptr, options);
+  r.features = zero_phase_lowpass(Z, options.lowpass_hz, kFrameRate);
+  // Finite inputs and a trained model give finite features; a damaged or crafted model file
+  // that passed the load checks may not, and is reported instead of animated.
+  if (!r.features.allFinite()) throw InputError(origin_, "synthesis gave non-finite values (a damaged model?)");
+  r.params = to_params(r.features);
+  return r;
+}
 
+Eigen::MatrixXd TalkingHeadModel::synthesise_runs(const Eigen::MatrixXd& Y, const std::vector<int>& states,
+                                                  const Eigen::RowVectorXd* previous,
+                                                  const SynthesisOptions& options) const {
+  const std::size_t T = states.size();
+  if (static_cast<std::size_t>(Y.rows()) != T) throw std::logic_error("synthesise_runs: one input row per state");
+  Eigen::MatrixXd Z(T, aam_.params());
   // Runs of frames sharing one model: each is one point or sequence problem.
   for (std::size_t a = 0; a < T;) {
     std::size_t b = a + 1;
-    while (b < T && r.frame_state[b] == r.frame_state[a]) ++b;
-    const gp::Sgpdm& gp = sgpdm(r.frame_state[a]);
+    while (b < T && states[b] == states[a]) ++b;
+    const gp::Sgpdm& gp = sgpdm(states[a]);
     std::optional<gp::VisualConstraint> smooth;
     if (options.smoothness && a > 0) smooth = gp::VisualConstraint{Z.row(a - 1).transpose(), 0};
+    if (options.smoothness && a == 0 && previous) smooth = gp::VisualConstraint{previous->transpose(), 0};
     const gp::VisualConstraint* c = smooth ? &*smooth : nullptr;
     gp::Matrix X(b - a, gp.latent_dim());
     if (options.method == SynthesisMethod::optimise) {
@@ -127,12 +140,7 @@ SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const s
     for (std::size_t t = a; t < b; ++t) Z.row(t) = gp.predict_visual(X.row(t - a).transpose()).transpose();
     a = b;
   }
-  r.features = zero_phase_lowpass(Z, options.lowpass_hz, kFrameRate);
-  // Finite inputs and a trained model give finite features; a damaged or crafted model file
-  // that passed the load checks may not, and is reported instead of animated.
-  if (!r.features.allFinite()) throw InputError(origin_, "synthesis gave non-finite values (a damaged model?)");
-  r.params = to_params(r.features);
-  return r;
+  return Z;
 }
 
 const char* to_string(LabelOrigin origin) { return origin == LabelOrigin::aligned ? "aligned" : "recognised"; }

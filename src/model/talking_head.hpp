@@ -9,6 +9,7 @@
 // sample of all frames), so synthesis never lacks a model. Results do not depend on the
 // number of threads.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -149,6 +150,18 @@ class TalkingHeadModel {
   // Per frame, the VLMM state of the labels (SynthesisResult::frame_state); `unseen` receives
   // the number of frames whose phone the model never saw.
   std::vector<int> frame_states(const std::vector<FrameLabel>& labels, std::size_t* unseen) const;
+  // What the state models see of each frame: its normalised MFCC in the audio context window,
+  // then the viseme context when it is on. Row t depends on frames t-c..t+c only, c =
+  // state_input_context().
+  Eigen::MatrixXd state_audio(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) const;
+  int state_input_context() const { return std::max(audio_context_, label_context_); }
+  // The SSGPDM's visual features before the low-pass (options.method: Algorithm 1 or 2) of
+  // frames whose state-model inputs are the rows of `Y` and whose VLMM states are `states`,
+  // in whole runs of a state; `previous` is the raw features of the frame before them (what
+  // section 4.2.3's smoothness term holds the first run to), null at a line's start.
+  // synthesize() is this over the whole line, then the low-pass.
+  Eigen::MatrixXd synthesise_runs(const Eigen::MatrixXd& Y, const std::vector<int>& states,
+                                  const Eigen::RowVectorXd* previous, const SynthesisOptions& options) const;
   // Every method's name: "ssgpdm-<vlmm|phoneme>-<optimise|predict>", then the baselines'.
   std::vector<std::string> methods() const;
   // Validation scores stored at training (empty for a model trained without validation).
@@ -221,9 +234,6 @@ class TalkingHeadModel {
                                const std::shared_ptr<const OpenFile>& file);
 
  private:
-  // What the state models see: normalised audio in its context window (audio_context_), then
-  // the viseme context (label_context_, label_step_) when it is on.
-  Eigen::MatrixXd state_audio(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) const;
   Eigen::Index state_audio_width() const;
   // reference_features() drawn from the state models: at most max_frames rows (0: all).
   Eigen::MatrixXd sample_training_frames(std::size_t max_frames) const;

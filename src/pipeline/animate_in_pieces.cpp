@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "core/frame_rate.hpp"
 #include "core/parallel.hpp"
+#include "model/piecewise_synthesis.hpp"
 #include "phonetics/labeler.hpp"
 #include "pipeline/animator.hpp"
 #include "pipeline/animator_parts.hpp"
@@ -115,42 +116,44 @@ AnimationSummary Animator::animate_to(const std::filesystem::path& media, const 
   s.in_pieces = true;
   s.labels = labels.kind == LabelSource::Kind::recognize ? LabelOrigin::recognised : LabelOrigin::aligned;
   std::tie(s.method, s.chosen_by) = choose_method(model_, o.method, s.labels);
-  const int context = model_.context_frames(s.method);  // an unknown method fails here, before any work
+  model_.context_frames(s.method);  // an unknown method fails here, before any work
 
-  // The whole line's labels: the audio read once, the per-frame phones and states kept.
+  // The whole line's labels: the audio read once, the per-frame phones (and, in the
+  // synthesis, the states) kept.
   report_progress(o, "labels", 0.0);
-  std::vector<int> states;
   std::optional<PhoneTrack> phones;
+  std::optional<MfccWindow> mfcc;
+  std::optional<PiecewiseSynthesis> synthesis;
   {
     AudioReader audio(media, 16000);
     Labeler labeler(o.frontend.labeler);
     const PhoneAlignment alignment = labeler.label(audio, labels, media.string());
     s.frames = media_frame_count(media, audio.skip_to_end());
     const std::vector<FrameLabel> frame_labels_of_line = frame_labels(alignment, s.frames);
-    states = model_.frame_states(frame_labels_of_line, &s.unseen_phone_frames);
     phones.emplace(frame_labels_of_line);
+    mfcc.emplace(media, mfcc_options, s.frames);
+    synthesis.emplace(model_, s.method, o.synthesis, frame_labels_of_line, [&](std::size_t first, std::size_t last) {
+      return LineInputs{mfcc->rows(first, last), phones->slice(first, last)};
+    });
+    s.unseen_phone_frames = synthesis->unseen_phone_frames();
   }
 
-  // Then piece by piece, as the encoder asks for frames: synthesis with `margin` frames of
-  // context either side, the tables' rows, the frames drawn a batch at a time.
+  // Then piece by piece, as the encoder asks for frames: the synthesis (PiecewiseSynthesis
+  // cuts each method where it can be cut), the tables' rows, the frames drawn a batch at a time.
   std::filesystem::create_directories(out);
   const auto& aam = model_.aam();
   const Similarity& pose = model_.background_pose();
-  const std::size_t piece = context < 0 ? s.frames : std::max<std::size_t>(1, o.piece_frames);
-  const std::size_t margin = context < 0 ? 0 : static_cast<std::size_t>(context);
+  const std::size_t piece = std::max<std::size_t>(1, o.piece_frames);
   FrameTables tables(aam, out);
-  MfccWindow mfcc(media, mfcc_options, s.frames);
   Eigen::MatrixXd params;  // the current piece's, with the face offset, from frame `first`
   std::size_t first = 0;
   auto next_piece = [&](std::size_t a) {
     report_progress(o, "synthesis", 0.1 + 0.9 * static_cast<double>(a) / static_cast<double>(s.frames));
     const std::size_t b = std::min(s.frames, a + piece);
-    const std::size_t a0 = a - std::min(a, margin), b0 = std::min(s.frames, b + margin);
-    const SynthesisResult r = model_.animate(s.method, mfcc.rows(a0, b0), phones->slice(a0, b0), o.synthesis);
-    params = r.params.middleRows(static_cast<Eigen::Index>(a - a0), static_cast<Eigen::Index>(b - a)).rowwise() +
-             model_.mean_offset();
+    params = synthesis->params(a, b).rowwise() + model_.mean_offset();
     first = a;
-    for (std::size_t k = a; k < b; ++k) tables.add(params.row(static_cast<Eigen::Index>(k - a)), pose, states[k]);
+    for (std::size_t k = a; k < b; ++k)
+      tables.add(params.row(static_cast<Eigen::Index>(k - a)), pose, synthesis->states()[k]);
   };
   constexpr std::size_t kBatch = 64;  // frames drawn at a time, on every core
   std::vector<RgbImage> batch;

@@ -109,12 +109,10 @@ class Animator {
   // next is made: the audio is read a piece at a time (once to label, once for the MFCC, once
   // into the video), and what is held for the whole line is its per-frame phones and states
   // (a few bytes a frame), so memory does not grow with the duration. The files are those
-  // write() makes of animate()'s Animation; a method whose frame depends only on the frames
-  // near it (TalkingHeadModel::context_frames >= 0) is synthesised with that margin on both
-  // sides of each piece, so its frames are animate()'s; one that needs the whole sentence (the
-  // SSGPDM's, voice-puppetry) is synthesised in one piece, the rest still streamed. An input
-  // with video, or MFCC options streaming cannot give (a sentence mean, a rate other than
-  // the labeller's 16 kHz), goes through animate() and write().
+  // write() makes of animate()'s Animation, to rounding: each method is cut where it can be
+  // (model/piecewise_synthesis.hpp); voice-puppetry, which cannot, is synthesised whole, the
+  // rest still streamed. An input with video, or MFCC options streaming cannot give (a
+  // sentence mean, a rate other than the labeller's 16 kHz), goes through animate() and write().
   AnimationSummary animate_to(const std::filesystem::path& media, const LabelSource& labels,
                               const AnimateOptions& options, const std::filesystem::path& out) const;
 

@@ -141,28 +141,39 @@ TEST(Animator, LoadingWithAWarmUpLeavesErrorsToFirstUse) {
 }
 
 // Issue 19, item 4: speech without video animated a piece at a time gives the tables the whole
-// animation gives, by every method: here pieces of 20 frames (a 75-frame line, margins of up
-// to 14 frames), so every piece boundary and both ends are crossed. Equal to rounding: BLAS
-// sums a product's terms in an order that can depend on how many rows it has (4e-6 of
-// dnn-window-audio's float network here; 1e-14 of the ridge baselines' doubles). A piece
-// without its margin, or one frame off, differs by the motion itself.
+// animation gives, by every method: here three sentences one after another (225 frames) in
+// pieces of 40, so a window method's margins (up to 14 frames) and the SSGPDM's low-pass
+// margins (64) are cut inside the line and reach both ends. Equal to rounding: BLAS sums a
+// product's terms in an order that can depend on how many rows it has (measured: 4e-6 of
+// dnn-window-audio's float network, 1e-13 of the ridge baselines, 4e-15 of the SSGPDM's).
+// A piece without its margin, a run not held to the frame before it, or one frame off,
+// differs by the motion itself (each fails this test).
 TEST(Animator, AnimatedInPiecesWritesWhatTheWholeAnimationWrites) {
   const auto& a = animator();
   const auto dir = test::temp_dir("animator-pieces");
-  const auto wav = dir / "bbaf3s.wav";
-  write_wav(wav, decode_audio(video("bbaf3s"), 16000));
+  const auto wav = dir / "three.wav";
+  Audio three;
+  three.sample_rate = 16000;
+  for (const char* name : {"bbaf3s", "bbal6n", "bbal8p"}) {
+    const Audio one = decode_audio(video(name), 16000);
+    three.samples.insert(three.samples.end(), one.samples.begin(), one.samples.end());
+  }
+  write_wav(wav, three);
+  const LabelSource words{LabelSource::Kind::transcript,
+                          "bin blue at f three soon bin blue at l six now bin blue at l eight please"};
   for (const auto& method : a.methods()) {
     SCOPED_TRACE(method);
     AnimateOptions o;
     o.method = method;
     o.render = false;
-    const Animation whole = a.animate(wav, align("bbaf3s"), o);
+    const Animation whole = a.animate(wav, words, o);
     a.write(whole, wav, dir / method / "whole");
-    o.piece_frames = 20;
-    const AnimationSummary s = a.animate_to(wav, align("bbaf3s"), o, dir / method / "pieces");
+    o.piece_frames = 40;
+    const AnimationSummary s = a.animate_to(wav, words, o, dir / method / "pieces");
     EXPECT_TRUE(s.in_pieces);
     EXPECT_EQ(s.method, method);
-    EXPECT_EQ(s.frames, 75u);
+    EXPECT_EQ(s.frames, static_cast<std::size_t>(whole.params.rows()));
+    EXPECT_GT(s.frames, 200u);
     EXPECT_EQ(s.unseen_phone_frames, whole.synthesis.unseen_phone_frames);
     ASSERT_EQ(s.written.size(), 3u);
     for (const char* f : {"params.csv", "landmarks.csv"}) {
@@ -170,8 +181,9 @@ TEST(Animator, AnimatedInPiecesWritesWhatTheWholeAnimationWrites) {
       EXPECT_EQ(w.header, p.header);
       ASSERT_EQ(w.values.rows(), p.values.rows()) << f;
       ASSERT_EQ(w.values.cols(), p.values.cols()) << f;
-      const double scale = w.values.cwiseAbs().maxCoeff();
-      EXPECT_LE((w.values - p.values).cwiseAbs().maxCoeff(), 1e-5 * scale) << f;
+      // The networks compute in float; everything else in double (the SSGPDM's pieces: 4e-15).
+      const double scale = w.values.cwiseAbs().maxCoeff(), rounding = method.rfind("dnn", 0) == 0 ? 1e-5 : 1e-10;
+      EXPECT_LE((w.values - p.values).cwiseAbs().maxCoeff(), rounding * scale) << f;
     }
     // The state column (VLMM states from the labels before each piece, not only its margin).
     const CsvTable w = read_csv(dir / method / "whole" / "params.csv"), p = read_csv(dir / method / "pieces" / "params.csv");
