@@ -40,7 +40,9 @@ std::string FrontEnd::key_of(const SentenceFiles& s, const LabelSource& source) 
          "|" + std::to_string(l.aligner.retry_margin_frames) + "|" + l.recognizer.phone_lm.string() +
          (l.recognizer.context_independent ? "|ci" : "|cd") +
          // A transcript longer than this is aligned in windows (since issue 19).
-         (source.kind == LabelSource::Kind::transcript ? "|w" + std::to_string(l.aligner.single_pass_seconds) : "");
+         (source.kind == LabelSource::Kind::transcript ? "|w" + std::to_string(l.aligner.single_pass_seconds) : "") +
+         // Longer speech is recognised in windows (since issue 19's fifth round).
+         (source.kind == LabelSource::Kind::recognize ? "|r" + std::to_string(l.recognizer.single_pass_seconds) : "");
 }
 
 SentenceData FrontEnd::compute(const std::filesystem::path& media, const LabelSource& source, const std::string& name) {

@@ -327,12 +327,12 @@ PhoneAlignment PhoneAligner::align_transcript(AudioReader& audio, const std::vec
   return tidy(std::move(out));
 }
 
-PhoneRecognizer::PhoneRecognizer(RecognizerOptions options) {
-  auto model = options.acoustic_model.empty() ? detail::default_acoustic_model() : options.acoustic_model;
-  auto lm = options.phone_lm.empty() ? model.parent_path() / "en-us-phone.lm.bin" : options.phone_lm;
+PhoneRecognizer::PhoneRecognizer(RecognizerOptions options) : options_(std::move(options)) {
+  const auto& o = options_;
+  auto model = o.acoustic_model.empty() ? detail::default_acoustic_model() : o.acoustic_model;
+  auto lm = o.phone_lm.empty() ? model.parent_path() / "en-us-phone.lm.bin" : o.phone_lm;
   decoder_ = std::make_unique<detail::SphinxDecoder>(
-      model, detail::SphinxDecoder::PhoneSearch{lm, options.context_independent, options.language_weight,
-                                                options.insertion_penalty});
+      model, detail::SphinxDecoder::PhoneSearch{lm, o.context_independent, o.language_weight, o.insertion_penalty});
 }
 
 PhoneRecognizer::~PhoneRecognizer() = default;
@@ -346,12 +346,24 @@ PhoneAlignment PhoneRecognizer::recognize(AudioReader& audio, const std::string&
   detail::AudioSummary summary;
   const auto ceps = checked_cepstra(*decoder_, audio, origin, &summary);
   PhoneAlignment out;
-  for (const auto& d : decoder_->decode_phones(ceps, 0, ceps.frames())) {
-    PhoneSegment p = to_phone(d, "-");
-    if (!is_phone(p.phone)) p.phone = "SIL";  // +NSN+, +SPN+ and other fillers
-    if (p.phone == "SIL") p.word = "sil";
-    out.push_back(std::move(p));
-  }
+  auto recognise = [&](int begin, int end) {
+    for (const auto& d : decoder_->decode_phones(ceps, begin, end)) {
+      PhoneSegment p = to_phone(d, "-");
+      if (!is_phone(p.phone)) p.phone = "SIL";  // +NSN+, +SPN+ and other fillers
+      if (p.phone == "SIL") p.word = "sil";
+      out.push_back(std::move(p));
+    }
+  };
+  constexpr int kWindow = 3000, kSlack = 500;  // 30 s windows ending in the quietest of their last 5 s
+  const int frames = ceps.frames();
+  int begin = 0;
+  if (frames > std::lround(options_.single_pass_seconds * kDecoderRate))
+    while (frames - begin > kWindow + kSlack) {
+      const int end = quietest_frame(ceps, begin + kWindow - kSlack, begin + kWindow) + 1;
+      recognise(begin, end);
+      begin = end;
+    }
+  recognise(begin, frames);
   if (out.empty()) throw InputError(origin, "phone recognition produced no result");
   return tidy(std::move(out));
 }

@@ -72,6 +72,10 @@ struct RecognizerOptions {
   bool context_independent = true;       // CI phones: 40x faster than triphones (see README)
   double language_weight = 5.0;          // chosen on GRID validation.txt (README)
   double insertion_penalty = 1.0;        // phone insertion probability (PocketSphinx -pip)
+  // Longer speech is recognised in 30 s windows, each ending at the quietest frame of its last
+  // 5 s: one search over an hour grows by 0.02 MB a second of it (its history), a window's
+  // is dropped when the window is done.
+  double single_pass_seconds = 60.0;
 };
 
 class PhoneRecognizer {
@@ -83,6 +87,7 @@ class PhoneRecognizer {
   PhoneAlignment recognize(AudioReader& audio, const std::string& origin);
 
  private:
+  RecognizerOptions options_;
   std::unique_ptr<detail::SphinxDecoder> decoder_;
 };
 

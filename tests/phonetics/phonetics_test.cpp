@@ -286,3 +286,35 @@ TEST(PhoneAligner, LongTranscriptIsAlignedInWindowsLikeInOnePass) {
   std::cerr << speech.audio.duration() << " s: " << same << " of " << a.size() << " frames as one pass, " << inside
             << " of " << found.size() << " words inside GRID's spans\n";
 }
+
+// Issue 19, item 4: phone recognition of a long line runs in 30 s windows cut at quiet frames
+// (bounded memory); the windows must recognise what one pass over the whole does, bar the
+// frames near a cut, and cover the line without gaps.
+TEST(PhoneRecognizer, LongSpeechIsRecognisedInWindowsLikeInOnePass) {
+  const LongSpeech speech = long_speech(75);
+  RecognizerOptions once, windows;
+  once.single_pass_seconds = 1000;
+  windows.single_pass_seconds = 0;  // windows from the start
+  const auto whole = PhoneRecognizer(once).recognize(speech.audio, "long.wav");
+  const auto parts = PhoneRecognizer(windows).recognize(speech.audio, "long.wav");
+  expect_tidy(parts);
+  ASSERT_FALSE(parts.empty());
+  EXPECT_NEAR(parts.back().end, speech.audio.duration(), 0.05);
+  const auto a = phone_per_frame(whole, speech.audio.duration());
+  const auto b = phone_per_frame(parts, speech.audio.duration());
+  std::size_t same = 0;
+  for (std::size_t t = 0; t < a.size(); ++t) same += a[t] == b[t];
+  EXPECT_GT(static_cast<double>(same) / a.size(), 0.95) << same << " of " << a.size() << " frames";
+  std::cerr << speech.audio.duration() << " s: " << same << " of " << a.size() << " frames as one pass\n";
+  // A line shorter than single_pass_seconds is recognised in one pass, as before.
+  RecognizerOptions short_line;
+  const Audio one = decode_audio(test::mini_video("bbaf3s"), 16000);
+  const auto by_default = PhoneRecognizer(short_line).recognize(one, "one.wav");
+  const auto in_one = PhoneRecognizer(once).recognize(one, "one.wav");
+  ASSERT_EQ(by_default.size(), in_one.size());
+  for (std::size_t i = 0; i < in_one.size(); ++i) {
+    EXPECT_EQ(by_default[i].phone, in_one[i].phone) << i;
+    EXPECT_EQ(by_default[i].start, in_one[i].start) << i;
+    EXPECT_EQ(by_default[i].end, in_one[i].end) << i;
+  }
+}
