@@ -12,7 +12,8 @@
 //     piece with kFilterMargin raw frames either side (its impulse response has fallen below
 //     1e-18 of its peak by then: a second-order Butterworth at 4 Hz of 25 Hz has poles of
 //     radius 0.50);
-//   - anything else (voice-puppetry's HMM) is synthesised whole at the first piece.
+//   - anything else (voice-puppetry's HMM, the whole-corpus sgpdm-sparse) is synthesised whole
+//     at the first piece.
 // Contract: the features equal those of TalkingHeadModel::animate() on the whole line to
 // rounding (BLAS may order a product's sums by its row count; the filter's cut transients are
 // below that). InputError as animate() (an unknown method, a line with no speech for the

@@ -108,9 +108,10 @@ class Animator {
   // animated a piece of options.piece_frames at a time, each piece's rows and frames written before the
   // next is made: the audio is read a piece at a time (once to label, once for the MFCC, once
   // into the video), and what is held for the whole line is its per-frame phones and states
-  // (a few bytes a frame), so memory does not grow with the duration. The files are those
+  // (6 bytes a frame; while it is labelled, its cepstra: 5.2 KB a second), so memory barely
+  // grows with the duration (an hour: 166 MB, README). The files are those
   // write() makes of animate()'s Animation, to rounding: each method is cut where it can be
-  // (model/piecewise_synthesis.hpp); voice-puppetry, which cannot, is synthesised whole, the
+  // (model/piecewise_synthesis.hpp); voice-puppetry and sgpdm-sparse are synthesised whole, the
   // rest still streamed. An input with video, or MFCC options streaming cannot give (a
   // sentence mean, a rate other than the labeller's 16 kHz), goes through animate() and write().
   AnimationSummary animate_to(const std::filesystem::path& media, const LabelSource& labels,
