@@ -19,15 +19,11 @@ constexpr double kDecoderRate = 100.0;    // PocketSphinx frames per second
 constexpr double kEndTolerance = 0.04;    // labels may overrun the audio by one video frame
 
 
-void check_rate(const AudioReader& audio, const std::string& origin) {
-  if (audio.sample_rate() != 16000) throw InputError(origin, "alignment needs 16 kHz audio");
-}
-
 // The utterance's cepstra, read from `audio` a piece at a time, after the checks every
 // labeller makes of what it read.
 detail::Cepstra checked_cepstra(detail::SphinxDecoder& decoder, AudioReader& audio, const std::string& origin,
                                 detail::AudioSummary* summary) {
-  check_rate(audio, origin);
+  if (audio.sample_rate() != 16000) throw InputError(origin, "alignment needs 16 kHz audio");
   detail::Cepstra ceps = decoder.cepstra(audio, summary);
   if (summary->samples == 0) throw InputError(origin, "no audio samples");
   if (summary->peak < 1.0f / 32768) throw InputError(origin, "audio is silent (all samples zero)");
@@ -111,7 +107,6 @@ PhoneAlignment PhoneAligner::align_words(const Audio& audio, const Segments& wor
 }
 
 PhoneAlignment PhoneAligner::align_words(AudioReader& audio, const Segments& words, const std::string& origin) {
-  check_rate(audio, origin);
   std::vector<std::string> spoken;
   for (const auto& w : words)
     if (!is_silence_word(w.label)) spoken.push_back(w.label);
@@ -271,7 +266,6 @@ PhoneAlignment PhoneAligner::align_transcript(const Audio& audio, const std::vec
 
 PhoneAlignment PhoneAligner::align_transcript(AudioReader& audio, const std::vector<std::string>& words,
                                               const std::string& origin) {
-  check_rate(audio, origin);
   if (words.empty()) throw InputError(origin, "empty transcript");
   auto variants = lookup(*dictionary_, words, origin);
   detail::AudioSummary summary;
