@@ -96,6 +96,9 @@ void write_mp4(const std::filesystem::path& path, std::size_t count, const std::
 // image's data does not match its size.
 std::string encode_png(const RgbImage& image);
 
+// A WAV file of `audio`: mono 16-bit PCM at its rate, samples clamped to [-1, 1].
+std::string encode_wav(const Audio& audio);
+
 // Loads FFmpeg's libraries now instead of at the first media call (they are opened on first
 // use, so commands without media start fast); std::runtime_error if they cannot be loaded.
 void load_media_libraries();

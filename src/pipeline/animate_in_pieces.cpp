@@ -152,8 +152,10 @@ AnimationSummary Animator::animate_to(const std::filesystem::path& media, const 
     const std::size_t b = std::min(s.frames, a + piece);
     params = synthesis->params(a, b).rowwise() + model_.mean_offset();
     first = a;
-    for (std::size_t k = a; k < b; ++k)
-      tables.add(params.row(static_cast<Eigen::Index>(k - a)), pose, synthesis->states()[k]);
+    for (std::size_t k = a; k < b; ++k) {
+      const Eigen::RowVectorXd p = params.row(static_cast<Eigen::Index>(k - a));
+      tables.add(p, pose, synthesis->states()[k], landmark_row(aam, p, pose));
+    }
   };
   constexpr std::size_t kBatch = 64;  // frames drawn at a time, on every core
   std::vector<RgbImage> batch;

@@ -101,12 +101,9 @@ Animation Animator::animate(const std::filesystem::path& media, const LabelSourc
 
   const auto& set = aam.points().indices;
   a.landmark_ids.assign(set.begin(), set.end());
-  // Row-major, so that a frame's points are one run of memory for landmark_row.
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> marks(a.params.rows(),
-                                                                              2 * static_cast<Eigen::Index>(set.size()));
+  a.landmarks.resize(a.params.rows(), 2 * static_cast<Eigen::Index>(set.size()));
   for (Eigen::Index k = 0; k < a.params.rows(); ++k)
-    landmark_row(aam, a.params.row(k), a.poses[a.poses.size() == 1 ? 0 : k], marks.row(k).data());
-  a.landmarks = marks;
+    a.landmarks.row(k) = landmark_row(aam, a.params.row(k), a.poses[a.poses.size() == 1 ? 0 : k]);
   if (o.render) {
     report_progress(o, "render", 0.7);
     if (a.truth) {
@@ -129,7 +126,7 @@ std::vector<std::filesystem::path> Animator::write(const Animation& a, const std
   const auto& aam = model_.aam();
   FrameTables tables(aam, out);  // a row at a time: an hour of frames is 90,000 rows
   for (Eigen::Index k = 0; k < a.params.rows(); ++k)
-    tables.add(a.params.row(k), a.poses[a.poses.size() == 1 ? 0 : k], a.synthesis.frame_state[k]);
+    tables.add(a.params.row(k), a.poses[a.poses.size() == 1 ? 0 : k], a.synthesis.frame_state[k], a.landmarks.row(k));
   tables.commit();
   written.push_back(out / "params.csv");
   written.push_back(out / "landmarks.csv");

@@ -29,31 +29,33 @@ std::pair<std::string, std::string> choose_method(const TalkingHeadModel& model,
   return {model.default_method(origin), why};
 }
 
-void landmark_row(const AppearanceModel& aam, const Eigen::RowVectorXd& params, const Similarity& pose,
-                  double* out) {
+Eigen::RowVectorXd landmark_row(const AppearanceModel& aam, const Eigen::RowVectorXd& params, const Similarity& pose) {
   const Shape s = pose.apply(aam.shape_of(params.transpose()));
+  Eigen::RowVectorXd out(2 * s.rows());
   for (Eigen::Index i = 0; i < s.rows(); ++i) {
-    out[2 * i] = s(i, 0);
-    out[2 * i + 1] = s(i, 1);
+    out(2 * i) = s(i, 0);
+    out(2 * i + 1) = s(i, 1);
   }
+  return out;
 }
 
 FrameTables::FrameTables(const AppearanceModel& aam, const std::filesystem::path& out_dir)
-    : aam_(aam),
+    : ids_(aam.points().indices),
       params_(out_dir / "params.csv", params_header(aam), true),
       landmarks_(out_dir / "landmarks.csv", {"frame", "point", "x", "y"}),
-      row_(static_cast<std::size_t>(std::max<Eigen::Index>(aam.params() + 5, 2 * static_cast<Eigen::Index>(aam.points().indices.size())))) {}
+      row_(static_cast<std::size_t>(aam.params() + 5)) {}
 
-void FrameTables::add(const Eigen::RowVectorXd& params, const Similarity& pose, int state) {
+void FrameTables::add(const Eigen::RowVectorXd& params, const Similarity& pose, int state,
+                      const Eigen::RowVectorXd& landmarks) {
   const auto P = static_cast<std::size_t>(params.size());
   Eigen::Map<Eigen::RowVectorXd>(row_.data(), params.size()) = params;
   const double tail[] = {pose.a, pose.b, pose.tx, pose.ty, static_cast<double>(state)};
   std::copy(std::begin(tail), std::end(tail), row_.begin() + static_cast<std::ptrdiff_t>(P));
   params_.row(row_.data(), P + 5);
-  const auto& ids = aam_.points().indices;
-  landmark_row(aam_, params, pose, row_.data());
-  for (std::size_t i = 0; i < ids.size(); ++i)
-    landmarks_.row({static_cast<double>(frame_), static_cast<double>(ids[i]), row_[2 * i], row_[2 * i + 1]});
+  for (std::size_t i = 0; i < ids_.size(); ++i) {
+    const auto c = static_cast<Eigen::Index>(2 * i);
+    landmarks_.row({static_cast<double>(frame_), static_cast<double>(ids_[i]), landmarks(c), landmarks(c + 1)});
+  }
   ++frame_;
 }
 

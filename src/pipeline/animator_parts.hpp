@@ -23,20 +23,19 @@ std::pair<std::string, std::string> choose_method(const TalkingHeadModel& model,
 class FrameTables {
  public:
   FrameTables(const AppearanceModel& aam, const std::filesystem::path& out_dir);
-  // The next frame: AAM parameters with the face offset added, the pose it is drawn at, and
-  // the VLMM state of its labels. Landmarks are the AAM's points of `params` at `pose`.
-  void add(const Eigen::RowVectorXd& params, const Similarity& pose, int state);
+  // The next frame: AAM parameters with the face offset added, the pose it is drawn at, the
+  // VLMM state of its labels, and its landmarks (landmark_row of params and pose).
+  void add(const Eigen::RowVectorXd& params, const Similarity& pose, int state, const Eigen::RowVectorXd& landmarks);
   void commit();
 
  private:
-  const AppearanceModel& aam_;
+  const std::vector<int>& ids_;  // the AAM's points' dlib numbers
   CsvWriter params_, landmarks_;
   std::vector<double> row_;
   long long frame_ = 0;
 };
 
 // The AAM's points of `params` drawn at `pose`, flattened (x0, y0, x1, y1, ...).
-void landmark_row(const AppearanceModel& aam, const Eigen::RowVectorXd& params, const Similarity& pose,
-                  double* out);
+Eigen::RowVectorXd landmark_row(const AppearanceModel& aam, const Eigen::RowVectorXd& params, const Similarity& pose);
 
 }  // namespace talkhead

@@ -226,27 +226,22 @@ namespace {
 // A 16-bit mono WAV of at least `seconds` of speech: the embedded sentences one after another
 // (again from the first when they run out); returns the transcript and the duration.
 std::pair<std::string, double> long_speech(const std::filesystem::path& wav, double seconds) {
-  std::vector<std::int16_t> pcm;
+  talkhead::Audio speech;
+  speech.sample_rate = 16000;
   std::string transcript;
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(mini_corpus() / "video")) names.push_back(e.path().stem());
   std::sort(names.begin(), names.end());
-  for (std::size_t k = 0; pcm.size() < seconds * 16000; ++k) {
+  for (std::size_t k = 0; speech.duration() < seconds; ++k) {
     const std::string& name = names[k % names.size()];
     const talkhead::Audio a = talkhead::decode_audio(mini_corpus() / "video" / (name + ".mpg"), 16000);
-    for (float s : a.samples) pcm.push_back(static_cast<std::int16_t>(std::clamp(s * 32767.0f, -32768.0f, 32767.0f)));
+    speech.samples.insert(speech.samples.end(), a.samples.begin(), a.samples.end());
     std::ifstream align(mini_corpus() / "align" / (name + ".align"));
     for (std::string b, e, w; align >> b >> e >> w;)
       if (w != "sil" && w != "sp") transcript += (transcript.empty() ? "" : " ") + w;
   }
-  auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
-  auto u16 = [](std::uint16_t v) { return std::string(reinterpret_cast<const char*>(&v), 2); };
-  const auto bytes = static_cast<std::uint32_t>(pcm.size() * 2);
-  std::string file = "RIFF" + u32(36 + bytes) + "WAVEfmt " + u32(16) + u16(1) + u16(1) + u32(16000) + u32(32000) +
-                     u16(2) + u16(16) + "data" + u32(bytes);
-  file.append(reinterpret_cast<const char*>(pcm.data()), bytes);
-  put(wav, file);
-  return {transcript, static_cast<double>(pcm.size()) / 16000};
+  put(wav, talkhead::encode_wav(speech));
+  return {transcript, speech.duration()};
 }
 
 }  // namespace

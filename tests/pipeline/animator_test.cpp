@@ -3,10 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cstdint>
 #include <fstream>
-#include <sstream>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
@@ -27,24 +24,8 @@ LabelSource align(const std::string& name) {
   return LabelSource::from_file(test::mini_corpus() / "align" / (name + ".align"));
 }
 
-std::string bytes_of(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// A 16-bit mono WAV of `audio`: speech without video.
 void write_wav(const std::filesystem::path& path, const Audio& audio) {
-  std::vector<std::int16_t> pcm;
-  for (float s : audio.samples) pcm.push_back(static_cast<std::int16_t>(std::clamp(s * 32767.0f, -32768.0f, 32767.0f)));
-  auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
-  auto u16 = [](std::uint16_t v) { return std::string(reinterpret_cast<const char*>(&v), 2); };
-  const auto n = static_cast<std::uint32_t>(pcm.size() * 2);
-  const auto rate = static_cast<std::uint32_t>(audio.sample_rate);
-  std::ofstream(path, std::ios::binary) << "RIFF" << u32(36 + n) << "WAVEfmt " << u32(16) << u16(1) << u16(1) << u32(rate)
-                                        << u32(2 * rate) << u16(2) << u16(16) << "data" << u32(n)
-                                        << std::string(reinterpret_cast<const char*>(pcm.data()), n);
+  std::ofstream(path, std::ios::binary) << encode_wav(audio);
 }
 
 }  // namespace
