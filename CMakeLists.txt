@@ -59,19 +59,31 @@ add_library(sphinx INTERFACE)
 target_include_directories(sphinx SYSTEM INTERFACE ${SPHINX_INCLUDES})
 target_link_libraries(sphinx INTERFACE ${SPHINX_LIBRARIES})
 
-add_compile_definitions(TALKHEAD_VERSION="${PROJECT_VERSION}"
-                        TALKHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_compile_definitions(TALKHEAD_VERSION="${PROJECT_VERSION}")
 
 # One static library per module; dependencies flow one way:
-# cli -> (gp, vlmm, audio) -> corpus -> media -> core
+# cli, python -> pipeline -> (eval, model, render, cues) -> methods -> (gp, nn, frontend, vlmm)
+#   -> (audio, phonetics, face, metrics) -> corpus -> media -> core
+# Installed, the modules' headers live under include/talkhead/ and the public header
+# include/talkhead/talkhead.hpp includes the front door's.
+set(TALKHEAD_MODULES "")
 function(talkhead_module name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
   add_library(th_${name} STATIC ${srcs})
-  target_include_directories(th_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_include_directories(th_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
+                                               $<INSTALL_INTERFACE:include/talkhead>)
   target_link_libraries(th_${name} PUBLIC ${ARGN})
+  set(TALKHEAD_MODULES ${TALKHEAD_MODULES} th_${name} PARENT_SCOPE)
 endfunction()
 
 talkhead_module(core spdlog::spdlog fmt::fmt OpenMP::OpenMP_CXX Eigen3::Eigen ${OPENBLAS_LIBRARY} PkgConfig::XXHASH)
+# What a program built against the library must compile with too: the same Eigen (routed to
+# BLAS, vectorised for this machine) and C++20.
+target_compile_definitions(th_core PUBLIC EIGEN_USE_BLAS)
+target_compile_features(th_core PUBLIC cxx_std_20)
+if(TALKHEAD_NATIVE)
+  target_compile_options(th_core PUBLIC -march=native)
+endif()
 # FFmpeg is opened on first use (media/ffmpeg_library.hpp), not linked: its headers only.
 talkhead_module(media th_core ${CMAKE_DL_LIBS})
 target_include_directories(th_media SYSTEM PUBLIC ${FFMPEG_INCLUDE_DIRS})
@@ -93,9 +105,21 @@ talkhead_module(nn th_core Eigen3::Eigen dlib::dlib)
 talkhead_module(cues th_phonetics fmt::fmt nlohmann_json::nlohmann_json)
 talkhead_module(pipeline th_eval th_model th_render th_cues)
 
+# The library as one target: the front door and the public header.
+add_library(talkhead_library INTERFACE)
+add_library(talkhead::talkhead ALIAS talkhead_library)
+set_target_properties(talkhead_library PROPERTIES EXPORT_NAME talkhead)
+target_include_directories(talkhead_library INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                      $<INSTALL_INTERFACE:include>)
+target_link_libraries(talkhead_library INTERFACE th_pipeline)
+
 file(GLOB cli_srcs CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(talkhead ${cli_srcs})
-target_link_libraries(talkhead PRIVATE th_pipeline th_corpus th_vlmm th_audio th_phonetics th_model th_render th_gp CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(talkhead PRIVATE talkhead::talkhead th_corpus th_vlmm th_audio th_phonetics th_model th_render th_gp CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# The embedded corpus where the demo finds it: BINDIR/../share/talkhead/ (a link in the build tree).
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/talkhead)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/data/grid-s1-mini ${CMAKE_BINARY_DIR}/share/talkhead/grid-s1-mini SYMBOLIC)
 
 # The Python module, for Debian's /usr/bin/python3 (an ASan build could not be imported by it).
 option(TALKHEAD_PYTHON "Build the Python module into build/python/" ON)
@@ -109,8 +133,26 @@ if(TALKHEAD_PYTHON AND NOT TALKHEAD_SANITIZE)
   pybind11_add_module(talkhead_python src/python/module.cpp)
   set_target_properties(talkhead_python PROPERTIES OUTPUT_NAME talkhead LIBRARY_OUTPUT_DIRECTORY
                                                    ${CMAKE_BINARY_DIR}/python)
-  target_link_libraries(talkhead_python PRIVATE th_pipeline)
+  target_link_libraries(talkhead_python PRIVATE talkhead::talkhead)
 endif()
+
+# cmake --install: the binary, the libraries with a CMake package (find_package(talkhead)),
+# the headers under include/talkhead/, and the embedded corpus (with its attribution).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS talkhead RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ${TALKHEAD_MODULES} sphinx talkhead_library EXPORT talkheadTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/talkhead DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY src/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/talkhead FILES_MATCHING PATTERN "*.hpp"
+        PATTERN "cli" EXCLUDE PATTERN "python" EXCLUDE)
+install(DIRECTORY data/grid-s1-mini DESTINATION ${CMAKE_INSTALL_DATADIR}/talkhead)
+install(EXPORT talkheadTargets NAMESPACE talkhead:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/talkhead)
+configure_package_config_file(cmake/talkheadConfig.cmake.in ${CMAKE_BINARY_DIR}/talkheadConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/talkhead)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/talkheadConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/talkheadConfig.cmake ${CMAKE_BINARY_DIR}/talkheadConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/talkhead)
 
 enable_testing()
 add_subdirectory(tests)

@@ -1,3 +1,4 @@
+add_compile_definitions(TALKHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${bench_srcs})
   get_filename_component(name ${src} NAME_WE)

@@ -1,4 +1,4 @@
-// Forced-alignment and phone-recognition report over a corpus (issue 3's acceptance figures).
+// Forced-alignment and phone-recognition report over a corpus (the acceptance figures of docs/results.md).
 //
 //   build/bin/align_report CORPUS [--from align|transcript] [--recognize cd|ci] [--split FILE]
 //

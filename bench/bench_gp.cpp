@@ -73,7 +73,7 @@ void BM_SparseSgpdmObjectiveGradient(benchmark::State& state) {
 BENCHMARK(BM_SparseSgpdmObjectiveGradient)->Arg(1000)->Arg(4000)->Arg(18000)
     ->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
 
-// Issue 19's ratio: the objective with its gradient against its floor, the three N x N
+// The ratio: the objective with its gradient against its floor, the three N x N
 // factorisations and inverses it needs (audio, visual, dynamics), timed in the same run.
 void BM_SgpdmObjectiveOverFloor(benchmark::State& state) {
   const int N = static_cast<int>(state.range(0));

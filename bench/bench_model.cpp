@@ -46,16 +46,15 @@ const Fixture& fixture() {
 // One 3 s test sentence (75 frames) from audio features and labels to visual features.
 void BM_Synthesize(benchmark::State& state) {
   const auto& f = fixture();
-  SynthesisOptions o;
-  o.method = state.range(0) == 0 ? SynthesisMethod::optimise : SynthesisMethod::predict;
-  for (auto _ : state) benchmark::DoNotOptimize(f.model.synthesize(f.sentence.audio, f.sentence.labels, o));
+  const std::string method = state.range(0) == 0 ? "optimise" : "predict";  // the SSGPDM's algorithms
+  for (auto _ : state) benchmark::DoNotOptimize(f.model.animate(method, f.sentence.audio, f.sentence.labels));
   state.counters["x_realtime"] =
       benchmark::Counter(f.sentence.frames / 25.0, benchmark::Counter::kIsIterationInvariantRate);
   state.SetLabel(state.range(0) == 0 ? "optimise" : "predict");
 }
 BENCHMARK(BM_Synthesize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// The same sentence by each sliding-window network (issue 15's target: >= 200x real time).
+// The same sentence by each sliding-window network (target: >= 200x real time).
 void BM_WindowNetwork(benchmark::State& state) {
   const auto& f = fixture();
   const std::string method = state.range(0) == 0 ? "dnn-window" : "dnn-window-audio";
@@ -67,7 +66,7 @@ void BM_WindowNetwork(benchmark::State& state) {
 BENCHMARK(BM_WindowNetwork)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // Live animation of the sentence's audio in 40 ms pieces (talkhead stream's work: MFCC as the
-// samples come, dnn-stream, parameters, landmarks and cue per frame); issue 17's target is
+// samples come, dnn-stream, parameters, landmarks and cue per frame); the target is
 // <= 0.3 s of CPU per second of audio, i.e. >= 3.3x real time.
 void BM_Stream(benchmark::State& state) {
   const auto& f = fixture();

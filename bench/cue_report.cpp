@@ -1,4 +1,4 @@
-// Mouth-cue report over a corpus split (issue 16's acceptance figures).
+// Mouth-cue report over a corpus split (the acceptance figures of docs/results.md).
 //
 //   build/bin/cue_report MODEL CORPUS SPLIT [--recognize] [--method NAME] [--open-c X --open-d X --round-e X --round-f X]
 //

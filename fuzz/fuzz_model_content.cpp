@@ -59,19 +59,18 @@ void fix_checksums(std::string& b, const std::vector<std::size_t>& records) {
 
 void animate(const TalkingHeadModel& m) {
   const auto& s = seed();
-  for (auto method : {SynthesisMethod::optimise, SynthesisMethod::predict}) {
-    SynthesisOptions o;
-    o.method = method;
-    o.iterations = 3;
-    SynthesisResult r = m.synthesize(s.audio, s.labels, o);
-    if (!r.features.allFinite() || !r.params.allFinite()) abort();  // synthesize() promised
-    if (method == SynthesisMethod::optimise) {
+  SynthesisOptions o;
+  o.iterations = 3;
+  for (const std::string method : {"optimise", "predict"}) {
+    SynthesisResult r = m.animate(method, s.audio, s.labels, o);
+    if (!r.features.allFinite() || !r.params.allFinite()) abort();  // animate() promised
+    if (method == "optimise") {
       Eigen::MatrixXd first = (r.params.topRows(1).rowwise() + m.mean_offset());
       render_faces(m.aam(), first, {m.background_pose()}, m.background());
     }
   }
-  for (const auto& b : m.baselines())
-    if (!m.to_params(m.predict_baseline(*b, s.audio, s.labels)).allFinite()) abort();
+  for (const auto& b : m.trained_methods())
+    if (!m.animate(b->name(), s.audio, s.labels, o).params.allFinite()) abort();
 }
 
 }  // namespace

@@ -1,4 +1,6 @@
 find_package(GTest REQUIRED)
+# Tests find the embedded corpus and the shared one through the source tree.
+add_compile_definitions(TALKHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)
 
 # One test executable per module, labelled with the module's name (ctest -L gp). Tests that
@@ -9,7 +11,8 @@ function(talkhead_test_exe name label sources)
   add_executable(${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli_runner.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE TALKHEAD_BIN="$<TARGET_FILE:talkhead>")
+  target_compile_definitions(${name} PRIVATE TALKHEAD_BIN="$<TARGET_FILE:talkhead>"
+                                             TALKHEAD_PYTHON_DIR="${CMAKE_BINARY_DIR}/python")
   add_dependencies(${name} talkhead)
   gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -52,6 +55,11 @@ if(TARGET talkhead_python)
       set(label python-slow)
     endif()
     set_tests_properties(python.${kind} PROPERTIES LABELS ${label} ENVIRONMENT
-      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TALKHEAD_MINI=${PROJECT_SOURCE_DIR}/data/grid-s1-mini;TALKHEAD_CACHE=${CMAKE_BINARY_DIR}/python-test-cache")
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TALKHEAD_MINI=${PROJECT_SOURCE_DIR}/data/grid-s1-mini;TALKHEAD_CACHE=${CMAKE_BINARY_DIR}/python-test-cache;TALKHEAD_BIN=$<TARGET_FILE:talkhead>")
   endforeach()
 endif()
+
+# The installed package: cmake --install, an external program built with find_package(talkhead).
+add_test(NAME install.package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run-install-test ${CMAKE_BINARY_DIR}
+         ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/install-test)
+set_tests_properties(install.package PROPERTIES LABELS install-slow TIMEOUT 900)

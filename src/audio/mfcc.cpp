@@ -10,7 +10,7 @@
 #include <mutex>
 #include <sstream>
 
-#include "audio/front_end.hpp"
+#include "audio/sphinx_fe.hpp"
 #include "core/error.hpp"
 
 namespace talkhead {

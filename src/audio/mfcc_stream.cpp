@@ -6,7 +6,7 @@
 
 #include <sphinxbase/ckd_alloc.h>
 
-#include "audio/front_end.hpp"
+#include "audio/sphinx_fe.hpp"
 #include "core/error.hpp"
 
 namespace talkhead {

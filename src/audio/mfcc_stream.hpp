@@ -1,4 +1,4 @@
-// MFCC of audio that arrives in pieces (issue 17): the same rows as Mfcc::compute() of the
+// MFCC of audio that arrives in pieces: the same rows as Mfcc::compute() of the
 // whole, each as soon as its window is complete, whatever the sizes of the pieces.
 //
 // Row k covers samples [k*hop - (win - hop)/2, k*hop + (win + hop)/2) (Mfcc's convention:

@@ -13,7 +13,7 @@
 #include "core/progress.hpp"
 #include "model/talking_head.hpp"
 #include "frontend/visual.hpp"
-#include "pipeline/media_tools.hpp"
+#include <talkhead/talkhead.hpp>
 #include "render/render.hpp"
 
 namespace talkhead::cli {
@@ -64,29 +64,6 @@ int build(AamCommand& c) {
   return 0;
 }
 
-std::vector<std::string> param_header(const AppearanceModel& aam) {
-  auto h = numbered_columns("c", aam.params());
-  for (const char* p : {"pose_a", "pose_b", "pose_tx", "pose_ty", "failed"}) h.push_back(p);
-  return h;
-}
-
-Eigen::MatrixXd param_table(const SentenceFit& f) {
-  Eigen::MatrixXd t(f.params.rows(), f.params.cols() + 5);
-  t.leftCols(f.params.cols()) = f.params;
-  for (Eigen::Index k = 0; k < f.params.rows(); ++k) {
-    const auto& p = f.poses[k];
-    t.row(k).tail(5) << p.a, p.b, p.tx, p.ty, f.failed[k] ? 1.0 : 0.0;
-  }
-  return t;
-}
-
-Eigen::MatrixXd landmark_table(const SentenceFit& f) {
-  Eigen::MatrixXd t(f.landmarks68.size() * 68, 4);
-  for (std::size_t k = 0; k < f.landmarks68.size(); ++k)
-    for (int i = 0; i < 68; ++i) t.row(k * 68 + i) << k, i, f.landmarks68[k](i, 0), f.landmarks68[k](i, 1);
-  return t;
-}
-
 int fit(const AamCommand& c) {
   auto sentences = sentences_of(c);
   AppearanceModel aam = AppearanceModel::load(c.model);
@@ -116,8 +93,8 @@ int fit(const AamCommand& c) {
     ++ok;
     if (!c.output.empty()) {
       const auto base = std::filesystem::path(c.output) / sentences[i].name;
-      write_csv(base.string() + ".params.csv", param_header(aam), param_table(f), true);
-      write_csv(base.string() + ".landmarks.csv", {"frame", "point", "x", "y"}, landmark_table(f));
+      write_csv(base.string() + ".params.csv", params_columns(aam, "failed"), fit_params_table(f), true);
+      write_csv(base.string() + ".landmarks.csv", {"frame", "point", "x", "y"}, fit_landmarks_table(f));
     }
   }
   nlohmann::json j = {{"sentences", ok},
@@ -139,19 +116,11 @@ int fit(const AamCommand& c) {
 // Parameters from a params.csv (c0..; pose columns optional) drawn onto a background frame.
 int render(const AamCommand& c) {
   AppearanceModel aam = AppearanceModel::load(c.model);
-  CsvTable table = read_csv(c.params);
-  const int first = table.column("c0");
-  if (first < 0 || table.values.cols() < first + aam.params())
-    throw InputError(c.params, "needs columns c0..c" + std::to_string(aam.params() - 1) + " for this model");
-  Eigen::MatrixXd params = table.values.middleCols(first, aam.params());
+  const ParamsTable table = read_params_csv(c.params, aam);
   const std::string background_media = !c.background.empty() ? c.background : c.audio;
   if (background_media.empty()) throw UsageError("give --background (or --audio with video) for the frame to draw on");
-  std::vector<Similarity> poses;  // none: placed by the face in the background's first frame
-  const int pa = table.column("pose_a");
-  if (pa >= 0 && table.values.cols() >= pa + 4)
-    for (Eigen::Index k = 0; k < table.values.rows(); ++k)
-      poses.push_back({table.values(k, pa), table.values(k, pa + 1), table.values(k, pa + 2), table.values(k, pa + 3)});
-  const std::vector<RgbImage> images = render_on_media(aam, params, poses, background_media);
+  // No poses: placed by the face in the background's first frame.
+  const std::vector<RgbImage> images = render_on_media(aam, table.params, table.poses, background_media);
   if (!c.png_dir.empty()) {
     std::filesystem::create_directories(c.png_dir);
     char name[32];

@@ -6,7 +6,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "cues/cue_exporter.hpp"
-#include "pipeline/lip_sync.hpp"
+#include <talkhead/talkhead.hpp>
 
 namespace talkhead::cli {
 namespace {

@@ -3,8 +3,11 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include <iostream>
+
 #include "core/error.hpp"
 #include "frontend/frontend.hpp"
+#include <talkhead/talkhead.hpp>
 
 namespace talkhead::cli {
 
@@ -67,5 +70,13 @@ struct LabelArgs {
     return {LabelSource::Kind::recognize, ""};
   }
 };
+
+// prepare_split with the command's front-end options, listing skipped sentences on stderr.
+inline PreparedSplit prepare_corpus(const std::string& dir, const std::string& split, const FrontEndArgs& args,
+                                     bool recognize = false) {
+  PreparedSplit out = prepare_split(dir, split, args.options(), args.cache(), args.skip_bad, recognize);
+  for (const auto& s : out.skipped) std::cerr << "talkhead: skipped: " << s << "\n";
+  return out;
+}
 
 }  // namespace talkhead::cli

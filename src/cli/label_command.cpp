@@ -10,7 +10,7 @@
 #include "core/error.hpp"
 #include "media/media.hpp"
 #include "phonetics/labeler.hpp"
-#include "pipeline/media_tools.hpp"
+#include <talkhead/talkhead.hpp>
 
 namespace talkhead::cli {
 namespace {

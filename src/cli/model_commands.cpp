@@ -9,21 +9,20 @@
 #include "cli/commands.hpp"
 #include "cli/json_output.hpp"
 #include "cli/frontend_options.hpp"
-#include "cli/model_io.hpp"
-#include "pipeline/batch.hpp"
+#include "cli/model_tables.hpp"
 #include "core/atomic_file.hpp"
-#include "core/csv.hpp"
 #include "core/error.hpp"
-#include "eval/evaluate.hpp"
-#include "render/render.hpp"
+#include "core/text.hpp"
+#include <talkhead/talkhead.hpp>
 
 namespace talkhead::cli {
 namespace {
 
 struct TrainCommand {
-  std::string corpus, split, validation, output, switching = "vlmm", state_report, points = "lower-face";
-  TrainOptions options;
-  bool paper = false;
+  std::string output, switching = "vlmm", state_report, points = "lower-face";
+  std::string corpus, split, validation;
+  TrainRequest request;
+  bool print_options = false;
   FrontEndArgs frontend;
 };
 
@@ -40,48 +39,37 @@ void write_state_report(const std::string& path, const TalkingHeadModel& model, 
 }
 
 int run_train(TrainCommand& c) {
-  if (c.paper) c.options.use_paper_configuration();  // CLI11 refuses the options it sets
-  // One set of network options, two input windows, the model's seed.
-  auto& nets = c.options.baselines;
-  const int audio_context = nets.audio_network.input_context;
-  nets.audio_network = nets.phone_network;
-  nets.audio_network.input_context = audio_context;
-  nets.phone_network.seed = nets.audio_network.seed = c.options.seed;
-  // The stream network keeps its own window and size, and trains on the same schedule.
-  auto& stream = nets.stream_network;
-  const auto& shared = nets.phone_network;
-  stream.dropout = shared.dropout;
-  stream.learning_rate = shared.learning_rate;
-  stream.weight_decay = shared.weight_decay;
-  stream.batch = shared.batch;
-  stream.max_epochs = shared.max_epochs;
-  stream.patience = shared.patience;
-  stream.seed = shared.seed;
-  if (c.switching == "phoneme") c.options.switching = Switching::phoneme;
+  TrainRequest& r = c.request;
+  if (c.switching == "phoneme") r.options.switching = Switching::phoneme;
   else if (c.switching != "vlmm") throw UsageError("--switching must be vlmm or phoneme");
+  r.corpus = c.corpus;
+  r.split = c.split;
+  r.validation = c.validation;
+  r.frontend = c.frontend.options();
+  r.skip_bad = c.frontend.skip_bad;
+  TrainOptions resolved;
   check_options([&] {
-    c.options.aam.points = PointSet::parse(c.points);
-    c.options.validate();
+    r.options.aam.points = PointSet::parse(c.points);
+    resolved = resolved_train_options(r);
   });
-  auto data = prepare_corpus(c.corpus, c.split, c.frontend);
-  PreparedCorpus validation;
-  PreparedCorpus recognised;  // the same sentences by phone recognition, to score methods without text
-  if (!c.validation.empty()) {
-    validation = prepare_corpus(c.corpus, c.validation, c.frontend);
-    recognised = prepare_corpus(c.corpus, c.validation, c.frontend, true);
-    if (recognised.media != validation.media) throw InputError(c.validation, "sentences differ between label kinds");
+  if (c.print_options) {
+    print_json(train_options_json(resolved));
+    return 0;
   }
+  if (c.output.empty()) throw UsageError("train: -o/--output is required");
   TrainReport report;
-  auto model = train_model(data, c.options, c.frontend.cache(), &report, validation, recognised);
+  std::vector<std::string> skipped;
+  auto model = train_from_corpus(r, c.frontend.cache(), &report, &skipped);
+  for (const auto& s : skipped) std::cerr << "talkhead: skipped: " << s << "\n";
   model.save(c.output);
   if (!c.state_report.empty()) write_state_report(c.state_report, model, report);
   std::cerr << "train: " << report.sentences << " sentences, " << report.frames << " frames, " << report.states
             << " states (" << report.trained << " trained, " << report.fallen_back << " use a suffix state's model), "
-            << model.aam().params() << " AAM parameters, baselines";
-  for (const auto& b : model.baselines()) std::cerr << " " << b->name() << " (" << b->settings() << ")";
+            << model.aam().params() << " AAM parameters, methods";
+  for (const auto& b : model.trained_methods()) std::cerr << " " << b->name() << " (" << b->settings() << ")";
   std::cerr << std::fixed << std::setprecision(1) << "; " << report.seconds << " s (AAM and fits "
             << report.frontend_seconds << " s, SGPDMs " << report.sgpdm_seconds << " s";
-  for (const auto& [name, sec] : report.baseline_seconds) std::cerr << ", " << name << " " << sec << " s";
+  for (const auto& [name, sec] : report.method_seconds) std::cerr << ", " << name << " " << sec << " s";
   if (report.scoring_seconds > 0) std::cerr << ", validation scores " << report.scoring_seconds << " s";
   std::cerr << ") -> " << c.output << "\n";
   print_method_scores(std::cerr, model);
@@ -94,20 +82,26 @@ struct MethodsCommand {
 };
 
 int run_methods(const MethodsCommand& c) {
+  if (c.model.empty()) {  // the registry: every method any model can hold
+    if (c.json) {
+      print_json(method_types_json());
+      return 0;
+    }
+    for (const auto& t : method_types()) {
+      std::string aliases;
+      for (const auto& a : t.aliases) aliases += (aliases.empty() ? " (also " : ", ") + a;
+      std::cout << fmt::format("{:<24}{}{}\n", t.name, t.summary, aliases.empty() ? "" : aliases + ")");
+    }
+    return 0;
+  }
   TalkingHeadModel model = TalkingHeadModel::load(c.model);
   if (!c.json) {
     for (const auto& m : model.methods()) std::cout << m << "\n";
     print_method_scores(std::cout, model);
     return 0;
   }
-  nlohmann::json j = {{"model", c.model},
-                      {"methods", model.methods()},
-                      {"default_aligned", model.default_method(LabelOrigin::aligned)},
-                      {"default_recognised", model.default_method(LabelOrigin::recognised)},
-                      {"validation", nlohmann::json::array()}};
-  for (const auto& s : model.method_scores())
-    j["validation"].push_back({{"method", s.method}, {"labels", to_string(s.labels)}, {"acc", s.acc},
-                               {"amse", s.amse}, {"sentences", s.sentences}});
+  nlohmann::json j = methods_json(model);
+  j["model"] = c.model;
   print_json(j);
   return 0;
 }
@@ -121,16 +115,22 @@ struct SynthCommand {
   FrontEndArgs frontend;
 };
 
-// --batch: every line into OUTDIR/NAME/, two at a time; a failed line is reported and the
-// others go on; exit 1 at the end if any failed.
-int run_batch_list(const Animator& animator, const std::string& method, const SynthesisOptions& o,
-                   const SynthCommand& c, const ExportOptions& exports) {
+// One line into `out`: the summary JSON, warnings on stderr.
+nlohmann::json synth_line(const Animator& animator, const std::filesystem::path& media, const LabelSource& labels,
+                          const SynthRequest& request, const std::filesystem::path& out) {
+  const DirectorySynthesis d = synthesize_to_directory(animator, media, labels, request, out);
+  for (const auto& w : d.warnings) std::cerr << "talkhead: warning: " << media.string() << ": " << w << "\n";
+  return synthesis_json(d, out);
+}
+
+// --batch: every line into OUTDIR/NAME/, one line per thread; a failed line is reported and
+// the others go on; exit 1 at the end if any failed.
+int run_batch_list(const Animator& animator, const SynthRequest& request, const SynthCommand& c) {
   const auto lines = read_batch(c.batch);
   std::vector<nlohmann::json> summaries(lines.size());
   const auto errors = run_batch(lines, [&](const BatchLine& line) {
-    summaries[&line - lines.data()] = synthesize_to_directory(animator, line.media, line.labels, method, o,
-                                                              std::filesystem::path(c.output) / line.name,
-                                                              c.frontend, exports);
+    summaries[&line - lines.data()] =
+        synth_line(animator, line.media, line.labels, request, std::filesystem::path(c.output) / line.name);
   });
   nlohmann::json out = {{"lines", nlohmann::json::array()}, {"failed", 0}};
   for (std::size_t i = 0; i < lines.size(); ++i) {
@@ -154,79 +154,32 @@ int run_synth(const SynthCommand& c) {
   if (c.batch.empty() == c.media.empty()) throw UsageError("give either MEDIA or --batch LIST");
   if (!c.batch.empty() && c.labels.source(false).kind != LabelSource::Kind::recognize)
     throw UsageError("--batch takes its labels from the list (a transcript per line, or a label file beside the media)");
-  SynthesisOptions o = c.options;
-  o.smoothness = !c.no_smoothness;
-  check_options([&] { o.validate(); });
-  const LabelSource source = c.labels.source(false);
-  ExportOptions exports = c.export_options;
+  SynthRequest request;
+  request.method = c.method;
+  request.synthesis = c.options;
+  request.synthesis.smoothness = !c.no_smoothness;
+  request.frontend = c.frontend.options();
+  request.exports = c.export_options;
   check_options([&] {
-    if (!c.exports.empty()) exports.names = parse_exports(c.exports);
-    exports.validate();
+    request.synthesis.validate();
+    if (!c.exports.empty()) request.exports.names = parse_exports(c.exports);
+    request.exports.validate();
   });
-  auto known = [](const std::vector<std::string>& names, const std::string& m) {
-    return std::find(names.begin(), names.end(), m) != names.end();
-  };
-  auto list = [](const std::vector<std::string>& names) {
-    std::string out;
-    for (const auto& m : names) out += " " + m;
-    return out;
-  };
-  const bool short_name = c.method == "optimise" || c.method == "predict";
-  if (!c.method.empty() && !short_name && !known(method_names(), c.method))
-    throw UsageError("--method: no method is called '" + c.method + "'; methods:" + list(method_names()));
-  const Animator animator = Animator::load(c.model, c.frontend.options());
-  // The SSGPDM's algorithms by their short names, as before issue 15.
-  const auto methods = animator.methods();
-  const std::string method = short_name ? methods[c.method == "optimise" ? 0 : 1] : c.method;
-  if (!method.empty() && !known(methods, method))
-    throw UsageError("--method: " + c.model + " has no method '" + method + "'; it has" + list(methods));
-  if (!c.batch.empty()) return run_batch_list(animator, method, o, c, exports);
-  auto summary = synthesize_to_directory(animator, c.media, source, method, o, c.output, c.frontend, exports);
-  print_json(summary);
+  // A name no method of the registry has is a usage error, found before the model is read.
+  if (!c.method.empty() && !find_method_type(c.method))
+    throw UsageError("--method: no method is called '" + c.method + "'; methods: " + method_type_list());
+  const Animator animator = Animator::load(c.model, request.frontend);
+  if (!c.method.empty() && !animator.model().find_method(c.method)) {
+    std::string held;
+    for (const auto& m : animator.methods()) held += " " + m;
+    throw UsageError("--method: " + c.model + " has no method '" + c.method + "'; it has" + held);
+  }
+  if (!c.batch.empty()) return run_batch_list(animator, request, c);
+  print_json(synth_line(animator, c.media, c.labels.source(false), request, c.output));
   return 0;
 }
 
 }  // namespace
-
-nlohmann::json synthesize_to_directory(const Animator& animator, const std::filesystem::path& media,
-                                       const LabelSource& source, const std::string& method,
-                                       const SynthesisOptions& o, const std::filesystem::path& out,
-                                       const FrontEndArgs& args, const ExportOptions& exports) {
-  if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
-    throw InputError(out.string(), "exists and is not a directory");
-  AnimateOptions options;
-  options.method = method;
-  options.synthesis = o;
-  options.frontend = args.options();
-  options.render = false;  // write() draws the video as it encodes it: memory bounded by a batch
-  AnimationSummary s;
-  nlohmann::json files = nlohmann::json::array();
-  if (exports.names.empty()) {
-    s = animator.animate_to(media, source, options, out);  // speech of any length in bounded memory
-  } else {  // the exports are made of the whole animation
-    const Animation a = animator.animate(media, source, options);
-    s = summary_of(a, animator.write(a, media, out));
-    const LipSync sync = lip_sync_of_animation(a, animator.model(), animator.mouth_range(), exports.cues);
-    for (const auto& p : write_exports(sync, exports, media, out)) files.push_back(p.string());
-  }
-  if (s.unseen_phone_frames)
-    std::cerr << "talkhead: warning: " << s.unseen_phone_frames
-              << " frames have phones the model never saw; they use the start state's model\n";
-  nlohmann::json summary = {{"frames", s.frames},
-                            {"method", s.method},
-                            {"method_chosen_by", s.chosen_by},
-                            {"labels", to_string(s.labels)},
-                            {"unseen_phone_frames", s.unseen_phone_frames},
-                            {"video", (out / "video.mp4").string()}};
-  if (!files.empty()) summary["exports"] = files;
-  if (s.score) {
-    summary["mse"] = s.score->mse;
-    summary["cc"] = s.score->cc;
-    summary["lip_rmse_px"] = s.score->lip_rmse_px;
-    summary["compare"] = (out / "compare.mp4").string();
-  }
-  return summary;
-}
 
 void print_method_scores(std::ostream& out, const TalkingHeadModel& model) {
   const auto& scores = model.method_scores();
@@ -248,8 +201,8 @@ void print_method_scores(std::ostream& out, const TalkingHeadModel& model) {
       << model.default_method(LabelOrigin::recognised) << " with recognised phones\n";
 }
 
-void print_evaluation(const Evaluation& e, bool recognized) {
-  std::cout << e.sentences << " test sentences" << (recognized ? " (labels by phone recognition)" : "") << "\n";
+void print_evaluation(const Evaluation& e, bool recognised) {
+  std::cout << e.sentences << " test sentences" << (recognised ? " (labels by phone recognition)" : "") << "\n";
   std::cout << std::left << std::setw(26) << "method" << std::right << std::setw(22) << "AMSE" << std::setw(20)
             << "ACC" << std::setw(9) << "NMSE" << std::setw(11) << "lip px" << "\n";
   std::cout << std::fixed;
@@ -272,6 +225,10 @@ struct EvalCommand {
 
 int run_eval(const EvalCommand& c) {
   check_options([&] { c.options.validate(); });
+  if (!c.methods.empty())
+    for (auto& m : split(c.methods, ','))
+      if (!find_method_type(trim(m)))
+        throw UsageError("--methods: no method is called '" + trim(m) + "'; methods: " + method_type_list());
   std::vector<TalkingHeadModel> loaded;
   for (const auto& m : c.models) loaded.push_back(TalkingHeadModel::load(m));
   std::vector<const TalkingHeadModel*> models;
@@ -284,15 +241,9 @@ int run_eval(const EvalCommand& c) {
     for (auto& m : split(c.methods, ',')) methods.push_back(trim(m));
   Evaluation e = evaluate(models, data.sentences, data.media, methods, o, c.frontend.cache());
   if (c.json) {
-    nlohmann::json j = {{"corpus", c.corpus}, {"split", c.split}, {"sentences", e.sentences},
-                        {"labels", c.recognize ? "recognized" : "corpus"}};
-    j["methods"] = nlohmann::json::array();
-    for (const auto& m : e.methods)
-      j["methods"].push_back({{"name", m.name}, {"amse", m.amse}, {"amse_sd", m.amse_sd}, {"acc", m.acc},
-                              {"acc_sd", m.acc_sd}, {"nmse", m.nmse}, {"lip_rmse_px", m.lip_rmse_px},
-                              {"acc_speech", m.acc_speech}, {"acc_silence", m.acc_silence},
-                              {"acc_by_param", m.acc_by_param},
-                              {"synthesis_s_per_sentence", m.synthesis_seconds / std::max<std::size_t>(1, m.sentences)}});
+    nlohmann::json j = evaluation_json(e, c.recognize ? LabelOrigin::recognised : LabelOrigin::aligned);
+    j["corpus"] = c.corpus;
+    j["split"] = c.split;
     print_json(j);
     return 0;
   }
@@ -312,13 +263,15 @@ void add_synthesis_options(CLI::App* cmd, SynthesisOptions& o, bool& no_smoothne
 
 void add_methods_command(CLI::App& app, Actions& actions) {
   auto c = std::make_shared<MethodsCommand>();
-  auto* cmd = app.add_subcommand("methods", "The synthesis methods a model holds, with their validation scores");
-  cmd->add_option("--model", c->model, "Model file from 'talkhead train'")->required();
+  auto* cmd = app.add_subcommand("methods",
+                                 "The synthesis methods a model holds, with their validation scores (no --model: "
+                                 "every method talkhead has)");
+  cmd->add_option("--model", c->model, "Model file from 'talkhead train'");
   cmd->add_flag("--json", c->json, "Print JSON");
   actions.push_back({cmd, [c] { return run_methods(*c); }});
 }
 
-void add_network_options(CLI::App* train, BaselineOptions& b) {
+void add_network_options(CLI::App* train, MethodOptions& b) {
   auto& o = b.phone_network;
   train->add_flag("!--no-networks", b.networks, "Skip the sliding-window networks (dnn-window, dnn-window-audio, dnn-stream)");
   train->add_option("--dnn-context", o.input_context, "dnn-window input: phone frames t-K..t+K")->capture_default_str();
@@ -348,10 +301,10 @@ void add_network_options(CLI::App* train, BaselineOptions& b) {
   train->add_option("--stream-depth", b.stream_network.depth, "dnn-stream: hidden layers")->capture_default_str();
 }
 
-void add_sparse_options(CLI::App* train, BaselineOptions& b) {
+void add_sparse_options(CLI::App* train, MethodOptions& b) {
   auto& o = b.sparse_sgpdm;
   train->add_flag("--sparse-sgpdm", b.sparse_sgpdm_on,
-                  "Also train sgpdm-sparse, one whole-corpus SGPDM with inducing points (issue 14)");
+                  "Also train sgpdm-sparse, one whole-corpus SGPDM with inducing points");
   train->add_option("--sparse-inducing", o.inducing, "sgpdm-sparse: inducing points")->capture_default_str();
   train->add_option("--sparse-latent-dim", o.latent_dim, "sgpdm-sparse: latent dimension")->capture_default_str();
   train->add_option("--sparse-iterations", o.iterations, "sgpdm-sparse: training iterations")->capture_default_str();
@@ -374,57 +327,60 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   auto* train = app.add_subcommand("train", "Train a talking head (AAM, VLMM, one SGPDM per state) on a corpus");
   train->add_option("CORPUS", t->corpus, "Corpus directory")->required();
   train->add_option("--split", t->split, "Training sentences (e.g. splits/train.txt)");
-  train->add_option("--validation", t->validation, "Sentences choosing the baselines' settings (splits/validation.txt)");
-  train->add_option("-o,--output", t->output, "Model file to write")->required();
+  train->add_option("--validation", t->validation,
+                    "Sentences choosing the methods' settings and the default method (splits/validation.txt)");
+  train->add_option("-o,--output", t->output, "Model file to write (required unless --print-options)");
+  train->add_flag("--print-options", t->print_options,
+                  "Print the options training would run with (JSON: every network's settings) and exit");
   train->add_option("--switching", t->switching, "Switching states: vlmm, or phoneme (the paper's comparison)")
       ->capture_default_str();
-  train->add_option("--max-frames", t->options.max_frames_per_state, "Frames per state model (cap)")
+  train->add_option("--max-frames", t->request.options.max_frames_per_state, "Frames per state model (cap)")
       ->capture_default_str();
-  train->add_option("--min-frames", t->options.min_frames_per_state, "Frames a state needs for its own model")
+  train->add_option("--min-frames", t->request.options.min_frames_per_state, "Frames a state needs for its own model")
       ->capture_default_str();
-  train->add_option("--max-memory", t->options.vlmm.max_memory, "VLMM maximum memory")->capture_default_str();
-  train->add_option("--threshold", t->options.vlmm.threshold, "VLMM pruning threshold")->capture_default_str();
-  train->add_option("--latent-dim", t->options.sgpdm.latent_dim, "SGPDM latent dimension")->capture_default_str();
-  train->add_option("--seed", t->options.seed, "Seed of the per-state sampling")->capture_default_str();
+  train->add_option("--max-memory", t->request.options.vlmm.max_memory, "VLMM maximum memory")->capture_default_str();
+  train->add_option("--threshold", t->request.options.vlmm.threshold, "VLMM pruning threshold")->capture_default_str();
+  train->add_option("--latent-dim", t->request.options.sgpdm.latent_dim, "SGPDM latent dimension")->capture_default_str();
+  train->add_option("--seed", t->request.options.seed, "Seed of the per-state sampling")->capture_default_str();
   train->add_option("--points", t->points, "The AAM's points: lower-face, all (68), or indices like 0-16,27-35,48-67")
       ->capture_default_str();
-  train->add_option("--texture-scale", t->options.aam.texture_scale, "AAM reference frame size relative to the faces")
+  train->add_option("--texture-scale", t->request.options.aam.texture_scale, "AAM reference frame size relative to the faces")
       ->capture_default_str();
-  train->add_option("--prototypes-per-phone", t->options.prototypes.per_phone,
+  train->add_option("--prototypes-per-phone", t->request.options.prototypes.per_phone,
                     "AAM prototype frames drawn per phone (markup is automatic: hundreds are cheap)")
       ->capture_default_str();
-  train->add_option("--prototypes-silence", t->options.prototypes.silence, "AAM prototype frames drawn from silence")
+  train->add_option("--prototypes-silence", t->request.options.prototypes.silence, "AAM prototype frames drawn from silence")
       ->capture_default_str();
-  train->add_flag("!--no-pose-normalise", t->options.pose_normalise, "Keep per-sentence parameter means");
-  train->add_option("--audio-context", t->options.audio_context,
+  train->add_flag("!--no-pose-normalise", t->request.options.pose_normalise, "Keep per-sentence parameter means");
+  train->add_option("--audio-context", t->request.options.audio_context,
                     "State models see MFCC frames t-K..t+K (0: one frame, as the paper)")
       ->capture_default_str();
-  train->add_option("--label-context", t->options.label_context,
+  train->add_option("--label-context", t->request.options.label_context,
                     "State models also see the visemes of frames t-K..t+K (0: off, as the paper)")
       ->capture_default_str();
-  train->add_option("--label-step", t->options.label_step, "Frames between the label context's samples")
+  train->add_option("--label-step", t->request.options.label_step, "Frames between the label context's samples")
       ->capture_default_str();
-  train->add_option("--train-iterations", t->options.sgpdm.optimise.max_iterations,
+  train->add_option("--train-iterations", t->request.options.sgpdm.optimise.max_iterations,
                     "Optimiser iterations per state model")
       ->capture_default_str();
-  train->add_option("--dynamics-snr", t->options.sgpdm.dynamics_snr,
+  train->add_option("--dynamics-snr", t->request.options.sgpdm.dynamics_snr,
                     "Signal : noise variance of the latent dynamics (the paper's 100:1)")
       ->capture_default_str();
-  train->add_flag("--back-constraints", t->options.sgpdm.back_constraints,
+  train->add_flag("--back-constraints", t->request.options.sgpdm.back_constraints,
                   "State models' latent points as a kernel regression of their audio (eq. 8)");
-  train->add_option("--inducing", t->options.sgpdm.inducing,
+  train->add_option("--inducing", t->request.options.sgpdm.inducing,
                     "State models with more frames than this are sparse GPs with this many inducing points "
                     "(0: exact, as the paper; with --max-frames, all of a state's data)")
       ->capture_default_str();
-  auto* paper = train->add_flag("--paper", t->paper,
+  auto* paper = train->add_flag("--paper", t->request.paper,
                                 "The paper's configuration of the SSGPDM-VLMM (SCG, 4+1 prototypes per phone/silence, "
                                 "d = 6, SNR 100, one MFCC frame per state; README)");
   for (const char* name : {"--switching", "--latent-dim", "--dynamics-snr", "--back-constraints", "--inducing",
                            "--audio-context", "--label-context", "--label-step", "--prototypes-per-phone",
                            "--prototypes-silence"})
     paper->excludes(train->get_option(name));
-  add_network_options(train, t->options.baselines);
-  add_sparse_options(train, t->options.baselines);
+  add_network_options(train, t->request.options.methods);
+  add_sparse_options(train, t->request.options.methods);
   train->add_option("--state-report", t->state_report,
                     "TSV of every state model: frames, optimiser iterations, convergence, objective");
   t->frontend.add_to(train);
@@ -441,10 +397,9 @@ void add_model_commands(CLI::App& app, Actions& actions) {
                     "else recognition): each into OUTDIR/NAME/, the model loaded once, lines in parallel");
   s->labels.add_to(synth);  // none given: phone recognition
   synth->add_option("--method", s->method,
-                    "Method: ssgpdm-vlmm-optimise (Algorithm 1; or just 'optimise'), ssgpdm-vlmm-predict "
-                    "(Algorithm 2; 'predict'), mean-face, window-regression, phone-regression, voice-puppetry, "
-                    "dnn-window, dnn-window-audio -- any the model holds ('talkhead methods' lists them). "
-                    "Default: the one with the best validation ACC for the kind of labels given");
+                    "Method, by name or alias: any the model holds ('talkhead methods' lists them; "
+                    "'optimise' and 'predict' name the SSGPDM's Algorithms 1 and 2). Default: the one with the "
+                    "best validation ACC for the kind of labels given");
   add_synthesis_options(synth, s->options, s->no_smoothness);
   synth->add_option("-o,--output", s->output, "Output directory")->required();
   synth->add_option("--export", s->exports,

@@ -12,7 +12,7 @@
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
-#include "pipeline/stream.hpp"
+#include <talkhead/talkhead.hpp>
 
 namespace talkhead::cli {
 namespace {

@@ -3,7 +3,8 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "cli/model_io.hpp"
+#include "cli/frontend_options.hpp"
+#include "cli/model_tables.hpp"
 #include "core/error.hpp"
 #include "corpus/label_files.hpp"
 #include "vlmm/vlmm.hpp"

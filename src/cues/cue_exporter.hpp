@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "cues/mouth_cues.hpp"
-#include "cues/visemes.hpp"
+#include "cues/ovr_visemes.hpp"
 
 namespace talkhead {
 

@@ -1,4 +1,4 @@
-// Continuous mouth controls from 2-D landmarks (issue 16): what a rig or a blendshape face
+// Continuous mouth controls from 2-D landmarks: what a rig or a blendshape face
 // takes per frame, normalised over the speaker's own range.
 //
 // Measures are read in the face's own frame: distances over the jaw's width (points 0-16),

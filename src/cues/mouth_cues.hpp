@@ -1,4 +1,4 @@
-// Mouth cues for animation tools (issue 16): the mouth shapes of Rhubarb Lip Sync over time,
+// Mouth cues for animation tools: the mouth shapes of Rhubarb Lip Sync over time,
 // from phone segments.
 //
 // Shapes, as Rhubarb documents them: A closed (P B M); B slightly open, teeth together (most

@@ -48,27 +48,26 @@ SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const
 Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const std::vector<SentenceData>& test,
                     const std::vector<std::filesystem::path>& media, std::vector<std::string> methods,
                     const SynthesisOptions& base, const Cache& cache) {
-  struct Method {
+  struct Chosen {
     std::string name;
     const TalkingHeadModel* model;
     std::size_t model_index;
   };
-  std::vector<Method> chosen;
+  std::vector<Chosen> chosen;
   if (methods.empty())
     for (const auto* m : models)
       for (const auto& name : m->methods()) methods.push_back(name);
   for (const auto& name : methods) {
     bool found = false;
     for (std::size_t i = 0; i < models.size() && !found; ++i)
-      for (const auto& offered : models[i]->methods())
-        if (offered == name) {
-          chosen.push_back({name, models[i], i});
-          found = true;
-        }
+      if (const Method* m = models[i]->find_method(name)) {  // a name or an alias
+        chosen.push_back({m->name(), models[i], i});
+        found = true;
+      }
     if (!found) throw InputError(name, "no given model provides this method");
   }
-  // A baseline offered by several models is evaluated once, with the first model's.
-  std::vector<Method> unique;
+  // A method offered by several models is evaluated once, with the first model's.
+  std::vector<Chosen> unique;
   for (auto& m : chosen) {
     bool dup = false;
     for (auto& u : unique) dup |= u.name == m.name;

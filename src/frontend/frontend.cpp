@@ -39,9 +39,9 @@ std::string FrontEnd::key_of(const SentenceFiles& s, const LabelSource& source) 
          Mfcc(options_.mfcc).settings_key() + "|" + l.dictionary.string() + "|" + l.aligner.acoustic_model.string() +
          "|" + std::to_string(l.aligner.retry_margin_frames) + "|" + l.recognizer.phone_lm.string() +
          (l.recognizer.context_independent ? "|ci" : "|cd") +
-         // A transcript longer than this is aligned in windows (since issue 19).
+         // A transcript longer than this is aligned in windows.
          (source.kind == LabelSource::Kind::transcript ? "|w" + std::to_string(l.aligner.single_pass_seconds) : "") +
-         // Longer speech is recognised in windows (since issue 19's fifth round).
+         // Longer speech is recognised in windows.
          (source.kind == LabelSource::Kind::recognize ? "|r" + std::to_string(l.recognizer.single_pass_seconds) : "");
 }
 

@@ -160,12 +160,6 @@ OptimiseResult minimise_lbfgs(const Objective& fun, Eigen::VectorXd& x, const Op
   return r;
 }
 
-Optimiser parse_optimiser(const std::string& name) {
-  if (name == "scg") return Optimiser::scg;
-  if (name == "lbfgs") return Optimiser::lbfgs;
-  throw InputError("options", "unknown optimiser '" + name + "' (scg or lbfgs)");
-}
-
 OptimiseResult minimise(Optimiser which, const Objective& f, Eigen::VectorXd& x, const OptimiseOptions& o) {
   return which == Optimiser::scg ? minimise_scg(f, x, o) : minimise_lbfgs(f, x, o);
 }

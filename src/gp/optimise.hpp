@@ -31,7 +31,6 @@ OptimiseResult minimise_scg(const Objective& f, Eigen::VectorXd& x, const Optimi
 OptimiseResult minimise_lbfgs(const Objective& f, Eigen::VectorXd& x, const OptimiseOptions& o);
 
 enum class Optimiser { scg, lbfgs };
-Optimiser parse_optimiser(const std::string& name);  // "scg" | "lbfgs"; throws InputError
 OptimiseResult minimise(Optimiser which, const Objective& f, Eigen::VectorXd& x, const OptimiseOptions& o);
 
 }  // namespace talkhead::gp

@@ -390,10 +390,6 @@ Eigen::VectorXd Sgpdm::predict_visual(const Eigen::VectorXd& x) const {
   return visual_.mean(x).cwiseQuotient(pz_.log_w.array().exp().matrix()) + z_mean_.transpose();
 }
 
-Eigen::VectorXd Sgpdm::predict_audio(const Eigen::VectorXd& x) const {
-  return audio_.mean(x).cwiseQuotient(py_.log_w.array().exp().matrix()) + y_mean_.transpose();
-}
-
 Eigen::VectorXd Sgpdm::predict_next(const Eigen::VectorXd& x) const { return dynamics_ ? dynamics_->mean(x) : x; }
 
 }  // namespace talkhead::gp

@@ -106,7 +106,6 @@ class Sgpdm {
 
   // Eq. (14): visual mean prediction at x, in the original units.
   Eigen::VectorXd predict_visual(const Eigen::VectorXd& x) const;
-  Eigen::VectorXd predict_audio(const Eigen::VectorXd& x) const;
   // The dynamics mean: the next latent point after x (x itself when dynamics are off).
   Eigen::VectorXd predict_next(const Eigen::VectorXd& x) const;
 

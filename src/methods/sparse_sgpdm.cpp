@@ -23,7 +23,7 @@ Eigen::MatrixXd observation(const Eigen::MatrixXd& audio, const std::vector<std:
   return out;
 }
 
-class SparseSgpdm : public Baseline {
+class SparseSgpdm : public Method {
  public:
   SparseSgpdm(SparseSgpdmOptions options, gp::Sgpdm model) : options_(options), model_(std::move(model)) {}
   std::string name() const override { return "sgpdm-sparse"; }
@@ -38,7 +38,8 @@ class SparseSgpdm : public Baseline {
     return model_.size() > 0 && model_.visual_vector(0).size() == params &&
            model_.audio_params().log_w.size() == audio_dims * (2 * options_.audio_context + 1) + labels;
   }
-  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones) const override {
+  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
+                          const SynthesisOptions&) const override {
     SerialBlas serial;
     const Eigen::MatrixXd Y = observation(audio, phones, options_.audio_context, options_.label_context,
                                           options_.label_step);
@@ -49,6 +50,7 @@ class SparseSgpdm : public Baseline {
     for (Eigen::Index t = 0; t < Y.rows(); ++t) Z.row(t) = model_.predict_visual(X.row(t).transpose()).transpose();
     return Z;
   }
+  int context_frames() const override { return -1; }  // the whole line
   void write(BinaryWriter& w) const override {
     w.put_string(name());
     for (int v : {options_.inducing, options_.latent_dim, options_.iterations, options_.inference_iterations,
@@ -75,7 +77,7 @@ void SparseSgpdmOptions::validate() const {
     throw InputError("options", "sgpdm-sparse contexts must be in 0..25 frames, the step in 1..25");
 }
 
-BaselinePtr train_sparse_sgpdm(const BaselineData& train, const SparseSgpdmOptions& options) {
+MethodPtr train_sparse_sgpdm(const MethodTrainingData& train, const SparseSgpdmOptions& options) {
   options.validate();
   // Serial BLAS throughout (the initial PCA included): a threaded BLAS rounds differently for
   // another thread count, and the model must not depend on it (Determinism.* found it).
@@ -112,7 +114,7 @@ BaselinePtr train_sparse_sgpdm(const BaselineData& train, const SparseSgpdmOptio
   return std::make_shared<SparseSgpdm>(options, std::move(model));
 }
 
-BaselinePtr read_sparse_sgpdm(BinaryReader& r) {
+MethodPtr read_sparse_sgpdm(BinaryReader& r) {
   SparseSgpdmOptions o;
   for (int* v : {&o.inducing, &o.latent_dim, &o.iterations, &o.inference_iterations, &o.audio_context,
                  &o.label_context, &o.label_step})

@@ -1,4 +1,4 @@
-// sgpdm-sparse (issue 14): one SGPDM over the whole training corpus instead of one per VLMM
+// sgpdm-sparse: one SGPDM over the whole training corpus instead of one per VLMM
 // state, made tractable by inducing points (gp/sparse_objective.hpp: the variational bound of
 // Titsias 2009, O(N M^2)). The paper calls the full model intractable at O(N^3) on 250
 // sentences; with M = 150 it trains in minutes.
@@ -9,10 +9,10 @@
 // nearest audio, the sequence is optimised under the audio GP and the dynamics, and eq. (14)
 // gives the visual features.
 //
-// Contract: as every Baseline; training is a function of the data and the options.
+// Contract: as every Method; training is a function of the data and the options.
 #pragma once
 #include "gp/sgpdm.hpp"
-#include "methods/baseline.hpp"
+#include "methods/method.hpp"
 
 namespace talkhead {
 
@@ -29,8 +29,8 @@ struct SparseSgpdmOptions {
   void validate() const;
 };
 
-BaselinePtr train_sparse_sgpdm(const BaselineData& train, const SparseSgpdmOptions& options);
-// Reads the record write() made after the name (already read by read_baseline).
-BaselinePtr read_sparse_sgpdm(BinaryReader& r);
+MethodPtr train_sparse_sgpdm(const MethodTrainingData& train, const SparseSgpdmOptions& options);
+// Reads the record write() made after the name (already read by read_method).
+MethodPtr read_sparse_sgpdm(BinaryReader& r);
 
 }  // namespace talkhead

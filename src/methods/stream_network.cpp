@@ -38,7 +38,8 @@ bool StreamNetwork::fits(Eigen::Index audio_dims, Eigen::Index params) const {
   return net_.input_dims() == audio_dims && net_.output_dims() == params;
 }
 
-Eigen::MatrixXd StreamNetwork::predict(const Eigen::MatrixXd& audio, const std::vector<std::string>&) const {
+Eigen::MatrixXd StreamNetwork::predict(const Eigen::MatrixXd& audio, const std::vector<std::string>&,
+                          const SynthesisOptions&) const {
   if (audio.rows() == 0) throw InputError("network", "no frames");
   return net_.predict(front_padded(audio, shift())).topRows(audio.rows());
 }
@@ -54,11 +55,11 @@ void StreamNetwork::write(BinaryWriter& w) const {
   net_.write(w);
 }
 
-BaselinePtr train_stream_network(const BaselineData& train, const BaselineData& validation,
+MethodPtr train_stream_network(const MethodTrainingData& train, const MethodTrainingData& validation,
                                  const nn::WindowNetworkOptions& options, int lookahead) {
   check(options, lookahead);
   const int shift = options.input_context - lookahead;
-  auto pairs = [&](const BaselineData& d, std::size_t first, std::size_t end, std::vector<Eigen::MatrixXd>& in,
+  auto pairs = [&](const MethodTrainingData& d, std::size_t first, std::size_t end, std::vector<Eigen::MatrixXd>& in,
                    std::vector<Eigen::MatrixXd>& out) {
     for (std::size_t i = first; i < end; ++i) {
       in.push_back(front_padded(d.audio[i], shift));
@@ -80,7 +81,7 @@ BaselinePtr train_stream_network(const BaselineData& train, const BaselineData& 
   return std::make_shared<StreamNetwork>(lookahead, nn::WindowNetwork::train(in, out, held_in, held_out, options));
 }
 
-BaselinePtr read_stream_network(BinaryReader& r) {
+MethodPtr read_stream_network(BinaryReader& r) {
   const int lookahead = r.get<std::int32_t>();
   nn::WindowNetwork net = nn::WindowNetwork::read(r);
   if (net.options().output_context != 0 || lookahead < 0 || lookahead > net.options().input_context)

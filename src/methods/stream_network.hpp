@@ -1,27 +1,28 @@
 // dnn-stream: a sliding-window network from the MFCC that sees only `lookahead` frames of the
-// future, so that it can animate live audio (issue 17). Frame u is predicted from the
+// future, so that it can animate live audio. Frame u is predicted from the
 // normalised MFCC of frames u - past() .. u + lookahead(): a window network of half-width K
 // centred on frame u + lookahead - K, trained to give frame u (its targets shifted by
 // K - lookahead frames), with one output frame per window (no averaging over future windows).
 //
-// Contract: as every Baseline; predict_window() of the rows a sentence's frame u sees (edges
+// Contract: as every Method; predict_window() of the rows a sentence's frame u sees (edges
 // replicated: rows clamp(u - past() + j, 0, T - 1)) equals row u of predict() up to float
 // rounding of the batched product, and depends on nothing else.
 #pragma once
 #include <algorithm>
 
-#include "methods/baseline.hpp"
+#include "methods/method.hpp"
 #include "nn/window_network.hpp"
 
 namespace talkhead {
 
-class StreamNetwork : public Baseline {
+class StreamNetwork : public Method {
  public:
   StreamNetwork(int lookahead, nn::WindowNetwork net);
   std::string name() const override { return "dnn-stream"; }
   std::string settings() const override;
   bool fits(Eigen::Index audio_dims, Eigen::Index params) const override;
-  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones) const override;
+  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
+                          const SynthesisOptions&) const override;
   void write(BinaryWriter& w) const override;
   int context_frames() const override { return std::max(past(), lookahead()); }
 
@@ -38,9 +39,9 @@ class StreamNetwork : public Baseline {
 
 // `options.output_context` must be 0 and 0 <= lookahead <= options.input_context
 // (InputError("options", ...)).
-BaselinePtr train_stream_network(const BaselineData& train, const BaselineData& validation,
+MethodPtr train_stream_network(const MethodTrainingData& train, const MethodTrainingData& validation,
                                  const nn::WindowNetworkOptions& options, int lookahead);
 // Reads the record write() made after the name.
-BaselinePtr read_stream_network(BinaryReader& r);
+MethodPtr read_stream_network(BinaryReader& r);
 
 }  // namespace talkhead

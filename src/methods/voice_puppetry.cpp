@@ -32,7 +32,7 @@ Eigen::MatrixXd log_emission(const Eigen::MatrixXd& x, const Eigen::MatrixXd& me
   return out;
 }
 
-class VoicePuppetry : public Baseline {
+class VoicePuppetry : public Method {
  public:
   VoicePuppetry(GaussianHmm hmm, Eigen::MatrixXd audio_mean, Eigen::MatrixXd audio_var)
       : hmm_(std::move(hmm)), audio_mean_(std::move(audio_mean)), audio_var_(std::move(audio_var)) {}
@@ -41,7 +41,8 @@ class VoicePuppetry : public Baseline {
   bool fits(Eigen::Index audio_dims, Eigen::Index params) const override {
     return hmm_.mean.cols() == 2 * params && audio_mean_.cols() == audio_dims;
   }
-  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>&) const override {
+  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>&,
+                          const SynthesisOptions&) const override {
     if (audio.cols() != audio_mean_.cols()) throw InputError("voice-puppetry", "audio width does not match the model");
     std::vector<int> path = hmm_.viterbi(log_emission(audio, audio_mean_, audio_var_));
     const Eigen::Index T = audio.rows(), D = hmm_.mean.cols() / 2;
@@ -54,6 +55,7 @@ class VoicePuppetry : public Baseline {
     }
     return most_likely_trajectory(m, v, dm, dv);
   }
+  int context_frames() const override { return -1; }  // the whole line
   void write(BinaryWriter& w) const override {
     w.put_string(name());
     w.put_matrix(hmm_.initial);
@@ -69,7 +71,7 @@ class VoicePuppetry : public Baseline {
   Eigen::MatrixXd audio_mean_, audio_var_;
 };
 
-BaselinePtr fit(const BaselineData& d, int states, int iterations) {
+MethodPtr fit(const MethodTrainingData& d, int states, int iterations) {
   std::vector<Eigen::MatrixXd> seqs;
   for (const auto& z : d.visual) seqs.push_back(with_velocity(z));
   GaussianHmm hmm = GaussianHmm::initialise(seqs, states, 1);
@@ -234,7 +236,7 @@ Eigen::MatrixXd most_likely_trajectory(const Eigen::MatrixXd& m, const Eigen::Ma
   return z;
 }
 
-BaselinePtr train_voice_puppetry(const BaselineData& train, const BaselineData& validation) {
+MethodPtr train_voice_puppetry(const MethodTrainingData& train, const MethodTrainingData& validation) {
   int best_states = 16;
   if (!validation.audio.empty()) {
     double best = std::numeric_limits<double>::infinity();
@@ -242,7 +244,7 @@ BaselinePtr train_voice_puppetry(const BaselineData& train, const BaselineData& 
       auto vp = fit(train, states, 10);
       double e = 0;
       for (std::size_t i = 0; i < validation.audio.size(); ++i)
-        e += mse(vp->predict(validation.audio[i], validation.phones[i]), validation.visual[i]);
+        e += mse(vp->predict(validation.audio[i], validation.phones[i], {}), validation.visual[i]);
       if (e < best) {
         best = e;
         best_states = states;
@@ -252,7 +254,7 @@ BaselinePtr train_voice_puppetry(const BaselineData& train, const BaselineData& 
   return fit(train, best_states, 10);
 }
 
-BaselinePtr read_voice_puppetry(BinaryReader& r) {
+MethodPtr read_voice_puppetry(BinaryReader& r) {
   GaussianHmm h;
   r.matrix_into(h.initial);
   r.matrix_into(h.transition);

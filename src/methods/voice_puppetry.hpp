@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "methods/baseline.hpp"
+#include "methods/method.hpp"
 
 namespace talkhead {
 
@@ -36,7 +36,7 @@ struct GaussianHmm {
 Eigen::MatrixXd most_likely_trajectory(const Eigen::MatrixXd& mean, const Eigen::MatrixXd& var,
                                        const Eigen::MatrixXd& velocity_mean, const Eigen::MatrixXd& velocity_var);
 
-BaselinePtr train_voice_puppetry(const BaselineData& train, const BaselineData& validation);
-BaselinePtr read_voice_puppetry(BinaryReader& r);
+MethodPtr train_voice_puppetry(const MethodTrainingData& train, const MethodTrainingData& validation);
+MethodPtr read_voice_puppetry(BinaryReader& r);
 
 }  // namespace talkhead

@@ -17,7 +17,7 @@ Eigen::MatrixXd network_inputs(const Eigen::MatrixXd& audio, const std::vector<s
   return both;
 }
 
-class WindowNetworkMethod : public Baseline {
+class WindowNetworkMethod : public Method {
  public:
   WindowNetworkMethod(std::string name, std::vector<std::string> alphabet, bool with_audio, nn::WindowNetwork net)
       : name_(std::move(name)), alphabet_(std::move(alphabet)), with_audio_(with_audio), net_(std::move(net)) {}
@@ -27,7 +27,8 @@ class WindowNetworkMethod : public Baseline {
     const Eigen::Index D = uses_phones() ? static_cast<Eigen::Index>(alphabet_.size()) + 1 : 0;
     return net_.input_dims() == D + (with_audio_ ? audio_dims : 0) && net_.output_dims() == params;
   }
-  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones) const override {
+  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
+                          const SynthesisOptions&) const override {
     return net_.predict(network_inputs(audio, phones, alphabet_, uses_phones(), with_audio_));
   }
   // A frame is the mean of the 2M+1 output windows over it, each of 2K+1 input frames.
@@ -48,7 +49,7 @@ class WindowNetworkMethod : public Baseline {
   nn::WindowNetwork net_;
 };
 
-std::vector<Eigen::MatrixXd> inputs_of(const BaselineData& d, const std::vector<std::string>& alphabet, bool one_hot,
+std::vector<Eigen::MatrixXd> inputs_of(const MethodTrainingData& d, const std::vector<std::string>& alphabet, bool one_hot,
                                        bool with_audio, std::size_t first, std::size_t end) {
   std::vector<Eigen::MatrixXd> out;
   for (std::size_t i = first; i < end; ++i)
@@ -58,7 +59,7 @@ std::vector<Eigen::MatrixXd> inputs_of(const BaselineData& d, const std::vector<
 
 }  // namespace
 
-BaselinePtr train_window_network(const std::string& name, const BaselineData& train, const BaselineData& validation,
+MethodPtr train_window_network(const std::string& name, const MethodTrainingData& train, const MethodTrainingData& validation,
                                  const nn::WindowNetworkOptions& options, bool phones_with_audio) {
   const bool one_hot = name == "dnn-window";
   const bool with_audio = !one_hot || phones_with_audio;
@@ -66,7 +67,7 @@ BaselinePtr train_window_network(const std::string& name, const BaselineData& tr
   const std::size_t n = train.audio.size();
   if (n == 0) throw InputError("network training", "no training sentences");
   std::size_t used = n;
-  const BaselineData* heldout = &validation;
+  const MethodTrainingData* heldout = &validation;
   std::size_t held_first = 0;
   if (validation.audio.empty()) {
     if (n < 2) throw InputError("network training", "needs validation sentences or two training sentences");
@@ -83,7 +84,7 @@ BaselinePtr train_window_network(const std::string& name, const BaselineData& tr
   return std::make_shared<WindowNetworkMethod>(name, alphabet, with_audio, std::move(net));
 }
 
-BaselinePtr read_window_network(const std::string& name, BinaryReader& r) {
+MethodPtr read_window_network(const std::string& name, BinaryReader& r) {
   std::vector<std::string> alphabet(r.count(10000));
   for (auto& a : alphabet) a = r.string();
   const auto with_audio = r.get<std::uint8_t>();

@@ -1,24 +1,24 @@
-// Sliding-window networks as synthesis methods (issue 15; Taylor et al., SIGGRAPH 2017):
+// Sliding-window networks as synthesis methods (Taylor et al., SIGGRAPH 2017):
 //   dnn-window        from a window of per-frame phone one-hots (optionally with the MFCC);
 //   dnn-window-audio  from a window of the model's normalised MFCC, for speech without text.
 // Each network stops early on the validation sentences (when there are none, on the last
 // tenth of the training sentences, which it then does not train on).
 //
-// Contract: as every Baseline; the result is a function of the data and the options (seed
+// Contract: as every Method; the result is a function of the data and the options (seed
 // included), whatever the number of threads.
 #pragma once
 #include <string>
 
-#include "methods/baseline.hpp"
+#include "methods/method.hpp"
 #include "nn/window_network.hpp"
 
 namespace talkhead {
 
 // `name` is "dnn-window" or "dnn-window-audio"; `phones_with_audio`: dnn-window sees the MFCC
 // window beside the phones.
-BaselinePtr train_window_network(const std::string& name, const BaselineData& train, const BaselineData& validation,
+MethodPtr train_window_network(const std::string& name, const MethodTrainingData& train, const MethodTrainingData& validation,
                                  const nn::WindowNetworkOptions& options, bool phones_with_audio = false);
-// Reads the record write() made after the name (already read by read_baseline).
-BaselinePtr read_window_network(const std::string& name, BinaryReader& r);
+// Reads the record write() made after the name (already read by read_method).
+MethodPtr read_window_network(const std::string& name, BinaryReader& r);
 
 }  // namespace talkhead

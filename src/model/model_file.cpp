@@ -7,7 +7,7 @@
 // offset, background frame (width, height, RGB bytes), its pose and its 68 landmarks (v5: 0
 // or 68 rows), the VLMM as JSON text,
 // the AAM record, per state its fallback and the size of its SGPDM record after the model record
-// (0: untrained), then the baselines (name and parameters each), the methods' validation
+// (0: untrained), then the trained methods (name and parameters each), the methods' validation
 // scores (v3), and a sample of the state models' training frames (v7: the speaker's mouth
 // range without reading the state models).
 #include <algorithm>
@@ -33,11 +33,12 @@ constexpr std::uint32_t kVersion = 7;
 
 void TalkingHeadModel::save(const std::filesystem::path& path) const {
   BinaryWriter w;
-  w.put<std::uint8_t>(switching_ == Switching::vlmm ? 0 : 1);
+  const SsgpdmVlmm& core = *ssgpdm_;
+  w.put<std::uint8_t>(core.switching == Switching::vlmm ? 0 : 1);
   w.put<std::uint8_t>(pose_normalise_);
-  w.put<std::int32_t>(audio_context_);
-  w.put<std::int32_t>(label_context_);
-  w.put<std::int32_t>(label_step_);
+  w.put<std::int32_t>(core.audio_context);
+  w.put<std::int32_t>(core.label_context);
+  w.put<std::int32_t>(core.label_step);
   w.put_matrix(audio_mean_);
   w.put_matrix(audio_sd_);
   w.put<double>(visual_scale_);
@@ -47,21 +48,21 @@ void TalkingHeadModel::save(const std::filesystem::path& path) const {
   w.put_string(std::string(background_.data.begin(), background_.data.end()));
   for (double v : {background_pose_.a, background_pose_.b, background_pose_.tx, background_pose_.ty}) w.put<double>(v);
   w.put_matrix(Eigen::MatrixXd(background_landmarks_));
-  w.put_string(vlmm_.to_json());
+  w.put_string(core.vlmm.to_json());
   std::string records;
   aam_.write(records);
   w.put_string(records);
-  const auto& models = models_.all();
+  const auto& models = core.models.all();
   w.put<std::uint64_t>(models.size());
   std::string state_records;
   for (std::size_t s = 0; s < models.size(); ++s) {
-    w.put<std::int32_t>(fallback_[s]);
+    w.put<std::int32_t>(core.fallback[s]);
     const std::size_t before = state_records.size();
     if (models[s]) models[s]->write(state_records);
     w.put<std::uint64_t>(state_records.size() - before);
   }
-  w.put<std::uint64_t>(baselines_.size());
-  for (const auto& b : baselines_) b->write(w);
+  w.put<std::uint64_t>(trained_.size());
+  for (const auto& b : trained_) b->write(w);
   w.put<std::uint64_t>(method_scores_.size());
   for (const auto& m : method_scores_) {
     w.put_string(m.method);
@@ -85,7 +86,7 @@ TalkingHeadModel TalkingHeadModel::load(const std::filesystem::path& path) {
 
 TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& origin) {
   TalkingHeadModel m = read(in, origin, nullptr);
-  m.models_.all();  // every check now, as the contract says
+  m.ssgpdm_->models.all();  // every check now, as the contract says
   return m;
 }
 
@@ -94,15 +95,16 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
   std::size_t pos = 0;
   BinaryReader r = read_record(in, pos, kMagic, kVersion, origin, "talkhead model");
   TalkingHeadModel m;
+  SsgpdmVlmm& core = *m.ssgpdm_;
   auto kind = r.get<std::uint8_t>();
   if (kind > 1) r.fail("has an unknown switching kind");
-  m.switching_ = kind == 0 ? Switching::vlmm : Switching::phoneme;
+  core.switching = kind == 0 ? Switching::vlmm : Switching::phoneme;
   m.pose_normalise_ = r.get<std::uint8_t>() != 0;
-  m.audio_context_ = r.get<std::int32_t>();
-  m.label_context_ = r.get<std::int32_t>();
-  m.label_step_ = r.get<std::int32_t>();
-  if (m.audio_context_ < 0 || m.audio_context_ > 25 || m.label_context_ < 0 || m.label_context_ > 25 ||
-      m.label_step_ < 1 || m.label_step_ > 25)
+  core.audio_context = r.get<std::int32_t>();
+  core.label_context = r.get<std::int32_t>();
+  core.label_step = r.get<std::int32_t>();
+  if (core.audio_context < 0 || core.audio_context > 25 || core.label_context < 0 || core.label_context > 25 ||
+      core.label_step < 1 || core.label_step > 25)
     r.fail("has a bad audio or label context");
   r.matrix_into(m.audio_mean_);
   r.matrix_into(m.audio_sd_);
@@ -122,18 +124,20 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
   if (!(marks.rows() == 0 || (marks.rows() == 68 && marks.cols() == 2)) || !marks.allFinite())
     r.fail("has bad background landmarks");
   m.background_landmarks_ = marks;
-  m.vlmm_ = Vlmm::from_json(r.string(), origin);
+  core.vlmm = Vlmm::from_json(r.string(), origin);
   const std::string_view aam = r.view();
   std::size_t apos = 0;
   m.aam_ = AppearanceModel::read(aam, apos, origin, /*verified=*/true);
+  core.visual_params = m.aam_.params();
+  core.origin = origin;
   auto states = r.count(1u << 24);
-  if (states != m.vlmm_.state_count()) r.fail("has a state count that does not match its VLMM");
+  if (states != core.vlmm.state_count()) r.fail("has a state count that does not match its VLMM");
   std::vector<StateModels::Extent> records;
   std::uint64_t end = pos;  // of the state records read so far
   for (std::uint64_t s = 0; s < states; ++s) {
     int f = r.get<std::int32_t>();
     if (f < 0 || static_cast<std::uint64_t>(f) >= states) r.fail("has a bad fallback state");
-    m.fallback_.push_back(f);
+    core.fallback.push_back(f);
     const std::uint64_t size = r.get<std::uint64_t>();
     if (size > in.size() - end) r.fail("is truncated (its state models)");
     records.push_back({end, size});
@@ -142,9 +146,10 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
   if (end != in.size())
     throw InputError(origin, "talkhead model has bytes after its last state model");
   for (std::uint64_t s = 0; s < states; ++s)
-    if (records[m.fallback_[s]].size == 0) r.fail("has a state whose fallback has no model");
+    if (records[core.fallback[s]].size == 0) r.fail("has a state whose fallback has no model");
   auto nb = r.count(64);
-  for (std::uint64_t b = 0; b < nb; ++b) m.baselines_.push_back(read_baseline(r));
+  for (std::uint64_t b = 0; b < nb; ++b) m.trained_.push_back(read_method(r));
+  m.assemble_methods();
   const auto methods = m.methods();
   for (auto n = r.count(256); n > 0; --n) {
     MethodScore s;
@@ -169,21 +174,21 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
       (m.audio_sd_.array() <= 0).any())
     r.fail("has inconsistent normalisations");
   // Each state model, when it is read, must fit the audio and visual sizes checked here.
-  StateModels::Check fits = [k, audio = m.state_audio_width(), origin](const gp::Sgpdm& g) {
+  StateModels::Check fits = [k, audio = core.input_width(m.audio_mean_.size()), origin](const gp::Sgpdm& g) {
     if (g.visual_params().log_w.size() != k || g.audio_params().log_w.size() != audio)
       throw InputError(origin, "talkhead model has a state model of another audio or visual size");
   };
   if (file) {
-    m.models_ = StateModels(file, std::move(records), std::move(fits));
+    core.models = StateModels(file, std::move(records), std::move(fits));
   } else {  // the records' bytes are the caller's: read them now, from `in`
     StateModels::Models models(records.size());
     for (std::size_t s = 0; s < records.size(); ++s)
       if (records[s].size > 0)
         models[s] = StateModels::read_record(in.substr(records[s].offset, records[s].size), origin, fits);
-    m.models_ = StateModels(std::move(models));
+    core.models = StateModels(std::move(models));
   }
-  for (const auto& b : m.baselines_)
-    if (!b->fits(m.audio_mean_.size(), k)) r.fail("has a baseline '" + b->name() + "' of another size");
+  for (const auto& b : m.trained_)
+    if (!b->fits(m.audio_mean_.size(), k)) r.fail("has a method '" + b->name() + "' of another size");
   if (!std::isfinite(m.background_pose_.a) || (m.background_pose_.a == 0 && m.background_pose_.b == 0))
     r.fail("has a degenerate background pose");
   m.origin_ = origin;

@@ -12,11 +12,11 @@ namespace talkhead {
 PiecewiseSynthesis::PiecewiseSynthesis(const TalkingHeadModel& model, std::string method, SynthesisOptions options,
                                        const std::vector<FrameLabel>& line, LineInputSource inputs)
     : model_(model), method_(std::move(method)), options_(options), inputs_(std::move(inputs)) {
-  context_ = model_.context_frames(method_);  // InputError("method", ...) for a name it does not hold
-  const auto names = model_.methods();
-  if (method_ == names[0] || method_ == names[1]) {
+  const Method& m = model_.method(method_);  // InputError("method", ...) for a name it does not hold
+  method_ = m.name();
+  context_ = m.context_frames();
+  if ((ssgpdm_ = dynamic_cast<const SsgpdmMethod*>(&m))) {
     kind_ = Kind::ssgpdm;
-    options_.method = method_ == names[0] ? SynthesisMethod::optimise : SynthesisMethod::predict;
     options_.validate();
     if (std::none_of(line.begin(), line.end(), [](const FrameLabel& l) { return l.phone != "SIL"; }))
       throw InputError("synthesis input", "no speech: every frame is silence");
@@ -77,7 +77,7 @@ void PiecewiseSynthesis::raw_until(std::size_t end) {
   if (have >= end) return;
   std::size_t stop = end;  // a run is one problem: it is never cut
   while (stop < frames() && states_[stop] == states_[stop - 1]) ++stop;
-  const auto c = static_cast<std::size_t>(model_.state_input_context());
+  const auto c = static_cast<std::size_t>(ssgpdm_->model().input_context());
   const std::size_t a = have - std::min(have, c), b = std::min(frames(), stop + c);
   const LineInputs in = inputs_(a, b);
   const Eigen::MatrixXd Y = model_.state_audio(in.audio, in.labels)
@@ -85,7 +85,8 @@ void PiecewiseSynthesis::raw_until(std::size_t end) {
   const std::vector<int> states(states_.begin() + static_cast<std::ptrdiff_t>(have),
                                 states_.begin() + static_cast<std::ptrdiff_t>(stop));
   const Eigen::RowVectorXd previous = raw_.rows() ? Eigen::RowVectorXd(raw_.row(raw_.rows() - 1)) : Eigen::RowVectorXd();
-  const Eigen::MatrixXd Z = model_.synthesise_runs(Y, states, raw_.rows() ? &previous : nullptr, options_);
+  const Eigen::MatrixXd Z =
+      ssgpdm_->model().synthesise_runs(Y, states, raw_.rows() ? &previous : nullptr, ssgpdm_->algorithm(), options_);
   if (raw_.rows() == 0) {
     raw_ = Z;
     raw_first_ = have;

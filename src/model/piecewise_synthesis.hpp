@@ -1,5 +1,5 @@
-// Synthesis of a long line a piece at a time, by any method (issue 19: speech of any length in
-// memory that does not grow with it): the caller asks for the frames in consecutive pieces and
+// Synthesis of a long line a piece at a time, by any method (speech of any length in memory
+// that does not grow with it): the caller asks for the frames in consecutive pieces and
 // gives, on demand, the MFCC rows and labels of the frames each piece needs.
 //
 // How each kind of method is cut:
@@ -63,6 +63,7 @@ class PiecewiseSynthesis {
   std::vector<int> states_;
   std::size_t unseen_ = 0;
   enum class Kind { window, ssgpdm, whole } kind_ = Kind::whole;
+  const SsgpdmMethod* ssgpdm_ = nullptr;  // Kind::ssgpdm: the method, owned by the model
   int context_ = -1;
   std::size_t next_ = 0;
   Eigen::MatrixXd whole_;  // Kind::whole: the line's parameters

@@ -2,12 +2,10 @@
 // states each own a shared GPDM of audio (MFCC) and visual (pose-normalised AAM) features,
 // trained from a corpus, and synthesis of visual features for new speech.
 //
-// Contract: a TalkingHeadModel holds everything synthesis needs (AAM, VLMM, one SGPDM per
-// trained state, normalisations, a background frame) and is immutable after train() or
-// load(); synthesize() is const and may run concurrently. Every state without a model of
-// its own uses its longest trained suffix state's (ultimately the start state's, trained on a
-// sample of all frames), so synthesis never lacks a model. Results do not depend on the
-// number of threads.
+// Contract: a TalkingHeadModel holds everything synthesis needs (AAM, the SSGPDM-VLMM of
+// model/ssgpdm_vlmm.hpp, the trained methods of methods/registry.hpp, normalisations, a
+// background frame) and is immutable after train() or load(); animate() is const and may run
+// concurrently. Results do not depend on the number of threads.
 #pragma once
 #include <algorithm>
 #include <cstdint>
@@ -17,17 +15,12 @@
 #include <vector>
 
 #include "face/aam.hpp"
-#include "gp/sgpdm.hpp"
-#include "model/state_models.hpp"
-#include "methods/baselines.hpp"
 #include "frontend/frontend.hpp"
 #include "frontend/visual.hpp"
-#include "vlmm/vlmm.hpp"
+#include "methods/registry.hpp"
+#include "model/ssgpdm_vlmm.hpp"
 
 namespace talkhead {
-
-enum class Switching { vlmm, phoneme };
-enum class SynthesisMethod { optimise, predict };
 
 struct TrainOptions {
   Switching switching = Switching::vlmm;
@@ -50,8 +43,8 @@ struct TrainOptions {
   // ridge baselines do. 0 = off (the paper: the state alone carries the phones).
   int label_context = 0;
   int label_step = 3;
-  // The baselines' options: the sliding-window networks (issue 15).
-  BaselineOptions baselines;
+  // The other methods' options: which are trained, the sliding-window networks' settings.
+  MethodOptions methods;
   // Every part's validate(), and 2 <= min_frames_per_state <= max_frames_per_state. Throws
   // InputError("options", ...). train() calls it before any work.
   void validate() const;
@@ -61,24 +54,11 @@ struct TrainOptions {
   // that this stays the paper's if a default changes: 6-D latent space, dynamics SNR 100, PCA
   // initialisation, one MFCC frame and no viseme context per state, no back-constraints,
   // exact GPs. Other fields are left as they are (the paper does not say: the 100-frame cap
-  // per state model, the iteration budget, the seeds, the baselines).
+  // per state model, the iteration budget, the seeds, the other methods).
   void use_paper_configuration();
 };
 
-struct SynthesisOptions {
-  SynthesisMethod method = SynthesisMethod::optimise;
-  bool smoothness = true;       // section 4.2.3's term across state switches
-  // Eq. (12): a run's first latent point has the prior N(mu, Sigma) of its state's training
-  // runs' first points (Sgpdm::first_point_nll). Off by default: no gain on validation (README).
-  bool first_point_prior = false;
-  double lowpass_hz = 4.0;      // zero-phase low-pass cutoff; 0 = off
-  int iterations = 0;           // optimiser iterations per point/sequence; 0 = the model's (10)
-  // Throws InputError("options", ...) unless 0 <= lowpass_hz < 12.5 (the 25 Hz Nyquist rate)
-  // and iterations >= 0. synthesize() calls it.
-  void validate() const;
-};
-
-// How one state model's training went (issue 14's diagnosis).
+// How one state model's training went (for diagnosing the SSGPDM's training).
 struct StateTrainReport {
   int state = 0;
   int frames = 0, sequences = 0;
@@ -93,7 +73,7 @@ struct TrainReport {
   double frontend_seconds = 0;    // AAM build and fits (cached fits are fast)
   double sgpdm_seconds = 0;       // the per-state SGPDMs
   double scoring_seconds = 0;     // every method on the validation sentences
-  std::vector<std::pair<std::string, double>> baseline_seconds;
+  std::vector<std::pair<std::string, double>> method_seconds;  // each trained method's
   std::vector<StateTrainReport> state_models;  // every trained state, in state order
 };
 
@@ -101,17 +81,14 @@ struct TrainReport {
 enum class LabelOrigin { aligned, recognised };
 const char* to_string(LabelOrigin origin);
 
-// A method's score on the validation sentences, measured at training and stored in the model
-// (issue 15): what synthesis without a named method chooses by.
+// A method's score on the validation sentences, measured at training and stored in the model:
+// what synthesis without a named method chooses by.
 struct MethodScore {
   std::string method;
   LabelOrigin labels = LabelOrigin::aligned;
   double acc = 0, amse = 0;
   std::size_t sentences = 0;
 };
-
-// Every method name any model can hold (what `synth --method` accepts before a model is read).
-const std::vector<std::string>& method_names();
 
 struct SynthesisResult {
   std::string method;                   // the method that made it
@@ -126,7 +103,7 @@ struct SynthesisResult {
 class TalkingHeadModel {
  public:
   // `sentences`: prepared training data; `media`: their media files (same order).
-  // `validation` (may be empty) chooses the baselines' settings and stops the networks. The
+  // `validation` (may be empty) chooses the methods' settings and stops the networks. The
   // methods' validation scores are measured by the caller (pipeline/training.hpp).
   static TalkingHeadModel train(const std::vector<SentenceData>& sentences,
                                 const std::vector<std::filesystem::path>& media, const TrainOptions& options,
@@ -134,36 +111,35 @@ class TalkingHeadModel {
                                 const std::vector<SentenceData>& validation = {},
                                 const std::vector<std::filesystem::path>& validation_media = {});
 
-  // The SSGPDM synthesis of section 4 (options.method: Algorithm 1 or 2).
-  SynthesisResult synthesize(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels,
-                             const SynthesisOptions& options) const;
-  // Synthesis by any method the model holds (methods()): the SSGPDM's two algorithms use
-  // `options`, the baselines ignore it. InputError("method", ...) for a name it does not hold.
+  // Synthesis by any method the model holds (methods(); a name or an alias of the registry):
+  // the SSGPDM's algorithms use `options`, the other methods ignore them. InputError("method",
+  // ...) for a name it does not hold, InputError naming the model file for non-finite output.
   SynthesisResult animate(const std::string& method, const FeatureMatrix& audio,
                           const std::vector<FrameLabel>& labels, const SynthesisOptions& options = {}) const;
-  // The frames either side a method's frame t depends on (Baseline::context_frames): a
+  // animate() by the paper's method: ssgpdm-<switching>-optimise (Algorithm 1).
+  SynthesisResult synthesize(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels,
+                             const SynthesisOptions& options = {}) const;
+  // The method the model holds under `name` (its name or an alias): InputError("method", ...)
+  // listing the model's methods otherwise.
+  const Method& method(const std::string& name) const;
+  // The same, or null.
+  const Method* find_method(const std::string& name) const;
+  // The frames either side a method's frame t depends on (Method::context_frames): a
   // sentence animated a piece at a time with this margin gives the same frames, except for
   // SynthesisResult::frame_state, which needs the labels before the piece (frame_states()).
-  // -1 for a method that needs the whole sentence (the SSGPDM's, sequence models);
-  // InputError("method", ...) as animate() for a name the model does not hold.
-  int context_frames(const std::string& method) const;
+  // -1 for a method that needs the whole sentence; InputError as method().
+  int context_frames(const std::string& method) const { return this->method(method).context_frames(); }
   // Per frame, the VLMM state of the labels (SynthesisResult::frame_state); `unseen` receives
   // the number of frames whose phone the model never saw.
   std::vector<int> frame_states(const std::vector<FrameLabel>& labels, std::size_t* unseen) const;
-  // What the state models see of each frame: its normalised MFCC in the audio context window,
-  // then the viseme context when it is on. Row t depends on frames t-c..t+c only, c =
-  // state_input_context().
+  // What the state models see of each frame (SsgpdmVlmm::state_inputs of the normalised MFCC).
   Eigen::MatrixXd state_audio(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) const;
-  int state_input_context() const { return std::max(audio_context_, label_context_); }
-  // The SSGPDM's visual features before the low-pass (options.method: Algorithm 1 or 2) of
-  // frames whose state-model inputs are the rows of `Y` and whose VLMM states are `states`,
-  // in whole runs of a state; `previous` is the raw features of the frame before them (what
-  // section 4.2.3's smoothness term holds the first run to), null at a line's start.
-  // synthesize() is this over the whole line, then the low-pass.
-  Eigen::MatrixXd synthesise_runs(const Eigen::MatrixXd& Y, const std::vector<int>& states,
-                                  const Eigen::RowVectorXd* previous, const SynthesisOptions& options) const;
-  // Every method's name: "ssgpdm-<vlmm|phoneme>-<optimise|predict>", then the baselines'.
+  const SsgpdmVlmm& ssgpdm() const { return *ssgpdm_; }
+  // Every method's name, in the registry's order: "ssgpdm-<vlmm|phoneme>-<optimise|predict>",
+  // then the trained ones'.
   std::vector<std::string> methods() const;
+  // The methods with records of their own in the model file (all but the SSGPDM's), in order.
+  const std::vector<MethodPtr>& trained_methods() const { return trained_; }
   // Validation scores stored at training (empty for a model trained without validation).
   const std::vector<MethodScore>& method_scores() const { return method_scores_; }
   // Stores scores measured on validation sentences (eval/evaluate.hpp's score_methods), before
@@ -190,31 +166,30 @@ class TalkingHeadModel {
   const Eigen::MatrixXd& reference_features() const;
 
   const AppearanceModel& aam() const { return aam_; }
-  const Vlmm& vlmm() const { return vlmm_; }
-  Switching switching() const { return switching_; }
-  int audio_context() const { return audio_context_; }
-  int label_context() const { return label_context_; }
-  std::size_t state_count() const { return models_.size(); }
+  const Vlmm& vlmm() const { return ssgpdm_->vlmm; }
+  Switching switching() const { return ssgpdm_->switching; }
+  int audio_context() const { return ssgpdm_->audio_context; }
+  int label_context() const { return ssgpdm_->label_context; }
+  std::size_t state_count() const { return ssgpdm_->models.size(); }
   // The state whose SGPDM serves state s (s itself when it has one).
-  int model_of(int state) const { return fallback_[state]; }
+  int model_of(int state) const { return ssgpdm_->fallback[state]; }
   // Read from the model file on first use (state_models.hpp): InputError naming the file when
   // a state's record turns out damaged then.
-  const gp::Sgpdm& sgpdm(int state) const { return models_.at(static_cast<std::size_t>(fallback_[state])); }
+  const gp::Sgpdm& sgpdm(int state) const { return ssgpdm_->sgpdm(state); }
   // Mean of the training sentences' pose means: the face offset for speech without video.
   const Eigen::RowVectorXd& mean_offset() const { return mean_offset_; }
   const RgbImage& background() const { return background_; }
-  const std::vector<BaselinePtr>& baselines() const { return baselines_; }
-  // A baseline's features for a sentence (audio as the front end gives it).
-  Eigen::MatrixXd predict_baseline(const Baseline& b, const FeatureMatrix& audio,
-                                   const std::vector<FrameLabel>& labels) const;
   const Similarity& background_pose() const { return background_pose_; }
   // The background frame's 68 points (dlib's markup at training), or no rows when no face was
   // detected there. The model's own points move with the synthesis; the others stay here.
   const Shape& background_landmarks() const { return background_landmarks_; }
-  // All 68 points of a synthesised frame on the background frame: `params` (with the face
-  // offset) drawn by the AAM at the background pose, the points the AAM lacks from
-  // background_landmarks(). Requires background_landmarks() to have 68 rows.
-  Shape landmarks68(const Eigen::RowVectorXd& params) const;
+  // All 68 points of a synthesised frame drawn at `pose`: `params` (with the face offset) by
+  // the AAM, the points the AAM lacks from background_landmarks() moved from the background
+  // pose to `pose`; without background landmarks, NaN for the points the AAM lacks. The one
+  // rule for every 68-point output (live frames, Python's landmarks).
+  Shape landmarks68(const Eigen::RowVectorXd& params, const Similarity& pose) const;
+  // The same on the background frame.
+  Shape landmarks68(const Eigen::RowVectorXd& params) const { return landmarks68(params, background_pose_); }
 
   void save(const std::filesystem::path& path) const;
   // The model file, its model record checked by its checksum; the state models' records are
@@ -234,25 +209,22 @@ class TalkingHeadModel {
                                const std::shared_ptr<const OpenFile>& file);
 
  private:
-  Eigen::Index state_audio_width() const;
+  // methods_ from the SSGPDM's algorithms and trained_, in the registry's order.
+  void assemble_methods();
   // reference_features() drawn from the state models: at most max_frames rows (0: all).
   Eigen::MatrixXd sample_training_frames(std::size_t max_frames) const;
 
-  Switching switching_ = Switching::vlmm;
-  Vlmm vlmm_;
+  std::shared_ptr<SsgpdmVlmm> ssgpdm_ = std::make_shared<SsgpdmVlmm>();  // shared with its methods
   AppearanceModel aam_;
-  StateModels models_;                            // per state
-  std::vector<int> fallback_;                     // per state
   Eigen::RowVectorXd audio_mean_, audio_sd_;
   double visual_scale_ = 1;                       // AAM params / scale = features
-  int audio_context_ = 0;                         // state models' audio window: +-frames
-  int label_context_ = 0, label_step_ = 3;        // state models' viseme window
   Eigen::RowVectorXd mean_offset_;
   bool pose_normalise_ = true;
   RgbImage background_;
   Similarity background_pose_;
   Shape background_landmarks_;                    // 68 x 2, or 0 rows
-  std::vector<BaselinePtr> baselines_;
+  std::vector<MethodPtr> trained_;                // the methods with records of their own
+  std::vector<MethodPtr> methods_;                // every method, in the registry's order
   std::vector<MethodScore> method_scores_;
   Eigen::MatrixXd reference_;                     // reference_features()
   std::string origin_ = "model";  // the file it was loaded from, for errors

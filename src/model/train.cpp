@@ -1,4 +1,4 @@
-// Training of the talking head: AAM, fits, VLMM, per-state SGPDMs.
+// Training of the talking head: AAM, fits, the other methods, VLMM, per-state SGPDMs.
 #include <chrono>
 #include <map>
 #include <random>
@@ -84,7 +84,7 @@ void TrainOptions::validate() const {
   sgpdm.validate();
   aam.validate();
   prototypes.validate();
-  baselines.validate();
+  methods.validate();
   if (min_frames_per_state < 2) throw InputError("options", "min frames per state must be >= 2");
   if (audio_context < 0 || audio_context > 25) throw InputError("options", "audio context must be in 0..25 frames");
   if (label_context < 0 || label_context > 25) throw InputError("options", "label context must be in 0..25 frames");
@@ -104,16 +104,18 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     throw std::invalid_argument("TalkingHeadModel::train: validation sentences and media differ");
   if (sentences.size() < 2) throw InputError("training data", "at least 2 training sentences are needed");
   TalkingHeadModel m;
-  m.switching_ = options.switching;
+  SsgpdmVlmm& core = *m.ssgpdm_;
+  core.switching = options.switching;
   m.pose_normalise_ = options.pose_normalise;
-  m.audio_context_ = options.audio_context;
-  m.label_context_ = options.label_context;
-  m.label_step_ = options.label_step;
+  core.audio_context = options.audio_context;
+  core.label_context = options.label_context;
+  core.label_step = options.label_step;
 
   // 1. AAM on prototype frames, then fits of every training frame.
   spdlog::info("building the appearance model");
   AamBuildReport aam_report;
   m.aam_ = build_appearance_model(media, select_prototypes(sentences, options.prototypes), options.aam, &aam_report);
+  core.visual_params = m.aam_.params();
   spdlog::info("AAM: {} prototypes, {} parameters; fitting {} sentences", aam_report.prototypes, m.aam_.params(),
                media.size());
   std::vector<SentenceFit> fits = fit_sentences(m.aam_, media, cache);
@@ -147,8 +149,8 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   // animation gives all 68 points); an undetected face leaves them out.
   if (auto marks = LandmarkDetector().detect(m.background_)) m.background_landmarks_ = *marks;
 
-  // Baselines on the same features (issue 8), settings chosen on the validation sentences.
-  BaselineData btrain, bval;
+  // The other methods on the same features, settings chosen on the validation sentences.
+  MethodTrainingData btrain, bval;
   for (std::size_t i = 0; i < sentences.size(); ++i) {
     btrain.audio.push_back(m.normalise_audio(sentences[i].audio));
     btrain.visual.push_back(visual[i]);
@@ -162,24 +164,24 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
       bval.phones.push_back(tokens_of({validation[i]})[0]);
     }
   }
-  std::vector<std::pair<std::string, double>> baseline_seconds;
-  m.baselines_ = train_baselines(btrain, bval, options.baselines, &baseline_seconds);
+  std::vector<std::pair<std::string, double>> method_seconds;
+  m.trained_ = train_methods(btrain, bval, options.methods, &method_seconds);
 
   // 3. Switching states and their training sub-sequences.
   auto tokens = tokens_of(sentences);
   std::vector<std::vector<SubSequence>> subs;
   if (options.switching == Switching::vlmm) {
-    m.vlmm_ = Vlmm::train(tokens, options.vlmm);
-    subs = m.vlmm_.training_subsequences(tokens);
+    core.vlmm = Vlmm::train(tokens, options.vlmm);
+    subs = core.vlmm.training_subsequences(tokens);
   } else {
     VlmmOptions phones;  // every phone a state of memory 1, nothing pruned
     phones.max_memory = 1;
     phones.threshold = 0;
     phones.min_count = 1;
-    m.vlmm_ = Vlmm::train(tokens, phones);
-    subs = phone_runs(m.vlmm_, tokens);
+    core.vlmm = Vlmm::train(tokens, phones);
+    subs = phone_runs(core.vlmm, tokens);
   }
-  const std::size_t S = m.vlmm_.state_count();
+  const std::size_t S = core.vlmm.state_count();
   // The start state serves unseen phones and states with no trained suffix: all data.
   std::vector<SubSequence> everything;
   for (const auto& v : subs) everything.insert(everything.end(), v.begin(), v.end());
@@ -216,7 +218,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
           lengths.push_back(static_cast<int>(sub.end - sub.start));
         }
         gp::TrainReport gr;
-        models[s] = gp::Sgpdm::train(Y, Z, lengths, options.sgpdm, "state " + m.vlmm_.context_text(s), &gr);
+        models[s] = gp::Sgpdm::train(Y, Z, lengths, options.sgpdm, "state " + core.vlmm.context_text(s), &gr);
         state_reports[s] = StateTrainReport{static_cast<int>(s), n, static_cast<int>(lengths.size()),
                                             gr.optimiser.iterations, gr.optimiser.evaluations, gr.optimiser.converged,
                                             gr.initial_objective, gr.final_objective};
@@ -233,25 +235,26 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   }
 
   // 5. Fallback: the longest proper suffix of a state's context that has a model.
-  m.fallback_.assign(S, Vlmm::kStart);
+  core.fallback.assign(S, Vlmm::kStart);
   std::size_t fallen = 0;
   for (std::size_t s = 0; s < S; ++s) {
     if (models[s]) {
-      m.fallback_[s] = static_cast<int>(s);
+      core.fallback[s] = static_cast<int>(s);
       continue;
     }
-    std::vector<int> ctx = m.vlmm_.context(s);
+    std::vector<int> ctx = core.vlmm.context(s);
     while (!ctx.empty()) {
       ctx.erase(ctx.begin());
-      int t = m.vlmm_.find_state(ctx);
+      int t = core.vlmm.find_state(ctx);
       if (t >= 0 && models[t]) {
-        m.fallback_[s] = t;
+        core.fallback[s] = t;
         break;
       }
     }
     ++fallen;
   }
-  m.models_ = StateModels(std::move(models));
+  core.models = StateModels(std::move(models));
+  m.assemble_methods();
   m.reference_ = m.sample_training_frames(kReferenceFrames);
 
   if (report) {
@@ -264,7 +267,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     report->frontend_seconds = frontend_seconds;
     report->sgpdm_seconds = sgpdm_seconds;
-    report->baseline_seconds = baseline_seconds;
+    report->method_seconds = method_seconds;
     for (const auto& r : state_reports)
       if (r) report->state_models.push_back(*r);
   }

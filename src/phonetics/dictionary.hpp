@@ -27,7 +27,6 @@ class PronouncingDictionary {
   void add(const std::string& word, Pronunciation pronunciation);
   // All variants in file order (letter name first for single letters); empty if unknown.
   std::vector<Pronunciation> pronunciations(const std::string& word) const;
-  bool contains(const std::string& word) const { return !pronunciations(word).empty(); }
   std::size_t size() const;  // distinct words
 
  private:

@@ -22,7 +22,8 @@ struct Viseme {
   std::string_view name;         // e.g. "bilabial"
   std::string_view phones;       // space-separated members
 };
-// The 13 viseme classes, in a fixed order (index = viseme id).
+// The 13 viseme classes the models take as input, in a fixed order (index = viseme id); the
+// 15 visemes animation tools read (OVRLipSync's) are cues/ovr_visemes.hpp.
 std::span<const Viseme> viseme_classes();
 // Viseme id of a phone (normalised ARPAbet or SIL); throws std::invalid_argument otherwise.
 int viseme_of(std::string_view phone);

@@ -37,10 +37,6 @@ std::filesystem::path default_acoustic_model() {
   return "/usr/share/pocketsphinx/model/en-us/en-us";
 }
 
-std::filesystem::path default_phone_lm() {
-  return default_acoustic_model().parent_path() / "en-us-phone.lm.bin";
-}
-
 SphinxDecoder::SphinxDecoder(const std::filesystem::path& model_dir, const PhoneSearch& search)
     : model_dir_(model_dir), search_(search) {
   init();

@@ -80,6 +80,5 @@ class SphinxDecoder {
 // The PocketSphinx en-us acoustic model directory ($TALKHEAD_SPHINX_MODEL overrides);
 // throws InputError if it is not installed.
 std::filesystem::path default_acoustic_model();
-std::filesystem::path default_phone_lm();
 
 }  // namespace talkhead::detail

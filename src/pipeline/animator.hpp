@@ -1,6 +1,6 @@
-// The animator's path as one library call (issue 18): a model loaded once, then speech in
-// (a media file), a face out (parameters, landmarks, rendered frames, files), by any method.
-// The CLI's `synth` and `demo`, and the Python bindings, are clients of this.
+// The animator's path as one library call: a model loaded once, then speech in (a media
+// file), a face out (parameters, landmarks, rendered frames, files), by any method. The CLI's
+// `synth` and `demo`, the Python bindings and an external program are clients of this.
 //
 // Contract: an Animator owns its model and is immutable; animate() is const and may run
 // concurrently. Bad input (unreadable media, labels that do not fit, an unknown method) throws
@@ -8,71 +8,15 @@
 // work with Cancelled. write() writes every output atomically (nothing half-written).
 #pragma once
 #include <filesystem>
-#include <functional>
 #include <memory>
 #include <mutex>
-#include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "cues/mouth_controls.hpp"
-#include "media/media.hpp"
-#include "eval/evaluate.hpp"
-#include "model/talking_head.hpp"
+#include "pipeline/animation.hpp"
 
 namespace talkhead {
-
-// Thrown when a progress callback asks to stop.
-class Cancelled : public std::runtime_error {
- public:
-  Cancelled() : std::runtime_error("cancelled") {}
-};
-
-// Called at each stage ("labels", "synthesis", "fit", "render") with the fraction of the whole
-// call done; return false to stop.
-using ProgressHook = std::function<bool(const std::string& stage, double fraction)>;
-
-struct AnimateOptions {
-  std::string method;          // empty: the model's best for the labels' origin (default_method)
-  SynthesisOptions synthesis;  // the SSGPDM's algorithm settings; other methods ignore them
-  FrontEndOptions frontend;    // MFCC and labelling
-  bool render = true;          // rendered frames (on the input's own video when it has one)
-  bool fit_input_video = true; // fit the AAM to an input video: its poses place the face, and
-                               // the synthesis is scored against it
-  ProgressHook progress;       // may be empty
-  // Animator::animate_to: frames synthesised at a time (60 s); >= 1.
-  std::size_t piece_frames = 1500;
-};
-
-struct Animation {
-  std::string method;     // the method used
-  std::string chosen_by;  // "--method" (asked for) or why the default was chosen
-  LabelOrigin labels = LabelOrigin::aligned;
-  SentenceData input;     // the media's features and per-frame labels
-  SynthesisResult synthesis;
-  Eigen::MatrixXd params;          // frames x P: AAM parameters with the face offset added
-  std::vector<Similarity> poses;   // per frame (input video) or one for every frame (background)
-  Eigen::MatrixXd landmarks;       // frames x points x (x, y) flattened: frames x 2*points
-  std::vector<int> landmark_ids;   // the dlib number of each landmark column pair
-  std::vector<RgbImage> frames;    // rendered (when asked)
-  std::vector<RgbImage> originals; // the input's video frames (when it has video)
-  std::optional<SentenceFit> truth;      // the AAM fit of the input video
-  std::optional<SentenceScore> score;    // synthesis against that fit
-};
-
-// What Animator::animate_to() made.
-struct AnimationSummary {
-  std::string method, chosen_by;  // as Animation's
-  LabelOrigin labels = LabelOrigin::aligned;
-  std::size_t frames = 0;
-  std::size_t unseen_phone_frames = 0;  // frames whose phone the model never saw
-  bool in_pieces = false;               // animated a piece at a time (speech without video)
-  std::optional<SentenceScore> score;   // against the input's video, when it has one
-  std::vector<std::filesystem::path> written;
-};
-// The summary of an animation written whole (in_pieces false).
-AnimationSummary summary_of(const Animation& a, std::vector<std::filesystem::path> written);
 
 class Animator {
  public:

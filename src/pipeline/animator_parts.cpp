@@ -3,16 +3,9 @@
 #include <algorithm>
 #include <iterator>
 
+#include "pipeline/params_csv.hpp"
+
 namespace talkhead {
-namespace {
-
-std::vector<std::string> params_header(const AppearanceModel& aam) {
-  std::vector<std::string> header = numbered_columns("c", aam.params());
-  for (const char* h : {"pose_a", "pose_b", "pose_tx", "pose_ty", "state"}) header.push_back(h);
-  return header;
-}
-
-}  // namespace
 
 void report_progress(const AnimateOptions& o, const std::string& stage, double fraction) {
   if (o.progress && !o.progress(stage, fraction)) throw Cancelled();
@@ -21,8 +14,8 @@ void report_progress(const AnimateOptions& o, const std::string& stage, double f
 // The method asked for, or the model's best for labels of this origin.
 std::pair<std::string, std::string> choose_method(const TalkingHeadModel& model, const std::string& asked,
                                                   LabelOrigin origin) {
-  // An unknown name is TalkingHeadModel::animate's InputError("method", ...), listing the methods.
-  if (!asked.empty()) return {asked, "--method"};
+  // A name or an alias; an unknown one is InputError("method", ...), listing the model's methods.
+  if (!asked.empty()) return {model.method(asked).name(), "--method"};
   const std::string why = model.method_scores().empty()
                               ? std::string("the paper's method (the model holds no validation scores)")
                               : std::string("best validation ACC with ") + to_string(origin) + " labels";
@@ -41,7 +34,7 @@ Eigen::RowVectorXd landmark_row(const AppearanceModel& aam, const Eigen::RowVect
 
 FrameTables::FrameTables(const AppearanceModel& aam, const std::filesystem::path& out_dir)
     : ids_(aam.points().indices),
-      params_(out_dir / "params.csv", params_header(aam), true),
+      params_(out_dir / "params.csv", params_columns(aam, "state"), true),
       landmarks_(out_dir / "landmarks.csv", {"frame", "point", "x", "y"}),
       row_(static_cast<std::size_t>(aam.params() + 5)) {}
 

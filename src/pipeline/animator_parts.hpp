@@ -6,7 +6,7 @@
 
 #include "core/csv.hpp"
 #include "face/aam.hpp"
-#include "pipeline/animator.hpp"
+#include "pipeline/animation.hpp"
 
 namespace talkhead {
 

@@ -1,5 +1,5 @@
-// Many lines of dialogue with one model (issue 19): a batch list, and its lines run two at a
-// time with every failure kept for its line.
+// Many lines of dialogue with one model: a batch list, and its lines run in parallel, one per
+// thread, with every failure kept for its line.
 //
 // Contract: read_batch() throws InputError naming the list (and its line) for an unreadable
 // file, a line without a media path, two lines of one output name, or no lines; a line's

@@ -1,4 +1,4 @@
-// Lip sync for animation tools (issue 16): Rhubarb-style mouth cues, OVR visemes and
+// Lip sync for animation tools: Rhubarb-style mouth cues, OVR visemes and
 // continuous mouth controls of a media file, from its phones alone or from a model's
 // animation, and the files they are written to.
 //
@@ -12,7 +12,7 @@
 
 #include "cues/cue_exporter.hpp"
 #include "cues/mouth_controls.hpp"
-#include "pipeline/animator.hpp"
+#include "pipeline/animation.hpp"
 
 namespace talkhead {
 

@@ -14,7 +14,7 @@ namespace talkhead {
 namespace {
 
 const StreamNetwork* stream_network(const TalkingHeadModel& model) {
-  for (const auto& b : model.baselines())
+  for (const auto& b : model.trained_methods())
     if (const auto* s = dynamic_cast<const StreamNetwork*>(b.get())) return s;
   throw InputError("model", "has no dnn-stream network for live audio (train it with this talkhead)");
 }

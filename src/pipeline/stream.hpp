@@ -1,4 +1,4 @@
-// Live animation (issue 17): audio samples in pieces of any size, each video frame out as
+// Live animation: audio samples in pieces of any size, each video frame out as
 // soon as the audio it needs has come. The method is dnn-stream (methods/stream_network.hpp):
 // MFCC row u + lookahead completes 10 ms after frame u + lookahead ends, so a frame is
 // decided lookahead * 40 + 10 ms of audio after its end (130 ms at the default 3 frames).

@@ -1,11 +1,18 @@
-// Training as a user runs it: the talking head with its baselines and networks, then every
-// method scored on the validation sentences with their aligned phones and with phones
-// recognised from their audio, stored in the model for synthesis to choose by (issue 15).
+// Training as a user runs it: the talking head with every method the options ask for, then
+// every method scored on the validation sentences with their aligned phones and with phones
+// recognised from their audio, stored in the model for synthesis to choose by.
 //
-// Contract: as TalkingHeadModel::train; `validation` and `recognised` hold the same sentences
-// (recognised may be empty: no recognised-label scores); without validation sentences the
-// model holds no scores and synthesis defaults to the paper's method.
+// Contract: as TalkingHeadModel::train. train_model(): `validation` and `recognised` hold the
+// same sentences (recognised may be empty: no recognised-label scores); without validation
+// sentences the model holds no scores and synthesis defaults to the paper's method.
+// train_from_corpus() is the front door every client (CLI, Python, demo) trains through: it
+// applies the options' one rule (resolved_train_options), prepares the splits and trains.
 #pragma once
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
 #include "model/talking_head.hpp"
 #include "pipeline/prepared_split.hpp"
 
@@ -14,5 +21,29 @@ namespace talkhead {
 TalkingHeadModel train_model(const PreparedSplit& train, const TrainOptions& options, const Cache& cache,
                              TrainReport* report = nullptr, const PreparedSplit& validation = {},
                              const PreparedSplit& recognised = {});
+
+struct TrainRequest {
+  std::filesystem::path corpus;
+  std::filesystem::path split;       // empty: every sentence of the corpus
+  std::filesystem::path validation;  // empty: no validation sentences (no stored scores)
+  // As the user sets them: options.methods.phone_network is the networks' shared settings
+  // (MethodOptions::share_network_options), options.seed every network's seed.
+  TrainOptions options;
+  bool paper = false;                // the paper's configuration (TrainOptions::use_paper_configuration)
+  FrontEndOptions frontend;
+  bool skip_bad = false;             // leave out sentences that cannot be read (listed in `skipped`)
+};
+
+// The options training runs with: the paper's configuration when asked, then the networks'
+// sharing rule; validated (InputError("options", ...)).
+TrainOptions resolved_train_options(const TrainRequest& request);
+// The options that shape a model, as JSON (what `train --print-options` prints and Python's
+// train_options() returns): the SSGPDM's, the AAM's, every network's.
+nlohmann::json train_options_json(const TrainOptions& options);
+
+// Prepares the splits (the validation split twice: aligned and recognised) and trains;
+// `skipped` receives the sentences left out ("FILE: problem").
+TalkingHeadModel train_from_corpus(const TrainRequest& request, const Cache& cache, TrainReport* report = nullptr,
+                                   std::vector<std::string>* skipped = nullptr);
 
 }  // namespace talkhead

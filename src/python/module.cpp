@@ -12,13 +12,7 @@
 #include <limits>
 #include <memory>
 
-#include "audio/features.hpp"
-#include "core/error.hpp"
-#include "eval/evaluate.hpp"
-#include "phonetics/labeler.hpp"
-#include "pipeline/animator.hpp"
-#include "pipeline/prepared_split.hpp"
-#include "pipeline/training.hpp"
+#include <talkhead/talkhead.hpp>
 
 namespace py = pybind11;
 using namespace talkhead;
@@ -40,43 +34,64 @@ Cache cache_of(const std::optional<std::string>& dir) {
   return dir->empty() ? Cache() : Cache(*dir);
 }
 
-// frames x 68 x 2 in the video's pixels; NaN for the points the model does not hold.
-py::array_t<double> landmarks68(const Animation& a) {
-  const auto T = static_cast<py::ssize_t>(a.landmarks.rows());
+// JSON text of the library's reports as Python objects (one vocabulary with the CLI).
+py::object from_json(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+// One animated line as Python sees it: the animation and all 68 points per frame by the
+// library's one rule (TalkingHeadModel::landmarks68: the AAM's points as synthesised, the
+// others from the model's background frame at the frame's pose; NaN when it has none).
+struct LineAnimation {
+  Animation a;
+  Eigen::MatrixXd landmarks68;  // frames x 136: x0, y0, x1, y1, ...
+};
+
+LineAnimation line_animation(const Animator& animator, Animation a) {
+  LineAnimation out{std::move(a), {}};
+  const Animation& x = out.a;
+  out.landmarks68.resize(x.params.rows(), 136);
+  for (Eigen::Index k = 0; k < x.params.rows(); ++k) {
+    const Similarity& pose = x.poses.size() == static_cast<std::size_t>(x.params.rows()) ? x.poses[k] : x.poses.at(0);
+    const Shape s = animator.model().landmarks68(x.params.row(k), pose);
+    for (int p = 0; p < 68; ++p) {
+      out.landmarks68(k, 2 * p) = s(p, 0);
+      out.landmarks68(k, 2 * p + 1) = s(p, 1);
+    }
+  }
+  return out;
+}
+
+py::array_t<double> landmarks_array(const LineAnimation& l) {
+  const auto T = static_cast<py::ssize_t>(l.landmarks68.rows());
   py::array_t<double> out({T, py::ssize_t{68}, py::ssize_t{2}});
   auto v = out.mutable_unchecked<3>();
   for (py::ssize_t k = 0; k < T; ++k)
-    for (py::ssize_t p = 0; p < 68; ++p) v(k, p, 0) = v(k, p, 1) = std::numeric_limits<double>::quiet_NaN();
-  for (py::ssize_t k = 0; k < T; ++k)
-    for (std::size_t i = 0; i < a.landmark_ids.size(); ++i) {
-      const int p = a.landmark_ids[i];
-      if (p < 0 || p >= 68) continue;
-      v(k, p, 0) = a.landmarks(k, 2 * i);
-      v(k, p, 1) = a.landmarks(k, 2 * i + 1);
+    for (py::ssize_t p = 0; p < 68; ++p) {
+      v(k, p, 0) = l.landmarks68(k, 2 * p);
+      v(k, p, 1) = l.landmarks68(k, 2 * p + 1);
     }
   return out;
 }
 
-py::dict evaluation_dict(const Evaluation& e) {
-  py::dict d;
-  d["sentences"] = e.sentences;
-  py::list methods;
-  for (const auto& m : e.methods) {
-    py::dict x;
-    x["name"] = m.name;
-    x["amse"] = m.amse;
-    x["amse_sd"] = m.amse_sd;
-    x["acc"] = m.acc;
-    x["acc_sd"] = m.acc_sd;
-    x["nmse"] = m.nmse;
-    x["lip_rmse_px"] = m.lip_rmse_px;
-    x["acc_speech"] = m.acc_speech;
-    x["acc_silence"] = m.acc_silence;
-    x["acc_by_param"] = m.acc_by_param;
-    methods.append(x);
+// Training options from Python keywords, named as the CLI's flags (--dnn-hidden: dnn_hidden).
+TrainOptions train_options_of(const py::dict& options) {
+  TrainOptions o;
+  for (auto [key, value] : options) {
+    const std::string k = py::str(key);
+    auto& net = o.methods.phone_network;  // the networks' shared settings (the CLI's --dnn-*)
+    if (k == "max_frames") o.max_frames_per_state = value.cast<int>();
+    else if (k == "train_iterations") o.sgpdm.optimise.max_iterations = value.cast<int>();
+    else if (k == "texture_scale") o.aam.texture_scale = value.cast<double>();
+    else if (k == "seed") o.seed = value.cast<std::uint64_t>();
+    else if (k == "networks") o.methods.networks = value.cast<bool>();
+    else if (k == "dnn_hidden") net.hidden = value.cast<int>();
+    else if (k == "dnn_depth") net.depth = value.cast<int>();
+    else if (k == "dnn_epochs") net.max_epochs = value.cast<int>();
+    else if (k == "stream_hidden") o.methods.stream_network.hidden = value.cast<int>();
+    else if (k == "stream_depth") o.methods.stream_network.depth = value.cast<int>();
+    else if (k == "sparse_sgpdm") o.methods.sparse_sgpdm_on = value.cast<bool>();
+    else throw UsageError("train: unknown option '" + k + "'");
   }
-  d["methods"] = methods;
-  return d;
+  return o;
 }
 
 using ModelPtr = std::shared_ptr<Animator>;
@@ -85,6 +100,8 @@ using ModelPtr = std::shared_ptr<Animator>;
 
 PYBIND11_MODULE(talkhead, m) {
   m.doc() = "talkhead: speech-driven facial animation (SSGPDM-VLMM, baselines, sliding-window networks)";
+  m.def("method_types", [] { return from_json(method_types_json()); },
+        "Every method of the registry: name, aliases, summary, what it reads");
   static py::exception<std::runtime_error> error(m, "Error", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
@@ -98,29 +115,31 @@ PYBIND11_MODULE(talkhead, m) {
     }
   });
 
-  py::class_<Animation>(m, "Animation", "One animated line: parameters, landmarks, states")
-      .def_readonly("method", &Animation::method)
-      .def_readonly("chosen_by", &Animation::chosen_by)
-      .def_property_readonly("params", [](const Animation& a) { return a.params; },
+  py::class_<LineAnimation>(m, "Animation", "One animated line: parameters, landmarks, states")
+      .def_property_readonly("method", [](const LineAnimation& l) { return l.a.method; })
+      .def_property_readonly("chosen_by", [](const LineAnimation& l) { return l.a.chosen_by; })
+      .def_property_readonly("params", [](const LineAnimation& l) { return l.a.params; },
                              "frames x P AAM parameters (face offset added)")
-      .def_property_readonly("features", [](const Animation& a) { return a.synthesis.features; },
+      .def_property_readonly("features", [](const LineAnimation& l) { return l.a.synthesis.features; },
                              "frames x P normalised visual features (the evaluation's units)")
-      .def_property_readonly("landmarks", &landmarks68, "frames x 68 x 2 pixels; NaN where the model has no point")
-      .def_property_readonly("states", [](const Animation& a) { return a.synthesis.frame_state; },
+      .def_property_readonly("landmarks", &landmarks_array,
+                             "frames x 68 x 2 pixels: the AAM's points as synthesised, the others from the "
+                             "model's background frame at the frame's pose (NaN when the model has none)")
+      .def_property_readonly("states", [](const LineAnimation& l) { return l.a.synthesis.frame_state; },
                              "per frame: the VLMM state of its labels")
-      .def_property_readonly("model_states", [](const Animation& a) { return a.synthesis.model_state; },
+      .def_property_readonly("model_states", [](const LineAnimation& l) { return l.a.synthesis.model_state; },
                              "per frame: the state whose SGPDM was used, -1 for other methods")
-      .def_property_readonly("phones", [](const Animation& a) {
+      .def_property_readonly("phones", [](const LineAnimation& l) {
         std::vector<std::string> p;
-        for (const auto& l : a.input.labels) p.push_back(l.phone);
+        for (const auto& x : l.a.input.labels) p.push_back(x.phone);
         return p;
       })
-      .def_property_readonly("score", [](const Animation& a) -> py::object {
-        if (!a.score) return py::none();
+      .def_property_readonly("score", [](const LineAnimation& l) -> py::object {
+        if (!l.a.score) return py::none();
         py::dict d;
-        d["mse"] = a.score->mse;
-        d["cc"] = a.score->cc;
-        d["lip_rmse_px"] = a.score->lip_rmse_px;
+        d["mse"] = l.a.score->mse;
+        d["cc"] = l.a.score->cc;
+        d["lip_rmse_px"] = l.a.score->lip_rmse_px;
         return d;
       });
 
@@ -130,19 +149,8 @@ PYBIND11_MODULE(talkhead, m) {
       .def_property_readonly("methods", &Animator::methods)
       .def_property_readonly("params", [](const Animator& a) { return a.model().aam().params(); })
       .def_property_readonly("states", [](const Animator& a) { return a.model().state_count(); })
-      .def_property_readonly("validation_scores", [](const Animator& a) {
-        py::list out;
-        for (const auto& s : a.model().method_scores()) {
-          py::dict d;
-          d["method"] = s.method;
-          d["labels"] = to_string(s.labels);
-          d["acc"] = s.acc;
-          d["amse"] = s.amse;
-          d["sentences"] = s.sentences;
-          out.append(d);
-        }
-        return out;
-      })
+      .def_property_readonly("validation_scores",
+                             [](const Animator& a) { return from_json(methods_json(a.model())["validation"]); })
       .def("save", [](const Animator& a, const std::filesystem::path& p) { a.model().save(p); }, py::arg("path"))
       .def(
           "animate",
@@ -156,7 +164,7 @@ PYBIND11_MODULE(talkhead, m) {
             o.render = render || output.has_value();
             Animation r = a.animate(media, source, o);
             if (output) a.write(r, media, *output);
-            return r;
+            return line_animation(a, std::move(r));
           },
           py::arg("media"), py::kw_only(), py::arg("transcript") = py::none(), py::arg("align") = py::none(),
           py::arg("recognize") = false, py::arg("method") = "", py::arg("render") = false,
@@ -189,44 +197,27 @@ PYBIND11_MODULE(talkhead, m) {
       py::arg("recognize") = false, "Phone segments (start s, end s, phone, word)");
 
   m.def(
+      "train_options", [](py::dict options) { return from_json(train_options_json(resolved_train_options({.options = train_options_of(options)}))); },
+      py::arg("options") = py::dict(),
+      "The options train() would run with (what `talkhead train --print-options` prints for the same flags)");
+
+  m.def(
       "train",
       [](const std::filesystem::path& corpus, const std::filesystem::path& split,
          const std::filesystem::path& validation, std::optional<std::string> cache, py::dict options) {
-        TrainOptions o;
-        for (auto [key, value] : options) {
-          const std::string k = py::str(key);
-          if (k == "max_frames") o.max_frames_per_state = value.cast<int>();
-          else if (k == "train_iterations") o.sgpdm.optimise.max_iterations = value.cast<int>();
-          else if (k == "texture_scale") o.aam.texture_scale = value.cast<double>();
-          else if (k == "seed") o.seed = value.cast<std::uint64_t>();
-          else if (k == "networks") o.baselines.networks = value.cast<bool>();
-          else if (k == "dnn_hidden")
-            o.baselines.phone_network.hidden = o.baselines.audio_network.hidden = o.baselines.stream_network.hidden =
-                value.cast<int>();
-          else if (k == "dnn_depth")
-            o.baselines.phone_network.depth = o.baselines.audio_network.depth = o.baselines.stream_network.depth =
-                value.cast<int>();
-          else if (k == "dnn_epochs")
-            o.baselines.phone_network.max_epochs = o.baselines.audio_network.max_epochs =
-                o.baselines.stream_network.max_epochs = value.cast<int>();
-          else throw UsageError("train: unknown option '" + k + "'");
-        }
-        o.baselines.phone_network.seed = o.baselines.audio_network.seed = o.baselines.stream_network.seed = o.seed;
+        TrainRequest request;
+        request.corpus = corpus;
+        request.split = split;
+        request.validation = validation;
+        request.options = train_options_of(options);
         py::gil_scoped_release release;
-        o.validate();
-        const Cache c = cache_of(cache);
-        const PreparedSplit data = prepare_split(corpus, split, {}, c);
-        PreparedSplit val, rec;
-        if (!validation.empty()) {
-          val = prepare_split(corpus, validation, {}, c);
-          rec = prepare_split(corpus, validation, {}, c, false, true);
-        }
-        return std::make_shared<Animator>(train_model(data, o, c, nullptr, val, rec));
+        return std::make_shared<Animator>(train_from_corpus(request, cache_of(cache)));
       },
       py::arg("corpus"), py::kw_only(), py::arg("split") = std::filesystem::path(),
       py::arg("validation") = std::filesystem::path(), py::arg("cache") = py::none(), py::arg("options") = py::dict(),
-      "Trains a model on a corpus split (options: max_frames, train_iterations, texture_scale, seed, networks, "
-      "dnn_hidden, dnn_depth, dnn_epochs)");
+      "Trains a model on a corpus split as `talkhead train` does (options, named as its flags: max_frames, "
+      "train_iterations, texture_scale, seed, networks, dnn_hidden, dnn_depth, dnn_epochs, stream_hidden, "
+      "stream_depth, sparse_sgpdm)");
 
   m.def(
       "evaluate",
@@ -239,7 +230,7 @@ PYBIND11_MODULE(talkhead, m) {
           const PreparedSplit test = prepare_split(corpus, split, {}, c, false, recognize);
           e = evaluate({&model->model()}, test.sentences, test.media, methods, {}, c);
         }
-        return evaluation_dict(e);
+        return from_json(evaluation_json(e, recognize ? LabelOrigin::recognised : LabelOrigin::aligned));
       },
       py::arg("model"), py::arg("corpus"), py::kw_only(), py::arg("split") = std::filesystem::path(),
       py::arg("methods") = std::vector<std::string>{}, py::arg("recognize") = false, py::arg("cache") = py::none(),

@@ -1,5 +1,5 @@
 // Every stored method through `talkhead synth --method`, and the default choice by the stored
-// validation scores (issue 15). Trains a small model through the binary (about a minute).
+// validation scores. Trains a small model through the binary (about a minute).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -41,7 +41,8 @@ const Trained& trained() {
                           quote((x.dir / "validation.txt").string()) + " -o " + quote(x.model.string()) +
                           " --cache " + quote((x.dir / "cache").string()) +
                           " --max-frames 20 --texture-scale 0.25 --train-iterations 10 --dnn-hidden 32"
-                          " --dnn-depth 1 --dnn-epochs 3 --stream-hidden 32 --stream-depth 1");
+                          " --dnn-depth 1 --dnn-epochs 3 --stream-hidden 32 --stream-depth 1"
+                          " --sparse-sgpdm --sparse-inducing 20 --sparse-iterations 10");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.err.find("synth's default:"), std::string::npos) << r.err;
     return x;
@@ -59,7 +60,7 @@ TEST(CliMethods, ListsEveryMethodWithItsValidationScores) {
   const std::vector<std::string> methods = j["methods"];
   EXPECT_EQ(methods, (std::vector<std::string>{"ssgpdm-vlmm-optimise", "ssgpdm-vlmm-predict", "mean-face",
                                                "window-regression", "phone-regression", "voice-puppetry",
-                                               "dnn-window", "dnn-window-audio", "dnn-stream"}));
+                                               "dnn-window", "dnn-window-audio", "dnn-stream", "sgpdm-sparse"}));
   // Each method scored with both kinds of labels on the 3 validation sentences.
   ASSERT_EQ(j["validation"].size(), 2 * methods.size());
   double best_aligned = -2, best_recognised = -2;
@@ -104,6 +105,71 @@ TEST(CliMethods, SynthRunsEveryStoredMethodAndNamesIt) {
     EXPECT_EQ(j["method"], list[recognise ? "default_recognised" : "default_aligned"]);
     EXPECT_NE(j["method_chosen_by"].get<std::string>().find(recognise ? "recognised" : "aligned"), std::string::npos);
   }
+}
+
+// A model with phoneme switching (the registry's other SSGPDM rows), no networks.
+const std::filesystem::path& phoneme_model() {
+  static const std::filesystem::path m = [] {
+    const auto& t = trained();
+    const auto path = t.dir / "phoneme.thm";
+    auto r = run_talkhead("-q train " + quote(mini_corpus().string()) + " --split " +
+                          quote((t.dir / "train.txt").string()) + " -o " + quote(path.string()) + " --cache " +
+                          quote((t.dir / "cache").string()) +
+                          " --switching phoneme --max-frames 20 --texture-scale 0.25 --train-iterations 10 --no-networks");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return path;
+  }();
+  return m;
+}
+
+std::vector<std::string> json_methods(const std::filesystem::path& model) {
+  auto r = run_talkhead("methods --json --model " + quote(model.string()));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return nlohmann::json::parse(r.out)["methods"];
+}
+
+// What Python's Model.methods says of a model file, through the built module.
+std::vector<std::string> python_methods(const std::filesystem::path& model) {
+  const auto script = model.parent_path() / (model.stem().string() + "-methods.py");
+  put(script, "import json, sys\nimport talkhead\nprint(json.dumps(talkhead.Model.load(sys.argv[1]).methods))\n");
+  const auto out = model.parent_path() / (model.stem().string() + "-methods.json");
+  const std::string command = "PYTHONPATH=" + quote(TALKHEAD_PYTHON_DIR) + " /usr/bin/python3 " +
+                              quote(script.string()) + " " + quote(model.string()) + " > " + quote(out.string());
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  return nlohmann::json::parse(slurp(out));
+}
+
+// Every row of the registry is held by one of the two models, named alike by `methods --json`,
+// Python's Model.methods and `synth --method` (which also takes the rows' aliases).
+TEST(CliMethods, EveryRegistryNameRoundTripsThroughMethodsPythonAndSynth) {
+  const auto& t = trained();
+  auto registry = run_talkhead("methods --json");
+  ASSERT_EQ(registry.exit_code, 0) << registry.err;
+  std::vector<std::string> names;
+  for (const auto& row : nlohmann::json::parse(registry.out)) names.push_back(row["name"]);
+  ASSERT_EQ(names.size(), 12u);  // four SSGPDM rows, mean-face, two regressions, voice-puppetry, three networks, sgpdm-sparse
+  const std::filesystem::path models[] = {t.model, phoneme_model()};
+  std::vector<std::string> held;
+  for (const auto& m : models) {
+    const auto listed = json_methods(m);
+    EXPECT_EQ(python_methods(m), listed) << m;
+    held.insert(held.end(), listed.begin(), listed.end());
+  }
+  std::sort(held.begin(), held.end());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(held, names);
+  const auto align = quote((mini_corpus() / "align" / "bbaf3s.align").string());
+  auto synth = [&](const std::filesystem::path& model, const std::string& method) {
+    const auto out = t.dir / ("rt-" + model.stem().string() + "-" + method);
+    auto r = run_talkhead("-q synth --model " + quote(model.string()) + " " + video("bbaf3s") + " --align " + align +
+                          " --method " + method + " -o " + quote(out.string()));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? nlohmann::json::parse(r.out)["method"].get<std::string>() : std::string();
+  };
+  for (const auto& method : json_methods(phoneme_model())) EXPECT_EQ(synth(phoneme_model(), method), method);
+  // The aliases resolve to the row the model holds.
+  EXPECT_EQ(synth(phoneme_model(), "optimise"), "ssgpdm-phoneme-optimise");
+  EXPECT_EQ(synth(t.model, "predict"), "ssgpdm-vlmm-predict");
 }
 
 TEST(CliMethods, AnUnknownOrAbsentMethodIsAUsageError) {
@@ -246,7 +312,7 @@ std::pair<std::string, double> long_speech(const std::filesystem::path& wav, dou
 
 }  // namespace
 
-// Issue 19, item 4: a long line is labelled from its audio read a piece at a time, then
+// a long line is labelled from its audio read a piece at a time, then
 // synthesised, drawn and encoded a piece at a time, so memory does not grow with its duration
 // (every frame kept would add ~0.3 MB per frame, 7.5 MB per second here; the whole line's
 // features and parameters, as before pieces, 0.1 MB per second).

@@ -152,7 +152,7 @@ TEST(PoseNormalisation, SubtractsTheSequenceMean) {
   EXPECT_NEAR(p.colwise().sum().norm(), 0, 1e-12);
 }
 
-// Issue 20's audit: one detector per thread lives across sentences, so a sentence's fit must
+// one detector per thread lives across sentences, so a sentence's fit must
 // not depend on what that detector saw before (dlib keeps scratch buffers, not results), and a
 // fit read back from the cache must equal the fit computed.
 TEST(AppearanceModel, FitDependsOnTheSentenceAloneAndSurvivesTheCache) {

@@ -1,4 +1,4 @@
-// The cold path is as deterministic as the warm one (issue 20): labels, features and fits
+// The cold path is as deterministic as the warm one: labels, features and fits
 // computed into empty caches do not depend on the thread count, the order of the sentences,
 // or what the process computed before; a model trained from empty caches equals one trained
 // from a warm cache byte for byte.
@@ -96,7 +96,7 @@ TEST(ColdCache, ModelFromEmptyCachesEqualsModelFromAWarmCache) {
   EXPECT_TRUE(cold_a == warm_a) << "empty and warm cache gave different model files";
 }
 
-// The 250 training sentences of the shared corpus (issue 20's measurement: 14 differed).
+// The 250 training sentences of the shared corpus (14 differed before the cold path was made deterministic).
 TEST(ColdCache, FullTrainingSplitPreparesIdenticallyWithOneAndTwoThreads) {
   const auto shared = test::shared_corpus();
   if (!std::filesystem::exists(shared / "splits/train.txt")) GTEST_SKIP() << "no shared corpus";

@@ -24,7 +24,7 @@ inline MiniTraining mini_training(std::size_t sentences) {
 }
 
 // Networks of 32 units in two layers for 4 epochs: seconds, not minutes.
-inline void small_networks(BaselineOptions& b) {
+inline void small_networks(MethodOptions& b) {
   for (auto* n : {&b.phone_network, &b.audio_network, &b.stream_network}) {
     n->hidden = 32;
     n->depth = 2;
@@ -41,7 +41,7 @@ inline TrainOptions quick_train_options() {
   o.max_frames_per_state = 30;
   o.sgpdm.optimise.max_iterations = 15;
   o.prototypes.per_phone = 2;
-  small_networks(o.baselines);
+  small_networks(o.methods);
   return o;
 }
 

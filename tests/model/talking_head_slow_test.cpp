@@ -160,7 +160,7 @@ TEST(TalkingHead, StateModelsAreReadOnFirstUseAndCheckedThen) {
 }
 
 // A crafted file with a correct checksum: sizes that disagree with each other are load errors
-// (issue 20), not reads out of bounds at synthesis.
+//, not reads out of bounds at synthesis.
 TEST(TalkingHead, ConsistentChecksumWithInconsistentSizesIsALoadError) {
   const auto& t = tiny();
   auto dir = test::temp_dir("crafted");
@@ -190,7 +190,7 @@ TEST(TalkingHead, ConsistentChecksumWithInconsistentSizesIsALoadError) {
   }
 }
 
-// Issue 14's levers as options: the audio and viseme context windows change what the state
+// The SSGPDM's levers as options: the audio and viseme context windows change what the state
 // models see; synthesis stays finite and of the right shape, survives the model file and is
 // repeatable.
 TEST(TalkingHead, AudioAndLabelContextOptionsTrainRepeatablyAndRoundTrip) {
@@ -229,14 +229,14 @@ TEST(TalkingHead, AudioAndLabelContextOptionsTrainRepeatablyAndRoundTrip) {
   EXPECT_THROW(o.validate(), InputError);
 }
 
-// Issue 14's lever (c): every frame of a state instead of a capped sample, the state models
+// A lever of the SSGPDM: every frame of a state instead of a capped sample, the state models
 // with more frames than `inducing` sparse; repeatable and unchanged by the model file.
 TEST(TalkingHead, InducingPointOptionTrainsSparseStateModelsRepeatably) {
   const auto [data, media] = test::mini_training(6);
   TrainOptions o = test::quick_train_options();
   o.max_frames_per_state = 100000;
   o.sgpdm.inducing = 16;
-  o.baselines.networks = false;
+  o.methods.networks = false;
   TrainReport report;
   TalkingHeadModel a = TalkingHeadModel::train(data, media, o, Cache(), &report);
   TalkingHeadModel b = TalkingHeadModel::train(data, media, o, Cache());
@@ -257,15 +257,15 @@ TEST(TalkingHead, InducingPointOptionTrainsSparseStateModelsRepeatably) {
   EXPECT_EQ(TalkingHeadModel::load(dir / "a.thm").synthesize(d.audio, d.labels, {}).features, ra.features);
 }
 
-// Issue 14's levers (e) and 3: back-constraints, and the paper's own configuration (SCG, 4
+// Levers of the SSGPDM: back-constraints, and the paper's own configuration (SCG, 4
 // prototypes per phone + 1 of silence); each trains repeatably and survives the model file.
 TEST(TalkingHead, BackConstraintsAndThePapersConfigurationTrainRepeatably) {
   const auto [data, media] = test::mini_training(6);
   for (const bool paper : {false, true}) {
     SCOPED_TRACE(paper);
     TrainOptions o = test::quick_train_options();
-    o.baselines.networks = false;
-    o.baselines.sparse_sgpdm_on = false;
+    o.methods.networks = false;
+    o.methods.sparse_sgpdm_on = false;
     if (paper) {
       o.use_paper_configuration();
       EXPECT_EQ(o.prototypes.per_phone, 4);

@@ -32,10 +32,9 @@ TEST(TalkingHead, TrainsSynthesisesAndBeatsAConstant) {
   LandmarkDetector detector;
   for (std::size_t i = 0; i < t.test.size(); ++i) {
     const auto& d = t.test[i];
-    for (auto method : {SynthesisMethod::optimise, SynthesisMethod::predict}) {
-      SynthesisOptions o;
-      o.method = method;
-      SynthesisResult r = t.model.synthesize(d.audio, d.labels, o);
+    for (const char* method : {"ssgpdm-vlmm-optimise", "ssgpdm-vlmm-predict"}) {
+      SynthesisResult r = t.model.animate(method, d.audio, d.labels);
+      EXPECT_EQ(r.method, method);
       ASSERT_EQ(r.features.rows(), static_cast<Eigen::Index>(d.frames));
       ASSERT_EQ(r.features.cols(), t.model.aam().params());
       EXPECT_TRUE(r.features.allFinite());

@@ -33,10 +33,10 @@ inline const Tiny& tiny() {
     o.max_frames_per_state = 40;
     o.sgpdm.optimise.max_iterations = 30;
     o.prototypes.per_phone = 2;
-    small_networks(o.baselines);
+    small_networks(o.methods);
     // Without sgpdm-sparse: on these 10 sentences it converges to a constant face (ACC 0),
     // which the evaluation test would (rightly) fail; its tests use their own data.
-    o.baselines.sparse_sgpdm_on = false;
+    o.methods.sparse_sgpdm_on = false;
     x.model = TalkingHeadModel::train(data, media, o, Cache(), &x.report);
     x.test = prepare(test, {}, Cache(), false).sentences;
     for (const auto& s : test) x.test_media.push_back(s.media);

@@ -96,7 +96,7 @@ TEST(WindowNetwork, AveragesOverlappingOutputWindowsAndRoundTrips) {
   for (const auto& x : p.hx) EXPECT_EQ(back.predict(x), net.predict(x));
   // A one-frame sentence still gets one prediction (windows clamp at the ends).
   EXPECT_EQ(net.predict(p.hx[0].topRows(1)).rows(), 1);
-  // A long line is predicted a chunk of frames at a time (issue 19: bounded memory): moved by
+  // A long line is predicted a chunk of frames at a time (bounded memory): moved by
   // one batch (256 frames) against the chunks, its frames away from the ends are predicted
   // the same, those that straddle a chunk's edge included.
   Eigen::MatrixXd line(5000, p.hx[0].cols());

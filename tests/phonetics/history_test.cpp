@@ -1,5 +1,5 @@
 // A sentence's labels depend on the sentence alone: not on what the same aligner or recogniser
-// decoded before it (issue 20). Each sentence is labelled by a fresh Labeler and by one Labeler
+// decoded before it. Each sentence is labelled by a fresh Labeler and by one Labeler
 // that has already labelled the other sentences, in two orders; all three must agree exactly.
 #include <gtest/gtest.h>
 

@@ -249,7 +249,7 @@ std::vector<std::string> phone_per_frame(const PhoneAlignment& a, double seconds
 
 }  // namespace
 
-// Issue 19, item 4: a long transcript is aligned in windows (linear time); the windows must
+// a long transcript is aligned in windows (linear time); the windows must
 // find the same words where one pass over the whole does, and near GRID's own timings.
 TEST(PhoneAligner, LongTranscriptIsAlignedInWindowsLikeInOnePass) {
   const LongSpeech speech = long_speech(45);
@@ -287,7 +287,7 @@ TEST(PhoneAligner, LongTranscriptIsAlignedInWindowsLikeInOnePass) {
             << " of " << found.size() << " words inside GRID's spans\n";
 }
 
-// Issue 19, item 4: phone recognition of a long line runs in 30 s windows cut at quiet frames
+// phone recognition of a long line runs in 30 s windows cut at quiet frames
 // (bounded memory); the windows must recognise what one pass over the whole does, bar the
 // frames near a cut, and cover the line without gaps.
 TEST(PhoneRecognizer, LongSpeechIsRecognisedInWindowsLikeInOnePass) {

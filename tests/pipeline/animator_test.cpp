@@ -98,7 +98,7 @@ TEST(Animator, DefaultMethodProgressCancellationAndFiles) {
   EXPECT_THROW(a.write(r, video("bbaf3s"), dir / "file"), InputError);
 }
 
-// Loading with a warm-up (issue 19: the dictionary and FFmpeg's libraries load beside the
+// Loading with a warm-up (the dictionary and FFmpeg's libraries load beside the
 // model) loads the same animator; a dictionary that cannot be read does not fail the load
 // but the first line that needs it, which names the file.
 TEST(Animator, LoadingWithAWarmUpLeavesErrorsToFirstUse) {
@@ -121,7 +121,7 @@ TEST(Animator, LoadingWithAWarmUpLeavesErrorsToFirstUse) {
   }
 }
 
-// Issue 19, item 4: speech without video animated a piece at a time gives the tables the whole
+// speech without video animated a piece at a time gives the tables the whole
 // animation gives, by every method: here three sentences one after another (225 frames) in
 // pieces of 40, so a window method's margins (up to 14 frames) and the SSGPDM's low-pass
 // margins (64) are cut inside the line and reach both ends. Equal to rounding: BLAS sums a

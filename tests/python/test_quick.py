@@ -1,5 +1,7 @@
 """The Python module without a model: import, MFCC, labels, errors (seconds)."""
+import json
 import os
+import subprocess
 import unittest
 
 import numpy as np
@@ -34,6 +36,27 @@ class Quick(unittest.TestCase):
         self.assertIn("/nonexistent/line.wav", str(e.exception))
         with self.assertRaises(ValueError):
             talkhead.label(VIDEO, transcript="x", recognize=True)
+
+    def test_the_cli_and_python_give_training_the_same_options(self):
+        python = talkhead.train_options({"dnn_hidden": 48, "dnn_depth": 3, "dnn_epochs": 7, "seed": 5,
+                                         "max_frames": 30, "stream_hidden": 64})
+        cli = json.loads(subprocess.run(
+            [os.environ["TALKHEAD_BIN"], "train", MINI, "--print-options", "--dnn-hidden", "48", "--dnn-depth", "3",
+             "--dnn-epochs", "7", "--seed", "5", "--max-frames", "30", "--stream-hidden", "64"],
+            check=True, capture_output=True, text=True).stdout)
+        self.assertEqual(python, cli)
+        # The documented rule: the window networks share --dnn-*, the stream network keeps its size
+        # and takes the schedule and the seed.
+        self.assertEqual(cli["dnn_window_audio"]["hidden"], 48)
+        self.assertEqual(cli["dnn_stream"]["hidden"], 64)
+        self.assertEqual(cli["dnn_stream"]["depth"], 2)
+        self.assertEqual(cli["dnn_stream"]["max_epochs"], 7)
+        self.assertEqual(cli["dnn_stream"]["seed"], 5)
+
+    def test_method_types_are_the_registry(self):
+        names = [t["name"] for t in talkhead.method_types()]
+        self.assertIn("sgpdm-sparse", names)
+        self.assertEqual(names[0], "ssgpdm-vlmm-optimise")
 
 
 if __name__ == "__main__":

@@ -9,7 +9,7 @@ import talkhead
 MINI = os.environ["TALKHEAD_MINI"]
 VIDEO = os.path.join(MINI, "video", "bbaf3s.mpg")
 SMALL = {"max_frames": 20, "texture_scale": 0.25, "train_iterations": 10, "dnn_hidden": 32, "dnn_depth": 1,
-         "dnn_epochs": 3}
+         "dnn_epochs": 3, "stream_hidden": 32, "stream_depth": 1}
 
 
 class EndToEnd(unittest.TestCase):
@@ -36,6 +36,8 @@ class EndToEnd(unittest.TestCase):
         self.assertEqual(r.landmarks.shape, (75, 68, 2))
         lips = r.landmarks[:, 48:68, :]
         self.assertTrue(np.isfinite(lips).all())
+        # All 68 points: the model's background frame has a face, so none is missing.
+        self.assertTrue(np.isfinite(r.landmarks).all())
         self.assertEqual(len(r.states), 75)
         self.assertIsNotNone(r.score)
         default = self.model.animate(VIDEO, align=os.path.join(MINI, "align", "bbaf3s.align"))

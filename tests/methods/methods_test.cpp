@@ -3,7 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 
-#include "methods/baselines.hpp"
+#include "methods/registry.hpp"
 #include "methods/stream_network.hpp"
 
 using namespace talkhead;
@@ -30,10 +30,10 @@ TEST(Ridge, MatchesTheClosedFormWithAnUnpenalisedIntercept) {
   EXPECT_NEAR((Wr.bottomRows(3) - expect).norm(), 0, 1e-10);
 }
 
-TEST(Baselines, TrainPredictAndPersist) {
+TEST(Methods, TrainPredictAndPersist) {
   // Visual = a lagged copy of audio plus a phone-dependent offset: both regressions must fit
   // well, and the mean face is the mean.
-  BaselineData train, val;
+  MethodTrainingData train, val;
   std::srand(11);
   for (int s = 0; s < 6; ++s) {
     Eigen::MatrixXd a = Eigen::MatrixXd::Random(50, 2);
@@ -47,7 +47,7 @@ TEST(Baselines, TrainPredictAndPersist) {
     (s < 4 ? train : val).visual.push_back(v);
     (s < 4 ? train : val).phones.push_back(ph);
   }
-  BaselineOptions options;
+  MethodOptions options;
   for (auto* n : {&options.phone_network, &options.audio_network, &options.stream_network}) {
     n->hidden = 32;
     n->depth = 2;
@@ -63,17 +63,17 @@ TEST(Baselines, TrainPredictAndPersist) {
   options.sparse_sgpdm.label_context = 2;
   options.sparse_sgpdm.label_step = 1;
   options.sparse_sgpdm.audio_context = 1;
-  auto models = train_baselines(train, val, options);
+  auto models = train_methods(train, val, options);
   ASSERT_EQ(models.size(), 8u);
   EXPECT_EQ(models[0]->name(), "mean-face");
   EXPECT_EQ(models[1]->name(), "window-regression");
   EXPECT_EQ(models[2]->name(), "phone-regression");
   EXPECT_EQ(models[3]->name(), "voice-puppetry");
-  EXPECT_TRUE(models[3]->predict(val.audio[0], val.phones[0]).allFinite());
-  auto mf = models[0]->predict(val.audio[0], val.phones[0]);
+  EXPECT_TRUE(models[3]->predict(val.audio[0], val.phones[0], {}).allFinite());
+  auto mf = models[0]->predict(val.audio[0], val.phones[0], {});
   EXPECT_NEAR(mf(0, 0), mf(49, 0), 1e-15);
-  auto wr = models[1]->predict(val.audio[0], val.phones[0]);
-  auto pr = models[2]->predict(val.audio[0], val.phones[0]);
+  auto wr = models[1]->predict(val.audio[0], val.phones[0], {});
+  auto pr = models[2]->predict(val.audio[0], val.phones[0], {});
   EXPECT_LT((wr - val.visual[0]).squaredNorm() / 50, 0.35);  // the lagged audio part (phones: 0.25 var)
   EXPECT_LT((pr - val.visual[0]).squaredNorm() / 50, 0.40);  // the phone part
   // The networks: from phones, from audio; both well below the variance (about 0.55).
@@ -83,7 +83,7 @@ TEST(Baselines, TrainPredictAndPersist) {
   for (int m : {4, 5, 6}) {
     EXPECT_TRUE(models[m]->fits(2, 1));
     EXPECT_FALSE(models[m]->fits(2, 2));
-    EXPECT_LT((models[m]->predict(val.audio[0], val.phones[0]) - val.visual[0]).squaredNorm() / 50, 0.45)
+    EXPECT_LT((models[m]->predict(val.audio[0], val.phones[0], {}) - val.visual[0]).squaredNorm() / 50, 0.45)
         << models[m]->name();
   }
   EXPECT_FALSE(models[5]->fits(3, 1));  // the audio network's input width
@@ -91,12 +91,12 @@ TEST(Baselines, TrainPredictAndPersist) {
   EXPECT_EQ(models[7]->name(), "sgpdm-sparse");
   EXPECT_TRUE(models[7]->fits(2, 1));
   EXPECT_FALSE(models[7]->fits(3, 1));
-  EXPECT_LT((models[7]->predict(val.audio[0], val.phones[0]) - val.visual[0]).squaredNorm() / 50, 0.45);
+  EXPECT_LT((models[7]->predict(val.audio[0], val.phones[0], {}) - val.visual[0]).squaredNorm() / 50, 0.45);
   // dnn-stream: a frame from the rows it sees (edges replicated) is that frame of the sentence.
   const auto& stream = dynamic_cast<const StreamNetwork&>(*models[6]);
   EXPECT_EQ(stream.lookahead(), 1);
   EXPECT_EQ(stream.past(), 3);
-  const Eigen::MatrixXd whole = stream.predict(val.audio[0], val.phones[0]);
+  const Eigen::MatrixXd whole = stream.predict(val.audio[0], val.phones[0], {});
   for (int u : {0, 1, 20, 48, 49}) {
     Eigen::MatrixXd window(stream.past() + stream.lookahead() + 1, val.audio[0].cols());
     for (Eigen::Index j = 0; j < window.rows(); ++j)
@@ -108,8 +108,8 @@ TEST(Baselines, TrainPredictAndPersist) {
   const std::string bytes = w.bytes();
   BinaryReader r(bytes, 0, bytes.size(), "mem", "baselines");
   for (const auto& m : models) {
-    auto back = read_baseline(r);
+    auto back = read_method(r);
     EXPECT_EQ(back->name(), m->name());
-    EXPECT_EQ(back->predict(val.audio[1], val.phones[1]), m->predict(val.audio[1], val.phones[1]));
+    EXPECT_EQ(back->predict(val.audio[1], val.phones[1], {}), m->predict(val.audio[1], val.phones[1], {}));
   }
 }

@@ -1,11 +1,19 @@
-#include "methods/baseline.hpp"
+#include "methods/method.hpp"
 
 #include <algorithm>
 #include <set>
 
+#include "core/error.hpp"
+
 namespace talkhead {
 
-std::vector<std::string> phone_alphabet(const BaselineData& data) {
+void SynthesisOptions::validate() const {
+  if (!(lowpass_hz >= 0 && lowpass_hz < 12.5))
+    throw InputError("options", "low-pass cutoff must be in [0, 12.5) Hz (0 = off; 12.5 Hz is the Nyquist rate)");
+  if (iterations < 0) throw InputError("options", "iterations must be >= 0");
+}
+
+std::vector<std::string> phone_alphabet(const MethodTrainingData& data) {
   std::set<std::string> seen;
   for (const auto& s : data.phones) seen.insert(s.begin(), s.end());
   return {seen.begin(), seen.end()};

@@ -1,4 +1,4 @@
-#include "cues/visemes.hpp"
+#include "cues/ovr_visemes.hpp"
 
 #include <algorithm>
 #include <map>

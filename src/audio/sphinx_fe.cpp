@@ -1,4 +1,4 @@
-#include "audio/front_end.hpp"
+#include "audio/sphinx_fe.hpp"
 
 #include <sphinxbase/cmd_ln.h>
 #include <sphinxbase/err.h>

@@ -1,17 +1,12 @@
-#include "methods/baselines.hpp"
+#include "methods/regression.hpp"
 
 #include <Eigen/Cholesky>
-#include <chrono>
 #include <limits>
-#include <set>
 
 #include "audio/features.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "metrics/metrics.hpp"
-#include "methods/stream_network.hpp"
-#include "methods/voice_puppetry.hpp"
-#include "methods/window_networks.hpp"
 
 namespace talkhead {
 namespace {
@@ -29,17 +24,18 @@ Eigen::MatrixXd stack(const std::vector<Eigen::MatrixXd>& parts) {
 }
 
 Eigen::MatrixXd apply(const Eigen::MatrixXd& W, const Eigen::MatrixXd& X) {
-  if (W.rows() != X.cols() + 1) throw InputError("regression baseline", "input width does not match the model");
+  if (W.rows() != X.cols() + 1) throw InputError("regression", "input width does not match the model");
   return (X * W.bottomRows(W.rows() - 1)).rowwise() + W.row(0);
 }
 
-class MeanFace : public Baseline {
+class MeanFace : public Method {
  public:
   explicit MeanFace(Eigen::RowVectorXd mean) : mean_(std::move(mean)) {}
   std::string name() const override { return "mean-face"; }
   std::string settings() const override { return "-"; }
   bool fits(Eigen::Index, Eigen::Index params) const override { return mean_.size() == params; }
-  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>&) const override {
+  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>&,
+                          const SynthesisOptions&) const override {
     return mean_.replicate(audio.rows(), 1);
   }
   int context_frames() const override { return 0; }
@@ -54,7 +50,7 @@ class MeanFace : public Baseline {
 
 // A ridge regressor over windows of per-frame inputs; the subclass turns a sentence into its
 // per-frame input rows.
-class WindowRegression : public Baseline {
+class WindowRegression : public Method {
  public:
   WindowRegression(std::string name, std::vector<std::string> alphabet, int k, double lambda, Eigen::MatrixXd W)
       : name_(std::move(name)), alphabet_(std::move(alphabet)), k_(k), lambda_(lambda), W_(std::move(W)) {}
@@ -64,7 +60,8 @@ class WindowRegression : public Baseline {
     const Eigen::Index D = uses_phones() ? static_cast<Eigen::Index>(alphabet_.size()) + 1 : audio_dims;
     return W_.cols() == params && W_.rows() == D * (2 * k_ + 1) + 1;
   }
-  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones) const override {
+  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
+                          const SynthesisOptions&) const override {
     return apply(W_, stack_context(frame_inputs(audio, phones, alphabet_, uses_phones()), k_));
   }
   int context_frames() const override { return k_; }
@@ -86,10 +83,13 @@ class WindowRegression : public Baseline {
   Eigen::MatrixXd W_;
 };
 
-BaselinePtr train_regression(const std::string& name, const BaselineData& train, const BaselineData& validation) {
+}  // namespace
+
+MethodPtr train_regression(const std::string& name, const MethodTrainingData& train,
+                           const MethodTrainingData& validation) {
   const bool one_hot = name == "phone-regression";
   const std::vector<std::string> alphabet = one_hot ? phone_alphabet(train) : std::vector<std::string>{};
-  auto design = [&](const BaselineData& d, int k) {
+  auto design = [&](const MethodTrainingData& d, int k) {
     std::vector<Eigen::MatrixXd> rows;
     for (std::size_t i = 0; i < d.audio.size(); ++i)
       rows.push_back(stack_context(frame_inputs(d.audio[i], d.phones[i], alphabet, one_hot), k));
@@ -116,8 +116,6 @@ BaselinePtr train_regression(const std::string& name, const BaselineData& train,
   return std::make_shared<WindowRegression>(name, alphabet, best_k, best_lambda, std::move(W));
 }
 
-}  // namespace
-
 Eigen::MatrixXd ridge(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double lambda) {
   if (X.rows() != Z.rows() || X.rows() == 0) throw std::invalid_argument("ridge: inputs and targets differ");
   // Centre to leave the intercept unpenalised; solve (Xc'Xc + lambda I) W = Xc'Zc. Serial
@@ -135,84 +133,24 @@ Eigen::MatrixXd ridge(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double
   return W;
 }
 
-void BaselineOptions::validate() const {
-  phone_network.validate();
-  audio_network.validate();
-  stream_network.validate();
-  sparse_sgpdm.validate();
-  if (stream_network.output_context != 0 || stream_lookahead < 0 || stream_lookahead > stream_network.input_context)
-    throw InputError("options", "the stream network needs no output context and a look-ahead within its input context");
+MethodPtr train_mean_face(const MethodTrainingData& train) {
+  return std::make_shared<MeanFace>(stack(train.visual).colwise().mean());
 }
 
-std::vector<BaselinePtr> train_baselines(const BaselineData& train, const BaselineData& validation,
-                                         const BaselineOptions& options,
-                                         std::vector<std::pair<std::string, double>>* seconds) {
-  options.validate();
-  std::vector<BaselinePtr> out;
-  auto timed = [&](auto make) {
-    const auto t0 = std::chrono::steady_clock::now();
-    out.push_back(make());
-    if (seconds)
-      seconds->emplace_back(out.back()->name(),
-                            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  };
-  timed([&] { return std::make_shared<MeanFace>(stack(train.visual).colwise().mean()); });
-  timed([&] { return train_regression("window-regression", train, validation); });
-  timed([&] { return train_regression("phone-regression", train, validation); });
-  timed([&] { return train_voice_puppetry(train, validation); });
-  if (options.networks) {
-    // Each network trains on one core (window_network.hpp): two side by side.
-    const int count = options.stream_network_on ? 3 : 2;
-    BaselinePtr nets[3];
-    double net_seconds[3] = {0, 0, 0};
-    std::exception_ptr errors[3];
-#pragma omp parallel for schedule(dynamic, 1) num_threads(2)
-    for (int k = 0; k < count; ++k) {
-      try {
-        const auto t0 = std::chrono::steady_clock::now();
-        if (k == 0)
-          nets[k] = train_window_network("dnn-window", train, validation, options.phone_network,
-                                         options.phone_network_audio);
-        else if (k == 1)
-          nets[k] = train_window_network("dnn-window-audio", train, validation, options.audio_network);
-        else
-          nets[k] = train_stream_network(train, validation, options.stream_network, options.stream_lookahead);
-        net_seconds[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      } catch (...) {
-        errors[k] = std::current_exception();
-      }
-    }
-    for (int k = 0; k < count; ++k) {
-      if (errors[k]) std::rethrow_exception(errors[k]);
-      out.push_back(nets[k]);
-      if (seconds) seconds->emplace_back(nets[k]->name(), net_seconds[k]);
-    }
-  }
-  if (options.sparse_sgpdm_on) timed([&] { return train_sparse_sgpdm(train, options.sparse_sgpdm); });
-  return out;
+MethodPtr read_mean_face(BinaryReader& r) {
+  Eigen::RowVectorXd mean;
+  r.matrix_into(mean);
+  return std::make_shared<MeanFace>(std::move(mean));
 }
 
-BaselinePtr read_baseline(BinaryReader& r) {
-  const std::string name = r.string();
-  if (name == "mean-face") {
-    Eigen::RowVectorXd mean;
-    r.matrix_into(mean);
-    return std::make_shared<MeanFace>(std::move(mean));
-  }
-  if (name == "window-regression" || name == "phone-regression") {
-    std::vector<std::string> alphabet(r.count(10000));
-    for (auto& a : alphabet) a = r.string();
-    int k = r.get<std::int32_t>();
-    double lambda = r.real();
-    Eigen::MatrixXd W = r.matrix();
-    if (k < 0 || k > 100) r.fail("has a bad regression window");
-    return std::make_shared<WindowRegression>(name, std::move(alphabet), k, lambda, std::move(W));
-  }
-  if (name == "voice-puppetry") return read_voice_puppetry(r);
-  if (name == "dnn-window" || name == "dnn-window-audio") return read_window_network(name, r);
-  if (name == "dnn-stream") return read_stream_network(r);
-  if (name == "sgpdm-sparse") return read_sparse_sgpdm(r);
-  r.fail("names an unknown baseline '" + name + "'");
+MethodPtr read_regression(const std::string& name, BinaryReader& r) {
+  std::vector<std::string> alphabet(r.count(10000));
+  for (auto& a : alphabet) a = r.string();
+  int k = r.get<std::int32_t>();
+  double lambda = r.real();
+  Eigen::MatrixXd W = r.matrix();
+  if (k < 0 || k > 100) r.fail("has a bad regression window");
+  return std::make_shared<WindowRegression>(name, std::move(alphabet), k, lambda, std::move(W));
 }
 
 }  // namespace talkhead

@@ -1,0 +1,101 @@
+// The one table of synthesis methods: every way talkhead turns audio and phone labels into a
+// face, each a row with its name, aliases, what it reads, and how it is trained and stored.
+// The model, the CLI (`talkhead methods`, `synth --method`, eval), Python and the piecewise
+// synthesis read this table only. Adding a method is one new file (a Method) and one row.
+//
+//   ssgpdm-<vlmm|phoneme>-<optimise|predict>  the paper's SSGPDM (model/ssgpdm_vlmm.hpp):
+//       per-state shared GPDMs switched by a VLMM (or one state per phone), Algorithm 1
+//       (sequential optimisation) or 2 (sequential prediction); its state models are the
+//       talking head's own records, trained with it;
+//   mean-face, window-regression, phone-regression  (regression.hpp);
+//   voice-puppetry     Brand's HMM (voice_puppetry.hpp);
+//   dnn-window, dnn-window-audio  sliding-window networks (window_networks.hpp);
+//   dnn-stream         the causal network for live audio (stream_network.hpp);
+//   sgpdm-sparse       one whole-corpus SGPDM with inducing points (sparse_sgpdm.hpp).
+//
+// Contract: method_types() lists every row, in the order models hold and write them;
+// find_method_type() takes a name or an alias; train_methods() is a function of the data and
+// the options (not of the thread count); read_method() checks the record as every reader does.
+#pragma once
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "methods/method.hpp"
+#include "methods/sparse_sgpdm.hpp"
+#include "nn/window_network.hpp"
+
+namespace talkhead {
+
+// How the trained methods are trained (the SSGPDM's options are the talking head's).
+struct MethodOptions {
+  bool networks = true;                    // train dnn-window and dnn-window-audio
+  nn::WindowNetworkOptions phone_network;  // dnn-window
+  // dnn-window also sees the MFCC window: validation ACC 0.542 against 0.511 for phones alone
+  // (docs/methods.md, "Sliding-window networks").
+  bool phone_network_audio = true;
+  nn::WindowNetworkOptions audio_network;  // dnn-window-audio
+  // dnn-stream (stream_network.hpp): the MFCC of 2K - lookahead past frames and
+  // `stream_lookahead` coming ones, one output frame per window; smaller than the others, it
+  // is the live method.
+  bool stream_network_on = true;
+  nn::WindowNetworkOptions stream_network = [] {
+    nn::WindowNetworkOptions o;
+    o.input_context = 8;
+    o.output_context = 0;
+    o.hidden = 256;
+    o.depth = 2;
+    return o;
+  }();
+  int stream_lookahead = 3;                // frames (120 ms)
+  // sgpdm-sparse: off by default (it loses on validation, docs/methods.md "Why the SSGPDM
+  // loses", and stores its training data: +37 MB on GRID's 250 sentences).
+  bool sparse_sgpdm_on = false;
+  SparseSgpdmOptions sparse_sgpdm;
+
+  // The rule every client applies after setting options from its user: the two window
+  // networks share one set of options (phone_network's) but each keeps its own input window;
+  // the stream network keeps its own window and size and takes the shared training schedule
+  // (dropout, learning rate, weight decay, batch, epochs, patience); every network gets
+  // `seed`.
+  void share_network_options(std::uint64_t seed);
+  void validate() const;
+};
+
+struct MethodType {
+  std::string name;
+  std::vector<std::string> aliases;  // other names `synth --method` takes for it
+  std::string summary;               // one line, for `talkhead methods`
+  bool reads_audio = true, reads_phones = false;
+  // The SSGPDM's algorithms: synthesised from the talking head's state models, which
+  // SynthesisResult::model_state names per frame. Their rows have no train/read/wanted.
+  bool state_models = false;
+  // The others: whether `options` ask for it, how it is trained and how its record is read
+  // (after its name). `own_core`: it trains on one core, beside the other such methods.
+  std::function<bool(const MethodOptions&)> wanted;
+  std::function<MethodPtr(const MethodTrainingData& train, const MethodTrainingData& validation,
+                          const MethodOptions& options)>
+      train;
+  std::function<MethodPtr(BinaryReader&)> read;
+  bool own_core = false;
+};
+
+// Every method, in the order a model holds them.
+const std::vector<MethodType>& method_types();
+// The row named `name` or with `name` among its aliases (the first such row), or null.
+const MethodType* find_method_type(const std::string& name);
+// Every row's name, comma-separated (for messages).
+std::string method_type_list();
+
+// Trains every trained method `options` ask for, in table order; `validation` picks their
+// settings (may be empty: defaults are kept, and the networks stop early on the last tenth of
+// the training sentences instead). `seconds`, if given, receives each one's training time.
+std::vector<MethodPtr> train_methods(const MethodTrainingData& train, const MethodTrainingData& validation,
+                                     const MethodOptions& options = {},
+                                     std::vector<std::pair<std::string, double>>* seconds = nullptr);
+// A trained method's record (its name, then what its row's read() reads); fails on a name no
+// trained row has.
+MethodPtr read_method(BinaryReader& r);
+
+}  // namespace talkhead
