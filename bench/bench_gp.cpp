@@ -117,7 +117,7 @@ BENCHMARK(BM_SgpdmTrain)->Args({0, 100})->Args({1, 100})->Args({0, 300})->Args({
     ->Unit(benchmark::kSecond)->Iterations(1);
 
 
-// The floating-point rates the README quotes: dgemm (the machine's practical peak through
+// The floating-point rates docs/performance.md quotes: dgemm (the machine's practical peak through
 // OpenBLAS) and the factor + inverse-from-factor of one N x N kernel matrix.
 void BM_Dgemm(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));

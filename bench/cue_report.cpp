@@ -22,6 +22,7 @@
 #include "core/error.hpp"
 #include "core/frame_rate.hpp"
 #include "corpus/corpus.hpp"
+#include "pipeline/animator.hpp"
 #include "pipeline/lip_sync.hpp"
 
 using namespace talkhead;

@@ -1,4 +1,4 @@
-// The speech inputs the README's speed figures are measured on ("Speed from the user's seat"),
+// The speech inputs the speed figures of docs/performance.md are measured on,
 // made from a corpus split's videos:
 //
 //   build/bin/speech_inputs CORPUS SPLIT OUTDIR [--first N] [--long SECONDS [--repeat R]]

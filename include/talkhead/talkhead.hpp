@@ -24,13 +24,16 @@
 //   train_from_corpus, TrainRequest       pipeline/training.hpp: `train` as a call
 //   evaluate                              eval/evaluate.hpp: the paper's AMSE and ACC
 //   method_types, MethodType              methods/registry.hpp: every synthesis method
+//   mfcc_of_media, Labeler                audio/features.hpp, phonetics/labeler.hpp: MFCC, phones
 //   *_json                                pipeline/reports.hpp: the CLI's JSON
 //   label_media, render_on_media          pipeline/media_tools.hpp: a media file's phones, faces drawn
 //   read_params_csv                       pipeline/params_csv.hpp: params.csv back
 #pragma once
 
+#include "audio/features.hpp"
 #include "core/error.hpp"
 #include "methods/registry.hpp"
+#include "phonetics/labeler.hpp"
 #include "pipeline/animator.hpp"
 #include "pipeline/batch.hpp"
 #include "pipeline/directory_synthesis.hpp"

@@ -154,6 +154,7 @@ int run_synth(const SynthCommand& c) {
   if (c.batch.empty() == c.media.empty()) throw UsageError("give either MEDIA or --batch LIST");
   if (!c.batch.empty() && c.labels.source(false).kind != LabelSource::Kind::recognize)
     throw UsageError("--batch takes its labels from the list (a transcript per line, or a label file beside the media)");
+  const LabelSource labels = c.labels.source(false);  // two label sources: a usage error, before any work
   SynthRequest request;
   request.method = c.method;
   request.synthesis = c.options;
@@ -175,7 +176,7 @@ int run_synth(const SynthCommand& c) {
     throw UsageError("--method: " + c.model + " has no method '" + c.method + "'; it has" + held);
   }
   if (!c.batch.empty()) return run_batch_list(animator, request, c);
-  print_json(synth_line(animator, c.media, c.labels.source(false), request, c.output));
+  print_json(synth_line(animator, c.media, labels, request, c.output));
   return 0;
 }
 
@@ -374,7 +375,7 @@ void add_model_commands(CLI::App& app, Actions& actions) {
       ->capture_default_str();
   auto* paper = train->add_flag("--paper", t->request.paper,
                                 "The paper's configuration of the SSGPDM-VLMM (SCG, 4+1 prototypes per phone/silence, "
-                                "d = 6, SNR 100, one MFCC frame per state; README)");
+                                "d = 6, SNR 100, one MFCC frame per state; docs/methods.md)");
   for (const char* name : {"--switching", "--latent-dim", "--dynamics-snr", "--back-constraints", "--inducing",
                            "--audio-context", "--label-context", "--label-step", "--prototypes-per-phone",
                            "--prototypes-silence"})

@@ -4,11 +4,16 @@
 
 namespace talkhead {
 
-void init_logging(spdlog::level::level_enum level) {
-  auto logger = spdlog::stderr_color_mt("talkhead");
-  logger->set_pattern("%^[%l]%$ %v");
-  logger->set_level(level);
-  spdlog::set_default_logger(logger);
+spdlog::logger& log() {
+  static const std::shared_ptr<spdlog::logger> logger = [] {
+    auto l = spdlog::stderr_color_mt("talkhead");
+    l->set_pattern("%^[%l]%$ %v");
+    l->set_level(spdlog::level::info);
+    return l;
+  }();
+  return *logger;
 }
+
+void init_logging(spdlog::level::level_enum level) { log().set_level(level); }
 
 }  // namespace talkhead

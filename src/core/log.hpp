@@ -1,8 +1,12 @@
-// Logging to stderr with levels (spdlog). The CLI sets the level from --verbose/--quiet.
+// Logging with levels (spdlog), always to stderr: a library must leave stdout to its caller
+// (the CLI prints JSON there). The CLI sets the level from --verbose/--quiet.
 #pragma once
 #include <spdlog/spdlog.h>
 
 namespace talkhead {
-// Routes spdlog's default logger to stderr with a short "[level] message" pattern.
+// The library's logger ("talkhead", stderr, "[level] message"), made on first use; info level
+// until init_logging() says otherwise. Thread-safe.
+spdlog::logger& log();
+// Sets log()'s level.
 void init_logging(spdlog::level::level_enum level);
 }  // namespace talkhead

@@ -53,7 +53,7 @@ Eigen::MatrixXd normalise_mouth(const Eigen::MatrixXd& measures, const MouthRang
 
 // ARKit blendshape names this maps to, in column order.
 const std::vector<std::string>& arkit_names();
-// Frames x arkit_names().size() in [0, 1] (README "Using talkhead with animation tools" has
+// Frames x arkit_names().size() in [0, 1] (docs/animation-tools.md has
 // the mapping): jawOpen = jaw opening; mouthClose = jaw opening not matched by the lips;
 // mouthFunnel / mouthPucker = rounding with / without an open mouth; stretch, smile, upper
 // up, lower down per side from their measures, each counted from the speaker's median for

@@ -29,7 +29,7 @@ struct CueOptions {
   double min_duration = 0.04;           // shorter cues join a neighbour (a closure A never does)
   // Shapes from a synthesised mouth (cues_from_mouth), on its controls in [0, 1]: lip opening
   // from open_c up is C, from open_d up D; rounding from round_e up is E, from round_f up (with
-  // the lips less open than open_c) F. Chosen on the validation split (README).
+  // the lips less open than open_c) F. Chosen on the validation split (docs/animation-tools.md).
   double open_c = 0.35, open_d = 0.65, round_e = 0.75, round_f = 0.9;
   void validate() const;
 };

@@ -26,7 +26,7 @@ struct AamOptions {
   PointSet points = PointSet::lower_face();
   double variance_kept = 0.99;   // for shape, texture and combined PCA alike
   // Reference frame size relative to the prototypes' mean face size. 0.7 halves the texture
-  // (3.9k instead of 8k pixels on GRID) for faster fitting at equal PSNR (README).
+  // (3.8k instead of 8k pixels on GRID) for faster fitting at equal PSNR (docs/methods.md).
   double texture_scale = 0.7;
   int search_iterations = 10;
   // Throws InputError("options", ...) unless variance_kept is in (0, 1], texture_scale in

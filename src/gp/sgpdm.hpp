@@ -38,7 +38,7 @@ struct SgpdmOptions {
   Optimiser optimiser = Optimiser::lbfgs;
   OptimiseOptions optimise{200, 1e-6, 1e-8};
   // Inference (point and sequence optimisation of latent points for new audio).
-  OptimiseOptions inference{10, 1e-6, 1e-8};  // 50, 20, 10 gave equal validation ACC (README)
+  OptimiseOptions inference{10, 1e-6, 1e-8};  // 50, 20, 10 gave equal validation ACC (docs/methods.md)
   // Throws InputError("options", ...) unless latent_dim is in 1..64, the variances and the
   // width are positive and finite, the iteration counts and `inducing` are >= 0, and a sparse
   // model has no linear dynamics kernel.

@@ -36,7 +36,7 @@ struct TrainOptions {
   std::uint64_t seed = 1;
   bool pose_normalise = true;
   // Audio context of the state models: Y is the standardised MFCC of frames t-k..t+k (k = 0:
-  // the paper's single frame). Chosen on validation (README).
+  // the paper's single frame). Chosen on validation (docs/methods.md).
   int audio_context = 0;
   // Phonetic context of the state models: Y also holds the visemes (13 one-hot classes) of the
   // frames t-K, t-K+step, ..., t+K, so a state's GP sees the coming and the past phones as the

@@ -11,7 +11,7 @@
 #include "face/landmarks.hpp"
 #include "model/talking_head.hpp"
 #include "phonetics/phones.hpp"
-#include "spdlog/spdlog.h"
+#include "core/log.hpp"
 #include "core/frame_rate.hpp"
 
 namespace talkhead {
@@ -112,11 +112,11 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   core.label_step = options.label_step;
 
   // 1. AAM on prototype frames, then fits of every training frame.
-  spdlog::info("building the appearance model");
+  log().info("building the appearance model");
   AamBuildReport aam_report;
   m.aam_ = build_appearance_model(media, select_prototypes(sentences, options.prototypes), options.aam, &aam_report);
   core.visual_params = m.aam_.params();
-  spdlog::info("AAM: {} prototypes, {} parameters; fitting {} sentences", aam_report.prototypes, m.aam_.params(),
+  log().info("AAM: {} prototypes, {} parameters; fitting {} sentences", aam_report.prototypes, m.aam_.params(),
                media.size());
   std::vector<SentenceFit> fits = fit_sentences(m.aam_, media, cache);
   const double frontend_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -196,7 +196,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   std::vector<Eigen::MatrixXd> inputs(sentences.size());  // what the state models see, per sentence
   for (std::size_t i = 0; i < sentences.size(); ++i) inputs[i] = m.state_audio(sentences[i].audio, sentences[i].labels);
   std::vector<std::optional<StateTrainReport>> state_reports(S);
-  spdlog::info("training {} state models ({} states)", todo.size(), S);
+  log().info("training {} state models ({} states)", todo.size(), S);
   Progress progress("SGPDM states", todo.size());
   const auto t_states = std::chrono::steady_clock::now();
   {

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <variant>
 
-#include <spdlog/spdlog.h>
+#include "core/log.hpp"
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -236,7 +236,7 @@ void train_depth(WindowNetwork::Impl& impl, const std::vector<Sample>& X, const 
       n += static_cast<double>(p.size());
     }
     report.epochs = epoch;
-    spdlog::debug("network epoch {}: held-out mse {:.6g}", epoch, sq / n);
+    log().debug("network epoch {}: held-out mse {:.6g}", epoch, sq / n);
     if (sq / n < best) {
       best = sq / n;
       report.best_epoch = epoch;

@@ -69,8 +69,8 @@ class PhoneAligner {
 struct RecognizerOptions {
   std::filesystem::path acoustic_model;  // empty: the installed en-us model
   std::filesystem::path phone_lm;        // empty: the model's en-us-phone.lm.bin
-  bool context_independent = true;       // CI phones: 40x faster than triphones (see README)
-  double language_weight = 5.0;          // chosen on GRID validation.txt (README)
+  bool context_independent = true;       // CI phones: 40x faster than triphones (docs/methods.md)
+  double language_weight = 5.0;          // chosen on GRID validation.txt (docs/methods.md)
   double insertion_penalty = 1.0;        // phone insertion probability (PocketSphinx -pip)
   // Longer speech is recognised in 30 s windows, each ending at the quietest frame of its last
   // 5 s: one search over an hour grows by 0.02 MB a second of it (its history), a window's

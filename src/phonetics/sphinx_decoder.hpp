@@ -56,7 +56,7 @@ class SphinxDecoder {
   // starts here, so this is where a decoder that has worked before is rebuilt as new:
   // PocketSphinx carries state from one utterance to the next (a sentence's labels were
   // measured to change with what the same decoder had decoded before: tests/phonetics/
-  // history_test.cpp). Costs one model load (README), none for a decoder's first utterance.
+  // history_test.cpp). Costs one model load (docs/performance.md), none for a decoder's first utterance.
   // The audio is read a piece at a time (memory for a piece and the cepstra, not the track);
   // `summary` receives its sample count, rate and peak. The reader's InputErrors pass through.
   Cepstra cepstra(AudioReader& audio, AudioSummary* summary);

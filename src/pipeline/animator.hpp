@@ -53,7 +53,7 @@ class Animator {
   // next is made: the audio is read a piece at a time (once to label, once for the MFCC, once
   // into the video), and what is held for the whole line is its per-frame phones and states
   // (6 bytes a frame; while it is labelled, its cepstra: 5.2 KB a second), so memory barely
-  // grows with the duration (an hour: 166 MB, README). The files are those
+  // grows with the duration (an hour: 166 MB, docs/performance.md). The files are those
   // write() makes of animate()'s Animation, to rounding: each method is cut where it can be
   // (model/piecewise_synthesis.hpp); voice-puppetry and sgpdm-sparse are synthesised whole, the
   // rest still streamed. An input with video, or MFCC options streaming cannot give (a

@@ -16,7 +16,7 @@
 namespace talkhead {
 
 struct VlmmOptions {
-  int max_memory = 4;       // longest context, in frames (chosen by held-out log-loss on phones; README)
+  int max_memory = 4;       // longest context, in frames (chosen by held-out log-loss on phones; docs/methods.md)
   double threshold = 1e-4;  // eq. (13) gain below which a context is pruned (nats, weighted)
   int min_count = 3;        // contexts seen fewer times are dropped
   double min_prob = 1e-3;   // smoothing floor gamma_min of every next-token probability
@@ -81,7 +81,7 @@ class Vlmm {
   // first token; unseen tokens cost -log2(min_prob).
   double log_loss(const std::vector<TokenSequence>& sequences) const;
 
-  // JSON persistence (format "talkhead-vlmm", version 1; documented in README.md).
+  // JSON persistence (format "talkhead-vlmm", version 1; documented in docs/formats.md).
   std::string to_json() const;
   static Vlmm from_json(const std::string& text, const std::string& origin);
   void save(const std::filesystem::path& path) const;

@@ -156,6 +156,7 @@ TEST(CliMethods, EveryRegistryNameRoundTripsThroughMethodsPythonAndSynth) {
     held.insert(held.end(), listed.begin(), listed.end());
   }
   std::sort(held.begin(), held.end());
+  held.erase(std::unique(held.begin(), held.end()), held.end());  // both hold the trained linear methods
   std::sort(names.begin(), names.end());
   EXPECT_EQ(held, names);
   const auto align = quote((mini_corpus() / "align" / "bbaf3s.align").string());

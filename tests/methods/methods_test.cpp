@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "methods/registry.hpp"
+#include "methods/regression.hpp"
 #include "methods/stream_network.hpp"
 
 using namespace talkhead;

@@ -1,4 +1,5 @@
 // Lip sync from an animation: controls, cues, visemes and the export files.
+#include "pipeline/animator.hpp"
 #include "pipeline/lip_sync.hpp"
 
 #include <gtest/gtest.h>
