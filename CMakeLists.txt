@@ -113,13 +113,17 @@ target_include_directories(talkhead_library INTERFACE $<BUILD_INTERFACE:${CMAKE_
                                                       $<INSTALL_INTERFACE:include>)
 target_link_libraries(talkhead_library INTERFACE th_pipeline)
 
+include(GNUInstallDirs)
 file(GLOB cli_srcs CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(talkhead ${cli_srcs})
+# The demo's corpus, relative to the binary's folder's parent (the install prefix).
+target_compile_definitions(talkhead PRIVATE TALKHEAD_DATADIR="${CMAKE_INSTALL_DATADIR}")
 target_link_libraries(talkhead PRIVATE talkhead::talkhead th_corpus th_vlmm th_audio th_phonetics th_model th_render th_gp CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # The embedded corpus where the demo finds it: BINDIR/../share/talkhead/ (a link in the build tree).
-file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/talkhead)
-file(CREATE_LINK ${PROJECT_SOURCE_DIR}/data/grid-s1-mini ${CMAKE_BINARY_DIR}/share/talkhead/grid-s1-mini SYMBOLIC)
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/talkhead)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/data/grid-s1-mini ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/talkhead/grid-s1-mini
+     SYMBOLIC)
 
 # The Python module, for Debian's /usr/bin/python3 (an ASan build could not be imported by it).
 option(TALKHEAD_PYTHON "Build the Python module into build/python/" ON)
@@ -138,7 +142,6 @@ endif()
 
 # cmake --install: the binary, the libraries with a CMake package (find_package(talkhead)),
 # the headers under include/talkhead/, and the embedded corpus (with its attribution).
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS talkhead RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ${TALKHEAD_MODULES} sphinx talkhead_library EXPORT talkheadTargets

@@ -1,7 +1,8 @@
 // talkhead demo: the end-to-end demonstration on the embedded corpus: train on its 40
 // training sentences as `talkhead train` does, evaluate on the 10 test sentences, synthesise
 // one of them to video. The corpus is the one installed beside the binary
-// (BINDIR/../share/talkhead/grid-s1-mini; the build tree has a link there too), or --corpus.
+// (BINDIR/../DATADIR/talkhead/grid-s1-mini, DATADIR being share unless configured otherwise;
+// the build tree has a link there too), or --corpus.
 #include <chrono>
 #include <iomanip>
 #include <iostream>
@@ -23,7 +24,7 @@ std::filesystem::path installed_corpus() {
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) throw InputError("demo", "cannot find the binary's folder; give --corpus");
-  return exe.parent_path().parent_path() / "share" / "talkhead" / "grid-s1-mini";
+  return exe.parent_path().parent_path() / TALKHEAD_DATADIR / "talkhead" / "grid-s1-mini";
 }
 
 int run_demo(const DemoOptions& o) {
@@ -42,10 +43,9 @@ int run_demo(const DemoOptions& o) {
   request.split = splits / "train.txt";
   request.frontend = o.frontend.options();
   request.skip_bad = o.frontend.skip_bad;
+  request.skipped = [](const std::string& s) { std::cerr << "talkhead: skipped: " << s << "\n"; };
   TrainReport report;
-  std::vector<std::string> skipped;
-  TalkingHeadModel model = train_from_corpus(request, o.frontend.cache(), &report, &skipped);
-  for (const auto& s : skipped) std::cerr << "talkhead: skipped: " << s << "\n";
+  TalkingHeadModel model = train_from_corpus(request, o.frontend.cache(), &report);
   model.save(out / "model.thm");
   std::cout << std::fixed << std::setprecision(1) << "trained on " << report.sentences << " sentences ("
             << report.frames << " frames): " << model.aam().params() << " AAM parameters, " << report.states
@@ -61,7 +61,9 @@ int run_demo(const DemoOptions& o) {
   const Animator animator(std::move(model));
   SynthRequest line;
   line.frontend = o.frontend.options();
-  synthesize_to_directory(animator, first.media, LabelSource::from_file(*first.align), line, out / first.name);
+  const DirectorySynthesis d =
+      synthesize_to_directory(animator, first.media, LabelSource::from_file(*first.align), line, out / first.name);
+  for (const auto& w : d.warnings) std::cerr << "talkhead: warning: " << first.media.string() << ": " << w << "\n";
   std::cout << "\n" << first.name << ": synthesis " << (out / first.name / "video.mp4").string() << "\n"
             << std::string(first.name.size() + 2, ' ') << "side by side with the recording "
             << (out / first.name / "compare.mp4").string() << "\n"

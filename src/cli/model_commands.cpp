@@ -47,6 +47,7 @@ int run_train(TrainCommand& c) {
   r.validation = c.validation;
   r.frontend = c.frontend.options();
   r.skip_bad = c.frontend.skip_bad;
+  r.skipped = [](const std::string& s) { std::cerr << "talkhead: skipped: " << s << "\n"; };
   TrainOptions resolved;
   check_options([&] {
     r.options.aam.points = PointSet::parse(c.points);
@@ -58,9 +59,7 @@ int run_train(TrainCommand& c) {
   }
   if (c.output.empty()) throw UsageError("train: -o/--output is required");
   TrainReport report;
-  std::vector<std::string> skipped;
-  auto model = train_from_corpus(r, c.frontend.cache(), &report, &skipped);
-  for (const auto& s : skipped) std::cerr << "talkhead: skipped: " << s << "\n";
+  auto model = train_from_corpus(r, c.frontend.cache(), &report);
   model.save(c.output);
   if (!c.state_report.empty()) write_state_report(c.state_report, model, report);
   std::cerr << "train: " << report.sentences << " sentences, " << report.frames << " frames, " << report.states
@@ -185,7 +184,7 @@ int run_synth(const SynthCommand& c) {
 void print_method_scores(std::ostream& out, const TalkingHeadModel& model) {
   const auto& scores = model.method_scores();
   if (scores.empty()) {
-    out << "no validation scores (trained without --validation): synth defaults to " << model.methods().front()
+    out << "no validation scores (trained without --validation): synth defaults to " << model.paper_method()
         << "\n";
     return;
   }

@@ -4,16 +4,17 @@
 
 namespace talkhead {
 
-spdlog::logger& log() {
-  static const std::shared_ptr<spdlog::logger> logger = [] {
+spdlog::logger& logger() {
+  static const std::shared_ptr<spdlog::logger> instance = [] {
+    if (auto existing = spdlog::get("talkhead")) return existing;
     auto l = spdlog::stderr_color_mt("talkhead");
     l->set_pattern("%^[%l]%$ %v");
     l->set_level(spdlog::level::info);
     return l;
   }();
-  return *logger;
+  return *instance;
 }
 
-void init_logging(spdlog::level::level_enum level) { log().set_level(level); }
+void init_logging(spdlog::level::level_enum level) { logger().set_level(level); }
 
 }  // namespace talkhead

@@ -4,9 +4,10 @@
 #include <spdlog/spdlog.h>
 
 namespace talkhead {
-// The library's logger ("talkhead", stderr, "[level] message"), made on first use; info level
-// until init_logging() says otherwise. Thread-safe.
-spdlog::logger& log();
-// Sets log()'s level.
+// The library's logger ("talkhead", stderr, "[level] message"), made on first use (or the
+// program's own logger of that name, when it registered one first); info level until
+// init_logging() says otherwise. Thread-safe.
+spdlog::logger& logger();
+// Sets logger()'s level.
 void init_logging(spdlog::level::level_enum level);
 }  // namespace talkhead

@@ -106,7 +106,7 @@ MethodPtr train_sparse_sgpdm(const MethodTrainingData& train, const SparseSgpdmO
   o.inference.max_iterations = options.inference_iterations;
   gp::TrainReport report;
   gp::Sgpdm model = gp::Sgpdm::train(Y, Z, lengths, o, "sgpdm-sparse", &report);
-  log().info("sgpdm-sparse: {} frames, {} inducing points; {} iterations, {} evaluations{}, objective {:.1f} -> {:.1f}, "
+  logger().info("sgpdm-sparse: {} frames, {} inducing points; {} iterations, {} evaluations{}, objective {:.1f} -> {:.1f}, "
                "{} factorisations needed more jitter",
                rows, options.inducing, report.optimiser.iterations, report.optimiser.evaluations,
                report.optimiser.converged ? " (converged)" : "", report.initial_objective, report.final_objective,

@@ -129,6 +129,7 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
   std::size_t apos = 0;
   m.aam_ = AppearanceModel::read(aam, apos, origin, /*verified=*/true);
   core.visual_params = m.aam_.params();
+  core.audio_dims = m.audio_mean_.size();
   core.origin = origin;
   auto states = r.count(1u << 24);
   if (states != core.vlmm.state_count()) r.fail("has a state count that does not match its VLMM");

@@ -63,6 +63,9 @@ Eigen::MatrixXd SsgpdmVlmm::synthesise(const Eigen::MatrixXd& audio, const std::
   if (T == 0 || static_cast<std::size_t>(audio.rows()) != T)
     throw InputError("synthesis input", "needs one label per audio frame (" + std::to_string(audio.rows()) +
                                             " frames, " + std::to_string(T) + " labels)");
+  if (audio.cols() != audio_dims)
+    throw InputError("audio features", "have " + std::to_string(audio.cols()) + " coefficients, the model " +
+                                           std::to_string(audio_dims));
   if (std::all_of(phones.begin(), phones.end(), [](const std::string& p) { return p == "SIL"; }))
     throw InputError("synthesis input", "no speech: every frame is silence");
   SerialBlas serial;  // products here are small: BLAS threads would only add overhead

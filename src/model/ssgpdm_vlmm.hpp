@@ -41,6 +41,7 @@ struct SsgpdmVlmm {
   // (audio_context), then the visemes of frames t-K, t-K+step, ..., t+K (label_context, 0: off).
   int audio_context = 0, label_context = 0, label_step = 3;
   Eigen::Index visual_params = 0;  // the AAM's parameters
+  Eigen::Index audio_dims = 0;     // MFCC coefficients per frame
   std::string origin = "model";    // the model file, for errors
 
   // Per frame, the VLMM state of its phones; `unseen` receives the number of frames whose
@@ -62,7 +63,7 @@ struct SsgpdmVlmm {
                                   const Eigen::RowVectorXd* previous, SsgpdmAlgorithm algorithm,
                                   const SynthesisOptions& options) const;
   // A whole line: synthesise_runs() over it, then the low-pass. InputError for a line with no
-  // frames, no speech, or labels of another length.
+  // frames, no speech, labels of another length, or audio of another width than audio_dims.
   Eigen::MatrixXd synthesise(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
                              SsgpdmAlgorithm algorithm, const SynthesisOptions& options) const;
 };
@@ -77,8 +78,9 @@ class SsgpdmMethod : public Method {
     return model_->synthesise(audio, phones, algorithm_, options);
   }
   std::string settings() const override;
-  // Its sizes are the state models', checked as each is read.
-  bool fits(Eigen::Index, Eigen::Index) const override { return true; }
+  bool fits(Eigen::Index audio_dims, Eigen::Index params) const override {
+    return audio_dims == model_->audio_dims && params == model_->visual_params;
+  }
   int context_frames() const override { return -1; }  // runs and the low-pass span the line
   void write(BinaryWriter&) const override {}          // the state models are the model's records
 

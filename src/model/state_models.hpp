@@ -1,7 +1,7 @@
 // The VLMM states' SGPDMs of a talking-head model, read from the model file on first use.
 //
 // Why: they are four fifths of a model file, and only the SSGPDM methods (and the mouth range
-// of lip-sync exports) need them; a line animated by a network or a baseline never reads them,
+// of lip-sync exports) need them; a line animated by any other method never reads them,
 // so loading the model costs neither their copies nor their memory.
 //
 // Contract: has() answers without reading; the first at(s) of a model loaded from a file reads

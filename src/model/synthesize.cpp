@@ -40,12 +40,8 @@ std::vector<int> TalkingHeadModel::frame_states(const std::vector<FrameLabel>& l
 
 const char* to_string(LabelOrigin origin) { return origin == LabelOrigin::aligned ? "aligned" : "recognised"; }
 
-const std::vector<std::string>& method_names() {
-  static const std::vector<std::string> names = {
-      "ssgpdm-vlmm-optimise", "ssgpdm-vlmm-predict", "ssgpdm-phoneme-optimise", "ssgpdm-phoneme-predict",
-      "mean-face",            "window-regression",   "phone-regression",        "voice-puppetry",
-      "dnn-window",           "dnn-window-audio",    "dnn-stream"};
-  return names;
+std::string TalkingHeadModel::paper_method() const {
+  return SsgpdmMethod(ssgpdm_, SsgpdmAlgorithm::optimise).name();
 }
 
 std::vector<std::string> TalkingHeadModel::methods() const {
@@ -91,7 +87,7 @@ std::string TalkingHeadModel::default_method(LabelOrigin labels) const {
   const MethodScore* best = nullptr;
   for (const auto& s : method_scores_)
     if (s.labels == labels && (!best || s.acc > best->acc)) best = &s;
-  return best ? best->method : methods().front();
+  return best ? best->method : paper_method();
 }
 
 SynthesisResult TalkingHeadModel::animate(const std::string& name, const FeatureMatrix& audio,
@@ -119,7 +115,7 @@ SynthesisResult TalkingHeadModel::animate(const std::string& name, const Feature
 
 SynthesisResult TalkingHeadModel::synthesize(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels,
                                              const SynthesisOptions& options) const {
-  return animate(methods().front(), audio, labels, options);
+  return animate(paper_method(), audio, labels, options);
 }
 
 Eigen::MatrixXd TalkingHeadModel::to_params(const Eigen::MatrixXd& features) const {

@@ -146,8 +146,10 @@ class TalkingHeadModel {
   // the model is shared; InputError("method scores", ...) for a method the model does not hold.
   void set_method_scores(std::vector<MethodScore> scores);
   // The method with the best stored validation ACC for labels of this origin; without scores,
-  // the paper's ssgpdm-<switching>-optimise.
+  // paper_method().
   std::string default_method(LabelOrigin labels) const;
+  // The paper's method for this model's switching: ssgpdm-<vlmm|phoneme>-optimise (Algorithm 1).
+  std::string paper_method() const;
 
   // Ground truth of a sentence in the model's units: AAM fit, pose-normalised, scaled.
   // `fit` returns the raw fit too (for rendering and landmarks).
@@ -185,8 +187,10 @@ class TalkingHeadModel {
   const Shape& background_landmarks() const { return background_landmarks_; }
   // All 68 points of a synthesised frame drawn at `pose`: `params` (with the face offset) by
   // the AAM, the points the AAM lacks from background_landmarks() moved from the background
-  // pose to `pose`; without background landmarks, NaN for the points the AAM lacks. The one
-  // rule for every 68-point output (live frames, Python's landmarks).
+  // pose to `pose`; without background landmarks, NaN for the points the AAM lacks. The rule
+  // of every 68-point output: Python's landmarks, and live frames (which, for a model without
+  // background landmarks, give the AAM's points alone: JSON has no NaN). landmarks.csv holds
+  // the AAM's points only.
   Shape landmarks68(const Eigen::RowVectorXd& params, const Similarity& pose) const;
   // The same on the background frame.
   Shape landmarks68(const Eigen::RowVectorXd& params) const { return landmarks68(params, background_pose_); }
@@ -198,9 +202,9 @@ class TalkingHeadModel {
   static TalkingHeadModel load(const std::filesystem::path& path);
   // A model file's bytes, every part read now; errors name `origin`. Every index and size synthesis
   // relies on is checked here (states against models and fallbacks, AAM triangles against its
-  // points, predictor, baseline and normalisation sizes, finite numbers), so a file that
+  // points, predictor, method and normalisation sizes, finite numbers), so a file that
   // loads can be synthesised from without reading out of bounds; a model whose numbers still
-  // give non-finite output makes synthesize() throw InputError naming the file.
+  // give non-finite output makes animate() throw InputError naming the file.
   static TalkingHeadModel read(std::string_view bytes, const std::string& origin);
 
  private:

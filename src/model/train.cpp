@@ -112,11 +112,12 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   core.label_step = options.label_step;
 
   // 1. AAM on prototype frames, then fits of every training frame.
-  log().info("building the appearance model");
+  logger().info("building the appearance model");
   AamBuildReport aam_report;
   m.aam_ = build_appearance_model(media, select_prototypes(sentences, options.prototypes), options.aam, &aam_report);
   core.visual_params = m.aam_.params();
-  log().info("AAM: {} prototypes, {} parameters; fitting {} sentences", aam_report.prototypes, m.aam_.params(),
+  core.audio_dims = sentences[0].audio.cols();
+  logger().info("AAM: {} prototypes, {} parameters; fitting {} sentences", aam_report.prototypes, m.aam_.params(),
                media.size());
   std::vector<SentenceFit> fits = fit_sentences(m.aam_, media, cache);
   const double frontend_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -150,22 +151,22 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   if (auto marks = LandmarkDetector().detect(m.background_)) m.background_landmarks_ = *marks;
 
   // The other methods on the same features, settings chosen on the validation sentences.
-  MethodTrainingData btrain, bval;
+  MethodTrainingData method_train, method_validation;
   for (std::size_t i = 0; i < sentences.size(); ++i) {
-    btrain.audio.push_back(m.normalise_audio(sentences[i].audio));
-    btrain.visual.push_back(visual[i]);
-    btrain.phones.push_back(tokens_of({sentences[i]})[0]);
+    method_train.audio.push_back(m.normalise_audio(sentences[i].audio));
+    method_train.visual.push_back(visual[i]);
+    method_train.phones.push_back(tokens_of({sentences[i]})[0]);
   }
   if (!validation.empty()) {
     auto vfits = fit_sentences(m.aam_, validation_media, cache);
     for (std::size_t i = 0; i < validation.size(); ++i) {
-      bval.audio.push_back(m.normalise_audio(validation[i].audio));
-      bval.visual.push_back(m.ground_truth(vfits[i]));
-      bval.phones.push_back(tokens_of({validation[i]})[0]);
+      method_validation.audio.push_back(m.normalise_audio(validation[i].audio));
+      method_validation.visual.push_back(m.ground_truth(vfits[i]));
+      method_validation.phones.push_back(tokens_of({validation[i]})[0]);
     }
   }
   std::vector<std::pair<std::string, double>> method_seconds;
-  m.trained_ = train_methods(btrain, bval, options.methods, &method_seconds);
+  m.trained_ = train_methods(method_train, method_validation, options.methods, &method_seconds);
 
   // 3. Switching states and their training sub-sequences.
   auto tokens = tokens_of(sentences);
@@ -196,7 +197,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   std::vector<Eigen::MatrixXd> inputs(sentences.size());  // what the state models see, per sentence
   for (std::size_t i = 0; i < sentences.size(); ++i) inputs[i] = m.state_audio(sentences[i].audio, sentences[i].labels);
   std::vector<std::optional<StateTrainReport>> state_reports(S);
-  log().info("training {} state models ({} states)", todo.size(), S);
+  logger().info("training {} state models ({} states)", todo.size(), S);
   Progress progress("SGPDM states", todo.size());
   const auto t_states = std::chrono::steady_clock::now();
   {

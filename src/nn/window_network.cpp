@@ -236,7 +236,7 @@ void train_depth(WindowNetwork::Impl& impl, const std::vector<Sample>& X, const 
       n += static_cast<double>(p.size());
     }
     report.epochs = epoch;
-    log().debug("network epoch {}: held-out mse {:.6g}", epoch, sq / n);
+    logger().debug("network epoch {}: held-out mse {:.6g}", epoch, sq / n);
     if (sq / n < best) {
       best = sq / n;
       report.best_epoch = epoch;

@@ -1,5 +1,6 @@
 #include "pipeline/animator.hpp"
 
+#include <mutex>
 #include <thread>
 
 #include "pipeline/animator_parts.hpp"
@@ -48,7 +49,12 @@ class BackgroundFrames {
 
 }  // namespace
 
-Animator::Animator(TalkingHeadModel model) : model_(std::move(model)) {}
+struct Animator::Range {
+  std::once_flag once;
+  MouthRange range;
+};
+
+Animator::Animator(TalkingHeadModel model) : model_(std::move(model)), range_(std::make_shared<Range>()) {}
 
 Animator Animator::load(const std::filesystem::path& model) { return Animator(TalkingHeadModel::load(model)); }
 

@@ -9,14 +9,14 @@
 #pragma once
 #include <filesystem>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
-#include "cues/mouth_controls.hpp"
 #include "pipeline/animation.hpp"
 
 namespace talkhead {
+
+struct MouthRange;  // cues/mouth_controls.hpp
 
 class Animator {
  public:
@@ -63,11 +63,8 @@ class Animator {
 
  private:
   TalkingHeadModel model_;
-  struct Range {
-    std::once_flag once;
-    MouthRange range;
-  };
-  std::shared_ptr<Range> range_ = std::make_shared<Range>();  // shared: an Animator stays movable
+  struct Range;  // the mouth range, computed once (animator.cpp)
+  std::shared_ptr<Range> range_;  // shared: an Animator stays movable
 };
 
 }  // namespace talkhead

@@ -67,12 +67,12 @@ nlohmann::json train_options_json(const TrainOptions& o) {
           {"sgpdm_sparse", m.sparse_sgpdm_on}};
 }
 
-TalkingHeadModel train_from_corpus(const TrainRequest& request, const Cache& cache, TrainReport* report,
-                                   std::vector<std::string>* skipped) {
+TalkingHeadModel train_from_corpus(const TrainRequest& request, const Cache& cache, TrainReport* report) {
   const TrainOptions options = resolved_train_options(request);
   auto prepare = [&](const std::filesystem::path& split, bool recognise) {
     PreparedSplit p = prepare_split(request.corpus, split, request.frontend, cache, request.skip_bad, recognise);
-    if (skipped) skipped->insert(skipped->end(), p.skipped.begin(), p.skipped.end());
+    if (request.skipped)
+      for (const auto& s : p.skipped) request.skipped(s);
     return p;
   };
   const PreparedSplit train = prepare(request.split, false);

@@ -9,6 +9,7 @@
 // applies the options' one rule (resolved_train_options), prepares the splits and trains.
 #pragma once
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -31,7 +32,10 @@ struct TrainRequest {
   TrainOptions options;
   bool paper = false;                // the paper's configuration (TrainOptions::use_paper_configuration)
   FrontEndOptions frontend;
-  bool skip_bad = false;             // leave out sentences that cannot be read (listed in `skipped`)
+  bool skip_bad = false;             // leave out sentences that cannot be read
+  // Called with "FILE: problem" for each sentence left out, as the splits are prepared (before
+  // training, which may still fail); may be empty.
+  std::function<void(const std::string&)> skipped;
 };
 
 // The options training runs with: the paper's configuration when asked, then the networks'
@@ -41,9 +45,7 @@ TrainOptions resolved_train_options(const TrainRequest& request);
 // train_options() returns): the SSGPDM's, the AAM's, every network's.
 nlohmann::json train_options_json(const TrainOptions& options);
 
-// Prepares the splits (the validation split twice: aligned and recognised) and trains;
-// `skipped` receives the sentences left out ("FILE: problem").
-TalkingHeadModel train_from_corpus(const TrainRequest& request, const Cache& cache, TrainReport* report = nullptr,
-                                   std::vector<std::string>* skipped = nullptr);
+// Prepares the splits (the validation split twice: aligned and recognised) and trains.
+TalkingHeadModel train_from_corpus(const TrainRequest& request, const Cache& cache, TrainReport* report = nullptr);
 
 }  // namespace talkhead

@@ -99,7 +99,7 @@ using ModelPtr = std::shared_ptr<Animator>;
 }  // namespace
 
 PYBIND11_MODULE(talkhead, m) {
-  m.doc() = "talkhead: speech-driven facial animation (SSGPDM-VLMM, baselines, sliding-window networks)";
+  m.doc() = "talkhead: speech-driven facial animation (the SSGPDM-VLMM, baselines, sliding-window networks)";
   m.def("method_types", [] { return from_json(method_types_json()); },
         "Every method of the registry: name, aliases, summary, what it reads");
   static py::exception<std::runtime_error> error(m, "Error", PyExc_RuntimeError);

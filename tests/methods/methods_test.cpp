@@ -2,6 +2,9 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <set>
+
+#include "core/error.hpp"
 
 #include "methods/registry.hpp"
 #include "methods/regression.hpp"
@@ -107,10 +110,77 @@ TEST(Methods, TrainPredictAndPersist) {
   BinaryWriter w;
   for (const auto& m : models) m->write(w);
   const std::string bytes = w.bytes();
-  BinaryReader r(bytes, 0, bytes.size(), "mem", "baselines");
+  BinaryReader r(bytes, 0, bytes.size(), "mem", "methods");
   for (const auto& m : models) {
     auto back = read_method(r);
     EXPECT_EQ(back->name(), m->name());
     EXPECT_EQ(back->predict(val.audio[1], val.phones[1], {}), m->predict(val.audio[1], val.phones[1], {}));
   }
+}
+
+// The registry: one row per name, aliases resolve to a row, the SSGPDM's rows are the state
+// models', every other row can be trained and read.
+TEST(MethodRegistry, NamesAreUniqueAliasesResolveAndTrainedRowsAreComplete) {
+  std::set<std::string> names;
+  for (const auto& t : method_types()) {
+    EXPECT_TRUE(names.insert(t.name).second) << t.name;
+    EXPECT_EQ(find_method_type(t.name), &t);
+    EXPECT_FALSE(t.summary.empty()) << t.name;
+    if (t.state_models) {
+      EXPECT_FALSE(t.train || t.read || t.wanted) << t.name;
+    } else {
+      EXPECT_TRUE(t.train && t.read && t.wanted) << t.name;
+    }
+  }
+  EXPECT_TRUE(names.count("sgpdm-sparse"));
+  EXPECT_TRUE(names.count("dnn-window"));
+  ASSERT_NE(find_method_type("optimise"), nullptr);
+  EXPECT_EQ(find_method_type("optimise")->name, "ssgpdm-vlmm-optimise");
+  EXPECT_EQ(find_method_type("predict")->name, "ssgpdm-vlmm-predict");
+  EXPECT_EQ(find_method_type("dnn-windw"), nullptr);
+  EXPECT_NE(method_type_list().find("sgpdm-sparse"), std::string::npos);
+}
+
+TEST(MethodRegistry, ARecordOfAnUnknownMethodIsAnInputError) {
+  BinaryWriter w;
+  w.put_string("dnn-windw");
+  const std::string bytes = w.bytes();
+  BinaryReader r(bytes, 0, bytes.size(), "mem.thm", "methods");
+  try {
+    read_method(r);
+    FAIL() << "read an unknown method";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("dnn-windw"), std::string::npos) << e.what();
+  }
+  // The SSGPDM's rows have no record of their own either.
+  BinaryWriter s;
+  s.put_string("ssgpdm-vlmm-optimise");
+  const std::string sb = s.bytes();
+  BinaryReader rs(sb, 0, sb.size(), "mem.thm", "methods");
+  EXPECT_THROW(read_method(rs), InputError);
+}
+
+// The rule every client applies: the window networks share phone_network's settings, each
+// keeps its input window; the stream network keeps its window and size, takes the schedule.
+TEST(MethodRegistry, NetworkOptionsAreSharedByTheDocumentedRule) {
+  MethodOptions o;
+  o.phone_network.hidden = 48;
+  o.phone_network.depth = 3;
+  o.phone_network.max_epochs = 7;
+  o.phone_network.learning_rate = 0.003;
+  o.phone_network.input_context = 10;
+  o.audio_network.input_context = 5;
+  o.stream_network.hidden = 64;
+  o.share_network_options(9);
+  EXPECT_EQ(o.audio_network.hidden, 48);
+  EXPECT_EQ(o.audio_network.depth, 3);
+  EXPECT_EQ(o.audio_network.max_epochs, 7);
+  EXPECT_EQ(o.audio_network.input_context, 5);
+  EXPECT_EQ(o.phone_network.input_context, 10);
+  EXPECT_EQ(o.stream_network.hidden, 64);
+  EXPECT_EQ(o.stream_network.depth, 2);  // its own default
+  EXPECT_EQ(o.stream_network.input_context, 8);
+  EXPECT_EQ(o.stream_network.max_epochs, 7);
+  EXPECT_EQ(o.stream_network.learning_rate, 0.003);
+  for (const auto* n : {&o.phone_network, &o.audio_network, &o.stream_network}) EXPECT_EQ(n->seed, 9u);
 }

@@ -52,6 +52,10 @@ class Quick(unittest.TestCase):
         self.assertEqual(cli["dnn_stream"]["depth"], 2)
         self.assertEqual(cli["dnn_stream"]["max_epochs"], 7)
         self.assertEqual(cli["dnn_stream"]["seed"], 5)
+        # --dnn-hidden alone leaves the stream network at its own size.
+        alone = talkhead.train_options({"dnn_hidden": 48})
+        self.assertEqual(alone["dnn_window_audio"]["hidden"], 48)
+        self.assertEqual(alone["dnn_stream"]["hidden"], 256)
 
     def test_method_types_are_the_registry(self):
         names = [t["name"] for t in talkhead.method_types()]
