@@ -19,7 +19,8 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 test: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --output-junit ctest-junit.xml
+	scripts/check-skips $(BUILD)/ctest-junit.xml
 
 demo: build
 	$(BUILD)/bin/talkhead demo
@@ -44,7 +45,8 @@ sanitize-build: deps $(SANITIZE_BUILD)/CMakeCache.txt
 # The tests labelled slow (training the demo, the whole shared corpus) run in `make test` only:
 # under the sanitizers they would take most of CI's time and cover no code the others miss.
 test-sanitize: sanitize-build
-	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS) -LE slow
+	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS) -LE slow --output-junit ctest-junit.xml
+	scripts/check-skips $(SANITIZE_BUILD)/ctest-junit.xml
 
 # Each libFuzzer harness for FUZZ_SECONDS on a seed corpus from the embedded data.
 fuzz: sanitize-build

@@ -14,7 +14,14 @@ function(talkhead_test_exe name label sources)
   target_compile_definitions(${name} PRIVATE TALKHEAD_BIN="$<TARGET_FILE:talkhead>"
                                              TALKHEAD_PYTHON_DIR="${CMAKE_BINARY_DIR}/python")
   add_dependencies(${name} talkhead)
-  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
+  # Every test has a timeout, so a hang fails instead of stalling CI: generous for the sanitizer
+  # build (several times slower), larger for the slow ones.
+  if(label MATCHES "slow")
+    set(timeout 1800)
+  else()
+    set(timeout 600)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" TIMEOUT ${timeout} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 function(talkhead_test module)
@@ -51,10 +58,12 @@ if(TARGET talkhead_python)
     add_test(NAME python.${kind} COMMAND ${Python_EXECUTABLE} -m unittest -v test_${kind}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set(label python)
+    set(timeout 600)
     if(kind STREQUAL "slow")
       set(label python-slow)
+      set(timeout 1800)
     endif()
-    set_tests_properties(python.${kind} PROPERTIES LABELS ${label} ENVIRONMENT
+    set_tests_properties(python.${kind} PROPERTIES LABELS ${label} TIMEOUT ${timeout} ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TALKHEAD_MINI=${PROJECT_SOURCE_DIR}/data/grid-s1-mini;TALKHEAD_CACHE=${CMAKE_BINARY_DIR}/python-test-cache;TALKHEAD_BIN=$<TARGET_FILE:talkhead>")
   endforeach()
 endif()

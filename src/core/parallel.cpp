@@ -37,11 +37,10 @@ Eigen::MatrixXd transpose_product(const Eigen::MatrixXd& A, const Eigen::MatrixX
   const Eigen::Index blocks = (A.rows() + kBlock - 1) / kBlock;
   std::vector<Eigen::MatrixXd> parts(blocks);
   SerialBlas serial;
-#pragma omp parallel for schedule(dynamic)
-  for (Eigen::Index b = 0; b < blocks; ++b) {
+  parallel_for<Schedule::dynamic>(blocks, [&](Eigen::Index b) {
     const Eigen::Index first = b * kBlock, rows = std::min(kBlock, A.rows() - first);
     parts[b].noalias() = A.middleRows(first, rows).transpose() * B.middleRows(first, rows);
-  }
+  });
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(A.cols(), B.cols());
   for (const auto& p : parts) out += p;
   return out;

@@ -7,6 +7,7 @@
 // outer loop owns the cores; outside any guard, BLAS uses all cores for one large product.
 #pragma once
 #include <Eigen/Core>
+#include <exception>
 
 namespace talkhead {
 
@@ -20,6 +21,36 @@ class SerialBlas {
  private:
   int previous_;
 };
+
+enum class Schedule { fixed, dynamic };  // OpenMP's static (cheap, even items) or dynamic
+
+// body(i) for every i in [0, n) on the OpenMP threads. No exception leaves the parallel region
+// (one that did would call std::terminate): the one of the lowest index is rethrown after it,
+// whatever the thread count.
+template <Schedule S = Schedule::fixed, class Body>
+void parallel_for(Eigen::Index n, Body&& body) {
+  std::exception_ptr first;
+  Eigen::Index first_index = n;
+  auto run = [&](Eigen::Index i) {
+    try {
+      body(i);
+    } catch (...) {
+#pragma omp critical(talkhead_parallel_for)
+      if (i < first_index) {
+        first_index = i;
+        first = std::current_exception();
+      }
+    }
+  };
+  if constexpr (S == Schedule::fixed) {
+#pragma omp parallel for schedule(static)
+    for (Eigen::Index i = 0; i < n; ++i) run(i);
+  } else {
+#pragma omp parallel for schedule(dynamic)
+    for (Eigen::Index i = 0; i < n; ++i) run(i);
+  }
+  if (first) std::rethrow_exception(first);
+}
 
 // A'B for tall A and B (same row count), identical for any number of BLAS or OpenMP threads:
 // a threaded BLAS partitions the product differently for each thread count and rounds

@@ -1,5 +1,7 @@
 #include "corpus/inspect.hpp"
 
+#include <exception>
+
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "corpus/labels.hpp"
@@ -51,12 +53,19 @@ SentenceReport inspect_sentence(const SentenceFiles& s) {
 
 std::vector<SentenceReport> inspect_corpus(const std::vector<SentenceFiles>& sentences) {
   std::vector<SentenceReport> out(sentences.size());
+  std::vector<std::exception_ptr> errors(sentences.size());
   Progress progress("inspecting", sentences.size());
 #pragma omp parallel for schedule(dynamic)
   for (std::size_t i = 0; i < sentences.size(); ++i) {
-    out[i] = inspect_sentence(sentences[i]);
+    try {
+      out[i] = inspect_sentence(sentences[i]);
+    } catch (...) {  // nothing may leave the parallel region
+      errors[i] = std::make_exception_ptr(item_error(sentences[i].media.string(), "inspecting it"));
+    }
     progress.tick();
   }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
   return out;
 }
 

@@ -46,7 +46,8 @@ void validate_segments(const Segments& segs, const std::string& origin) {
     const std::string where = "label " + std::to_string(i + 1) + " (" + s.label + "): ";
     if (s.start < 0) throw InputError(origin, where + "negative time");
     if (s.end < s.start) throw InputError(origin, where + "ends before it starts");
-    if (s.end > 1e6) throw InputError(origin, where + "time is implausibly large");
+    if (s.end > kMaxLabelSeconds)
+      throw InputError(origin, where + "ends after 4 hours, the longest input talkhead takes");
     if (i > 0 && s.start < segs[i - 1].end - 1e-9)
       throw InputError(origin, where + "overlaps or precedes the label before it");
   }

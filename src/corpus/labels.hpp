@@ -17,6 +17,11 @@ struct Segment {
 };
 using Segments = std::vector<Segment>;
 
+// The latest time a label may have: the longest input talkhead takes (4 hours; an hour of
+// speech is animated today). Checked when labels are read, so a few bytes claiming days of
+// labels cost nothing later (per-frame tokens are made for every 40 ms up to the last label).
+constexpr double kMaxLabelSeconds = 4 * 3600.0;
+
 struct TextGridTier {
   std::string name;
   Segments intervals;  // interval tiers only; point tiers are not read

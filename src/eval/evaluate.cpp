@@ -91,8 +91,9 @@ Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const st
         const Eigen::MatrixXd features = model.animate(chosen[j].name, test[i].audio, test[i].labels, base).features;
         seconds[j][i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         scores[j][i] = score(model, fits[chosen[j].model_index][i], features, test[i].labels);
-      } catch (...) {
-        errors[j * test.size() + i] = std::current_exception();
+      } catch (...) {  // nothing may leave the parallel region
+        errors[j * test.size() + i] =
+            std::make_exception_ptr(item_error(media[i].string(), "synthesis by " + chosen[j].name));
       }
       progress.tick();
     }

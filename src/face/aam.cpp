@@ -152,8 +152,7 @@ AppearanceModel AppearanceModel::build(const std::vector<RgbImage>& images, cons
     poses[i] = to_ref.inverse();
     S.row(i) = flatten(to_ref.apply(shapes[i])).transpose();
   }
-#pragma omp parallel for schedule(static)
-  for (Eigen::Index i = 0; i < n; ++i) G.row(i) = m.warp_.sample(images[i], shapes[i]).transpose();
+  parallel_for(n, [&](Eigen::Index i) { G.row(i) = m.warp_.sample(images[i], shapes[i]).transpose(); });
   m.shape_ = Pca::fit(S, options.variance_kept);
   m.texture_ = Pca::fit(G, options.variance_kept);
   m.shape_weight_ = std::sqrt(m.texture_.total_variance / m.shape_.total_variance);
@@ -180,8 +179,8 @@ void AppearanceModel::learn_update_matrix(const std::vector<RgbImage>& images, c
   step_.head(k) = 0.25 * param_sd();
   step_.tail<4>() << 0.01, 0.01, 1.0, 1.0;
   std::vector<Eigen::VectorXd> base(fits.size());
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < fits.size(); ++i) base[i] = residual(images[i], fits[i].c, fits[i].pose);
+  parallel_for(static_cast<Eigen::Index>(fits.size()),
+               [&](Eigen::Index i) { base[i] = residual(images[i], fits[i].c, fits[i].pose); });
   // Texture is linear in c: its change for a step h in c_j is h times this column, so only the
   // shape (cheap) and the image sample need recomputing per perturbation.
   const Eigen::MatrixXd texture_jacobian =
@@ -190,8 +189,7 @@ void AppearanceModel::learn_update_matrix(const std::vector<RgbImage>& images, c
   for (std::size_t i = 0; i < fits.size(); ++i) model_texture[i] = texture_of(fits[i].c);
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(d, np);
   // Columns in parallel, prototypes summed in order: the result does not depend on threads.
-#pragma omp parallel for schedule(dynamic)
-  for (Eigen::Index j = 0; j < np; ++j) {
+  parallel_for<Schedule::dynamic>(np, [&](Eigen::Index j) {
     Eigen::VectorXd col = Eigen::VectorXd::Zero(d);
     for (std::size_t i = 0; i < fits.size(); ++i)
       for (double mult : {-2.0, -1.0, 1.0, 2.0}) {
@@ -210,7 +208,7 @@ void AppearanceModel::learn_update_matrix(const std::vector<RgbImage>& images, c
         col += (r - base[i]) / h;
       }
     J.col(j) = col / (4.0 * fits.size());
-  }
+  });
   Eigen::MatrixXd JtJ = J.transpose() * J;
   JtJ.diagonal().array() += 1e-9 * JtJ.diagonal().mean();  // guards a mode the texture cannot see
   update_ = JtJ.ldlt().solve(J.transpose());

@@ -1,6 +1,7 @@
 // AAM fits of whole sentences, cached by media and model content.
 #include "core/binary.hpp"
 #include "core/error.hpp"
+#include "core/failpoint.hpp"
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "core/text.hpp"
@@ -65,6 +66,7 @@ std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::ve
 #pragma omp for schedule(dynamic)
     for (std::size_t i = 0; i < media.size(); ++i) {
       try {
+        failpoint("fit");
         const std::string key = "fit1|" + file_checksum(media[i]) + "|" + model_sum;
         std::optional<SentenceFit> fit;
         if (auto bytes = cache.get(key)) {
@@ -79,8 +81,8 @@ std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::ve
           cache.put(key, serialise_fit(*fit));
         }
         out[i] = std::move(*fit);
-      } catch (const InputError&) {
-        errors[i] = std::current_exception();
+      } catch (...) {  // nothing may leave the parallel region
+        errors[i] = std::make_exception_ptr(item_error(media[i].string(), "fitting the AAM"));
       }
       progress.tick();
     }

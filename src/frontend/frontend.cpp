@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <exception>
+#include <optional>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/failpoint.hpp"
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "core/text.hpp"
@@ -127,17 +129,19 @@ PrepareReport prepare(const std::vector<SentenceFiles>& sentences, const FrontEn
   SerialBlas serial;
 #pragma omp parallel reduction(+ : hits)
   {
-    FrontEnd frontend(options, cache);
+    std::optional<FrontEnd> frontend;  // made in the loop, where its errors are caught
 #pragma omp for schedule(dynamic)
     for (std::size_t i = 0; i < sentences.size(); ++i) {
       try {
-        done[i] = frontend.sentence(sentences[i]);
-      } catch (const InputError&) {
-        errors[i] = std::current_exception();
+        failpoint("prepare");
+        if (!frontend) frontend.emplace(options, cache);
+        done[i] = frontend->sentence(sentences[i]);
+      } catch (...) {  // nothing may leave the parallel region
+        errors[i] = std::make_exception_ptr(item_error(sentences[i].media.string(), "preparing its features and labels"));
       }
       progress.tick();
     }
-    hits += frontend.cache_hits();
+    if (frontend) hits += frontend->cache_hits();
   }
   PrepareReport report;
   report.cache_hits = hits;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <random>
 
 #include "core/error.hpp"
@@ -60,19 +61,21 @@ AppearanceModel build_appearance_model(const std::vector<std::filesystem::path>&
   SerialBlas serial;
 #pragma omp parallel
   {
-    LandmarkDetector detector;
+    std::unique_ptr<LandmarkDetector> detector;  // made in the loop, where its errors are caught
 #pragma omp for schedule(dynamic)
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       try {
+        if (!detector) detector = std::make_unique<LandmarkDetector>();
         Video v = decode_video(media.at(jobs[j].first), {kFrameRate, true});
         for (std::size_t p : jobs[j].second) {
           const auto f = prototypes[p].frame;
           if (f >= v.frames.size()) continue;
-          if (auto shape = detector.detect(v.frames[f].image)) found[p] = std::make_pair(v.frames[f].image, *shape);
+          if (auto shape = detector->detect(v.frames[f].image)) found[p] = std::make_pair(v.frames[f].image, *shape);
         }
       } catch (...) {
+        auto e = std::make_exception_ptr(item_error(media.at(jobs[j].first).string(), "marking up its prototype frames"));
 #pragma omp critical
-        if (!error) error = std::current_exception();
+        if (!error) error = e;
       }
       progress.tick();
     }

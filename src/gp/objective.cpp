@@ -162,9 +162,9 @@ int SequenceLayout::total() const {
 Matrix rbf_from_distances(const Matrix& D2, double alpha, double gamma) {
   const Eigen::Index n = D2.rows();
   Matrix K(n, n);
-#pragma omp parallel for schedule(static)
-  for (Eigen::Index j = 0; j < n; ++j)
+  parallel_for(n, [&](Eigen::Index j) {
     K.col(j).tail(n - j) = alpha * (-0.5 * gamma * D2.col(j).tail(n - j)).array().exp();
+  });
   K.triangularView<Eigen::StrictlyUpper>() = K.transpose();
   return K;
 }
@@ -214,8 +214,17 @@ double SgpdmObjective::operator()(const Vector& p, Vector& grad) const {
   // the result does not depend on the number of threads (a threaded BLAS rounds differently).
   // Inside an outer parallel loop (one model per state) this runs on that loop's thread.
   SerialBlas serial;
+  std::exception_ptr errors[2];  // nothing may leave the parallel region
 #pragma omp parallel for schedule(static, 1) num_threads(2)
-  for (int k = 0; k < 2; ++k) value[k] = observation_term(X, D2, *data[k], *obs[k], work_[k], g[k], jitter_events_);
+  for (int k = 0; k < 2; ++k) {
+    try {
+      value[k] = observation_term(X, D2, *data[k], *obs[k], work_[k], g[k], jitter_events_);
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
   double f = value[0] + value[1];
   grad.setZero(size());
   if (!std::isfinite(f)) return std::numeric_limits<double>::infinity();

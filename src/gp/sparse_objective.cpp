@@ -185,20 +185,27 @@ double SparseSgpdmObjective::operator()(const Vector& p, Vector& grad) const {
   double value[3] = {0, 0, 0};
   const ObsParams* obs[2] = {&py, &pz};
   const Matrix* data[2] = {&Y_, &Z_};
+  std::exception_ptr errors[3];  // nothing may leave the parallel region
 #pragma omp parallel for schedule(dynamic, 1) num_threads(2)
   for (int term = 0; term < 3; ++term) {
-    if (term < 2) {
-      targets_[term] = *data[term] * obs[term]->log_w.array().exp().matrix().asDiagonal();
-      value[term] = sparse_gp_term(X, U, targets_[term], std::exp(obs[term]->log_alpha),
-                                   std::exp(obs[term]->log_gamma), std::exp(obs[term]->log_beta), work_[term],
-                                   jitter_events_);
-    } else if (dynamics) {
-      inputs_ = gather_rows(X, layout_.in_rows);
-      targets_[2] = gather_rows(X, layout_.out_rows);
-      value[2] = sparse_gp_term(inputs_, U, targets_[2], dyn_.alpha, dyn_.gamma, 1.0 / dyn_.noise, work_[2],
-                                jitter_events_);
+    try {
+      if (term < 2) {
+        targets_[term] = *data[term] * obs[term]->log_w.array().exp().matrix().asDiagonal();
+        value[term] = sparse_gp_term(X, U, targets_[term], std::exp(obs[term]->log_alpha),
+                                     std::exp(obs[term]->log_gamma), std::exp(obs[term]->log_beta), work_[term],
+                                     jitter_events_);
+      } else if (dynamics) {
+        inputs_ = gather_rows(X, layout_.in_rows);
+        targets_[2] = gather_rows(X, layout_.out_rows);
+        value[2] = sparse_gp_term(inputs_, U, targets_[2], dyn_.alpha, dyn_.gamma, 1.0 / dyn_.noise, work_[2],
+                                  jitter_events_);
+      }
+    } catch (...) {
+      errors[term] = std::current_exception();
     }
   }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
   double f = value[0] + value[1] + value[2];
   if (!std::isfinite(f)) return std::numeric_limits<double>::infinity();
   Matrix dX = Matrix::Zero(X.rows(), d_), dU = Matrix::Zero(m_, d_);

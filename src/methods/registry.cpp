@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "core/error.hpp"
+#include "core/failpoint.hpp"
 #include "methods/regression.hpp"
 #include "methods/stream_network.hpp"
 #include "methods/voice_puppetry.hpp"
@@ -165,10 +166,17 @@ std::vector<MethodPtr> train_methods(const MethodTrainingData& train, const Meth
     if (t.train && t.wanted(options)) rows.push_back(&t);
   std::vector<MethodPtr> out(rows.size());
   std::vector<double> took(rows.size(), 0);
+  // A method that fails names itself (item_error): a library's exception or running out of
+  // memory becomes the one-line error the user sees.
   auto train_row = [&](std::size_t k) {
-    const auto t0 = std::chrono::steady_clock::now();
-    out[k] = rows[k]->train(train, validation, options);
-    took[k] = seconds_since(t0);
+    try {
+      const auto t0 = std::chrono::steady_clock::now();
+      failpoint("method");
+      out[k] = rows[k]->train(train, validation, options);
+      took[k] = seconds_since(t0);
+    } catch (...) {
+      throw item_error(rows[k]->name, "training it");
+    }
   };
   // In table order; consecutive rows that train on one core each run two side by side.
   for (std::size_t a = 0; a < rows.size();) {
@@ -183,7 +191,7 @@ std::vector<MethodPtr> train_methods(const MethodTrainingData& train, const Meth
     for (std::size_t k = a; k < b; ++k) {
       try {
         train_row(k);
-      } catch (...) {
+      } catch (...) {  // nothing may leave the parallel region
         errors[k - a] = std::current_exception();
       }
     }

@@ -1,10 +1,13 @@
 // Training of the talking head: AAM, fits, the other methods, VLMM, per-state SGPDMs.
+#include <atomic>
 #include <chrono>
+#include <new>
 #include <map>
 #include <random>
 
 #include "core/binary.hpp"
 #include "core/error.hpp"
+#include "core/failpoint.hpp"
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "core/text.hpp"
@@ -194,6 +197,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     if (frames_of(subs[s]) >= options.min_frames_per_state && subs[s].size() >= 2) todo.push_back(s);
   StateModels::Models models(S);
   std::vector<std::exception_ptr> errors(S);
+  std::atomic<bool> out_of_memory = false;
   std::vector<Eigen::MatrixXd> inputs(sentences.size());  // what the state models see, per sentence
   for (std::size_t i = 0; i < sentences.size(); ++i) inputs[i] = m.state_audio(sentences[i].audio, sentences[i].labels);
   std::vector<std::optional<StateTrainReport>> state_reports(S);
@@ -206,6 +210,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     for (std::size_t j = 0; j < todo.size(); ++j) {
       const std::size_t s = todo[j];
       try {
+        failpoint("state-model");
         auto chosen = capped(subs[s], options.max_frames_per_state, options.seed * 1000003 + s);
         const int n = frames_of(chosen);
         gp::Matrix Y(n, inputs[0].cols()), Z(n, m.aam_.params());
@@ -223,12 +228,16 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
         state_reports[s] = StateTrainReport{static_cast<int>(s), n, static_cast<int>(lengths.size()),
                                             gr.optimiser.iterations, gr.optimiser.evaluations, gr.optimiser.converged,
                                             gr.initial_objective, gr.final_objective};
-      } catch (const InputError&) {
-        errors[s] = std::current_exception();  // too degenerate to model: falls back
+      } catch (const std::bad_alloc&) {
+        out_of_memory = true;
+      } catch (...) {  // nothing may leave the parallel region; too degenerate to model: falls back
+        const std::string state = s == Vlmm::kStart ? "the start state" : "state " + core.vlmm.context_text(s);
+        errors[s] = std::make_exception_ptr(item_error(state, "training its model"));
       }
       progress.tick();
     }
   }
+  if (out_of_memory) throw InputError("training data", "out of memory while training the state models");
   const double sgpdm_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_states).count();
   if (!models[Vlmm::kStart]) {
     if (errors[Vlmm::kStart]) std::rethrow_exception(errors[Vlmm::kStart]);

@@ -18,8 +18,8 @@ namespace {
 // The synthesis drawn over the input's own video frames, at their fitted poses.
 std::vector<RgbImage> render_on_originals(const AppearanceModel& aam, const Animation& a) {
   std::vector<RgbImage> frames = a.originals;
-#pragma omp parallel for schedule(static)
-  for (Eigen::Index k = 0; k < a.params.rows(); ++k) aam.render(a.params.row(k).transpose(), a.poses[k], frames[k]);
+  parallel_for(a.params.rows(),
+               [&](Eigen::Index k) { aam.render(a.params.row(k).transpose(), a.poses[k], frames[k]); });
   return frames;
 }
 

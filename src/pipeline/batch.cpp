@@ -1,6 +1,7 @@
 #include "pipeline/batch.hpp"
 
 #include <exception>
+#include <new>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -66,7 +67,9 @@ std::vector<std::string> run_batch(const std::vector<BatchLine>& lines,
       work(lines[i]);
     } catch (const InputError& e) {
       errors[i] = e.what();
-    } catch (...) {
+    } catch (const std::bad_alloc&) {  // this line was too much: the others go on
+      errors[i] = item_error(lines[i].media.string(), "animating it").what();
+    } catch (...) {  // a bug or a stop: nothing may leave the parallel region, it ends the batch after
       fatal[i] = std::current_exception();
     }
   }

@@ -4,8 +4,9 @@
 // Contract: read_batch() throws InputError naming the list (and its line) for an unreadable
 // file, a line without a media path, two lines of one output name, or no lines; a line's
 // media is not opened here. run_batch() calls `work` once per line, in parallel (OpenMP, as
-// many lines at once as threads), and returns per line the InputError text it threw, or
-// empty; any other exception stops the batch.
+// many lines at once as threads), and returns per line the error it threw, or empty: an
+// InputError's text, or "MEDIA: out of memory while animating it"; any other exception (a
+// bug, Cancelled) stops the batch and is rethrown once every line running has ended.
 #pragma once
 #include <filesystem>
 #include <functional>

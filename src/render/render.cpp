@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace talkhead {
 
@@ -14,9 +15,9 @@ std::vector<RgbImage> render_faces(const AppearanceModel& aam, const Eigen::Matr
   if (poses.size() != 1 && poses.size() != static_cast<std::size_t>(params.rows()))
     throw std::invalid_argument("render_faces: one pose per frame, or one for all");
   std::vector<RgbImage> out(params.rows(), background);
-#pragma omp parallel for schedule(static)
-  for (Eigen::Index k = 0; k < params.rows(); ++k)
+  parallel_for(params.rows(), [&](Eigen::Index k) {
     aam.render(params.row(k).transpose(), poses.size() == 1 ? poses[0] : poses[k], out[k]);
+  });
   return out;
 }
 

@@ -80,3 +80,27 @@ TEST(CliLabel, UsageAndInputErrors) {
                      "x.lab");
   EXPECT_FALSE(std::filesystem::exists(out));
 }
+
+// A 19-byte label file claiming 11 days of labels (25 M per-frame tokens before it was
+// bounded: about 1 GB) is one error line, at once and in little memory, for every reader.
+TEST(CliLabels, ALabelFileClaimingDaysIsRefusedInLittleMemory) {
+  const auto dir = temp_dir("cli-days");
+  const auto days = dir / "days.align";
+  put(days, "0 24999999999 sil\n");
+  const auto real = mini_corpus() / "align" / "bbaf3s.align";
+  const auto model = dir / "v.json";
+  ASSERT_EQ(run_talkhead("vlmm train " + quote(real.string()) + " -o " + quote(model.string())).exit_code, 0);
+  for (const std::string& args :
+       {"vlmm train " + quote(days.string()) + " -o " + quote((dir / "w.json").string()),
+        "vlmm segment " + quote(model.string()) + " " + quote(days.string()),
+        "vlmm eval " + quote(model.string()) + " " + quote(days.string()),
+        "label " + quote((mini_corpus() / "video" / "bbaf3s.mpg").string()) + " --align " + quote(days.string())}) {
+    SCOPED_TRACE(args);
+    const auto r = run_talkhead(args);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("days.align"), std::string::npos) << r.err;
+    EXPECT_LT(r.peak_rss_kb, 200 * 1024);
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "w.json"));
+}

@@ -210,3 +210,34 @@ TEST(Corpus, NotADirectoryOrNoMediaIsError) {
   write(dir, "f.txt", "x");
   EXPECT_THROW(scan_corpus(dir / "f.txt"), InputError);
 }
+
+// A label file of a few bytes that claims days of labels is refused when it is read, before
+// anything is made per frame; one that ends within the 4-hour bound is read.
+TEST(Labels, TimesBeyondTheLongestInputAreRefusedWhenRead) {
+  auto dir = test::temp_dir("corpus");
+  const auto days = dir / "days.align";
+  std::ofstream(days) << "0 24999999999 sil\n";  // 19 bytes: 999 999.99996 s, 25 M frames of tokens before
+  ASSERT_LT(std::filesystem::file_size(days), 21u);
+  try {
+    read_grid_align(days);
+    FAIL() << "read days of labels";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("days.align"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("4 hours"), std::string::npos) << e.what();
+  }
+  const auto lab = dir / "days.lab";
+  std::ofstream(lab) << "0 144000000001 sil\n";  // 14 400.0000001 s in 100 ns units: just past
+  EXPECT_THROW(read_htk_lab(lab), InputError);
+  const auto ok = dir / "hour.align";
+  std::ofstream(ok) << "0 90000000 sil\n";  // exactly an hour
+  const Segments hour = read_grid_align(ok);
+  ASSERT_EQ(hour.size(), 1u);
+  EXPECT_EQ(hour[0].end, 3600.0);
+  const auto grid = dir / "days.TextGrid";
+  std::ofstream(grid) << "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\nxmin = 0\nxmax = 1e6\n"
+                         "tiers? <exists>\nsize = 1\nitem []:\n    item [1]:\n        class = \"IntervalTier\"\n"
+                         "        name = \"phones\"\n        xmin = 0\n        xmax = 1e6\n"
+                         "        intervals: size = 1\n        intervals [1]:\n            xmin = 0\n"
+                         "            xmax = 1e6\n            text = \"sil\"\n";
+  EXPECT_THROW(read_textgrid(grid), InputError);
+}
