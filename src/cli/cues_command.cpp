@@ -45,7 +45,7 @@ int run_cues(const CuesCommand& c) {
   labeler.dictionary = c.dictionary;
   labeler.recognizer.context_independent = !c.triphones;
   const LipSync sync = c.model.empty() ? lip_sync_of_media(c.media, source, labeler, c.cues) : from_model(c, source, labeler);
-  const std::string text = exporter->text(sync.track, {c.media, sync.seconds, c.dat_fps});
+  const std::string text = exporter->text(sync.track, {c.media, sync.seconds, c.dat_fps, c.cues.idle_shape()});
   if (c.output.empty()) std::cout << text;
   else write_file_atomic(c.output, text);
   return 0;

@@ -19,6 +19,7 @@ struct CueMetadata {
   std::string sound_file;  // as the user named it
   double duration = 0;     // seconds
   double fps = 24;         // frame-based formats (Moho .dat)
+  char idle = 'X';         // the closing shape Rhubarb's TSV ends with (CueOptions::idle_shape)
 };
 
 // What the exporters write from: Rhubarb's mouth shapes and OVRLipSync's visemes, both

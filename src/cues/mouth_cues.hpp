@@ -32,6 +32,8 @@ struct CueOptions {
   // the lips less open than open_c) F. Chosen on the validation split (docs/animation-tools.md).
   double open_c = 0.35, open_d = 0.65, round_e = 0.75, round_f = 0.9;
   void validate() const;
+  // The idle (silent) mouth: X, or A when the cues may not use X (as Rhubarb maps it).
+  char idle_shape() const { return extended_shapes.find('X') != std::string::npos ? 'X' : 'A'; }
 };
 
 // The shape of a phone by the table alone (ARPAbet, "SIL" for silence), before the rules.

@@ -1,4 +1,5 @@
-// Rhubarb's TSV: "start<TAB>shape" per cue, then the end time with X.
+// Rhubarb's TSV: "start<TAB>shape" per cue, then the end time with the idle shape (X, or A
+// without extended shapes, as Rhubarb converts it to the target shape set).
 #include "cues/cue_exporter.hpp"
 
 namespace talkhead {
@@ -12,7 +13,7 @@ class TsvExporter : public CueExporter {
     const auto& cues = track.mouth;
     std::string out;
     for (const auto& c : cues) out += cue_time(c.start) + "\t" + c.shape + "\n";
-    out += cue_time(m.duration) + "\tX\n";
+    out += cue_time(m.duration) + "\t" + m.idle + "\n";
     return out;
   }
 };

@@ -162,7 +162,7 @@ std::vector<std::filesystem::path> write_exports(const LipSync& s, const ExportO
   for (const auto& name : exports)
     if (name != "mouth") {
       const CueExporter& e = cue_exporter(name);
-      files.emplace_back(out / ("cues" + e.extension()), e.text(s.track, {media.string(), s.seconds, dat_fps}));
+      files.emplace_back(out / ("cues" + e.extension()), e.text(s.track, {media.string(), s.seconds, dat_fps, options.cues.idle_shape()}));
     }
   if (mouth) files.emplace_back(out / "mouth.json", mouth_json(s));
   std::filesystem::create_directories(out);

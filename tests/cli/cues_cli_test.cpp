@@ -66,10 +66,28 @@ TEST(CliCues, EveryFormatCoversTheAudioWithShapeLetters) {
   // Without extended shapes none of G, H, X appears.
   auto basic = run_talkhead("cues " + video() + " --align " + align() + " --extended-shapes ''");
   ASSERT_EQ(basic.exit_code, 0);
-  std::istringstream b(basic.out);
-  int extended = 0;
-  for (std::string l; std::getline(b, l);) extended += l.back() == 'G' || l.back() == 'H';
+  // Each line "TIME<TAB>SHAPE": count the extended shapes and check every shape is one letter.
+  auto shapes = [](const std::string& tsv, int& extended) {
+    std::istringstream in(tsv);
+    int lines = 0;
+    extended = 0;
+    for (std::string l; std::getline(in, l); ++lines) {
+      const auto tab = l.find('\t');
+      EXPECT_NE(tab, std::string::npos) << l;
+      const std::string shape = tab == std::string::npos ? "" : l.substr(tab + 1);
+      EXPECT_TRUE(shape.size() == 1 && std::string("ABCDEFGHX").find(shape) != std::string::npos) << l;
+      extended += shape == "G" || shape == "H" || shape == "X";
+    }
+    return lines;
+  };
+  int extended = -1;
+  EXPECT_GT(shapes(basic.out, extended), 3);
   EXPECT_EQ(extended, 0);
+  // With them (the default), the sentence's silences are X: the option is what removed them.
+  auto full = run_talkhead("cues " + video() + " --align " + align());
+  ASSERT_EQ(full.exit_code, 0);
+  EXPECT_GT(shapes(full.out, extended), 3);
+  EXPECT_GT(extended, 0);
 }
 
 TEST(CliCues, BadInputIsOneLineAndNoFile) {

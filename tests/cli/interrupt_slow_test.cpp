@@ -1,5 +1,7 @@
 // An interrupted run (SIGINT, SIGTERM) must leave no partial output and a valid cache.
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -89,6 +91,14 @@ TEST(CliInterrupt, StoppedTrainingLeavesNoPartialFilesAndAValidCache) {
   // The cache the interrupted runs left is used as it is: preparing again succeeds from it.
   auto r = run_talkhead("-q prepare " + quote(mini_corpus().string()) + " --split " + quote(split) + " --cache " +
                         quote(cache.string()) + " --json");
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("\"cache_hits\""), std::string::npos);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto first = nlohmann::json::parse(r.out);
+  EXPECT_EQ(first["sentences"], 40);
+  // 13.8 s of interrupted runs prepared some sentences into the cache; they are used.
+  EXPECT_GE(first["cache_hits"].get<int>(), 1);
+  // And now every sentence is there: a second pass computes nothing.
+  r = run_talkhead("-q prepare " + quote(mini_corpus().string()) + " --split " + quote(split) + " --cache " +
+                   quote(cache.string()) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["cache_hits"], 40);
 }

@@ -42,7 +42,7 @@ const Trained& trained() {
                           " --cache " + quote((x.dir / "cache").string()) +
                           " --max-frames 20 --texture-scale 0.25 --train-iterations 10 --dnn-hidden 32"
                           " --dnn-depth 1 --dnn-epochs 3 --stream-hidden 32 --stream-depth 1"
-                          " --sparse-sgpdm --sparse-inducing 20 --sparse-iterations 10");
+                          " --sparse-sgpdm --sparse-inducing 100 --sparse-iterations 100");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.err.find("synth's default:"), std::string::npos) << r.err;
     return x;
@@ -76,6 +76,16 @@ TEST(CliMethods, ListsEveryMethodWithItsValidationScores) {
   }
   EXPECT_EQ(j["default_aligned"], arg_aligned);
   EXPECT_EQ(j["default_recognised"], arg_recognised);
+  // sgpdm-sparse on real data beats the mean face on the validation sentences (0.25 here; with
+  // 20 inducing points it collapses to a constant face, ACC 0, which this catches).
+  double sparse_acc = -1, sparse_amse = -1, mean_amse = -1;
+  for (const auto& s : j["validation"])
+    if (s["labels"] == "aligned") {
+      if (s["method"] == "sgpdm-sparse") sparse_acc = s["acc"], sparse_amse = s["amse"];
+      if (s["method"] == "mean-face") mean_amse = s["amse"];
+    }
+  EXPECT_GT(sparse_acc, 0.1);
+  EXPECT_LT(sparse_amse, mean_amse);
 }
 
 TEST(CliMethods, SynthRunsEveryStoredMethodAndNamesIt) {
@@ -255,7 +265,8 @@ TEST(CliMethods, StreamGivesALinePerFrameWithinTheLookAheadAndClearErrors) {
     EXPECT_EQ(j["frame"], n);
     EXPECT_LE(j["latency_ms"].get<double>(), 200.0);
     EXPECT_EQ(j["landmarks"].size(), 68u);  // all 68: the lower face synthesised, the rest from the background
-    EXPECT_EQ(std::string("ABCDEFGHX").find(j["cue"].get<std::string>()) == std::string::npos, false);
+    const std::string cue = j["cue"];
+    EXPECT_TRUE(cue.size() == 1 && std::string("ABCDEFGHX").find(cue) != std::string::npos) << cue;
   }
   EXPECT_EQ(n, 75);  // 3 s: as many frames as synth gives
   // The same from the file itself (decoded), and as cue changes.

@@ -49,3 +49,21 @@ TEST(Metrics, SummaryAveragesDefinedValuesOnly) {
   EXPECT_DOUBLE_EQ(m.acc_speech, 0.5);
   EXPECT_DOUBLE_EQ(m.acc_silence, 0.1);
 }
+
+// Worked by hand: differences (1, 0), (0, 1), (0, -3) give 11 / 6; per parameter, MSE 1/3
+// over the truth's variance 8/3 and MSE 10/3 over variance 2, averaged: (1/8 + 5/3) / 2.
+// A constant truth parameter counts in the MSE and is skipped by the normalised MSE.
+TEST(Metrics, MseAndNormalisedMseWithWorkedAnswers) {
+  Eigen::MatrixXd truth(3, 2), synth(3, 2);
+  truth << 0, 1, 2, 1, 4, 4;
+  synth << 1, 1, 2, 2, 4, 1;
+  EXPECT_NEAR(mse(synth, truth), 11.0 / 6.0, 1e-15);
+  EXPECT_NEAR(normalised_mse(synth, truth), (1.0 / 8.0 + 5.0 / 3.0) / 2.0, 1e-15);
+  Eigen::MatrixXd truth3(3, 3), synth3(3, 3);
+  truth3 << truth, Eigen::Vector3d::Constant(7);
+  synth3 << synth, Eigen::Vector3d::Zero();
+  EXPECT_NEAR(mse(synth3, truth3), (11.0 + 3 * 49.0) / 9.0, 1e-13);
+  EXPECT_NEAR(normalised_mse(synth3, truth3), (1.0 / 8.0 + 5.0 / 3.0) / 2.0, 1e-15);
+  EXPECT_NEAR(normalised_mse(truth, truth), 0.0, 0.0);
+  EXPECT_THROW(mse(synth, synth3), std::invalid_argument);
+}
