@@ -22,7 +22,11 @@ const TalkingHeadModel& model() { return test::small_model(); }
 
 }  // namespace
 
-TEST(FrontDoor, MethodsResolveByNameOrAliasAndUnknownOnesListTheModels) {
+// One test process trains the small model once (seconds, minutes under the sanitizers): the
+// policy that needs a model is checked in one test, part by part.
+namespace {
+
+void methods_resolve_by_name_or_alias() {
   const auto& m = model();
   EXPECT_EQ(m.method("optimise").name(), "ssgpdm-vlmm-optimise");
   EXPECT_EQ(m.method("predict").name(), "ssgpdm-vlmm-predict");
@@ -47,7 +51,7 @@ TEST(FrontDoor, MethodsResolveByNameOrAliasAndUnknownOnesListTheModels) {
 
 // At the background pose, the points the AAM lacks are the background frame's; at another
 // pose, they move with it exactly as the AAM's own points do.
-TEST(FrontDoor, SixtyEightPointsFollowThePose) {
+void sixty_eight_points_follow_the_pose() {
   const auto& m = model();
   ASSERT_EQ(m.background_landmarks().rows(), 68);
   const Eigen::RowVectorXd params = Eigen::RowVectorXd::Zero(m.aam().params()) + m.mean_offset();
@@ -68,7 +72,7 @@ TEST(FrontDoor, SixtyEightPointsFollowThePose) {
   }
 }
 
-TEST(FrontDoor, ParamsCsvReadsBackWhatWasWrittenAndNamesABadFile) {
+void params_csv_reads_back_and_names_a_bad_file() {
   const auto& aam = model().aam();
   const auto dir = test::temp_dir("front-door-params");
   Eigen::MatrixXd rows = Eigen::MatrixXd::Random(4, aam.params() + 5);
@@ -87,7 +91,7 @@ TEST(FrontDoor, ParamsCsvReadsBackWhatWasWrittenAndNamesABadFile) {
   }
 }
 
-TEST(FrontDoor, ReportsUseOneVocabulary) {
+void reports_use_one_vocabulary() {
   const auto& m = model();
   const auto j = methods_json(m);
   EXPECT_EQ(j["methods"].size(), m.methods().size());
@@ -110,6 +114,27 @@ TEST(FrontDoor, ReportsUseOneVocabulary) {
   EXPECT_EQ(recognised["labels"], "recognised");
   EXPECT_NEAR(aligned["methods"][0]["synthesis_s_per_sentence"].get<double>(), 0.1, 1e-12);
   EXPECT_EQ(method_types_json().size(), method_types().size());
+}
+
+}  // namespace
+
+TEST(FrontDoor, PolicyOnAModel) {
+  {
+    SCOPED_TRACE("methods by name or alias");
+    methods_resolve_by_name_or_alias();
+  }
+  {
+    SCOPED_TRACE("68 points");
+    sixty_eight_points_follow_the_pose();
+  }
+  {
+    SCOPED_TRACE("params.csv");
+    params_csv_reads_back_and_names_a_bad_file();
+  }
+  {
+    SCOPED_TRACE("reports");
+    reports_use_one_vocabulary();
+  }
 }
 
 TEST(FrontDoor, SynthesisIntoADirectoryNamesTheMethodAndRefusesAFile) {
