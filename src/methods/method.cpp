@@ -19,6 +19,17 @@ std::vector<std::string> phone_alphabet(const MethodTrainingData& data) {
   return {seen.begin(), seen.end()};
 }
 
+void write_alphabet(BinaryWriter& w, const std::vector<std::string>& alphabet) {
+  w.put<std::uint64_t>(alphabet.size());
+  for (const auto& a : alphabet) w.put_string(a);
+}
+
+std::vector<std::string> read_alphabet(BinaryReader& r) {
+  std::vector<std::string> alphabet(r.count(10000));
+  for (auto& a : alphabet) a = r.string();
+  return alphabet;
+}
+
 Eigen::MatrixXd frame_inputs(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
                              const std::vector<std::string>& alphabet, bool one_hot) {
   if (!one_hot) return audio;

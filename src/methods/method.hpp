@@ -65,6 +65,10 @@ using MethodPtr = std::shared_ptr<const Method>;
 
 // The phones of the training sentences, sorted; index alphabet.size() is "unseen".
 std::vector<std::string> phone_alphabet(const MethodTrainingData& data);
+// A phone alphabet in a method's record (count, then each phone), and back: at most 10000
+// phones, or the reader fails naming the file.
+void write_alphabet(BinaryWriter& w, const std::vector<std::string>& alphabet);
+std::vector<std::string> read_alphabet(BinaryReader& r);
 // Per-frame inputs: the audio rows, or (one_hot) each frame's phone as a one-hot row over
 // `alphabet` (sorted) plus a last column for a phone outside it.
 Eigen::MatrixXd frame_inputs(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,

@@ -67,8 +67,7 @@ class WindowRegression : public Method {
   int context_frames() const override { return k_; }
   void write(BinaryWriter& w) const override {
     w.put_string(name_);
-    w.put<std::uint64_t>(alphabet_.size());
-    for (const auto& a : alphabet_) w.put_string(a);
+    write_alphabet(w, alphabet_);
     w.put<std::int32_t>(k_);
     w.put<double>(lambda_);
     w.put_matrix(W_);
@@ -144,8 +143,7 @@ MethodPtr read_mean_face(BinaryReader& r) {
 }
 
 MethodPtr read_regression(const std::string& name, BinaryReader& r) {
-  std::vector<std::string> alphabet(r.count(10000));
-  for (auto& a : alphabet) a = r.string();
+  std::vector<std::string> alphabet = read_alphabet(r);
   int k = r.get<std::int32_t>();
   double lambda = r.real();
   Eigen::MatrixXd W = r.matrix();

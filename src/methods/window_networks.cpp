@@ -35,8 +35,7 @@ class WindowNetworkMethod : public Method {
   int context_frames() const override { return net_.options().input_context + net_.options().output_context; }
   void write(BinaryWriter& w) const override {
     w.put_string(name_);
-    w.put<std::uint64_t>(alphabet_.size());
-    for (const auto& a : alphabet_) w.put_string(a);
+    write_alphabet(w, alphabet_);
     w.put<std::uint8_t>(with_audio_);
     net_.write(w);
   }
@@ -85,8 +84,7 @@ MethodPtr train_window_network(const std::string& name, const MethodTrainingData
 }
 
 MethodPtr read_window_network(const std::string& name, BinaryReader& r) {
-  std::vector<std::string> alphabet(r.count(10000));
-  for (auto& a : alphabet) a = r.string();
+  std::vector<std::string> alphabet = read_alphabet(r);
   const auto with_audio = r.get<std::uint8_t>();
   if (with_audio > 1 || (name == "dnn-window-audio" && !with_audio)) r.fail("has a bad network input kind");
   return std::make_shared<WindowNetworkMethod>(name, std::move(alphabet), with_audio, nn::WindowNetwork::read(r));

@@ -130,7 +130,6 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
   m.aam_ = AppearanceModel::read(aam, apos, origin, /*verified=*/true);
   core.visual_params = m.aam_.params();
   core.audio_dims = m.audio_mean_.size();
-  core.origin = origin;
   auto states = r.count(1u << 24);
   if (states != core.vlmm.state_count()) r.fail("has a state count that does not match its VLMM");
   std::vector<StateModels::Extent> records;

@@ -42,7 +42,6 @@ struct SsgpdmVlmm {
   int audio_context = 0, label_context = 0, label_step = 3;
   Eigen::Index visual_params = 0;  // the AAM's parameters
   Eigen::Index audio_dims = 0;     // MFCC coefficients per frame
-  std::string origin = "model";    // the model file, for errors
 
   // Per frame, the VLMM state of its phones; `unseen` receives the number of frames whose
   // phone the model never saw.
