@@ -34,8 +34,13 @@ function(talkhead_test module)
   talkhead_test_exe(test_${module} "${module}" "${srcs}" ${ARGN})
 endfunction()
 
+# Media with chosen defects (support/crafted_media.hpp), for the media and CLI tests.
+add_library(test_crafted_media STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/crafted_media.cpp)
+target_include_directories(test_crafted_media PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_crafted_media PUBLIC th_media)
+
 talkhead_test(core th_core)
-talkhead_test(media th_media)
+talkhead_test(media th_media test_crafted_media)
 talkhead_test(corpus th_corpus)
 talkhead_test(audio th_audio th_corpus)
 talkhead_test(vlmm th_vlmm th_corpus)
@@ -50,7 +55,7 @@ talkhead_test(model th_model th_eval)
 talkhead_test(pipeline th_pipeline)
 talkhead_test(render th_render)
 talkhead_test(cues th_cues)
-talkhead_test(cli th_media)
+talkhead_test(cli th_media test_crafted_media)
 
 # The Python module (built unless sanitized): a quick test and a slow one that trains.
 if(TARGET talkhead_python)

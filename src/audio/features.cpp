@@ -19,9 +19,9 @@ Eigen::MatrixXd stack_context(const Eigen::MatrixXd& f, int k) {
   return out;
 }
 
-FeatureMatrix mfcc_of_media(const std::filesystem::path& media, const Mfcc& mfcc) {
+FeatureMatrix mfcc_of_media(const MediaSource& media, const Mfcc& mfcc) {
   Audio audio = decode_audio(media, mfcc.options().sample_rate);
-  return mfcc.compute(audio, media_frame_count(media, audio.duration(), 1.0 / mfcc.options().hop_s), media.string());
+  return mfcc.compute(audio, media_frame_count(media, audio.duration(), 1.0 / mfcc.options().hop_s), media.name());
 }
 
 void write_feature_csv(const std::filesystem::path& path, const FeatureMatrix& f, const std::string& prefix) {

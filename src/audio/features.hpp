@@ -8,7 +8,7 @@ namespace talkhead {
 
 // MFCC of `media`, one row per video frame (25 Hz video decoded for its frame count), or
 // ceil(duration/hop) rows for audio-only media. Throws InputError naming the file.
-FeatureMatrix mfcc_of_media(const std::filesystem::path& media, const Mfcc& mfcc);
+FeatureMatrix mfcc_of_media(const MediaSource& media, const Mfcc& mfcc);
 
 // Frames in context: row t is [f(t-k), ..., f(t), ..., f(t+k)] (D * (2k+1) columns), frame
 // indices clamped at the ends. k = 0 returns f. Requires f.rows() >= 1 and k >= 0.

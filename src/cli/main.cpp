@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/progress.hpp"
+#include "media/media_source.hpp"
 
 namespace {
 
@@ -27,6 +28,12 @@ int main(int argc, char** argv) {
   int verbose = 0;
   app.add_flag("-q,--quiet", quiet, "No progress bars, warnings and errors only");
   app.add_flag("-v,--verbose", verbose, "More log output (repeat for debug)");
+  double max_media_seconds = kDefaultMaxMediaSeconds;
+  app.add_option("--max-media-seconds", max_media_seconds,
+                 "Longest audio or video any command reads, in seconds (longer media is an error)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.fallthrough();  // the global options may follow the command too
   app.require_subcommand(1);
   cli::Actions actions;
   cli::add_corpus_commands(app, actions);
@@ -55,6 +62,7 @@ int main(int argc, char** argv) {
   }
   init_logging(quiet ? spdlog::level::warn : verbose >= 2 ? spdlog::level::debug : spdlog::level::info);
   Progress::set_quiet(quiet);
+  set_default_max_media_seconds(max_media_seconds);
   try {
     // The deepest parsed subcommand with an action runs.
     const cli::Action* chosen = nullptr;

@@ -76,7 +76,10 @@ Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const st
   chosen = unique;
   // Ground truth per model (each has its own AAM).
   std::vector<std::vector<SentenceFit>> fits;
-  for (const auto* m : models) fits.push_back(fit_sentences(m->aam(), media, cache));
+  for (const auto* m : models) {
+    fits.push_back(fit_sentences(m->aam(), media, cache));
+    for (std::size_t i = 0; i < test.size(); ++i) trim_to_frames(fits.back()[i], test[i].frames, media[i].string());
+  }
   std::vector<std::vector<SentenceScore>> scores(chosen.size(), std::vector<SentenceScore>(test.size()));
   std::vector<std::vector<double>> seconds(chosen.size(), std::vector<double>(test.size()));
   std::vector<std::exception_ptr> errors(chosen.size() * test.size());

@@ -47,17 +47,17 @@ std::string FrontEnd::key_of(const SentenceFiles& s, const LabelSource& source) 
          (source.kind == LabelSource::Kind::recognize ? "|r" + std::to_string(l.recognizer.single_pass_seconds) : "");
 }
 
-SentenceData FrontEnd::compute(const std::filesystem::path& media, const LabelSource& source, const std::string& name) {
+SentenceData FrontEnd::compute(const MediaSource& media, const LabelSource& source, const std::string& name) {
   SentenceData d;
   d.name = name;
   d.label_source = kind_name(source.kind);
   Audio audio = decode_audio(media, options_.mfcc.sample_rate);
   d.frames = media_frame_count(media, audio.duration());
   d.seconds = audio.duration();
-  d.audio = Mfcc(options_.mfcc).compute(audio, d.frames, media.string());
+  d.audio = Mfcc(options_.mfcc).compute(audio, d.frames, media.name());
   std::optional<Audio> resampled;  // the labeller's rate, when the MFCC's is another
   if (options_.mfcc.sample_rate != 16000) resampled = decode_audio(media, 16000);
-  d.labels = frame_labels(labeler_.label(resampled ? *resampled : audio, source, media.string()), d.frames);
+  d.labels = frame_labels(labeler_.label(resampled ? *resampled : audio, source, media.name()), d.frames);
   return d;
 }
 
@@ -79,8 +79,8 @@ SentenceData FrontEnd::sentence(const SentenceFiles& s) {
   return d;
 }
 
-SentenceData FrontEnd::media(const std::filesystem::path& media, const LabelSource& source) {
-  return compute(media, source, media.stem().string());
+SentenceData FrontEnd::media(const MediaSource& media, const LabelSource& source) {
+  return compute(media, source, media.stem());
 }
 
 std::string serialise(const SentenceData& d) {

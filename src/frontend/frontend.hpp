@@ -42,13 +42,13 @@ class FrontEnd {
   // One sentence (uses this thread's Labeler; not thread-safe on one FrontEnd).
   SentenceData sentence(const SentenceFiles& s);
   // From media plus an explicit label source (synthesis input); not cached.
-  SentenceData media(const std::filesystem::path& media, const LabelSource& source);
+  SentenceData media(const MediaSource& media, const LabelSource& source);
 
   std::size_t cache_hits() const { return hits_; }
 
  private:
   std::string key_of(const SentenceFiles& s, const LabelSource& source) const;
-  SentenceData compute(const std::filesystem::path& media, const LabelSource& source, const std::string& name);
+  SentenceData compute(const MediaSource& media, const LabelSource& source, const std::string& name);
   FrontEndOptions options_;
   Cache cache_;
   Labeler labeler_;

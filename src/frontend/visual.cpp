@@ -95,6 +95,17 @@ AppearanceModel build_appearance_model(const std::vector<std::filesystem::path>&
   return AppearanceModel::build(images, shapes, options);
 }
 
+void trim_to_frames(SentenceFit& fit, std::size_t frames, const std::string& origin) {
+  const auto rows = static_cast<std::size_t>(fit.params.rows());
+  if (rows < frames)
+    throw InputError(origin, "video has " + std::to_string(rows) + " frames but its features have " + std::to_string(frames));
+  if (rows == frames) return;
+  fit.params.conservativeResize(static_cast<Eigen::Index>(frames), Eigen::NoChange);
+  fit.poses.resize(std::min(fit.poses.size(), frames));
+  fit.landmarks68.resize(std::min(fit.landmarks68.size(), frames));
+  fit.failed.resize(std::min(fit.failed.size(), frames));
+}
+
 SentenceFit fit_sentence(const AppearanceModel& aam, const std::filesystem::path& media, LandmarkDetector& detector) {
   Video v = decode_video(media, {kFrameRate, true});
   std::vector<RgbImage> frames;

@@ -61,6 +61,11 @@ SentenceFit fit_sentence(const AppearanceModel& aam, const std::filesystem::path
 SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& frames, LandmarkDetector& detector,
                        const std::string& origin);
 
+// Cuts a fit to the `frames` its sentence's features have: the media policy trims a video
+// longer than its audio to their overlap (media/media_policy.hpp). InputError naming `origin`
+// when the fit has fewer frames than that.
+void trim_to_frames(SentenceFit& fit, std::size_t frames, const std::string& origin);
+
 // Per-sentence pose normalisation (section 3.2): subtracts each parameter's sequence mean;
 // returns the mean, which renders the sequence back.
 Eigen::RowVectorXd normalise_pose(Eigen::MatrixXd& params);

@@ -3,15 +3,19 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <optional>
 
 #include "core/error.hpp"
 #include "media/ffmpeg_util.hpp"
 #include "media/media.hpp"
+#include "media/media_policy.hpp"
 
 namespace talkhead {
 using namespace ffmpeg;
 
 struct AudioReader::Impl {
+  std::optional<MediaSource> source;  // a file or bytes (not for samples in memory)
   std::string path;
   int sample_rate = 16000;
   // In-memory source (AudioReader(const Audio&)).
@@ -28,6 +32,19 @@ struct AudioReader::Impl {
   std::vector<float> pending;  // converted samples not yet handed out
   std::size_t pending_at = 0;
   std::size_t delivered = 0;
+  std::size_t produced = 0;  // samples converted so far (delivered or pending)
+  std::size_t max_samples = 0;  // the source's max_seconds at the output rate
+
+  double header_seconds() const {
+    if (fmt->duration_estimation_method == AVFMT_DURATION_FROM_BITRATE) return 0;  // a guess
+    const AVStream* st = fmt->streams[stream];
+    if (st->duration != AV_NOPTS_VALUE && st->duration > 0 && st->time_base.den > 0)
+      return static_cast<double>(st->duration) * av_q2d(st->time_base);
+    // The container's duration speaks for the stream only when it is the file's one stream.
+    if (fmt->nb_streams == 1 && fmt->duration != AV_NOPTS_VALUE && fmt->duration > 0)
+      return static_cast<double>(fmt->duration) / AV_TIME_BASE;
+    return 0;
+  }
 
   void convert(const uint8_t** in, int in_count) {
     const int cap = ffmpeg::lib().swr_get_out_samples(swr.get(), in_count);
@@ -38,6 +55,7 @@ struct AudioReader::Impl {
     const int got = ffmpeg::lib().swr_convert(swr.get(), &out, cap, in, in_count);
     if (got < 0) throw InputError(path, "audio resampling failed");
     pending.resize(at + static_cast<std::size_t>(got));
+    produced += static_cast<std::size_t>(got);
     for (std::size_t k = at; k < pending.size(); ++k)
       if (!std::isfinite(pending[k])) throw InputError(path, "audio decodes to non-finite samples");
   }
@@ -82,6 +100,7 @@ struct AudioReader::Impl {
         drained = true;
         convert(nullptr, 0);  // what the resampler still holds
       } else {
+        check_against_header(*source, "audio", static_cast<double>(produced) / sample_rate, header_seconds());
         return false;
       }
     }
@@ -89,12 +108,14 @@ struct AudioReader::Impl {
   }
 };
 
-AudioReader::AudioReader(const std::filesystem::path& file, int sample_rate) : impl_(std::make_unique<Impl>()) {
+AudioReader::AudioReader(const MediaSource& source, int sample_rate) : impl_(std::make_unique<Impl>()) {
   Impl& d = *impl_;
-  d.path = file.string();
+  d.source = source;
+  d.path = source.name();
   if (sample_rate <= 0) throw InputError(d.path, "requested sample rate must be positive");
   d.sample_rate = sample_rate;
-  d.fmt = open_input(d.path);
+  d.max_samples = static_cast<std::size_t>(std::min(source.max_seconds() * sample_rate, 1e15));
+  d.fmt = open_input(source);
   d.dec = open_decoder(d.fmt.get(), AVMEDIA_TYPE_AUDIO, d.path, &d.stream);
   AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
   AVChannelLayout in_layout;
@@ -125,11 +146,16 @@ int AudioReader::sample_rate() const { return impl_->sample_rate; }
 
 double AudioReader::expected_seconds() const {
   const Impl& d = *impl_;
-  if (d.memory) return d.memory->duration();
-  const AVStream* st = d.fmt->streams[d.stream];
-  if (st->duration != AV_NOPTS_VALUE && st->duration > 0) return static_cast<double>(st->duration) * av_q2d(st->time_base);
-  if (d.fmt->duration != AV_NOPTS_VALUE && d.fmt->duration > 0) return static_cast<double>(d.fmt->duration) / AV_TIME_BASE;
-  return 0;
+  return d.memory ? d.memory->duration() : d.header_seconds();
+}
+
+std::size_t AudioReader::source_bytes() const {
+  const Impl& d = *impl_;
+  if (d.memory) return d.memory->samples.size() * sizeof(float);
+  if (d.source->in_memory()) return d.source->bytes().size();
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(d.source->path(), ec);
+  return ec ? 0 : static_cast<std::size_t>(size);
 }
 
 std::size_t AudioReader::read(float* out, std::size_t max) {
@@ -148,6 +174,7 @@ std::size_t AudioReader::read(float* out, std::size_t max) {
     }
   }
   d.delivered += done;
+  if (d.source && d.delivered > d.max_samples) throw too_long(*d.source);
   if (done == 0 && max > 0 && d.delivered == 0) throw InputError(d.path, "audio stream holds no samples");
   return done;
 }
@@ -159,14 +186,17 @@ double AudioReader::skip_to_end() {
   return static_cast<double>(impl_->delivered) / impl_->sample_rate;
 }
 
-Audio decode_audio(const std::filesystem::path& file, int sample_rate) {
-  AudioReader reader(file, sample_rate);
+Audio decode_audio(const MediaSource& source, int sample_rate) {
+  AudioReader reader(source, sample_rate);
   Audio audio;
   audio.sample_rate = sample_rate;
   // The container's duration, a little over: one allocation for the whole track (growing by
-  // doubling held up to three copies of a long file's samples at once).
-  const double expected = reader.expected_seconds();
-  if (expected > 0 && expected < 24 * 3600) audio.samples.reserve(static_cast<std::size_t>(expected * sample_rate * 1.01) + 4096);
+  // doubling held up to three copies of a long file's samples at once). A header may lie, so
+  // the reservation is capped by the longest medium accepted and by what the file's size can
+  // hold (8 samples a byte: any codec above 16 kbit/s at 16 kHz); past it the track grows.
+  const double expected = std::min(reader.expected_seconds(), source.max_seconds());
+  const double plausible = 8.0 * static_cast<double>(reader.source_bytes());
+  if (expected > 0) audio.samples.reserve(static_cast<std::size_t>(std::min(expected * sample_rate * 1.01 + 4096, plausible)));
   std::vector<float> piece(1 << 16);
   while (const std::size_t got = reader.read(piece.data(), piece.size()))
     audio.samples.insert(audio.samples.end(), piece.begin(), piece.begin() + static_cast<std::ptrdiff_t>(got));

@@ -1,10 +1,14 @@
-// Audio and video decoding (libavformat/libavcodec, libswresample, libswscale).
+// Video decoding (libavformat/libavcodec, libswscale) under the media policy's bounds: frame
+// times checked as they arrive, frame sizes and the memory of the decoded frames capped.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <optional>
 
 #include "core/error.hpp"
 #include "media/ffmpeg_util.hpp"
 #include "media/media.hpp"
+#include "media/media_policy.hpp"
 
 namespace talkhead {
 using namespace ffmpeg;
@@ -40,117 +44,209 @@ void for_each_frame(AVFormatContext* fmt, AVCodecContext* dec, int stream, const
   decode_packet(dec, nullptr, frame.get(), path, sink);
 }
 
-}  // namespace
-
-bool has_audio_stream(const std::filesystem::path& file) {
-  FormatPtr fmt = open_input(file.string());
-  return ffmpeg::lib().av_find_best_stream(fmt.get(), AVMEDIA_TYPE_AUDIO, -1, -1, nullptr, 0) >= 0;
+bool has_stream(const MediaSource& source, AVMediaType type) {
+  FormatPtr fmt = open_input(source);
+  return ffmpeg::lib().av_find_best_stream(fmt.get(), type, -1, -1, nullptr, 0) >= 0;
 }
 
-bool has_video_stream(const std::filesystem::path& file) {
-  FormatPtr fmt = open_input(file.string());
-  return ffmpeg::lib().av_find_best_stream(fmt.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0) >= 0;
-}
-
-std::size_t media_frame_count(const std::filesystem::path& path, double audio_seconds, double fps) {
-  if (has_video_stream(path)) {
-    const Video v = decode_video(path, {fps, false});
-    if (v.frames.empty()) throw InputError(path.string(), "video stream has no frames");
-    return v.frames.size();
+// The stream's frame rate, or `fallback` when the container states none that makes sense.
+double stream_rate(const AVStream* st, double fallback) {
+  for (AVRational r : {st->r_frame_rate, st->avg_frame_rate}) {
+    if (r.num <= 0 || r.den <= 0) continue;
+    const double fps = av_q2d(r);
+    if (std::isfinite(fps) && fps >= 1 && fps <= 1000) return fps;
   }
-  return static_cast<std::size_t>(std::ceil(audio_seconds * fps - 1e-9));
+  return fallback;
 }
-
-namespace {
 
 struct DecodedFrame {
   double time;
   RgbImage image;
 };
 
+// Frame times as they arrive: finite, increasing, without jumps beyond the policy's bound,
+// within the source's maximum duration. Out-of-order or repeated times are dropped (counted).
+class FrameClock {
+ public:
+  FrameClock(const MediaSource& source, double source_fps) : source_(source), step_(1.0 / source_fps) {}
+  // The time of a frame stamped `stamp` (NaN when it has none), or nullopt to drop it.
+  std::optional<double> next(double stamp) {
+    const double t = std::isfinite(stamp) ? stamp : (count_ ? last_ + step_ : 0.0);
+    if (count_ && t <= last_ + 1e-9 * step_) {
+      ++dropped_;
+      return std::nullopt;
+    }
+    if (count_ && t - last_ > kMaxTimestampJumpSeconds)
+      throw InputError(source_.name(), "video timestamps jump by " + seconds_text(t - last_) + " after frame " +
+                                           std::to_string(count_) + " (more than " +
+                                           seconds_text(kMaxTimestampJumpSeconds) + "): a corrupt or spliced file");
+    if (count_ && t - first_ > source_.max_seconds()) throw too_long(source_);
+    if (!count_) first_ = t;
+    last_ = t;
+    ++count_;
+    return t;
+  }
+  std::size_t dropped() const { return dropped_; }
+
+ private:
+  const MediaSource& source_;
+  double step_;
+  double first_ = 0, last_ = 0;
+  std::size_t count_ = 0, dropped_ = 0;
+};
+
+bool regular(const std::vector<double>& times, double source_fps) {
+  for (std::size_t i = 1; i < times.size(); ++i)
+    if (std::abs((times[i] - times[i - 1]) * source_fps - 1.0) > 0.5) return false;
+  return true;
+}
+
 // Chooses which source frames make the output sequence at target_fps.
 std::vector<std::size_t> select_frames(const std::vector<double>& times, double source_fps, double target_fps) {
   std::vector<std::size_t> keep;
   if (times.empty()) return keep;
-  if (std::abs(source_fps - 2.0 * target_fps) < 0.01 * target_fps) {
+  const bool even = regular(times, source_fps);
+  if (even && std::abs(source_fps - 2.0 * target_fps) < 0.01 * target_fps) {
     for (std::size_t i = 0; i < times.size(); i += 2) keep.push_back(i);
     return keep;
   }
-  if (std::abs(source_fps - target_fps) < 0.01 * target_fps) {
+  if (even && std::abs(source_fps - target_fps) < 0.01 * target_fps) {
     for (std::size_t i = 0; i < times.size(); ++i) keep.push_back(i);
     return keep;
   }
-  double t0 = times.front();
-  double span = times.back() - t0 + 1.0 / source_fps;
-  std::size_t n = static_cast<std::size_t>(std::llround(span * target_fps));
+  // Nearest in time; times increase and no gap exceeds the policy's jump, so this is bounded.
+  const double t0 = times.front();
+  const double span = times.back() - t0 + 1.0 / source_fps;
+  const auto n = static_cast<std::size_t>(std::max(1LL, std::llround(span * target_fps)));
   std::size_t j = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    double t = t0 + k / target_fps;
+    const double t = t0 + k / target_fps;
     while (j + 1 < times.size() && std::abs(times[j + 1] - t) <= std::abs(times[j] - t)) ++j;
     keep.push_back(j);
   }
   return keep;
 }
 
+// Converts a decoded frame to packed RGB.
+class RgbConverter {
+ public:
+  explicit RgbConverter(const std::string& name) : name_(name) {}
+  RgbImage operator()(const AVFrame* f) {
+    // swscale's SIMD paths write past a tightly packed row, so convert into a padded frame
+    // and copy the rows out.
+    if (!rgb_ || rgb_->width != f->width || rgb_->height != f->height) {
+      rgb_.reset(ffmpeg::lib().av_frame_alloc());
+      rgb_->format = AV_PIX_FMT_RGB24;
+      rgb_->width = f->width;
+      rgb_->height = f->height;
+      if (ffmpeg::lib().av_frame_get_buffer(rgb_.get(), 64) < 0) throw InputError(name_, "out of memory");
+    }
+    sws_.reset(ffmpeg::lib().sws_getCachedContext(sws_.release(), f->width, f->height,
+                                                  static_cast<AVPixelFormat>(f->format), f->width, f->height,
+                                                  AV_PIX_FMT_RGB24, SWS_BILINEAR, nullptr, nullptr, nullptr));
+    if (!sws_) throw InputError(name_, "unsupported pixel format");
+    ffmpeg::lib().sws_scale(sws_.get(), f->data, f->linesize, 0, f->height, rgb_->data, rgb_->linesize);
+    RgbImage out;
+    out.width = f->width;
+    out.height = f->height;
+    out.data.resize(static_cast<std::size_t>(f->width) * f->height * 3);
+    for (int y = 0; y < f->height; ++y)
+      std::copy_n(rgb_->data[0] + static_cast<std::ptrdiff_t>(y) * rgb_->linesize[0], f->width * 3,
+                  out.data.data() + static_cast<std::size_t>(y) * f->width * 3);
+    return out;
+  }
+
+ private:
+  const std::string& name_;
+  SwsPtr sws_;
+  FramePtr rgb_;
+};
+
+void check_frame_size(const std::string& name, int width, int height) {
+  if (width <= 0 || height <= 0 || static_cast<long long>(width) * height > kMaxFramePixels)
+    throw InputError(name, "video frames of " + std::to_string(width) + "x" + std::to_string(height) +
+                               " pixels (at most " + std::to_string(kMaxFramePixels) + " pixels a frame)");
+}
+
+// The output frames' memory, checked before they are made (a frame repeated by the
+// resampling is a copy).
+void check_frames_memory(const std::string& name, std::size_t frames, int width, int height) {
+  const double bytes = static_cast<double>(frames) * width * height * 3;
+  if (bytes > kMaxDecodedVideoBytes)
+    throw InputError(name, std::to_string(frames) + " video frames of " + std::to_string(width) + "x" +
+                               std::to_string(height) + " need " + std::to_string(std::llround(bytes / (1 << 20))) +
+                               " MiB decoded, more than the " +
+                               std::to_string(static_cast<long long>(kMaxDecodedVideoBytes / (1 << 20))) +
+                               " MiB a video may take (its audio alone is animated in pieces)");
+}
+
+// The stream's duration as its header states it (0 when it states none, or only an estimate
+// from the bit rate).
+double header_seconds(const AVFormatContext* fmt, const AVStream* st) {
+  if (fmt->duration_estimation_method == AVFMT_DURATION_FROM_BITRATE) return 0;
+  if (st->duration != AV_NOPTS_VALUE && st->duration > 0) return static_cast<double>(st->duration) * av_q2d(st->time_base);
+  // The container's duration speaks for the stream only when it is the file's one stream.
+  if (fmt->nb_streams == 1 && fmt->duration != AV_NOPTS_VALUE && fmt->duration > 0)
+    return static_cast<double>(fmt->duration) / AV_TIME_BASE;
+  return 0;
+}
+
 }  // namespace
 
-Video decode_video(const std::filesystem::path& file, const VideoDecodeOptions& options) {
-  const std::string path = file.string();
-  if (!(options.target_fps > 0)) throw InputError(path, "target frame rate must be positive");
-  FormatPtr fmt = open_input(path);
+bool has_audio_stream(const MediaSource& source) { return has_stream(source, AVMEDIA_TYPE_AUDIO); }
+bool has_video_stream(const MediaSource& source) { return has_stream(source, AVMEDIA_TYPE_VIDEO); }
+
+std::size_t media_frame_count(const MediaSource& source, double audio_seconds, double fps) {
+  if (!has_video_stream(source)) return static_cast<std::size_t>(std::ceil(audio_seconds * fps - 1e-9));
+  const Video v = decode_video(source, {fps, false});
+  if (v.frames.empty()) throw InputError(source.name(), "video stream has no frames");
+  return reconcile_frames(source, v.frames.size(), audio_seconds, fps);
+}
+
+Video decode_video(const MediaSource& source, const VideoDecodeOptions& options) {
+  const std::string& name = source.name();
+  if (!(options.target_fps > 0)) throw InputError(name, "target frame rate must be positive");
+  FormatPtr fmt = open_input(source);
   int stream = -1;
-  CodecPtr dec = open_decoder(fmt.get(), AVMEDIA_TYPE_VIDEO, path, &stream);
-  AVStream* st = fmt->streams[stream];
-  AVRational rate = st->r_frame_rate.num ? st->r_frame_rate : st->avg_frame_rate;
+  CodecPtr dec = open_decoder(fmt.get(), AVMEDIA_TYPE_VIDEO, name, &stream);
+  const AVStream* st = fmt->streams[stream];
+  check_frame_size(name, dec->width > 0 ? dec->width : 1, dec->height > 0 ? dec->height : 1);
   Video video;
-  video.source_fps = rate.den ? av_q2d(rate) : options.target_fps;
+  video.source_fps = stream_rate(st, options.target_fps);
   video.fps = options.target_fps;
-  double tb = av_q2d(st->time_base);
-  double start = st->start_time != AV_NOPTS_VALUE ? st->start_time * tb : 0.0;
+  const double tb = st->time_base.den > 0 && st->time_base.num > 0 ? av_q2d(st->time_base) : 0.0;
+  const double start = st->start_time != AV_NOPTS_VALUE && tb > 0 ? st->start_time * tb : 0.0;
 
   std::vector<DecodedFrame> decoded;
-  SwsPtr sws;
-  FramePtr rgb;
-  for_each_frame(fmt.get(), dec.get(), stream, path, [&](AVFrame* f) {
-    int64_t pts = f->best_effort_timestamp;
-    double t = pts != AV_NOPTS_VALUE ? pts * tb - start : decoded.size() / video.source_fps;
-    DecodedFrame out{t, {}};
-    if (options.pixels) {
-      // swscale's SIMD paths write past a tightly packed row, so convert into a padded
-      // frame and copy the rows out.
-      if (!rgb || rgb->width != f->width || rgb->height != f->height) {
-        rgb.reset(ffmpeg::lib().av_frame_alloc());
-        rgb->format = AV_PIX_FMT_RGB24;
-        rgb->width = f->width;
-        rgb->height = f->height;
-        if (ffmpeg::lib().av_frame_get_buffer(rgb.get(), 64) < 0) throw InputError(path, "out of memory");
-      }
-      sws.reset(ffmpeg::lib().sws_getCachedContext(sws.release(), f->width, f->height, static_cast<AVPixelFormat>(f->format),
-                                     f->width, f->height, AV_PIX_FMT_RGB24, SWS_BILINEAR, nullptr, nullptr,
-                                     nullptr));
-      if (!sws) throw InputError(path, "unsupported pixel format");
-      ffmpeg::lib().sws_scale(sws.get(), f->data, f->linesize, 0, f->height, rgb->data, rgb->linesize);
-      out.image.width = f->width;
-      out.image.height = f->height;
-      out.image.data.resize(static_cast<std::size_t>(f->width) * f->height * 3);
-      for (int y = 0; y < f->height; ++y)
-        std::copy_n(rgb->data[0] + static_cast<std::ptrdiff_t>(y) * rgb->linesize[0], f->width * 3,
-                    out.image.data.data() + static_cast<std::size_t>(y) * f->width * 3);
-    }
+  FrameClock clock(source, video.source_fps);
+  RgbConverter to_rgb(name);
+  for_each_frame(fmt.get(), dec.get(), stream, name, [&](AVFrame* f) {
+    const int64_t pts = f->best_effort_timestamp;
+    const auto t = clock.next(pts != AV_NOPTS_VALUE && tb > 0 ? pts * tb - start : NAN);
+    if (!t) return;
+    check_frame_size(name, f->width, f->height);
+    if (!decoded.empty() && (f->width != video.width || f->height != video.height))
+      throw InputError(name, "video frames change size mid-stream");
     video.width = f->width;
     video.height = f->height;
-    decoded.push_back(std::move(out));
+    if (options.pixels) check_frames_memory(name, decoded.size() + 1, f->width, f->height);
+    decoded.push_back({*t, options.pixels ? to_rgb(f) : RgbImage{}});
   });
-  if (decoded.empty()) throw InputError(path, "video stream holds no frames");
+  if (decoded.empty()) throw InputError(name, "video stream holds no frames");
+  if (clock.dropped())
+    source.warn(std::to_string(clock.dropped()) + " video frames with out-of-order timestamps were dropped");
 
   std::vector<double> times;
   for (auto& d : decoded) times.push_back(d.time);
-  auto keep = select_frames(times, video.source_fps, video.fps);
+  const auto keep = select_frames(times, video.source_fps, video.fps);
+  if (options.pixels) check_frames_memory(name, keep.size(), video.width, video.height);
+  check_against_header(source, "video", decoded.back().time - decoded.front().time + 1.0 / video.source_fps,
+                       header_seconds(fmt.get(), st));
   for (std::size_t i = 0; i < keep.size(); ++i) {
     VideoFrame vf;
     vf.time = decoded[keep[i]].time;
     // nearest-timestamp resampling may repeat a frame: move only its last use
-    bool reused = i + 1 < keep.size() && keep[i + 1] == keep[i];
+    const bool reused = i + 1 < keep.size() && keep[i + 1] == keep[i];
     vf.image = reused ? decoded[keep[i]].image : std::move(decoded[keep[i]].image);
     video.frames.push_back(std::move(vf));
   }

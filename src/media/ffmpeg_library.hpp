@@ -27,7 +27,9 @@ namespace talkhead::ffmpeg {
   X(avutil, av_frame_get_buffer) \
   X(avutil, av_frame_make_writable) \
   X(avutil, av_frame_unref) \
+  X(avutil, av_freep) \
   X(avutil, av_log_set_level) \
+  X(avutil, av_malloc) \
   X(avutil, av_opt_set) \
   X(avutil, av_strerror) \
   X(swresample, swr_alloc_set_opts2) \
@@ -58,6 +60,7 @@ namespace talkhead::ffmpeg {
   X(avformat, av_interleaved_write_frame) \
   X(avformat, av_read_frame) \
   X(avformat, av_write_trailer) \
+  X(avformat, avformat_alloc_context) \
   X(avformat, avformat_alloc_output_context2) \
   X(avformat, avformat_close_input) \
   X(avformat, avformat_find_stream_info) \
@@ -65,7 +68,9 @@ namespace talkhead::ffmpeg {
   X(avformat, avformat_new_stream) \
   X(avformat, avformat_open_input) \
   X(avformat, avformat_write_header) \
+  X(avformat, avio_alloc_context) \
   X(avformat, avio_closep) \
+  X(avformat, avio_context_free) \
   X(avformat, avio_open)
 
 struct Library {

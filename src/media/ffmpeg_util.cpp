@@ -1,10 +1,82 @@
 #include "media/ffmpeg_util.hpp"
 
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
 
 #include "core/error.hpp"
 
 namespace talkhead::ffmpeg {
+namespace {
+
+// The read position in a source's bytes: the opaque state of an AVIOContext over memory.
+struct MemoryReader {
+  const std::string* bytes = nullptr;
+  std::int64_t at = 0;
+};
+
+int read_memory(void* opaque, uint8_t* buf, int size) {
+  auto& r = *static_cast<MemoryReader*>(opaque);
+  const auto left = static_cast<std::int64_t>(r.bytes->size()) - r.at;
+  if (left <= 0) return AVERROR_EOF;
+  const int n = static_cast<int>(std::min<std::int64_t>(size, left));
+  std::memcpy(buf, r.bytes->data() + r.at, static_cast<std::size_t>(n));
+  r.at += n;
+  return n;
+}
+
+int64_t seek_memory(void* opaque, int64_t offset, int whence) {
+  auto& r = *static_cast<MemoryReader*>(opaque);
+  const auto size = static_cast<std::int64_t>(r.bytes->size());
+  if (whence & AVSEEK_SIZE) return size;
+  std::int64_t to = 0;
+  switch (whence & ~AVSEEK_FORCE) {
+    case SEEK_SET: to = offset; break;
+    case SEEK_CUR: to = r.at + offset; break;
+    case SEEK_END: to = size + offset; break;
+    default: return AVERROR(EINVAL);
+  }
+  if (to < 0 || to > size) return AVERROR(EINVAL);
+  r.at = to;
+  return to;
+}
+
+void free_memory_io(AVIOContext* pb) {
+  if (!pb) return;
+  delete static_cast<MemoryReader*>(pb->opaque);
+  ffmpeg::lib().av_freep(static_cast<void*>(&pb->buffer));
+  ffmpeg::lib().avio_context_free(&pb);
+}
+
+// An AVFormatContext reading `bytes` (which must outlive it) through a memory AVIOContext.
+AVFormatContext* memory_context(const std::string& bytes, const std::string& name) {
+  constexpr int kBuffer = 1 << 16;
+  auto* buffer = static_cast<unsigned char*>(ffmpeg::lib().av_malloc(kBuffer));
+  if (!buffer) throw InputError(name, "out of memory opening the media");
+  auto* reader = new MemoryReader{&bytes, 0};
+  AVIOContext* pb = ffmpeg::lib().avio_alloc_context(buffer, kBuffer, 0, reader, read_memory, nullptr, seek_memory);
+  AVFormatContext* ctx = pb ? ffmpeg::lib().avformat_alloc_context() : nullptr;
+  if (!ctx) {
+    if (pb) {
+      free_memory_io(pb);
+    } else {
+      delete reader;
+      ffmpeg::lib().av_freep(static_cast<void*>(&buffer));
+    }
+    throw InputError(name, "out of memory opening the media");
+  }
+  ctx->pb = pb;
+  ctx->flags |= AVFMT_FLAG_CUSTOM_IO;
+  return ctx;
+}
+
+}  // namespace
+
+void FormatCloser::operator()(AVFormatContext* c) const {
+  AVIOContext* own = (c->flags & AVFMT_FLAG_CUSTOM_IO) ? c->pb : nullptr;
+  ffmpeg::lib().avformat_close_input(&c);
+  free_memory_io(own);
+}
 
 std::string error_text(int err) {
   char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
@@ -12,17 +84,30 @@ std::string error_text(int err) {
   return buf;
 }
 
-FormatPtr open_input(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, expected a media file");
-  if (std::filesystem::file_size(path, ec) == 0) throw InputError(path, "empty file");
+FormatPtr open_input(const MediaSource& source) {
+  const std::string& name = source.name();
   AVFormatContext* raw = nullptr;
-  int err = ffmpeg::lib().avformat_open_input(&raw, path.c_str(), nullptr, nullptr);
-  if (err < 0) throw InputError(path, "not a readable media file (" + error_text(err) + ")");
+  AVIOContext* pb = nullptr;  // ours when reading memory: avformat_open_input never frees it
+  if (source.in_memory()) {
+    if (source.bytes().empty()) throw InputError(name, "empty file");
+    raw = memory_context(source.bytes(), name);
+    pb = raw->pb;
+  } else {
+    std::error_code ec;
+    const auto& path = source.path();
+    if (!std::filesystem::exists(path, ec)) throw InputError(name, "no such file");
+    if (std::filesystem::is_directory(path, ec)) throw InputError(name, "is a directory, expected a media file");
+    if (std::filesystem::file_size(path, ec) == 0) throw InputError(name, "empty file");
+  }
+  const char* url = source.in_memory() ? nullptr : name.c_str();
+  int err = ffmpeg::lib().avformat_open_input(&raw, url, nullptr, nullptr);
+  if (err < 0) {  // the context is freed, a custom I/O context is not
+    free_memory_io(pb);
+    throw InputError(name, "not a readable media file (" + error_text(err) + ")");
+  }
   FormatPtr fmt(raw);
   err = ffmpeg::lib().avformat_find_stream_info(fmt.get(), nullptr);
-  if (err < 0) throw InputError(path, "cannot read stream information (" + error_text(err) + ")");
+  if (err < 0) throw InputError(name, "cannot read stream information (" + error_text(err) + ")");
   return fmt;
 }
 

@@ -1,6 +1,7 @@
 // RAII holders and error text for FFmpeg objects (internal to the media module).
 #pragma once
 #include "media/ffmpeg_library.hpp"
+#include "media/media_source.hpp"
 #include <memory>
 #include <string>
 
@@ -8,7 +9,8 @@ namespace talkhead::ffmpeg {
 
 std::string error_text(int err);
 
-struct FormatCloser { void operator()(AVFormatContext* c) const { ffmpeg::lib().avformat_close_input(&c); } };
+// Closes an input; one read from memory (open_input of bytes) also frees its I/O context.
+struct FormatCloser { void operator()(AVFormatContext* c) const; };
 struct CodecFreer { void operator()(AVCodecContext* c) const { ffmpeg::lib().avcodec_free_context(&c); } };
 struct FrameFreer { void operator()(AVFrame* f) const { ffmpeg::lib().av_frame_free(&f); } };
 struct PacketFreer { void operator()(AVPacket* p) const { ffmpeg::lib().av_packet_free(&p); } };
@@ -22,8 +24,9 @@ using PacketPtr = std::unique_ptr<AVPacket, PacketFreer>;
 using SwrPtr = std::unique_ptr<SwrContext, SwrFreer>;
 using SwsPtr = std::unique_ptr<SwsContext, SwsFreer>;
 
-// Opens `path` and reads its stream info; throws InputError on failure.
-FormatPtr open_input(const std::string& path);
+// Opens the source (a file, or its bytes through an AVIOContext over memory) and reads its
+// stream info; throws InputError naming the source on failure.
+FormatPtr open_input(const MediaSource& source);
 // Finds the best stream of `type` and opens its decoder; throws InputError if absent.
 CodecPtr open_decoder(AVFormatContext* fmt, AVMediaType type, const std::string& path, int* stream_index);
 

@@ -1,7 +1,10 @@
 // Media I/O through FFmpeg's libraries: decode audio and video, write MP4.
 //
-// Contract: every function takes a path and either returns a fully decoded result or throws
-// InputError("PATH: problem") — missing file, not media, no such stream, corrupt data.
+// Contract: every reader takes a MediaSource (a path, or bytes in memory) and either returns
+// a fully decoded result or throws InputError("NAME: problem") — missing file, not media, no
+// such stream, corrupt data, or media outside the policy of media/media_policy.hpp (which
+// also says what is trimmed with a warning). No input makes a reader crash, hang, or hold
+// more than its bounds (tests/media, fuzz/fuzz_media.cpp).
 #pragma once
 #include <cstdint>
 #include <filesystem>
@@ -10,6 +13,7 @@
 #include <string>
 #include <vector>
 #include "core/frame_rate.hpp"
+#include "media/media_source.hpp"
 
 namespace talkhead {
 
@@ -49,13 +53,13 @@ struct VideoDecodeOptions {
 };
 
 // Decodes the first audio stream, downmixed to mono and resampled to `sample_rate`.
-Audio decode_audio(const std::filesystem::path& path, int sample_rate = 16000);
+Audio decode_audio(const MediaSource& source, int sample_rate = 16000);
 
 // The same samples as decode_audio, a piece at a time: memory for one packet, not the track.
 // Errors as decode_audio's (InputError naming the file), each from the read() that meets it.
 class AudioReader {
  public:
-  explicit AudioReader(const std::filesystem::path& path, int sample_rate = 16000);
+  explicit AudioReader(const MediaSource& source, int sample_rate = 16000);
   // Samples already in memory (`audio` must outlive the reader); `name` is for errors (no
   // samples at all is the same InputError at the first read).
   explicit AudioReader(const Audio& audio, std::string name = "audio");
@@ -64,6 +68,8 @@ class AudioReader {
   int sample_rate() const;
   // The duration the container states (0 when it states none): a hint, not a promise.
   double expected_seconds() const;
+  // The size of what is read, in bytes (0 when unknown): bounds what a header may claim.
+  std::size_t source_bytes() const;
   // Up to `max` samples into `out`, fewer only at the end of the track (0 once it has ended).
   std::size_t read(float* out, std::size_t max);
   // Reads and drops what is left; returns the duration of the whole track (every sample read).
@@ -77,7 +83,8 @@ class AudioReader {
 // Decodes the first video stream to RGB frames at target_fps: a source at exactly twice the
 // target keeps every other frame (as the paper did for 50 fps); any other rate is resampled
 // by taking, for each output time k/target_fps, the source frame nearest in time.
-Video decode_video(const std::filesystem::path& path, const VideoDecodeOptions& options = {});
+// Frame times and sizes are held to the media policy (dropped, resampled or refused).
+Video decode_video(const MediaSource& source, const VideoDecodeOptions& options = {});
 
 // Writes an MP4 (H.264 video, yuv420p; AAC audio when `audio` is non-null) atomically.
 // All frames must have one size; an odd width or height is stretched by one pixel (yuv420p).
@@ -104,12 +111,14 @@ std::string encode_wav(const Audio& audio);
 void load_media_libraries();
 
 // True if the file has an audio stream (no decoding).
-bool has_audio_stream(const std::filesystem::path& path);
-bool has_video_stream(const std::filesystem::path& path);
+bool has_audio_stream(const MediaSource& source);
+bool has_video_stream(const MediaSource& source);
 
 // The number of frames at `fps` the media is made of: its video frames when it has a video
-// stream (InputError when that stream has no frames), else ceil(audio_seconds * fps). Every
-// per-frame quantity (features, labels, fits) has this many rows.
-std::size_t media_frame_count(const std::filesystem::path& path, double audio_seconds, double fps = kFrameRate);
+// stream (InputError when that stream has no frames) reconciled with its `audio_seconds` by
+// the media policy (reconcile_frames: the overlap, with a warning, when they differ), else
+// ceil(audio_seconds * fps). Every per-frame quantity (features, labels, fits) has this many
+// rows; a longer video's fits are cut to it.
+std::size_t media_frame_count(const MediaSource& source, double audio_seconds, double fps = kFrameRate);
 
 }  // namespace talkhead

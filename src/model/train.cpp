@@ -133,9 +133,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(sentences[0].audio.cols());
   Eigen::RowVectorXd sq = sum;
   for (std::size_t i = 0; i < sentences.size(); ++i) {
-    if (static_cast<std::size_t>(fits[i].params.rows()) != sentences[i].frames)
-      throw InputError(media[i].string(), "video has " + std::to_string(fits[i].params.rows()) +
-                                              " frames but its features have " + std::to_string(sentences[i].frames));
+    trim_to_frames(fits[i], sentences[i].frames, media[i].string());
     Eigen::MatrixXd p = fits[i].params;
     Eigen::RowVectorXd mean = options.pose_normalise ? normalise_pose(p) : Eigen::RowVectorXd::Zero(p.cols());
     m.mean_offset_ += mean / static_cast<double>(sentences.size());
@@ -163,6 +161,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   if (!validation.empty()) {
     auto vfits = fit_sentences(m.aam_, validation_media, cache);
     for (std::size_t i = 0; i < validation.size(); ++i) {
+      trim_to_frames(vfits[i], validation[i].frames, validation_media[i].string());
       method_validation.audio.push_back(m.normalise_audio(validation[i].audio));
       method_validation.visual.push_back(m.ground_truth(vfits[i]));
       method_validation.phones.push_back(tokens_of({validation[i]})[0]);

@@ -44,8 +44,8 @@ class PhoneTrack {
 // rows between the oldest still asked for and the newest, not for the track.
 class MfccWindow {
  public:
-  MfccWindow(const std::filesystem::path& media, const MfccOptions& options, std::size_t frames)
-      : media_(media.string()), reader_(media, options.sample_rate), stream_(options), frames_(frames),
+  MfccWindow(const MediaSource& media, const MfccOptions& options, std::size_t frames)
+      : media_(media.name()), reader_(media, options.sample_rate), stream_(options), frames_(frames),
         cols_(static_cast<std::size_t>(options.num_ceps)), piece_(16000) {}
 
   // Rows [first, last) (last <= frames); rows before `first` are dropped.
@@ -97,10 +97,11 @@ AnimationSummary summary_of(const Animation& a, std::vector<std::filesystem::pat
   s.unseen_phone_frames = a.synthesis.unseen_phone_frames;
   s.score = a.score;
   s.written = std::move(written);
+  s.warnings = a.warnings;
   return s;
 }
 
-AnimationSummary Animator::animate_to(const std::filesystem::path& media, const LabelSource& labels,
+AnimationSummary Animator::animate_to(const MediaSource& media, const LabelSource& labels,
                                       const AnimateOptions& o, const std::filesystem::path& out) const {
   if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
     throw InputError(out.string(), "exists and is not a directory");
@@ -127,7 +128,7 @@ AnimationSummary Animator::animate_to(const std::filesystem::path& media, const 
   {
     AudioReader audio(media, 16000);
     Labeler labeler(o.frontend.labeler);
-    const PhoneAlignment alignment = labeler.label(audio, labels, media.string());
+    const PhoneAlignment alignment = labeler.label(audio, labels, media.name());
     s.frames = media_frame_count(media, audio.skip_to_end());
     const std::vector<FrameLabel> frame_labels_of_line = frame_labels(alignment, s.frames);
     phones.emplace(frame_labels_of_line);
@@ -174,6 +175,7 @@ AnimationSummary Animator::animate_to(const std::filesystem::path& media, const 
   write_mp4(out / "video.mp4", s.frames, frame, kFrameRate, &sound);
   tables.commit();
   s.written = {out / "params.csv", out / "landmarks.csv", out / "video.mp4"};
+  s.warnings = media.warnings();
   report_progress(o, "done", 1.0);
   return s;
 }

@@ -52,6 +52,7 @@ struct Animation {
   std::vector<RgbImage> originals; // the input's video frames (when it has video)
   std::optional<SentenceFit> truth;      // the AAM fit of the input video
   std::optional<SentenceScore> score;    // synthesis against that fit
+  std::vector<std::string> warnings;     // what the media policy trimmed ("FILE: ...")
 };
 
 // What Animator::animate_to() made.
@@ -63,6 +64,7 @@ struct AnimationSummary {
   bool in_pieces = false;               // animated a piece at a time (speech without video)
   std::optional<SentenceScore> score;   // against the input's video, when it has one
   std::vector<std::filesystem::path> written;
+  std::vector<std::string> warnings;    // as Animation's
 };
 // The summary of an animation written whole (in_pieces false).
 AnimationSummary summary_of(const Animation& a, std::vector<std::filesystem::path> written);

@@ -74,7 +74,7 @@ const MouthRange& Animator::mouth_range() const {
   return range_->range;
 }
 
-Animation Animator::animate(const std::filesystem::path& media, const LabelSource& labels,
+Animation Animator::animate(const MediaSource& media, const LabelSource& labels,
                             const AnimateOptions& o) const {
   // One line's products are small (frames x a few hundred): BLAS threads would spend more
   // time waking and yielding than computing (152 s of speech: 16.6 s wall and 26 s of CPU
@@ -95,8 +95,11 @@ Animation Animator::animate(const std::filesystem::path& media, const LabelSourc
     report_progress(o, "fit", 0.4);
     Video v = decode_video(media, {kFrameRate, true});
     for (auto& f : v.frames) a.originals.push_back(std::move(f.image));
+    // The media policy trims a video longer than its audio to their overlap (the features').
+    if (a.originals.size() > static_cast<std::size_t>(a.synthesis.params.rows()))
+      a.originals.resize(static_cast<std::size_t>(a.synthesis.params.rows()));
     LandmarkDetector detector;
-    a.truth = fit_frames(aam, a.originals, detector, media.string());
+    a.truth = fit_frames(aam, a.originals, detector, media.name());
     if (a.originals.size() != static_cast<std::size_t>(a.synthesis.params.rows())) a.truth.reset();
   }
   const Eigen::RowVectorXd offset =
@@ -118,11 +121,12 @@ Animation Animator::animate(const std::filesystem::path& media, const LabelSourc
       a.frames = render_faces(aam, a.params, a.poses, model_.background());
     }
   }
+  a.warnings = media.warnings();
   report_progress(o, "done", 1.0);
   return a;
 }
 
-std::vector<std::filesystem::path> Animator::write(const Animation& a, const std::filesystem::path& media,
+std::vector<std::filesystem::path> Animator::write(const Animation& a, const MediaSource& media,
                                                    const std::filesystem::path& out) const {
   SerialBlas serial;  // as animate()
   if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))

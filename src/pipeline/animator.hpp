@@ -35,7 +35,7 @@ class Animator {
   // use: every lip sync of this animator's animations is measured against it.
   const MouthRange& mouth_range() const;
 
-  Animation animate(const std::filesystem::path& media, const LabelSource& labels,
+  Animation animate(const MediaSource& media, const LabelSource& labels,
                     const AnimateOptions& options = {}) const;
 
   // Into directory `out` (created): params.csv (AAM parameters, pose, VLMM state per frame),
@@ -45,7 +45,7 @@ class Animator {
   // (AnimateOptions::render false), is drawn here; on the background (speech without video)
   // frames are drawn and encoded a batch at a time, so memory does not grow with duration.
   // Returns the paths written.
-  std::vector<std::filesystem::path> write(const Animation& a, const std::filesystem::path& media,
+  std::vector<std::filesystem::path> write(const Animation& a, const MediaSource& media,
                                            const std::filesystem::path& out) const;
 
   // animate() then write(), for a caller that needs only the files. Speech without video is
@@ -58,7 +58,7 @@ class Animator {
   // (model/piecewise_synthesis.hpp); voice-puppetry and sgpdm-sparse are synthesised whole, the
   // rest still streamed. An input with video, or MFCC options streaming cannot give (a
   // sentence mean, a rate other than the labeller's 16 kHz), goes through animate() and write().
-  AnimationSummary animate_to(const std::filesystem::path& media, const LabelSource& labels,
+  AnimationSummary animate_to(const MediaSource& media, const LabelSource& labels,
                               const AnimateOptions& options, const std::filesystem::path& out) const;
 
  private:

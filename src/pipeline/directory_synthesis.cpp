@@ -4,7 +4,7 @@
 
 namespace talkhead {
 
-DirectorySynthesis synthesize_to_directory(const Animator& animator, const std::filesystem::path& media,
+DirectorySynthesis synthesize_to_directory(const Animator& animator, const MediaSource& media,
                                            const LabelSource& labels, const SynthRequest& request,
                                            const std::filesystem::path& out) {
   if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))

@@ -30,7 +30,7 @@ struct DirectorySynthesis {
   std::vector<std::string> warnings;            // e.g. phones the model never saw
 };
 
-DirectorySynthesis synthesize_to_directory(const Animator& animator, const std::filesystem::path& media,
+DirectorySynthesis synthesize_to_directory(const Animator& animator, const MediaSource& media,
                                            const LabelSource& labels, const SynthRequest& request,
                                            const std::filesystem::path& out);
 

@@ -47,11 +47,11 @@ std::vector<std::string> viseme_names() { return {ovr_viseme_names().begin(), ov
 
 }  // namespace
 
-LipSync lip_sync_of_media(const std::filesystem::path& media, const LabelSource& source,
+LipSync lip_sync_of_media(const MediaSource& media, const LabelSource& source,
                           const LabelerOptions& labeler, const CueOptions& cues) {
   cues.validate();
   const MediaLabels labels = label_media(media, source, labeler);
-  if (!has_speech(labels.phones)) throw InputError(media.string(), "no speech found: every phone is silence");
+  if (!has_speech(labels.phones)) throw InputError(media.name(), "no speech found: every phone is silence");
   LipSync s;
   s.seconds = labels.seconds;
   s.track.mouth = cues_from_phones(labels.phones, labels.seconds, cues);
@@ -151,7 +151,7 @@ void ExportOptions::validate() const {
 }
 
 std::vector<std::filesystem::path> write_exports(const LipSync& s, const ExportOptions& options,
-                                                 const std::filesystem::path& media, const std::filesystem::path& out) {
+                                                 const MediaSource& media, const std::filesystem::path& out) {
   options.validate();
   const auto& exports = options.names;
   const double dat_fps = options.dat_fps;
@@ -162,7 +162,7 @@ std::vector<std::filesystem::path> write_exports(const LipSync& s, const ExportO
   for (const auto& name : exports)
     if (name != "mouth") {
       const CueExporter& e = cue_exporter(name);
-      files.emplace_back(out / ("cues" + e.extension()), e.text(s.track, {media.string(), s.seconds, dat_fps, options.cues.idle_shape()}));
+      files.emplace_back(out / ("cues" + e.extension()), e.text(s.track, {media.name(), s.seconds, dat_fps, options.cues.idle_shape()}));
     }
   if (mouth) files.emplace_back(out / "mouth.json", mouth_json(s));
   std::filesystem::create_directories(out);

@@ -26,7 +26,7 @@ struct LipSync {
 };
 
 // Cues and visemes from the media's phones (no model).
-LipSync lip_sync_of_media(const std::filesystem::path& media, const LabelSource& source,
+LipSync lip_sync_of_media(const MediaSource& media, const LabelSource& source,
                           const LabelerOptions& labeler = {}, const CueOptions& cues = {});
 
 // The mouth measures (frames x kMouthMeasures) of pose-normalised AAM parameters (rows, as
@@ -59,7 +59,7 @@ struct ExportOptions {
 // Writes OUTDIR/cues<extension> per cue format and mouth.csv + mouth.json for "mouth" (which
 // needs controls: InputError("export", ...) for a LipSync from phones). Returns the paths.
 std::vector<std::filesystem::path> write_exports(const LipSync& sync, const ExportOptions& exports,
-                                                 const std::filesystem::path& media, const std::filesystem::path& out);
+                                                 const MediaSource& media, const std::filesystem::path& out);
 
 // mouth.csv's columns and rows: frame, time, the controls, viseme weights (viseme_NAME) and
 // ARKit weights per frame.

@@ -11,12 +11,12 @@
 
 namespace talkhead {
 
-MediaLabels label_media(const std::filesystem::path& media, const LabelSource& source,
+MediaLabels label_media(const MediaSource& media, const LabelSource& source,
                         const LabelerOptions& options, bool per_frame) {
   AudioReader audio(media, 16000);  // a piece at a time: an hour of speech is 230 MB of samples
   Labeler labeler(options);
   MediaLabels out;
-  out.phones = labeler.label(audio, source, media.string());
+  out.phones = labeler.label(audio, source, media.name());
   out.seconds = audio.skip_to_end();
   if (per_frame) out.frames = frame_labels(out.phones, media_frame_count(media, out.seconds));
   return out;

@@ -19,7 +19,7 @@ struct MediaLabels {
   double seconds = 0;                // the audio's duration
 };
 
-MediaLabels label_media(const std::filesystem::path& media, const LabelSource& source,
+MediaLabels label_media(const MediaSource& media, const LabelSource& source,
                         const LabelerOptions& options = {}, bool per_frame = false);
 
 // Frames of `params` (rows) drawn on the first video frame of `background`: at poses[k] (one

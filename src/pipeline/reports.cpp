@@ -11,7 +11,8 @@ nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem
                       {"method_chosen_by", s.chosen_by},
                       {"labels", to_string(s.labels)},
                       {"unseen_phone_frames", s.unseen_phone_frames},
-                      {"video", d.video.string()}};
+                      {"video", d.video.string()},
+                      {"warnings", s.warnings}};
   if (!d.exports.empty()) {
     j["exports"] = nlohmann::json::array();
     for (const auto& p : d.exports) j["exports"].push_back(p.string());

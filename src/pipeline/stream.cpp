@@ -120,7 +120,7 @@ std::vector<StreamFrame> StreamAnimator::finish() {
   return out;
 }
 
-void stream_media(StreamAnimator& animator, const std::filesystem::path& media, bool realtime,
+void stream_media(StreamAnimator& animator, const MediaSource& media, bool realtime,
                   const std::function<void(const std::vector<StreamFrame>&)>& emit) {
   const int rate = animator.sample_rate();
   const Audio audio = decode_audio(media, rate);

@@ -72,7 +72,7 @@ class StreamAnimator {
 // A media file's audio through `animator` in 40 ms pieces, each piece's frames handed to
 // `emit` (then finish()'s); with `realtime`, a piece is pushed only when its audio would have
 // been heard. InputError naming the file when it cannot be decoded.
-void stream_media(StreamAnimator& animator, const std::filesystem::path& media, bool realtime,
+void stream_media(StreamAnimator& animator, const MediaSource& media, bool realtime,
                   const std::function<void(const std::vector<StreamFrame>&)>& emit);
 
 }  // namespace talkhead

@@ -96,6 +96,16 @@ TrainOptions train_options_of(const py::dict& options) {
 
 using ModelPtr = std::shared_ptr<Animator>;
 
+// A path (str or os.PathLike), or the bytes of a media file (copied: called with the GIL held),
+// whose `name` stands for the file in errors and warnings.
+MediaSource media_source(const py::object& media, const std::string& name) {
+  if (py::isinstance<py::bytes>(media))
+    return MediaSource::from_bytes(std::string(media.cast<py::bytes>()), name.empty() ? "<bytes>" : name);
+  if (py::isinstance<py::bytearray>(media))
+    return MediaSource::from_bytes(std::string(media.cast<py::bytearray>()), name.empty() ? "<bytes>" : name);
+  return MediaSource(media.cast<std::filesystem::path>());
+}
+
 }  // namespace
 
 PYBIND11_MODULE(talkhead, m) {
@@ -118,6 +128,8 @@ PYBIND11_MODULE(talkhead, m) {
   py::class_<LineAnimation>(m, "Animation", "One animated line: parameters, landmarks, states")
       .def_property_readonly("method", [](const LineAnimation& l) { return l.a.method; })
       .def_property_readonly("chosen_by", [](const LineAnimation& l) { return l.a.chosen_by; })
+      .def_property_readonly("warnings", [](const LineAnimation& l) { return l.a.warnings; },
+                             "what the media policy trimmed, each 'FILE: ...'")
       .def_property_readonly("params", [](const LineAnimation& l) { return l.a.params; },
                              "frames x P AAM parameters (face offset added)")
       .def_property_readonly("features", [](const LineAnimation& l) { return l.a.synthesis.features; },
@@ -154,10 +166,11 @@ PYBIND11_MODULE(talkhead, m) {
       .def("save", [](const Animator& a, const std::filesystem::path& p) { a.model().save(p); }, py::arg("path"))
       .def(
           "animate",
-          [](const Animator& a, const std::filesystem::path& media, std::optional<std::string> transcript,
+          [](const Animator& a, const py::object& media_arg, std::optional<std::string> transcript,
              std::optional<std::string> align, bool recognize, const std::string& method, bool render,
-             std::optional<std::filesystem::path> output) {
+             std::optional<std::filesystem::path> output, const std::string& name) {
             const LabelSource source = label_source(transcript, align, recognize);
+            const MediaSource media = media_source(media_arg, name);
             py::gil_scoped_release release;
             AnimateOptions o;
             o.method = method;
@@ -168,33 +181,38 @@ PYBIND11_MODULE(talkhead, m) {
           },
           py::arg("media"), py::kw_only(), py::arg("transcript") = py::none(), py::arg("align") = py::none(),
           py::arg("recognize") = false, py::arg("method") = "", py::arg("render") = false,
-          py::arg("output") = py::none(),
-          "Animates speech. Labels: transcript= (forced alignment), align= (a label file), or neither "
+          py::arg("output") = py::none(), py::arg("name") = "",
+          "Animates speech: media is a path or the bytes of a media file (name= stands for it in errors). "
+          "Labels: transcript= (forced alignment), align= (a label file), or neither "
           "(phone recognition). method='' uses the model's best for those labels. output= writes "
           "params.csv, landmarks.csv and video.mp4 (and comparisons for a video) into that directory.");
 
   m.def(
       "mfcc",
-      [](const std::filesystem::path& media) {
+      [](const py::object& media_arg, const std::string& name) {
+        const MediaSource media = media_source(media_arg, name);
         py::gil_scoped_release release;
         return Eigen::MatrixXd(mfcc_of_media(media, Mfcc(MfccOptions{})));
       },
-      py::arg("media"), "MFCC, one row per 25 Hz video frame (20 coefficients)");
+      py::arg("media"), py::kw_only(), py::arg("name") = "",
+      "MFCC, one row per 25 Hz video frame (20 coefficients); media is a path or a media file's bytes");
 
   m.def(
       "label",
-      [](const std::filesystem::path& media, std::optional<std::string> transcript, std::optional<std::string> align,
-         bool recognize) {
+      [](const py::object& media_arg, std::optional<std::string> transcript, std::optional<std::string> align,
+         bool recognize, const std::string& name) {
         const LabelSource source = label_source(transcript, align, recognize);
+        const MediaSource media = media_source(media_arg, name);
         py::gil_scoped_release release;
         Labeler labeler;
         std::vector<std::tuple<double, double, std::string, std::string>> out;
-        for (const auto& p : labeler.label(decode_audio(media, 16000), source, media.string()))
+        for (const auto& p : labeler.label(decode_audio(media, 16000), source, media.name()))
           out.emplace_back(p.start, p.end, p.phone, p.word);
         return out;
       },
       py::arg("media"), py::kw_only(), py::arg("transcript") = py::none(), py::arg("align") = py::none(),
-      py::arg("recognize") = false, "Phone segments (start s, end s, phone, word)");
+      py::arg("recognize") = false, py::arg("name") = "",
+      "Phone segments (start s, end s, phone, word); media is a path or a media file's bytes");
 
   m.def(
       "train_options", [](py::dict options) { return from_json(train_options_json(resolved_train_options({.options = train_options_of(options)}))); },

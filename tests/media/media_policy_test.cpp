@@ -1,0 +1,176 @@
+// The media policy (media/media_policy.hpp) on media crafted with each defect, read from bytes
+// (the byte-source reader) and from files, and the byte source against the file reader on
+// the corpus.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/error.hpp"
+#include "media/media.hpp"
+#include "media/media_policy.hpp"
+#include "support/crafted_media.hpp"
+#include "test_paths.hpp"
+
+using namespace talkhead;
+using namespace talkhead::test;
+
+namespace {
+
+MediaSource flv(const CraftedFlv& spec, const std::string& name = "crafted.flv") {
+  return MediaSource::from_bytes(crafted_flv(spec), name);
+}
+
+// The message of the InputError `f` throws ("" when it throws none).
+template <typename F>
+std::string input_error(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string file_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+}  // namespace
+
+TEST(MediaSource, BytesDecodeAsTheFileDoes) {
+  const auto path = mini_video("bbaf3s");
+  const MediaSource bytes = MediaSource::from_bytes(file_bytes(path), "upload.mpg");
+  EXPECT_EQ(bytes.stem(), "upload");
+  const Audio a = decode_audio(path), b = decode_audio(bytes);
+  EXPECT_EQ(a.samples, b.samples);
+  const Video v = decode_video(path), w = decode_video(bytes);
+  ASSERT_EQ(v.frames.size(), w.frames.size());
+  for (std::size_t k = 0; k < v.frames.size(); k += 20) EXPECT_EQ(v.frames[k].image.data, w.frames[k].image.data);
+  EXPECT_EQ(media_frame_count(bytes, b.duration()), 75u);
+}
+
+TEST(MediaSource, BadBytesNameTheSource) {
+  EXPECT_EQ(input_error([] { decode_audio(MediaSource::from_bytes("", "empty.wav")); }), "empty.wav: empty file");
+  const std::string garbage = input_error([] { decode_audio(MediaSource::from_bytes(std::string(4096, 'x'), "junk.mp4")); });
+  EXPECT_EQ(garbage.rfind("junk.mp4: ", 0), 0u) << garbage;
+  // Every prefix of a real file: an error naming it or fewer samples, never a crash.
+  const std::string real = file_bytes(mini_video("bbaf3s"));
+  for (std::size_t cut : {std::size_t{10}, std::size_t{2000}, real.size() / 3, real.size() - 7}) {
+    try {
+      const Audio a = decode_audio(MediaSource::from_bytes(real.substr(0, cut), "cut.mpg"));
+      EXPECT_LE(a.duration(), 3.05);
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("cut.mpg: ", 0), 0u) << e.what();
+    }
+  }
+}
+
+TEST(MediaPolicy, CraftedRegularFileDecodesExactly) {
+  const MediaSource s = flv({regular_ms(75), 3.0});
+  const Video v = decode_video(s);
+  ASSERT_EQ(v.frames.size(), 75u);
+  EXPECT_EQ(v.width, 64);
+  EXPECT_NEAR(v.frames[10].time, 0.4, 1e-6);
+  const Audio a = decode_audio(s);
+  EXPECT_NEAR(a.duration(), 3.0, 0.01);
+  EXPECT_EQ(media_frame_count(s, a.duration()), 75u);
+  EXPECT_TRUE(s.warnings().empty());
+}
+
+TEST(MediaPolicy, AnHourLongTimestampGapIsAnErrorNamingTheFile) {
+  auto ms = regular_ms(40);
+  for (int t : regular_ms(35, 25, 3'600'000)) ms.push_back(t);
+  const std::string e = input_error([&] { decode_video(flv({ms, 3.0}, "gap.flv")); });
+  EXPECT_EQ(e.rfind("gap.flv: video timestamps jump by 3598.44 s after frame 40", 0), 0u) << e;
+}
+
+TEST(MediaPolicy, GapsWithinTheBoundAreFilledByNearestFrames) {
+  auto ms = regular_ms(25);                                         // 0 .. 0.96 s
+  for (int t : regular_ms(50, 25, 2000)) ms.push_back(t);            // 2.00 .. 3.96 s
+  const Video v = decode_video(flv({ms, 0}), {25.0, false});
+  EXPECT_EQ(v.frames.size(), 100u);  // 4 s at 25 fps: the 1.04 s gap filled
+  EXPECT_NEAR(v.frames[30].time, 0.96, 1e-6);  // 1.2 s: nearest is the last frame before the gap
+  EXPECT_NEAR(v.frames[60].time, 2.4, 1e-6);
+}
+
+TEST(MediaPolicy, TimestampsGoingBackwardsAreDroppedWithAWarning) {
+  auto ms = regular_ms(75);
+  ms[30] = 400;  // goes back to 0.4 s, then on
+  ms[31] = 440;
+  const MediaSource s = flv({ms, 3.0}, "back.flv");
+  const Video v = decode_video(s, {25.0, false});
+  EXPECT_EQ(v.frames.size(), 75u);  // 73 frames, resampled over 3 s: the two missing ones repeated
+  for (std::size_t k = 1; k < v.frames.size(); ++k) EXPECT_GE(v.frames[k].time, v.frames[k - 1].time);
+  ASSERT_EQ(s.warnings().size(), 1u);
+  EXPECT_EQ(s.warnings()[0], "back.flv: 2 video frames with out-of-order timestamps were dropped");
+}
+
+TEST(MediaPolicy, AudioSlightlyShorterIsTrimmedToTheOverlapWithAWarning) {
+  const MediaSource s = flv({regular_ms(75), 2.2}, "short.flv");  // 0.8 s less audio than video
+  const Audio a = decode_audio(s);
+  EXPECT_EQ(media_frame_count(s, a.duration()), 55u);
+  ASSERT_EQ(s.warnings().size(), 1u);
+  EXPECT_EQ(s.warnings()[0],
+            "short.flv: audio (2.20 s) and video (3.00 s) differ by 0.80 s: both trimmed to their overlap of 55 frames");
+  // Two frames apart is agreement: no trim, no warning.
+  const MediaSource close = flv({regular_ms(75), 2.93});
+  EXPECT_EQ(media_frame_count(close, decode_audio(close).duration()), 75u);
+  EXPECT_TRUE(close.warnings().empty());
+}
+
+TEST(MediaPolicy, StreamsFurtherApartThanTheToleranceAreAnError) {
+  const MediaSource s = flv({regular_ms(100), 1.5}, "apart.flv");
+  const std::string e = input_error([&] { media_frame_count(s, decode_audio(s).duration()); });
+  EXPECT_EQ(e, "apart.flv: audio (1.50 s) and video (4.00 s) differ by 2.50 s, more than the 2.00 s allowed "
+               "(max(2 s, 2 %) of the longer)");
+  EXPECT_DOUBLE_EQ(length_tolerance_seconds(50), 2.0);
+  EXPECT_DOUBLE_EQ(length_tolerance_seconds(3600), 72.0);
+}
+
+TEST(MediaPolicy, VideoWithoutAudioIsAnAudioError) {
+  const std::string e = input_error([] { decode_audio(flv({regular_ms(50), 0}, "mute.flv")); });
+  EXPECT_EQ(e, "mute.flv: has no decodable audio stream");
+}
+
+TEST(MediaPolicy, AHeaderClaimingADayIsATruncatedFile) {
+  CraftedFlv day{regular_ms(75), 0};
+  day.claimed_seconds = 24 * 3600.0;
+  EXPECT_EQ(input_error([&] { decode_video(flv(day, "day.flv"), {25.0, false}); }),
+            "day.flv: the video ends at 3.00 s although its header states 86400.00 s: a truncated file");
+  CraftedFlv audio_day{{}, 3.0};
+  audio_day.claimed_seconds = 24 * 3600.0;
+  EXPECT_EQ(input_error([&] { decode_audio(flv(audio_day, "day.flv")); }),
+            "day.flv: the audio ends at 3.00 s although its header states 86400.00 s: a truncated file");
+  // A second short of its header: read to where it ends, with a warning.
+  CraftedFlv near{regular_ms(75), 0};
+  near.claimed_seconds = 4.0;
+  const MediaSource s = flv(near, "near.flv");
+  EXPECT_EQ(decode_video(s, {25.0, false}).frames.size(), 75u);
+  ASSERT_EQ(s.warnings().size(), 1u);
+  EXPECT_EQ(s.warnings()[0], "near.flv: the video ends at 3.00 s although its header states 4.00 s: read to where it ends");
+}
+
+TEST(MediaPolicy, AWavHeaderClaimingADayReservesWhatTheFileCanHold) {
+  const std::string bytes = wav_claiming(3.0, 24 * 3600.0);
+  const Audio a = decode_audio(MediaSource::from_bytes(bytes, "day.wav"));  // FFmpeg reads to the end
+  EXPECT_NEAR(a.duration(), 3.0, 1e-3);
+  EXPECT_LE(a.samples.capacity(), 8 * bytes.size());  // not the 1.4 billion samples claimed
+}
+
+TEST(MediaPolicy, MediaLongerThanTheMaximumIsAnError) {
+  MediaSource wav = MediaSource::from_bytes(wav_claiming(3.0, 3.0), "long.wav");
+  wav.with_max_seconds(2.0);
+  EXPECT_EQ(input_error([&] { decode_audio(wav); }),
+            "long.wav: is longer than the 2.00 s a medium may last (--max-media-seconds)");
+  MediaSource video = flv({regular_ms(75), 0}, "long.flv");
+  video.with_max_seconds(2.0);
+  EXPECT_EQ(input_error([&] { decode_video(video, {25.0, false}); }),
+            "long.flv: is longer than the 2.00 s a medium may last (--max-media-seconds)");
+  EXPECT_EQ(default_max_media_seconds(), kDefaultMaxMediaSeconds);
+}
+
+TEST(MediaPolicy, OversizedFramesAreRefusedBeforeDecoding) {
+  const std::string e = input_error([] { decode_video(flv({regular_ms(2), 0, 4200, 4100}, "huge.flv")); });
+  EXPECT_EQ(e, "huge.flv: video frames of 4200x4100 pixels (at most 16777216 pixels a frame)");
+}
