@@ -3,6 +3,7 @@
 
 #include <iomanip>
 #include <iostream>
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -118,7 +119,9 @@ struct SynthCommand {
 nlohmann::json synth_line(const Animator& animator, const std::filesystem::path& media, const LabelSource& labels,
                           const SynthRequest& request, const std::filesystem::path& out) {
   const DirectorySynthesis d = synthesize_to_directory(animator, media, labels, request, out);
-  for (const auto& w : d.warnings) std::cerr << "talkhead: warning: " << media.string() << ": " << w << "\n";
+  for (const auto& w : d.warnings)  // the media policy's were logged as they were found
+    if (std::find(d.summary.warnings.begin(), d.summary.warnings.end(), w) == d.summary.warnings.end())
+      std::cerr << "talkhead: warning: " << w << "\n";
   return synthesis_json(d, out);
 }
 

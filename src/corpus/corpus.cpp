@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 
 bool is_media_extension(const std::string& ext) {
   static const std::set<std::string> kExt = {".mpg", ".mpeg", ".mp4", ".avi", ".mov", ".mkv", ".webm",
-                                             ".wav", ".flac", ".ogg", ".mp3", ".m4a", ".aac"};
+                                             ".flv", ".wav", ".flac", ".ogg", ".mp3", ".m4a", ".aac"};
   return kExt.count(to_lower(ext)) > 0;
 }
 

@@ -6,6 +6,7 @@
 #include "core/progress.hpp"
 #include "corpus/labels.hpp"
 #include "media/media.hpp"
+#include "media/media_policy.hpp"
 #include "core/frame_rate.hpp"
 
 namespace talkhead {
@@ -32,10 +33,16 @@ SentenceReport inspect_sentence(const SentenceFiles& s) {
     } catch (const InputError& e) {
       if (e.problem().find("no decodable video") == std::string::npos) throw;
     }
-    r.has_audio = has_audio_stream(s.media);
-    if (!r.has_video) {
-      if (!r.has_audio) throw InputError(s.media.string(), "has neither audio nor video");
-      r.duration = decode_audio(s.media).duration();
+    const MediaSource media(s.media);
+    r.has_audio = has_audio_stream(media);
+    if (!r.has_audio)
+      throw InputError(media.name(), r.has_video ? "has no decodable audio stream" : "has neither audio nor video");
+    const double audio_seconds = decode_audio(media).duration();
+    if (r.has_video) {
+      r.frames = reconcile_frames(media, r.frames, audio_seconds, kFrameRate);  // as training will
+      r.duration = static_cast<double>(r.frames) / kFrameRate;
+    } else {
+      r.duration = audio_seconds;
     }
     if (s.align) { check_end(read_grid_align(*s.align), r.duration, s.align->string()); r.label_kinds.push_back("align"); }
     if (s.lab) { check_end(read_htk_lab(*s.lab), r.duration, s.lab->string()); r.label_kinds.push_back("lab"); }

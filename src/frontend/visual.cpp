@@ -163,7 +163,7 @@ SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& 
     out.failed[k] = false;
     previous = *marks;
   }
-  if (fitted == 0) throw InputError(origin, "no face found in any frame");
+  if (fitted == 0) throw NoFaceFound(origin);
   // Fill faceless frames from the nearest fitted frame (earlier one on ties).
   for (std::size_t k = 0; k < n; ++k) {
     if (!out.failed[k]) continue;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/cache.hpp"
+#include "core/error.hpp"
 #include "corpus/corpus.hpp"
 #include "face/aam.hpp"
 #include "face/landmarks.hpp"
@@ -55,6 +56,12 @@ struct SentenceFit {
   double landmark_rmse = 0;          // px, fitted points vs detector, over frames with a face
   double psnr_db = 0;                // mean reconstruction PSNR inside the face
   std::size_t detections = 0;        // frames where the detector (not tracking) ran
+};
+
+// What fit_frames throws when no frame holds a face (a caller may go on without the video).
+class NoFaceFound : public InputError {
+ public:
+  explicit NoFaceFound(const std::string& origin) : InputError(origin, "no face found in any frame") {}
 };
 
 SentenceFit fit_sentence(const AppearanceModel& aam, const std::filesystem::path& media, LandmarkDetector& detector);

@@ -162,21 +162,21 @@ class RgbConverter {
   FramePtr rgb_;
 };
 
-void check_frame_size(const std::string& name, int width, int height) {
-  if (width <= 0 || height <= 0 || static_cast<long long>(width) * height > kMaxFramePixels)
+void check_frame_size(const std::string& name, int width, int height, long long max_pixels) {
+  if (width <= 0 || height <= 0 || static_cast<long long>(width) * height > max_pixels)
     throw InputError(name, "video frames of " + std::to_string(width) + "x" + std::to_string(height) +
-                               " pixels (at most " + std::to_string(kMaxFramePixels) + " pixels a frame)");
+                               " pixels (at most " + std::to_string(max_pixels) + " pixels a frame)");
 }
 
 // The output frames' memory, checked before they are made (a frame repeated by the
 // resampling is a copy).
-void check_frames_memory(const std::string& name, std::size_t frames, int width, int height) {
+void check_frames_memory(const std::string& name, std::size_t frames, int width, int height, double max_bytes) {
   const double bytes = static_cast<double>(frames) * width * height * 3;
-  if (bytes > kMaxDecodedVideoBytes)
+  if (bytes > max_bytes)
     throw InputError(name, std::to_string(frames) + " video frames of " + std::to_string(width) + "x" +
                                std::to_string(height) + " need " + std::to_string(std::llround(bytes / (1 << 20))) +
                                " MiB decoded, more than the " +
-                               std::to_string(static_cast<long long>(kMaxDecodedVideoBytes / (1 << 20))) +
+                               std::to_string(std::llround(max_bytes / (1 << 20))) +
                                " MiB a video may take (its audio alone is animated in pieces)");
 }
 
@@ -210,7 +210,7 @@ Video decode_video(const MediaSource& source, const VideoDecodeOptions& options)
   int stream = -1;
   CodecPtr dec = open_decoder(fmt.get(), AVMEDIA_TYPE_VIDEO, name, &stream);
   const AVStream* st = fmt->streams[stream];
-  check_frame_size(name, dec->width > 0 ? dec->width : 1, dec->height > 0 ? dec->height : 1);
+  check_frame_size(name, dec->width > 0 ? dec->width : 1, dec->height > 0 ? dec->height : 1, options.max_frame_pixels);
   Video video;
   video.source_fps = stream_rate(st, options.target_fps);
   video.fps = options.target_fps;
@@ -224,12 +224,12 @@ Video decode_video(const MediaSource& source, const VideoDecodeOptions& options)
     const int64_t pts = f->best_effort_timestamp;
     const auto t = clock.next(pts != AV_NOPTS_VALUE && tb > 0 ? pts * tb - start : NAN);
     if (!t) return;
-    check_frame_size(name, f->width, f->height);
+    check_frame_size(name, f->width, f->height, options.max_frame_pixels);
     if (!decoded.empty() && (f->width != video.width || f->height != video.height))
       throw InputError(name, "video frames change size mid-stream");
     video.width = f->width;
     video.height = f->height;
-    if (options.pixels) check_frames_memory(name, decoded.size() + 1, f->width, f->height);
+    if (options.pixels) check_frames_memory(name, decoded.size() + 1, f->width, f->height, options.max_decoded_bytes);
     decoded.push_back({*t, options.pixels ? to_rgb(f) : RgbImage{}});
   });
   if (decoded.empty()) throw InputError(name, "video stream holds no frames");
@@ -239,7 +239,7 @@ Video decode_video(const MediaSource& source, const VideoDecodeOptions& options)
   std::vector<double> times;
   for (auto& d : decoded) times.push_back(d.time);
   const auto keep = select_frames(times, video.source_fps, video.fps);
-  if (options.pixels) check_frames_memory(name, keep.size(), video.width, video.height);
+  if (options.pixels) check_frames_memory(name, keep.size(), video.width, video.height, options.max_decoded_bytes);
   check_against_header(source, "video", decoded.back().time - decoded.front().time + 1.0 / video.source_fps,
                        header_seconds(fmt.get(), st));
   for (std::size_t i = 0; i < keep.size(); ++i) {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 #include "core/frame_rate.hpp"
+#include "media/media_policy.hpp"
 #include "media/media_source.hpp"
 
 namespace talkhead {
@@ -50,6 +51,9 @@ struct VideoDecodeOptions {
   double target_fps = kFrameRate;
   // When false, frames are counted and timed but carry no pixels (fast probing).
   bool pixels = true;
+  // Bounds (media_policy.hpp): a larger frame, or more decoded frames, is an InputError.
+  long long max_frame_pixels = kMaxFramePixels;
+  double max_decoded_bytes = kMaxDecodedVideoBytes;
 };
 
 // Decodes the first audio stream, downmixed to mono and resampled to `sample_rate`.

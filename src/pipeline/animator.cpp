@@ -99,7 +99,12 @@ Animation Animator::animate(const MediaSource& media, const LabelSource& labels,
     if (a.originals.size() > static_cast<std::size_t>(a.synthesis.params.rows()))
       a.originals.resize(static_cast<std::size_t>(a.synthesis.params.rows()));
     LandmarkDetector detector;
-    a.truth = fit_frames(aam, a.originals, detector, media.name());
+    try {
+      a.truth = fit_frames(aam, a.originals, detector, media.name());
+    } catch (const NoFaceFound&) {  // speech over other pictures: animated as speech alone
+      media.warn("no face found in its video: the face is drawn on the model's background");
+      a.originals.clear();
+    }
     if (a.originals.size() != static_cast<std::size_t>(a.synthesis.params.rows())) a.truth.reset();
   }
   const Eigen::RowVectorXd offset =

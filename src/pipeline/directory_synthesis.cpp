@@ -24,8 +24,9 @@ DirectorySynthesis synthesize_to_directory(const Animator& animator, const Media
     d.exports = write_exports(sync, request.exports, media, out);
   }
   d.video = out / "video.mp4";
+  d.warnings = d.summary.warnings;  // the media policy's, already logged
   if (d.summary.unseen_phone_frames)
-    d.warnings.push_back(std::to_string(d.summary.unseen_phone_frames) +
+    d.warnings.push_back(media.name() + ": " + std::to_string(d.summary.unseen_phone_frames) +
                          " frames have phones the model never saw; they use the start state's model");
   return d;
 }

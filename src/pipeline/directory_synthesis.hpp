@@ -27,7 +27,9 @@ struct DirectorySynthesis {
   AnimationSummary summary;
   std::filesystem::path video;                  // video.mp4
   std::vector<std::filesystem::path> exports;   // the lip-sync files written
-  std::vector<std::string> warnings;            // e.g. phones the model never saw
+  // Each "FILE: problem": the media policy's trims (summary.warnings, logged as they were
+  // found) and what the synthesis noticed (phones the model never saw).
+  std::vector<std::string> warnings;
 };
 
 DirectorySynthesis synthesize_to_directory(const Animator& animator, const MediaSource& media,

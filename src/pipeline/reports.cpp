@@ -12,7 +12,7 @@ nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem
                       {"labels", to_string(s.labels)},
                       {"unseen_phone_frames", s.unseen_phone_frames},
                       {"video", d.video.string()},
-                      {"warnings", s.warnings}};
+                      {"warnings", d.warnings}};
   if (!d.exports.empty()) {
     j["exports"] = nlohmann::json::array();
     for (const auto& p : d.exports) j["exports"].push_back(p.string());
