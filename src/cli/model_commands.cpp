@@ -110,6 +110,7 @@ struct SynthCommand {
   std::string model, media, output, method, exports, batch;
   ExportOptions export_options;
   bool no_smoothness = false;
+  bool strict_face = false;
   LabelArgs labels;
   SynthesisOptions options;
   FrontEndArgs frontend;
@@ -161,6 +162,7 @@ int run_synth(const SynthCommand& c) {
   request.method = c.method;
   request.synthesis = c.options;
   request.synthesis.smoothness = !c.no_smoothness;
+  request.strict_face = c.strict_face;
   request.frontend = c.frontend.options();
   request.exports = c.export_options;
   check_options([&] {
@@ -411,6 +413,8 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   synth->add_option("--extended-shapes", s->export_options.cues.extended_shapes,
                     "Cue shapes G, H, X allowed in the exported cues ('' for none)")
       ->capture_default_str();
+  synth->add_flag("--strict-face", s->strict_face,
+                  "Refuse a video whose face does not look like the model's speaker (default: a warning)");
   synth->add_option("--dat-fps", s->export_options.dat_fps, "Frame rate of exported .dat frame numbers")
       ->capture_default_str();
   s->frontend.add_to(synth);

@@ -71,15 +71,20 @@ void write_record(std::string& out, const char (&magic)[8], std::uint32_t versio
   out += w.bytes();
 }
 
-BinaryReader read_record(std::string_view in, std::size_t& pos, const char (&magic)[8], std::uint32_t version,
-                         const std::string& origin, const std::string& kind, bool verified) {
+namespace {
+
+BinaryReader checked_record(std::string_view in, std::size_t& pos, const char (&magic)[8], std::uint32_t oldest,
+                            std::uint32_t newest, std::uint32_t* version, const std::string& origin,
+                            const std::string& kind, bool verified) {
   if (pos > in.size() || in.size() - pos < 20 || std::memcmp(in.data() + pos, magic, 8) != 0)
     throw InputError(origin, "not a " + kind + " (bad magic)");
   BinaryReader head(in, pos + 8, in.size(), origin, kind);
   auto v = head.get<std::uint32_t>();
-  if (v != version)
+  if (v < oldest || v > newest)
     throw InputError(origin, kind + " version " + std::to_string(v) + ", this talkhead reads version " +
-                                 std::to_string(version));
+                                 (oldest == newest ? std::to_string(newest)
+                                                   : std::to_string(oldest) + " to " + std::to_string(newest)));
+  if (version) *version = v;
   auto size = head.get<std::uint64_t>();
   const std::size_t start = head.pos();
   if (size > in.size() - start || in.size() - start - size < 8) throw InputError(origin, kind + " truncated");
@@ -89,6 +94,19 @@ BinaryReader read_record(std::string_view in, std::size_t& pos, const char (&mag
     throw InputError(origin, kind + " damaged (checksum mismatch)");
   pos = start + size + 8;
   return BinaryReader(in, start, start + size, origin, kind);
+}
+
+}  // namespace
+
+BinaryReader read_record(std::string_view in, std::size_t& pos, const char (&magic)[8], std::uint32_t version,
+                         const std::string& origin, const std::string& kind, bool verified) {
+  return checked_record(in, pos, magic, version, version, nullptr, origin, kind, verified);
+}
+
+BinaryReader read_record(std::string_view in, std::size_t& pos, const char (&magic)[8], std::uint32_t oldest,
+                         std::uint32_t newest, std::uint32_t* version, const std::string& origin,
+                         const std::string& kind) {
+  return checked_record(in, pos, magic, oldest, newest, version, origin, kind, false);
 }
 
 }  // namespace talkhead

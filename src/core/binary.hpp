@@ -87,5 +87,10 @@ void write_record(std::string& out, const char (&magic)[8], std::uint32_t versio
 // record's own is not computed again (its magic, version and size still are).
 BinaryReader read_record(std::string_view in, std::size_t& pos, const char (&magic)[8], std::uint32_t version,
                          const std::string& origin, const std::string& kind, bool verified = false);
+// The same for a record of any version from `oldest` to `newest`, whose version is stored
+// in `*version`.
+BinaryReader read_record(std::string_view in, std::size_t& pos, const char (&magic)[8], std::uint32_t oldest,
+                         std::uint32_t newest, std::uint32_t* version, const std::string& origin,
+                         const std::string& kind);
 
 }  // namespace talkhead

@@ -1,4 +1,4 @@
-// Talking-head model file (version 7): one binary record (core/binary.hpp), magic
+// Talking-head model file (version 8; version 7 is read too): one binary record (core/binary.hpp), magic
 // "THMODEL\0", then the state models' SGPDM records one after another, each with its own
 // checksum (the file ends with the last), so that a load checks the model record's bytes and
 // leaves the state models, four fifths of the file, for their first use. The model record's
@@ -9,7 +9,8 @@
 // the AAM record, per state its fallback and the size of its SGPDM record after the model record
 // (0: untrained), then the trained methods (name and parameters each), the methods' validation
 // scores (v3), and a sample of the state models' training frames (v7: the speaker's mouth
-// range without reading the state models).
+// range without reading the state models), and the training sentences' AAM fit PSNRs (v8:
+// whether a video's face is the speaker's).
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -27,8 +28,10 @@ constexpr char kMagic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
 // 2: the state models' audio and label context; 3: sliding-window networks, validation scores;
 // 4: SGPDM records with inducing points (version 2), the sgpdm-sparse method;
 // 5: the background frame's 68 landmarks; 6: XXH3 checksums, SGPDM records with predictors
-// (version 4); 7: the state models' records after the model record, each checked on its own
-constexpr std::uint32_t kVersion = 7;
+// (version 4); 7: the state models' records after the model record, each checked on its own;
+// 8: the training sentences' fit PSNRs
+constexpr std::uint32_t kVersion = 8;
+constexpr std::uint32_t kOldestVersion = 7;
 }  // namespace
 
 void TalkingHeadModel::save(const std::filesystem::path& path) const {
@@ -72,6 +75,7 @@ void TalkingHeadModel::save(const std::filesystem::path& path) const {
     w.put<std::uint64_t>(m.sentences);
   }
   w.put_matrix(reference_);
+  w.put_matrix(Eigen::Map<const Eigen::VectorXd>(training_fit_psnr_.data(), static_cast<Eigen::Index>(training_fit_psnr_.size())));
   std::string out;
   write_record(out, kMagic, kVersion, w.bytes());
   out += state_records;
@@ -93,7 +97,8 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
 TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& origin,
                                         const std::shared_ptr<const OpenFile>& file) {
   std::size_t pos = 0;
-  BinaryReader r = read_record(in, pos, kMagic, kVersion, origin, "talkhead model");
+  std::uint32_t version = 0;
+  BinaryReader r = read_record(in, pos, kMagic, kOldestVersion, kVersion, &version, origin, "talkhead model");
   TalkingHeadModel m;
   SsgpdmVlmm& core = *m.ssgpdm_;
   auto kind = r.get<std::uint8_t>();
@@ -168,6 +173,15 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
   if (m.reference_.rows() < 1 || m.reference_.rows() > static_cast<Eigen::Index>(kReferenceFrames) ||
       m.reference_.cols() != m.aam_.params())
     r.fail("has a bad sample of training frames");
+  if (version >= 8) {
+    Eigen::MatrixXd psnr;
+    r.matrix_into(psnr);
+    if (psnr.cols() > 1 || psnr.rows() > (1 << 20) || !psnr.allFinite() || (psnr.array() < 0).any() ||
+        (psnr.array() > 200).any())
+      r.fail("has bad training fit PSNRs");
+    m.training_fit_psnr_.assign(psnr.data(), psnr.data() + psnr.size());
+    if (!std::is_sorted(m.training_fit_psnr_.begin(), m.training_fit_psnr_.end())) r.fail("has unsorted training fit PSNRs");
+  }
   if (!r.at_end()) r.fail("has bytes after its last field");
   const auto k = m.aam_.params();
   if (m.audio_mean_.size() != m.audio_sd_.size() || m.mean_offset_.size() != k || !(m.visual_scale_ > 0) ||

@@ -167,4 +167,12 @@ Eigen::MatrixXd TalkingHeadModel::ground_truth(const SentenceFit& fit) const {
   return p / visual_scale_;
 }
 
+std::optional<double> TalkingHeadModel::face_psnr_threshold() const {
+  if (training_fit_psnr_.empty()) return std::nullopt;
+  // The 10th percentile, not the minimum: one odd training video (s1's lgbgzp fits 8 dB below
+  // the others) must not lower the bar for every input.
+  const auto at = static_cast<std::size_t>(0.1 * static_cast<double>(training_fit_psnr_.size() - 1));
+  return training_fit_psnr_[at] - kFaceMarginDb;
+}
+
 }  // namespace talkhead

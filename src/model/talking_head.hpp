@@ -167,6 +167,17 @@ class TalkingHeadModel {
   static constexpr std::size_t kReferenceFrames = 4000;
   const Eigen::MatrixXd& reference_features() const;
 
+  // How well the AAM fits the speaker's own training videos: each training sentence's mean
+  // fit PSNR (dB, inside the face), sorted; empty for a model file of version 7.
+  const std::vector<double>& training_fit_psnr() const { return training_fit_psnr_; }
+  // The fit PSNR below which a video's face is not taken for the model's speaker: the 10th
+  // percentile of training_fit_psnr() less kFaceMarginDb (none for an empty one). The margin
+  // was chosen on s1's validation videos (docs/reliability.md): they fit at 37.7-39.1 dB
+  // against a threshold of 31.2, while the same videos mirrored, recoloured or stretched fit
+  // at 22-28 dB.
+  static constexpr double kFaceMarginDb = 7.0;
+  std::optional<double> face_psnr_threshold() const;
+
   const AppearanceModel& aam() const { return aam_; }
   const Vlmm& vlmm() const { return ssgpdm_->vlmm; }
   Switching switching() const { return ssgpdm_->switching; }
@@ -231,6 +242,7 @@ class TalkingHeadModel {
   std::vector<MethodPtr> methods_;                // every method, in the registry's order
   std::vector<MethodScore> method_scores_;
   Eigen::MatrixXd reference_;                     // reference_features()
+  std::vector<double> training_fit_psnr_;         // training_fit_psnr()
   std::string origin_ = "model";  // the file it was loaded from, for errors
 };
 

@@ -1,4 +1,5 @@
 // Training of the talking head: AAM, fits, the other methods, VLMM, per-state SGPDMs.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <new>
@@ -265,6 +266,8 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   core.models = StateModels(std::move(models));
   m.assemble_methods();
   m.reference_ = m.sample_training_frames(kReferenceFrames);
+  for (const auto& f : fits) m.training_fit_psnr_.push_back(f.psnr_db);
+  std::sort(m.training_fit_psnr_.begin(), m.training_fit_psnr_.end());
 
   if (report) {
     report->sentences = sentences.size();

@@ -96,6 +96,7 @@ AnimationSummary summary_of(const Animation& a, std::vector<std::filesystem::pat
   s.frames = static_cast<std::size_t>(a.params.rows());
   s.unseen_phone_frames = a.synthesis.unseen_phone_frames;
   s.score = a.score;
+  if (a.truth) s.face_psnr_db = a.truth->psnr_db;
   s.written = std::move(written);
   s.warnings = a.warnings;
   return s;

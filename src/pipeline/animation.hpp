@@ -33,6 +33,9 @@ struct AnimateOptions {
   bool render = true;          // rendered frames (on the input's own video when it has one)
   bool fit_input_video = true; // fit the AAM to an input video: its poses place the face, and
                                // the synthesis is scored against it
+  // A video whose face fits the AAM far worse than the speaker's own videos
+  // (TalkingHeadModel::face_psnr_threshold) is animated with a warning; strict: an InputError.
+  bool strict_face = false;
   ProgressHook progress;       // may be empty
   // Animator::animate_to: frames synthesised at a time (60 s); >= 1.
   std::size_t piece_frames = 1500;
@@ -63,6 +66,7 @@ struct AnimationSummary {
   std::size_t unseen_phone_frames = 0;  // frames whose phone the model never saw
   bool in_pieces = false;               // animated a piece at a time (speech without video)
   std::optional<SentenceScore> score;   // against the input's video, when it has one
+  std::optional<double> face_psnr_db;   // the AAM fit of the input's video, when it has one
   std::vector<std::filesystem::path> written;
   std::vector<std::string> warnings;    // as Animation's
 };

@@ -1,5 +1,6 @@
 #include "pipeline/animator.hpp"
 
+#include <fmt/format.h>
 #include <mutex>
 #include <thread>
 
@@ -46,6 +47,19 @@ class BackgroundFrames {
   std::vector<RgbImage> batch_;
   std::size_t first_ = 0;
 };
+
+// A face the AAM fits far worse than the speaker's own is another person's (or the speaker's
+// mirrored, recoloured, distorted): the mouth drawn on it is still the model's speaker's.
+void check_face(const TalkingHeadModel& model, const SentenceFit& fit, const MediaSource& media, bool strict) {
+  const auto threshold = model.face_psnr_threshold();
+  if (!threshold || fit.psnr_db >= *threshold) return;
+  const std::string what = fmt::format(
+      "the face in its video does not look like the model's speaker (its AAM fit: {:.1f} dB PSNR; the "
+      "speaker's own videos fit above {:.1f} dB)",
+      fit.psnr_db, *threshold);
+  if (strict) throw InputError(media.name(), what + "; refused (--strict-face)");
+  media.warn(what);
+}
 
 }  // namespace
 
@@ -106,6 +120,7 @@ Animation Animator::animate(const MediaSource& media, const LabelSource& labels,
       a.originals.clear();
     }
     if (a.originals.size() != static_cast<std::size_t>(a.synthesis.params.rows())) a.truth.reset();
+    if (a.truth) check_face(model_, *a.truth, media, o.strict_face);
   }
   const Eigen::RowVectorXd offset =
       a.truth ? Eigen::RowVectorXd(a.truth->params.colwise().mean()) : model_.mean_offset();

@@ -21,6 +21,7 @@ struct SynthRequest {
   SynthesisOptions synthesis;  // the SSGPDM's settings
   FrontEndOptions frontend;    // MFCC and labelling
   ExportOptions exports;       // none by default
+  bool strict_face = false;    // AnimateOptions::strict_face
 };
 
 struct DirectorySynthesis {

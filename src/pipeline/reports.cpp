@@ -17,6 +17,7 @@ nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem
     j["exports"] = nlohmann::json::array();
     for (const auto& p : d.exports) j["exports"].push_back(p.string());
   }
+  if (s.face_psnr_db) j["face_psnr_db"] = *s.face_psnr_db;
   if (s.score) {
     j["mse"] = s.score->mse;
     j["cc"] = s.score->cc;

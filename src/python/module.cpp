@@ -168,23 +168,25 @@ PYBIND11_MODULE(talkhead, m) {
           "animate",
           [](const Animator& a, const py::object& media_arg, std::optional<std::string> transcript,
              std::optional<std::string> align, bool recognize, const std::string& method, bool render,
-             std::optional<std::filesystem::path> output, const std::string& name) {
+             std::optional<std::filesystem::path> output, const std::string& name, bool strict_face) {
             const LabelSource source = label_source(transcript, align, recognize);
             const MediaSource media = media_source(media_arg, name);
             py::gil_scoped_release release;
             AnimateOptions o;
             o.method = method;
             o.render = render || output.has_value();
+            o.strict_face = strict_face;
             Animation r = a.animate(media, source, o);
             if (output) a.write(r, media, *output);
             return line_animation(a, std::move(r));
           },
           py::arg("media"), py::kw_only(), py::arg("transcript") = py::none(), py::arg("align") = py::none(),
           py::arg("recognize") = false, py::arg("method") = "", py::arg("render") = false,
-          py::arg("output") = py::none(), py::arg("name") = "",
+          py::arg("output") = py::none(), py::arg("name") = "", py::arg("strict_face") = false,
           "Animates speech: media is a path or the bytes of a media file (name= stands for it in errors). "
           "Labels: transcript= (forced alignment), align= (a label file), or neither "
-          "(phone recognition). method='' uses the model's best for those labels. output= writes "
+          "(phone recognition). method='' uses the model's best for those labels. strict_face=True refuses "
+          "a video whose face does not look like the model's speaker (else a warning). output= writes "
           "params.csv, landmarks.csv and video.mp4 (and comparisons for a video) into that directory.");
 
   m.def(
