@@ -118,7 +118,7 @@ AudioReader::AudioReader(const MediaSource& source, int sample_rate) : impl_(std
   d.fmt = open_input(source);
   d.dec = open_decoder(d.fmt.get(), AVMEDIA_TYPE_AUDIO, d.path, &d.stream);
   AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
-  AVChannelLayout in_layout;
+  AVChannelLayout in_layout{};  // zeroed: av_channel_layout_copy first frees what the target holds
   if (d.dec->ch_layout.order == AV_CHANNEL_ORDER_UNSPEC || d.dec->ch_layout.nb_channels == 0)
     ffmpeg::lib().av_channel_layout_default(&in_layout, std::max(1, d.dec->ch_layout.nb_channels));
   else

@@ -151,4 +151,17 @@ TEST(CliHostileMedia, CorpusCommandsNameTheBadSentences) {
   for (const char* bad : {"gap.flv", "mute.flv", "day.flv"}) EXPECT_NE(skipping.err.find(bad), std::string::npos) << skipping.err;
   EXPECT_NE(skipping.err.find("short.flv: audio (2.20 s) and video (3.00 s) differ by 0.80 s"), std::string::npos)
       << skipping.err;
+  // Training and the AAM read the corpus too: one line naming a bad sentence, nothing written.
+  for (const std::string cmd : {"train", "aam build"}) {
+    const auto out = c.dir / (cmd == "train" ? "m.thm" : "m.aam");
+    auto r = run_talkhead("-q " + cmd + " " + corpus + " --no-cache -o " + quote(out.string()));
+    EXPECT_FALSE(r.signaled) << cmd;
+    EXPECT_LT(r.peak_rss_kb, 500 * 1024) << cmd;
+    EXPECT_EQ(r.exit_code, 1) << cmd << ": " << r.err;
+    EXPECT_EQ(count(r.err, "talkhead: error: "), 1) << r.err;
+    EXPECT_TRUE(r.err.find("day.flv: ") != std::string::npos || r.err.find("gap.flv: ") != std::string::npos ||
+                r.err.find("mute.flv: ") != std::string::npos)
+        << cmd << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << cmd;
+  }
 }

@@ -174,3 +174,13 @@ TEST(MediaPolicy, OversizedFramesAreRefusedBeforeDecoding) {
   const std::string e = input_error([] { decode_video(flv({regular_ms(2), 0, 4200, 4100}, "huge.flv")); });
   EXPECT_EQ(e, "huge.flv: video frames of 4200x4100 pixels (at most 16777216 pixels a frame)");
 }
+
+// fuzz_media's first finding: an MPEG whose audio stream has a custom channel layout was
+// copied into an uninitialised AVChannelLayout, which av_channel_layout_copy frees first
+// (a SEGV under ASan). Read now as any other damaged file: decoded, or one clean error.
+TEST(MediaPolicy, AFuzzedChannelLayoutIsReadCleanly) {
+  const auto path = std::filesystem::path(TALKHEAD_SOURCE_DIR) / "tests/media/data/fuzz-channel-layout.mpg";
+  ASSERT_TRUE(std::filesystem::exists(path));
+  const std::string e = input_error([&] { decode_audio(path); });
+  EXPECT_TRUE(e.empty() || e.rfind(path.string() + ": ", 0) == 0) << e;
+}

@@ -57,6 +57,21 @@ class Quick(unittest.TestCase):
         self.assertEqual(alone["dnn_window_audio"]["hidden"], 48)
         self.assertEqual(alone["dnn_stream"]["hidden"], 256)
 
+    def test_media_as_bytes_reads_as_the_file_does(self):
+        with open(VIDEO, "rb") as f:
+            data = f.read()
+        np.testing.assert_array_equal(talkhead.mfcc(data), talkhead.mfcc(VIDEO))
+        np.testing.assert_array_equal(talkhead.mfcc(bytearray(data)), talkhead.mfcc(VIDEO))
+        align = os.path.join(MINI, "align", "bbaf3s.align")
+        self.assertEqual(talkhead.label(data, align=align), talkhead.label(VIDEO, align=align))
+        # Bad bytes: an error naming what name= calls them.
+        with self.assertRaises(talkhead.Error) as e:
+            talkhead.mfcc(data[:4000], name="upload.mpg")
+        self.assertTrue(str(e.exception).startswith("upload.mpg: "), str(e.exception))
+        with self.assertRaises(talkhead.Error) as e:
+            talkhead.label(b"", name="empty.wav", align=align)
+        self.assertEqual(str(e.exception), "empty.wav: empty file")
+
     def test_method_types_are_the_registry(self):
         names = [t["name"] for t in talkhead.method_types()]
         self.assertIn("sgpdm-sparse", names)

@@ -43,6 +43,11 @@ class EndToEnd(unittest.TestCase):
         default = self.model.animate(VIDEO, align=os.path.join(MINI, "align", "bbaf3s.align"))
         self.assertIn(default.method, self.model.methods)
         self.assertIn("aligned", default.chosen_by)
+        self.assertEqual(default.warnings, [])
+        # The same line from the file's bytes (an upload): the same animation.
+        with open(VIDEO, "rb") as f:
+            uploaded = self.model.animate(f.read(), name="upload.mpg", align=os.path.join(MINI, "align", "bbaf3s.align"))
+        np.testing.assert_array_equal(uploaded.params, default.params)
 
     def test_round_trip_output_files_and_errors(self):
         path = os.path.join(self.dir, "m.thm")
