@@ -2,11 +2,17 @@
 // whole and a piece at a time, video counted and with pixels, and the policy's frame count.
 // Debian's FFmpeg is not instrumented: this guards talkhead's code around it (bounds,
 // allocations, hangs); a finding inside FFmpeg itself is reported, not patched.
+#include "core/log.hpp"
 #include "fuzz_common.hpp"
 #include "media/media.hpp"
 #include "media/media_policy.hpp"
 
 using namespace talkhead;
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  init_logging(spdlog::level::err);  // the policy's warnings would bury libFuzzer's output
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   MediaSource source = MediaSource::from_bytes(std::string(reinterpret_cast<const char*>(data), size), "fuzz-input");

@@ -191,12 +191,9 @@ Audio decode_audio(const MediaSource& source, int sample_rate) {
   Audio audio;
   audio.sample_rate = sample_rate;
   // The container's duration, a little over: one allocation for the whole track (growing by
-  // doubling held up to three copies of a long file's samples at once). A header may lie, so
-  // the reservation is capped by the longest medium accepted and by what the file's size can
-  // hold (8 samples a byte: any codec above 16 kbit/s at 16 kHz); past it the track grows.
-  const double expected = std::min(reader.expected_seconds(), source.max_seconds());
-  const double plausible = 8.0 * static_cast<double>(reader.source_bytes());
-  if (expected > 0) audio.samples.reserve(static_cast<std::size_t>(std::min(expected * sample_rate * 1.01 + 4096, plausible)));
+  // doubling held up to three copies of a long file's samples at once), within what the file
+  // can hold (a header may lie); past it the track grows.
+  audio.samples.reserve(audio_reservation(reader.expected_seconds(), source.max_seconds(), reader.source_bytes(), sample_rate));
   std::vector<float> piece(1 << 16);
   while (const std::size_t got = reader.read(piece.data(), piece.size()))
     audio.samples.insert(audio.samples.end(), piece.begin(), piece.begin() + static_cast<std::ptrdiff_t>(got));

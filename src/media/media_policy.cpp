@@ -42,6 +42,12 @@ void check_against_header(const MediaSource& source, const std::string& kind, do
   source.warn(what + ": read to where it ends");
 }
 
+std::size_t audio_reservation(double claimed_seconds, double max_seconds, std::size_t bytes, int rate) {
+  const double claimed = std::min(claimed_seconds, max_seconds);
+  if (!(claimed > 0) || bytes == 0) return 0;
+  return static_cast<std::size_t>(std::min(claimed * rate * 1.01 + 4096, 8.0 * static_cast<double>(bytes)));
+}
+
 InputError too_long(const MediaSource& source) {
   return InputError(source.name(), "is longer than the " + seconds_text(source.max_seconds()) +
                                        " a medium may last (--max-media-seconds)");

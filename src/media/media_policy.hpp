@@ -43,6 +43,12 @@ std::size_t reconcile_frames(const MediaSource& source, std::size_t video_frames
 void check_against_header(const MediaSource& source, const std::string& kind, double decoded_seconds,
                           double header_seconds);
 
+// Samples to reserve for a track whose header claims `claimed_seconds` (0: no claim), at most
+// `max_seconds` long, read from `bytes` bytes (0: unknown), at `rate`: the claim and 1 % over,
+// capped by the maximum and by what the bytes can hold (8 samples a byte: any codec above
+// 16 kbit/s at 16 kHz), so a lying header reserves nothing out of proportion to the file.
+std::size_t audio_reservation(double claimed_seconds, double max_seconds, std::size_t bytes, int rate);
+
 // The error for media longer than source.max_seconds().
 InputError too_long(const MediaSource& source);
 

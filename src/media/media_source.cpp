@@ -16,12 +16,16 @@ std::atomic<double>& default_max() {
   return seconds;
 }
 
-// A warning is logged once per process however many sources and readers give it (training
-// reads a sentence's media for its features, its frame count and its video fits).
+// A warning is logged once however many sources and readers give it (training reads a
+// sentence's media for its features, its frame count and its video fits). The lines kept to
+// know are bounded: a long-running process (a service) forgets them by the thousand, and may
+// then log one again.
 bool first_time_logged(const std::string& line) {
+  constexpr std::size_t kKept = 4096;
   static std::mutex mutex;
   static std::set<std::string> logged;
   std::lock_guard lock(mutex);
+  if (logged.size() >= kKept) logged.clear();
   return logged.insert(line).second;
 }
 

@@ -158,6 +158,17 @@ TEST(MediaPolicy, AWavHeaderClaimingADayReservesWhatTheFileCanHold) {
   EXPECT_LE(a.samples.capacity(), 8 * bytes.size());  // not the 1.4 billion samples claimed
 }
 
+TEST(MediaPolicy, TheAudioReservationIsCappedByTheMaximumAndTheFileSize) {
+  // An honest hour-long WAV (115.2 MB): the claim and 1 % over.
+  EXPECT_EQ(audio_reservation(3600, 14400, 115'200'044, 16000), 58'180'096u);
+  // A 100 KB file claiming 4 hours: what 100 KB can hold, not 230 million samples.
+  EXPECT_EQ(audio_reservation(14400, 14400, 100'000, 16000), 800'000u);
+  // A claim beyond the maximum is held to the maximum; no claim or no size reserves nothing.
+  EXPECT_EQ(audio_reservation(86400, 10, 1'000'000'000, 16000), 165'696u);
+  EXPECT_EQ(audio_reservation(0, 14400, 100'000, 16000), 0u);
+  EXPECT_EQ(audio_reservation(10, 14400, 0, 16000), 0u);
+}
+
 TEST(MediaPolicy, MediaLongerThanTheMaximumIsAnError) {
   MediaSource wav = MediaSource::from_bytes(wav_claiming(3.0, 3.0), "long.wav");
   wav.with_max_seconds(2.0);
