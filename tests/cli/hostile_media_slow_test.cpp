@@ -34,18 +34,7 @@ Outcome timed(const std::string& args) {
 TEST(CliHostileMediaWithAModel, SynthAndStreamAnimateWithinThePolicyOrNameTheFile) {
   const auto& t = trained();
   const auto dir = temp_dir("cli-hostile-synth");
-  auto gap = regular_ms(40);
-  for (int ms : regular_ms(35, 25, 3'600'000)) gap.push_back(ms);
-  auto back = regular_ms(75);
-  back[30] = 400;
-  back[31] = 440;
-  CraftedFlv day{{}, 3.0};
-  day.claimed_seconds = 24 * 3600.0;
-  put(dir / "gap.flv", crafted_flv({gap, 3.0}));
-  put(dir / "back.flv", crafted_flv({back, 3.0}));
-  put(dir / "day.flv", crafted_flv(day));
-  put(dir / "mute.flv", crafted_flv({regular_ms(75), 0}));
-  put(dir / "short.flv", crafted_flv({regular_ms(75), 2.2}));
+  for (const auto& [name, bytes] : defective_media()) put(dir / name, bytes);
   put(dir / "phones.lab", "0 5000000 sil\n5000000 8000000 b\n8000000 11000000 ih\n11000000 20000000 sil\n");
   const std::string model = " --model " + quote(t.model.string());
   const std::string lab = " --lab " + quote((dir / "phones.lab").string());

@@ -27,18 +27,7 @@ struct Crafted {
 const Crafted& crafted() {
   static const Crafted c = [] {
     Crafted x{temp_dir("cli-hostile-media")};
-    auto gap = regular_ms(40);
-    for (int t : regular_ms(35, 25, 3'600'000)) gap.push_back(t);
-    auto back = regular_ms(75);
-    back[30] = 400;
-    back[31] = 440;
-    CraftedFlv day{{}, 3.0};
-    day.claimed_seconds = 24 * 3600.0;
-    put(x.dir / "video" / "gap.flv", crafted_flv({gap, 3.0}));
-    put(x.dir / "video" / "back.flv", crafted_flv({back, 3.0}));
-    put(x.dir / "video" / "day.flv", crafted_flv(day));
-    put(x.dir / "video" / "mute.flv", crafted_flv({regular_ms(75), 0}));
-    put(x.dir / "video" / "short.flv", crafted_flv({regular_ms(75), 2.2}));
+    for (const auto& [name, bytes] : defective_media()) put(x.dir / "video" / name, bytes);
     put(x.dir / "video" / "longwav.wav", wav_claiming(3.0, 24 * 3600.0));
     // Phone labels read as they are (a tone cannot be aligned to words), in HTK's 100 ns units.
     const std::string lab = "0 5000000 sil\n5000000 8000000 b\n8000000 11000000 ih\n11000000 14000000 n\n"

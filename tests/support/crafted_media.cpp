@@ -128,6 +128,21 @@ std::string crafted_flv(const CraftedFlv& spec) {
   return out;
 }
 
+std::vector<std::pair<std::string, std::string>> defective_media() {
+  auto gap = regular_ms(40);
+  for (int t : regular_ms(35, 25, 3'600'000)) gap.push_back(t);
+  auto back = regular_ms(75);
+  back[30] = 400;
+  back[31] = 440;
+  CraftedFlv day{{}, 3.0};
+  day.claimed_seconds = 24 * 3600.0;
+  return {{"gap.flv", crafted_flv({gap, 3.0})},
+          {"back.flv", crafted_flv({back, 3.0})},
+          {"day.flv", crafted_flv(day)},
+          {"mute.flv", crafted_flv({regular_ms(75), 0})},
+          {"short.flv", crafted_flv({regular_ms(75), 2.2})}};
+}
+
 std::string wav_claiming(double seconds, double claimed_seconds) {
   constexpr int kRate = 16000;
   const auto n = static_cast<std::uint32_t>(std::lround(seconds * kRate));
