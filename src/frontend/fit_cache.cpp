@@ -67,7 +67,8 @@ std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::ve
     for (std::size_t i = 0; i < media.size(); ++i) {
       try {
         failpoint("fit");
-        const std::string key = "fit1|" + file_checksum(media[i]) + "|" + model_sum;
+        // 2: frames decoded under the media policy.
+        const std::string key = "fit2|" + file_checksum(media[i]) + "|" + model_sum;
         std::optional<SentenceFit> fit;
         if (auto bytes = cache.get(key)) {
           try {

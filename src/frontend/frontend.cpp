@@ -37,7 +37,8 @@ FrontEnd::FrontEnd(FrontEndOptions options, Cache cache)
 
 std::string FrontEnd::key_of(const SentenceFiles& s, const LabelSource& source) const {
   const auto& l = options_.labeler;
-  return std::string("sentence1|") + file_checksum(s.media) + "|" + source.describe() + "|" +
+  // 2: the media policy (frame counts reconciled, frame times checked) decides what is cached.
+  return std::string("sentence2|") + file_checksum(s.media) + "|" + source.describe() + "|" +
          Mfcc(options_.mfcc).settings_key() + "|" + l.dictionary.string() + "|" + l.aligner.acoustic_model.string() +
          "|" + std::to_string(l.aligner.retry_margin_frames) + "|" + l.recognizer.phone_lm.string() +
          (l.recognizer.context_independent ? "|ci" : "|cd") +

@@ -35,7 +35,11 @@ struct AudioReader::Impl {
   std::size_t produced = 0;  // samples converted so far (delivered or pending)
   std::size_t max_samples = 0;  // the source's max_seconds at the output rate
 
-  double header_seconds() const {
+  // The stream's duration as its header states it (for the truncation check), or with
+  // `hint` also the container's for a file of several streams and a bit-rate estimate (for a
+  // reservation, which the file's size caps anyway).
+  double header_seconds(bool hint = false) const {
+    if (hint && fmt->duration != AV_NOPTS_VALUE && fmt->duration > 0) return static_cast<double>(fmt->duration) / AV_TIME_BASE;
     if (fmt->duration_estimation_method == AVFMT_DURATION_FROM_BITRATE) return 0;  // a guess
     const AVStream* st = fmt->streams[stream];
     if (st->duration != AV_NOPTS_VALUE && st->duration > 0 && st->time_base.den > 0)
@@ -49,6 +53,9 @@ struct AudioReader::Impl {
   void convert(const uint8_t** in, int in_count) {
     const int cap = ffmpeg::lib().swr_get_out_samples(swr.get(), in_count);
     if (cap <= 0) return;
+    // Before the buffer grows: a packet that resamples past the maximum duration is refused
+    // without its samples ever being held.
+    if (produced + static_cast<std::size_t>(cap) > max_samples + static_cast<std::size_t>(sample_rate)) throw too_long(*source);
     const std::size_t at = pending.size();
     pending.resize(at + static_cast<std::size_t>(cap));
     auto* out = reinterpret_cast<uint8_t*>(pending.data() + at);
@@ -117,6 +124,10 @@ AudioReader::AudioReader(const MediaSource& source, int sample_rate) : impl_(std
   d.max_samples = static_cast<std::size_t>(std::min(source.max_seconds() * sample_rate, 1e15));
   d.fmt = open_input(source);
   d.dec = open_decoder(d.fmt.get(), AVMEDIA_TYPE_AUDIO, d.path, &d.stream);
+  // A rate of a few hertz would be resampled up by thousands: megabytes a packet from bytes.
+  if (d.dec->sample_rate < kMinAudioRate || d.dec->sample_rate > kMaxAudioRate)
+    throw InputError(d.path, "audio at " + std::to_string(d.dec->sample_rate) + " Hz (talkhead reads " +
+                                 std::to_string(kMinAudioRate) + " to " + std::to_string(kMaxAudioRate) + " Hz)");
   AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
   AVChannelLayout in_layout{};  // zeroed: av_channel_layout_copy first frees what the target holds
   if (d.dec->ch_layout.order == AV_CHANNEL_ORDER_UNSPEC || d.dec->ch_layout.nb_channels == 0)
@@ -146,7 +157,7 @@ int AudioReader::sample_rate() const { return impl_->sample_rate; }
 
 double AudioReader::expected_seconds() const {
   const Impl& d = *impl_;
-  return d.memory ? d.memory->duration() : d.header_seconds();
+  return d.memory ? d.memory->duration() : d.header_seconds(/*hint=*/true);
 }
 
 std::size_t AudioReader::source_bytes() const {

@@ -239,7 +239,15 @@ Video decode_video(const MediaSource& source, const VideoDecodeOptions& options)
   std::vector<double> times;
   for (auto& d : decoded) times.push_back(d.time);
   const auto keep = select_frames(times, video.source_fps, video.fps);
-  if (options.pixels) check_frames_memory(name, keep.size(), video.width, video.height, options.max_decoded_bytes);
+  if (options.pixels) {
+    // Frames the resampling skips are let go first, so the decoded and the output frames
+    // together stay within the bound the output is held to.
+    std::vector<bool> kept(decoded.size(), false);
+    for (auto k : keep) kept[k] = true;
+    for (std::size_t i = 0; i < decoded.size(); ++i)
+      if (!kept[i]) decoded[i].image = RgbImage{};
+    check_frames_memory(name, keep.size(), video.width, video.height, options.max_decoded_bytes);
+  }
   check_against_header(source, "video", decoded.back().time - decoded.front().time + 1.0 / video.source_fps,
                        header_seconds(fmt.get(), st));
   for (std::size_t i = 0; i < keep.size(); ++i) {

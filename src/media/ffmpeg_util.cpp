@@ -30,16 +30,22 @@ int64_t seek_memory(void* opaque, int64_t offset, int whence) {
   const auto size = static_cast<std::int64_t>(r.bytes->size());
   if (whence & AVSEEK_SIZE) return size;
   std::int64_t to = 0;
+  bool overflow = false;
   switch (whence & ~AVSEEK_FORCE) {
     case SEEK_SET: to = offset; break;
-    case SEEK_CUR: to = r.at + offset; break;
-    case SEEK_END: to = size + offset; break;
+    case SEEK_CUR: overflow = __builtin_add_overflow(r.at, offset, &to); break;
+    case SEEK_END: overflow = __builtin_add_overflow(size, offset, &to); break;
     default: return AVERROR(EINVAL);
   }
+  if (overflow) return AVERROR(EINVAL);
   if (to < 0 || to > size) return AVERROR(EINVAL);
   r.at = to;
   return to;
 }
+
+// Bytes in memory are one file: a playlist or concat list among them (HLS, DASH, ffconcat)
+// may not make FFmpeg open other files or URLs on the reader's machine.
+int refuse_nested_io(AVFormatContext*, AVIOContext**, const char*, int, AVDictionary**) { return AVERROR(EPERM); }
 
 void free_memory_io(AVIOContext* pb) {
   if (!pb) return;
@@ -67,6 +73,7 @@ AVFormatContext* memory_context(const std::string& bytes, const std::string& nam
   }
   ctx->pb = pb;
   ctx->flags |= AVFMT_FLAG_CUSTOM_IO;
+  ctx->io_open = refuse_nested_io;
   return ctx;
 }
 

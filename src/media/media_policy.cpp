@@ -15,8 +15,8 @@ std::string seconds_text(double seconds) { return fmt::format("{:.2f} s", second
 std::size_t reconcile_frames(const MediaSource& source, std::size_t video_frames, double audio_seconds, double fps) {
   const double video_seconds = static_cast<double>(video_frames) / fps;
   const double apart = std::abs(video_seconds - audio_seconds);
-  if (audio_seconds + kAgreeingFrames / fps >= video_seconds && audio_seconds <= video_seconds + kAgreeingFrames / fps)
-    return video_frames;
+  const double agree = kAgreeingFrames / kFrameRate + 1e-9;  // 80 ms, whatever `fps` counts
+  if (audio_seconds + agree >= video_seconds && audio_seconds <= video_seconds + agree) return video_frames;
   const double tolerance = length_tolerance_seconds(std::max(video_seconds, audio_seconds));
   const std::string lengths =
       "audio (" + seconds_text(audio_seconds) + ") and video (" + seconds_text(video_seconds) + ") differ by " +

@@ -26,6 +26,10 @@ namespace talkhead {
 inline constexpr double kMaxTimestampJumpSeconds = 2.0;
 inline constexpr long long kMaxFramePixels = 4096LL * 4096;
 inline constexpr double kMaxDecodedVideoBytes = 4.0 * 1024 * 1024 * 1024;
+// Audio sample rates read (a rate of a few hertz, resampled to 16 kHz, would turn a packet of
+// bytes into megabytes of samples).
+inline constexpr int kMinAudioRate = 1000;
+inline constexpr int kMaxAudioRate = 768000;
 // Streams this many frames apart agree (the MFCC mirrors the audio's edge over them).
 inline constexpr int kAgreeingFrames = 2;
 

@@ -43,12 +43,12 @@ struct MediaSource::Shared {
   std::string bytes;
   std::string name;
   bool in_memory = false;
-  double max_seconds = default_max_media_seconds();
   mutable std::mutex mutex;
   std::vector<std::string> warnings;
 };
 
-MediaSource::MediaSource(std::filesystem::path path) : shared_(std::make_shared<Shared>()) {
+MediaSource::MediaSource(std::filesystem::path path)
+    : shared_(std::make_shared<Shared>()), max_seconds_(default_max_media_seconds()) {
   shared_->name = path.string();
   shared_->path = std::move(path);
 }
@@ -66,11 +66,11 @@ std::string MediaSource::stem() const { return std::filesystem::path(shared_->na
 bool MediaSource::in_memory() const { return shared_->in_memory; }
 const std::filesystem::path& MediaSource::path() const { return shared_->path; }
 const std::string& MediaSource::bytes() const { return shared_->bytes; }
-double MediaSource::max_seconds() const { return shared_->max_seconds; }
+double MediaSource::max_seconds() const { return max_seconds_; }
 
 MediaSource& MediaSource::with_max_seconds(double seconds) {
   if (!(seconds > 0)) throw std::invalid_argument("MediaSource::with_max_seconds: seconds must be positive");
-  shared_->max_seconds = seconds;
+  max_seconds_ = seconds;
   return *this;
 }
 

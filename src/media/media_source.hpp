@@ -3,8 +3,9 @@
 // accept, and the warnings they gave about it (the media policy's trims, media.hpp).
 //
 // Contract: a MediaSource is cheap to copy; copies share the bytes and the warnings. It is
-// made before any reading and not changed after (with_max_seconds() first), so readers on
-// several threads may use one source at once; warn() is thread-safe.
+// made before any reading and not changed after (with_max_seconds() first, which changes
+// that copy alone), so readers on several threads may use one source at once; warn() is
+// thread-safe.
 #pragma once
 #include <filesystem>
 #include <memory>
@@ -52,6 +53,7 @@ class MediaSource {
  private:
   struct Shared;
   std::shared_ptr<Shared> shared_;
+  double max_seconds_;  // this copy's own: setting it changes no other copy
 };
 
 }  // namespace talkhead

@@ -1,5 +1,6 @@
 // Training of the talking head: AAM, fits, the other methods, VLMM, per-state SGPDMs.
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <chrono>
 #include <new>
@@ -266,7 +267,9 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   core.models = StateModels(std::move(models));
   m.assemble_methods();
   m.reference_ = m.sample_training_frames(kReferenceFrames);
-  for (const auto& f : fits) m.training_fit_psnr_.push_back(f.psnr_db);
+  // As the model file requires: finite, in [0, 200] dB (a perfect fit's PSNR is infinite).
+  for (const auto& f : fits)
+    if (!std::isnan(f.psnr_db)) m.training_fit_psnr_.push_back(std::clamp(f.psnr_db, 0.0, 200.0));
   std::sort(m.training_fit_psnr_.begin(), m.training_fit_psnr_.end());
 
   if (report) {

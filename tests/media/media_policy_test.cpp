@@ -3,6 +3,7 @@
 // the corpus.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
 
 #include "core/error.hpp"
@@ -194,4 +195,25 @@ TEST(MediaPolicy, AFuzzedChannelLayoutIsReadCleanly) {
   ASSERT_TRUE(std::filesystem::exists(path));
   const std::string e = input_error([&] { decode_audio(path); });
   EXPECT_TRUE(e.empty() || e.rfind(path.string() + ": ", 0) == 0) << e;
+}
+
+TEST(MediaPolicy, AudioAtAFewHertzIsRefusedBeforeItIsResampled) {
+  std::string wav = wav_claiming(0.5, 0.5);
+  const std::uint32_t rate = 1, byte_rate = 2;
+  std::memcpy(&wav[24], &rate, 4);  // a 1 Hz header: each packet would resample to millions
+  std::memcpy(&wav[28], &byte_rate, 4);
+  EXPECT_EQ(input_error([&] { decode_audio(MediaSource::from_bytes(wav, "slow.wav")); }),
+            "slow.wav: audio at 1 Hz (talkhead reads 1000 to 768000 Hz)");
+}
+
+TEST(MediaPolicy, BytesThatNameOtherFilesDoNotOpenThem) {
+  // A concat list or a playlist naming a readable file: from bytes (an upload) FFmpeg must not
+  // read the machine's files.
+  const std::string file = mini_video("bbaf3s").string();
+  for (const auto& [name, bytes] :
+       {std::pair<std::string, std::string>{"list.ffconcat", "ffconcat version 1.0\nfile " + file + "\n"},
+        {"list.m3u8", "#EXTM3U\n#EXT-X-TARGETDURATION:3\n#EXTINF:3.0,\n" + file + "\n#EXT-X-ENDLIST\n"}}) {
+    const std::string e = input_error([&] { decode_audio(MediaSource::from_bytes(bytes, name)); });
+    EXPECT_EQ(e.rfind(name + ": not a readable media file", 0), 0u) << (e.empty() ? "the named file was read" : e);
+  }
 }
