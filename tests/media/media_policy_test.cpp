@@ -210,10 +210,11 @@ TEST(MediaPolicy, BytesThatNameOtherFilesDoNotOpenThem) {
   // A concat list or a playlist naming a readable file: from bytes (an upload) FFmpeg must not
   // read the machine's files.
   const std::string file = mini_video("bbaf3s").string();
-  for (const auto& [name, bytes] :
+  for (const auto& list :
        {std::pair<std::string, std::string>{"list.ffconcat", "ffconcat version 1.0\nfile " + file + "\n"},
         {"list.m3u8", "#EXTM3U\n#EXT-X-TARGETDURATION:3\n#EXTINF:3.0,\n" + file + "\n#EXT-X-ENDLIST\n"}}) {
-    const std::string e = input_error([&] { decode_audio(MediaSource::from_bytes(bytes, name)); });
+    const std::string& name = list.first;
+    const std::string e = input_error([&] { decode_audio(MediaSource::from_bytes(list.second, name)); });
     EXPECT_EQ(e.rfind(name + ": not a readable media file", 0), 0u) << (e.empty() ? "the named file was read" : e);
   }
 }
