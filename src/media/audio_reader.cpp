@@ -40,14 +40,7 @@ struct AudioReader::Impl {
   // reservation, which the file's size caps anyway).
   double header_seconds(bool hint = false) const {
     if (hint && fmt->duration != AV_NOPTS_VALUE && fmt->duration > 0) return static_cast<double>(fmt->duration) / AV_TIME_BASE;
-    if (fmt->duration_estimation_method == AVFMT_DURATION_FROM_BITRATE) return 0;  // a guess
-    const AVStream* st = fmt->streams[stream];
-    if (st->duration != AV_NOPTS_VALUE && st->duration > 0 && st->time_base.den > 0)
-      return static_cast<double>(st->duration) * av_q2d(st->time_base);
-    // The container's duration speaks for the stream only when it is the file's one stream.
-    if (fmt->nb_streams == 1 && fmt->duration != AV_NOPTS_VALUE && fmt->duration > 0)
-      return static_cast<double>(fmt->duration) / AV_TIME_BASE;
-    return 0;
+    return stated_seconds(fmt.get(), fmt->streams[stream]);
   }
 
   void convert(const uint8_t** in, int in_count) {

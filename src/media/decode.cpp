@@ -180,16 +180,6 @@ void check_frames_memory(const std::string& name, std::size_t frames, int width,
                                " MiB a video may take (its audio alone is animated in pieces)");
 }
 
-// The stream's duration as its header states it (0 when it states none, or only an estimate
-// from the bit rate).
-double header_seconds(const AVFormatContext* fmt, const AVStream* st) {
-  if (fmt->duration_estimation_method == AVFMT_DURATION_FROM_BITRATE) return 0;
-  if (st->duration != AV_NOPTS_VALUE && st->duration > 0) return static_cast<double>(st->duration) * av_q2d(st->time_base);
-  // The container's duration speaks for the stream only when it is the file's one stream.
-  if (fmt->nb_streams == 1 && fmt->duration != AV_NOPTS_VALUE && fmt->duration > 0)
-    return static_cast<double>(fmt->duration) / AV_TIME_BASE;
-  return 0;
-}
 
 }  // namespace
 
@@ -249,7 +239,7 @@ Video decode_video(const MediaSource& source, const VideoDecodeOptions& options)
     check_frames_memory(name, keep.size(), video.width, video.height, options.max_decoded_bytes);
   }
   check_against_header(source, "video", decoded.back().time - decoded.front().time + 1.0 / video.source_fps,
-                       header_seconds(fmt.get(), st));
+                       stated_seconds(fmt.get(), st));
   for (std::size_t i = 0; i < keep.size(); ++i) {
     VideoFrame vf;
     vf.time = decoded[keep[i]].time;

@@ -118,6 +118,15 @@ FormatPtr open_input(const MediaSource& source) {
   return fmt;
 }
 
+double stated_seconds(const AVFormatContext* fmt, const AVStream* st) {
+  if (fmt->duration_estimation_method == AVFMT_DURATION_FROM_BITRATE) return 0;  // a guess
+  if (st->duration != AV_NOPTS_VALUE && st->duration > 0 && st->time_base.den > 0)
+    return static_cast<double>(st->duration) * av_q2d(st->time_base);
+  if (fmt->nb_streams == 1 && fmt->duration != AV_NOPTS_VALUE && fmt->duration > 0)
+    return static_cast<double>(fmt->duration) / AV_TIME_BASE;
+  return 0;
+}
+
 CodecPtr open_decoder(AVFormatContext* fmt, AVMediaType type, const std::string& path, int* stream_index) {
   const AVCodec* codec = nullptr;
   int idx = ffmpeg::lib().av_find_best_stream(fmt, type, -1, -1, &codec, 0);

@@ -27,6 +27,11 @@ using SwsPtr = std::unique_ptr<SwsContext, SwsFreer>;
 // Opens the source (a file, or its bytes through an AVIOContext over memory) and reads its
 // stream info; throws InputError naming the source on failure.
 FormatPtr open_input(const MediaSource& source);
+// The duration a stream's header states, in seconds (0 when it states none, or only an
+// estimate from the bit rate): the stream's own, or the container's when it is the file's one
+// stream. The media policy's truncation check holds a decoded stream to it.
+double stated_seconds(const AVFormatContext* fmt, const AVStream* st);
+
 // Finds the best stream of `type` and opens its decoder; throws InputError if absent.
 CodecPtr open_decoder(AVFormatContext* fmt, AVMediaType type, const std::string& path, int* stream_index);
 
