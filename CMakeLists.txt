@@ -62,7 +62,7 @@ target_link_libraries(sphinx INTERFACE ${SPHINX_LIBRARIES})
 add_compile_definitions(TALKHEAD_VERSION="${PROJECT_VERSION}")
 
 # One static library per module; dependencies flow one way:
-# cli, python -> pipeline -> (eval, model, render, cues) -> methods -> (gp, nn, frontend, vlmm)
+# cli, python, serve -> pipeline -> (eval, model, render, cues) -> methods -> (gp, nn, frontend, vlmm)
 #   -> (audio, phonetics, face, metrics) -> corpus -> media -> core
 # Installed, the modules' headers live under include/talkhead/ and the public header
 # include/talkhead/talkhead.hpp includes the front door's.
@@ -113,17 +113,26 @@ target_include_directories(talkhead_library INTERFACE $<BUILD_INTERFACE:${CMAKE_
                                                       $<INSTALL_INTERFACE:include>)
 target_link_libraries(talkhead_library INTERFACE th_pipeline)
 
+# The service, a client of the front door: Boost.Beast/Asio (header-only) and Boost.URL
+# (compiled into th_serve).
+find_package(Boost 1.81 REQUIRED)
+find_package(Threads REQUIRED)
+talkhead_module(serve talkhead_library Boost::headers Threads::Threads)
+target_compile_definitions(th_serve PUBLIC BOOST_URL_NO_LIB)
+
 include(GNUInstallDirs)
 file(GLOB cli_srcs CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(talkhead ${cli_srcs})
 # The demo's corpus, relative to the binary's folder's parent (the install prefix).
 target_compile_definitions(talkhead PRIVATE TALKHEAD_DATADIR="${CMAKE_INSTALL_DATADIR}")
-target_link_libraries(talkhead PRIVATE talkhead::talkhead th_corpus th_vlmm th_audio th_phonetics th_model th_render th_gp CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(talkhead PRIVATE talkhead::talkhead th_serve th_corpus th_vlmm th_audio th_phonetics th_model th_render th_gp CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # The embedded corpus where the demo finds it: BINDIR/../share/talkhead/ (a link in the build tree).
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/talkhead)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/data/grid-s1-mini ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/talkhead/grid-s1-mini
      SYMBOLIC)
+# The service's web page, found the same way: BINDIR/../share/talkhead/web.
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/web ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/talkhead/web SYMBOLIC)
 
 # The Python module, for Debian's /usr/bin/python3 (an ASan build could not be imported by it).
 option(TALKHEAD_PYTHON "Build the Python module into build/python/" ON)
@@ -150,6 +159,7 @@ install(DIRECTORY include/talkhead DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY src/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/talkhead FILES_MATCHING PATTERN "*.hpp"
         PATTERN "cli" EXCLUDE PATTERN "python" EXCLUDE)
 install(DIRECTORY data/grid-s1-mini DESTINATION ${CMAKE_INSTALL_DATADIR}/talkhead)
+install(DIRECTORY web DESTINATION ${CMAKE_INSTALL_DATADIR}/talkhead)
 install(EXPORT talkheadTargets NAMESPACE talkhead:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/talkhead)
 configure_package_config_file(cmake/talkheadConfig.cmake.in ${CMAKE_BINARY_DIR}/talkheadConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/talkhead)

@@ -37,5 +37,6 @@ void add_aam_commands(CLI::App& app, Actions& actions);
 void add_model_commands(CLI::App& app, Actions& actions);
 void add_demo_command(CLI::App& app, Actions& actions);
 void add_cache_commands(CLI::App& app, Actions& actions);
+void add_serve_command(CLI::App& app, Actions& actions);
 
 }  // namespace talkhead::cli

@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   cli::add_vlmm_commands(app, actions);
   cli::add_demo_command(app, actions);
   cli::add_cache_commands(app, actions);
+  cli::add_serve_command(app, actions);
 
   try {
     app.parse(argc, argv);

@@ -35,14 +35,7 @@ class FrameWriter {
         end_ = f.time + 0.04;
         continue;
       }
-      std::string line = fmt::format(R"({{"frame":{},"t":{:.2f},"latency_ms":{:.1f},"params":[)", f.index, f.time,
-                                     f.latency_ms);
-      for (Eigen::Index i = 0; i < f.params.size(); ++i) line += fmt::format("{}{:.6g}", i ? "," : "", f.params[i]);
-      line += "],\"landmarks\":[";
-      for (Eigen::Index i = 0; i < f.landmarks.size() / 2; ++i)
-        line += fmt::format("{}[{:.2f},{:.2f}]", i ? "," : "", f.landmarks[2 * i], f.landmarks[2 * i + 1]);
-      line += fmt::format("],\"cue\":\"{}\"}}\n", f.cue);
-      put(line);
+      put(stream_frame_json(f) + "\n");
     }
   }
   void close() {

@@ -1,5 +1,7 @@
 #include "pipeline/reports.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 
 namespace talkhead {
@@ -25,6 +27,18 @@ nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem
     j["compare"] = (out / "compare.mp4").string();
   }
   return j;
+}
+
+std::string stream_frame_json(const StreamFrame& f, std::optional<double> processing_ms) {
+  std::string line =
+      fmt::format(R"({{"frame":{},"t":{:.2f},"latency_ms":{:.1f},"params":[)", f.index, f.time, f.latency_ms);
+  for (Eigen::Index i = 0; i < f.params.size(); ++i) line += fmt::format("{}{:.6g}", i ? "," : "", f.params[i]);
+  line += "],\"landmarks\":[";
+  for (Eigen::Index i = 0; i < f.landmarks.size() / 2; ++i)
+    line += fmt::format("{}[{:.2f},{:.2f}]", i ? "," : "", f.landmarks[2 * i], f.landmarks[2 * i + 1]);
+  line += fmt::format("],\"cue\":\"{}\"", f.cue);
+  if (processing_ms) line += fmt::format(",\"processing_ms\":{:.2f}", *processing_ms);
+  return line + "}";
 }
 
 nlohmann::json evaluation_json(const Evaluation& e, LabelOrigin labels) {

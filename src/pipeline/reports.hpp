@@ -4,10 +4,12 @@
 // use these, so their fields agree.
 #pragma once
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "eval/evaluate.hpp"
 #include "pipeline/directory_synthesis.hpp"
+#include "pipeline/stream.hpp"
 
 namespace talkhead {
 
@@ -23,6 +25,11 @@ nlohmann::json evaluation_json(const Evaluation& e, LabelOrigin labels);
 //  "settings", "context_frames"}], "default_aligned", "default_recognised", "validation":
 //  [{"method", "labels", "acc", "amse", "sentences"}]}.
 nlohmann::json methods_json(const TalkingHeadModel& model);
+
+// One live frame as `talkhead stream` prints it, on one line without its newline:
+// {"frame", "t", "latency_ms", "params": [...], "landmarks": [[x, y], ...], "cue"}, then
+// "processing_ms" when given (the service's measured time to decide the frame).
+std::string stream_frame_json(const StreamFrame& f, std::optional<double> processing_ms = std::nullopt);
 
 // Every row of the registry (methods/registry.hpp): [{"name", "aliases", "summary",
 // "reads_audio", "reads_phones", "state_models"}].

@@ -1,0 +1,176 @@
+// One live stream: 16 kHz s16le PCM in binary WebSocket messages, a text message per 40 ms
+// frame out (talkhead stream's schema plus processing_ms), {"end": true} to flush.
+#include <chrono>
+#include <cstring>
+#include <deque>
+#include <functional>
+#include <utility>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "pipeline/reports.hpp"
+#include "pipeline/stream.hpp"
+#include "serve/server_state.hpp"
+
+namespace talkhead::serve {
+
+class StreamSession : public std::enable_shared_from_this<StreamSession> {
+ public:
+  StreamSession(std::shared_ptr<ServerState> state, beast::tcp_stream stream)
+      : state_(std::move(state)), ws_(std::move(stream)) {}
+  ~StreamSession() { --state_->streams; }
+
+  void start(Request upgrade) {
+    const ServerOptions& o = state_->options;
+    websocket::stream_base::timeout t;
+    t.handshake_timeout = std::chrono::seconds(10);
+    t.idle_timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(o.idle_timeout_s));
+    t.keep_alive_pings = true;  // a client that is only slow to speak is pinged, not dropped
+    ws_.set_option(t);
+    ws_.read_message_max(o.max_message_bytes);
+    ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
+      res.set(http::field::server, std::string("talkhead/") + TALKHEAD_VERSION);
+    }));
+    try {
+      animator_ = std::make_unique<StreamAnimator>(state_->service.animator().model());
+    } catch (const std::exception&) {  // checked before the upgrade; kept for a damaged model
+      return;
+    }
+    ws_.async_accept(upgrade, [self = shared_from_this()](beast::error_code ec) {
+      if (ec) return;
+      self->read();
+    });
+  }
+
+  // From any thread: a close frame with `code` (when the server stops).
+  void close_from_outside(websocket::close_code code, const std::string& reason) {
+    net::post(ws_.get_executor(), [self = shared_from_this(), code, reason] { self->close(code, reason); });
+  }
+
+ private:
+  void read() {
+    ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+  }
+
+  void on_read(beast::error_code ec) {
+    if (ec == websocket::error::closed || closing_) return;
+    if (ec == websocket::error::message_too_big)
+      return close(websocket::close_code::too_big,
+                   "a message over " + std::to_string(state_->options.max_message_bytes) + " bytes");
+    if (ec) return;  // the connection is gone (or timed out): nothing to say
+    const std::string message = beast::buffers_to_string(buffer_.data());
+    buffer_.consume(buffer_.size());
+    try {
+      if (ws_.got_text()) return on_text(message);
+      on_pcm(message);
+    } catch (const InputError& e) {
+      return close(websocket::close_code::bad_payload, e.what());
+    } catch (const std::exception& e) {
+      return close(websocket::close_code::internal_error, std::string("internal error: ") + e.what());
+    }
+    if (!closing_) read();
+  }
+
+  void on_text(const std::string& message) {
+    const auto j = nlohmann::json::parse(message, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || j.size() != 1 || !j.contains("end") || j["end"] != true)
+      return close(websocket::close_code::policy_error, R"(text messages other than {"end": true} are not taken)");
+    const auto t0 = std::chrono::steady_clock::now();
+    send(animator_->finish(), t0);
+    ended_ = true;  // the close follows the last frame out
+    closing_ = true;
+    if (outbox_.empty()) close(websocket::close_code::normal, "");
+  }
+
+  void on_pcm(const std::string& bytes) {
+    if (bytes.size() % 2)
+      return close(websocket::close_code::bad_payload, "odd-length PCM: samples are 16-bit (s16le)");
+    const std::size_t limit = static_cast<std::size_t>(state_->options.max_seconds * animator_->sample_rate());
+    samples_ += bytes.size() / 2;
+    if (samples_ > limit)
+      return close(websocket::close_code::policy_error,
+                   "the stream is over " + std::to_string(static_cast<long>(state_->options.max_seconds)) + " s");
+    const auto t0 = std::chrono::steady_clock::now();
+    pcm_.resize(bytes.size() / 2);
+    for (std::size_t i = 0; i < pcm_.size(); ++i) {
+      std::int16_t v;
+      std::memcpy(&v, bytes.data() + 2 * i, 2);
+      pcm_[i] = static_cast<float>(v) / 32768.0f;  // as `talkhead stream` reads s16le
+    }
+    send(animator_->push(pcm_.data(), pcm_.size()), t0);
+  }
+
+  // The frames as text messages, each stamped with the time since its audio arrived.
+  void send(const std::vector<StreamFrame>& frames, std::chrono::steady_clock::time_point arrived) {
+    if (closed_) return;
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - arrived).count();
+    for (const auto& f : frames) outbox_.push_back(stream_frame_json(f, ms));
+    // A client that does not read its frames is not buffered for without bound.
+    if (outbox_.size() > kMaxOutbox)
+      return close(websocket::close_code::policy_error, "the client does not read its frames");
+    if (!writing_) write();
+  }
+
+  void write() {
+    if (outbox_.empty()) {
+      writing_ = false;
+      if (ended_) close(websocket::close_code::normal, "");
+      return;
+    }
+    writing_ = true;
+    ws_.text(true);
+    ws_.async_write(net::buffer(outbox_.front()), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      if (ec) return;
+      self->outbox_.pop_front();
+      if (self->pending_close_) return std::exchange(self->pending_close_, nullptr)();
+      self->write();
+    });
+  }
+
+  void close(websocket::close_code code, std::string reason) {
+    if (closed_) return;
+    closing_ = closed_ = true;
+    if (reason.size() > 123) reason.resize(123);  // a close frame's reason: at most 123 bytes
+    // The frames not yet sent are dropped; one being written stays until its write ends.
+    outbox_.erase(outbox_.begin() + (writing_ && !outbox_.empty() ? 1 : 0), outbox_.end());
+    auto go = [self = shared_from_this(), code, reason] {
+      self->ws_.async_close(websocket::close_reason(code, reason), [self](beast::error_code) {});
+    };
+    if (writing_) {  // one write at a time: the close goes after the frame being written
+      pending_close_ = go;
+      return;
+    }
+    go();
+  }
+
+  static constexpr std::size_t kMaxOutbox = 2000;  // 80 s of frames
+
+  std::shared_ptr<ServerState> state_;
+  websocket::stream<beast::tcp_stream> ws_;
+  beast::flat_buffer buffer_;
+  std::unique_ptr<StreamAnimator> animator_;
+  std::vector<float> pcm_;
+  std::deque<std::string> outbox_;
+  std::function<void()> pending_close_;
+  std::size_t samples_ = 0;
+  bool writing_ = false, ended_ = false, closing_ = false, closed_ = false;
+};
+
+void start_stream_session(std::shared_ptr<ServerState> state, beast::tcp_stream stream, Request upgrade) {
+  auto session = std::make_shared<StreamSession>(state, std::move(stream));
+  {
+    std::lock_guard lock(state->live_mutex);
+    std::erase_if(state->live, [](const auto& w) { return w.expired(); });
+    state->live.push_back(session);
+  }
+  session->start(std::move(upgrade));
+}
+
+void close_live_streams(ServerState& state, websocket::close_code code, const std::string& reason) {
+  std::lock_guard lock(state.live_mutex);
+  for (const auto& w : state.live)
+    if (auto s = w.lock()) s->close_from_outside(code, reason);
+}
+
+}  // namespace talkhead::serve
