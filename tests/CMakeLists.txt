@@ -57,6 +57,29 @@ talkhead_test(render th_render)
 talkhead_test(cues th_cues)
 talkhead_test(cli th_media test_crafted_media)
 
+# The service: quick tests of its parts; slow ones against a running `talkhead serve` with a
+# model trained once by the serve.model fixture, and the web page in headless Chromium.
+talkhead_test_exe(test_serve serve ${CMAKE_CURRENT_SOURCE_DIR}/serve/serve_test.cpp th_serve)
+set(serve_fixture ${CMAKE_BINARY_DIR}/serve-test)
+add_test(NAME serve.model COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/serve/train-test-model $<TARGET_FILE:talkhead>
+         ${PROJECT_SOURCE_DIR}/data/grid-s1-mini ${serve_fixture})
+set_tests_properties(serve.model PROPERTIES FIXTURES_SETUP serve_model LABELS serve-slow TIMEOUT 900)
+add_executable(test_serve_slow ${CMAKE_CURRENT_SOURCE_DIR}/serve/serve_slow_test.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/cli_runner.cpp)
+target_link_libraries(test_serve_slow PRIVATE th_serve GTest::gtest)
+target_include_directories(test_serve_slow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(test_serve_slow PRIVATE TALKHEAD_BIN="$<TARGET_FILE:talkhead>")
+add_dependencies(test_serve_slow talkhead)
+gtest_discover_tests(test_serve_slow PROPERTIES LABELS serve-slow TIMEOUT 600 DISCOVERY_TIMEOUT 60
+                     FIXTURES_REQUIRED serve_model ENVIRONMENT "TALKHEAD_SERVE_FIXTURE=${serve_fixture}")
+find_program(CHROMIUM chromium)
+find_program(CHROMEDRIVER chromedriver)
+add_test(NAME serve.browser COMMAND /usr/bin/python3 -m unittest -v browser_test
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/serve)
+set_tests_properties(serve.browser PROPERTIES LABELS serve-slow TIMEOUT 600 FIXTURES_REQUIRED serve_model
+  ENVIRONMENT "TALKHEAD_BIN=$<TARGET_FILE:talkhead>;TALKHEAD_SERVE_MODEL=${serve_fixture}/m.thm;TALKHEAD_SERVE_FIXTURE=${serve_fixture};TALKHEAD_MINI=${PROJECT_SOURCE_DIR}/data/grid-s1-mini;TALKHEAD_TEST_OUT=${CMAKE_BINARY_DIR}/serve-browser")
+
 # The Python module (built unless sanitized): a quick test and a slow one that trains.
 if(TARGET talkhead_python)
   foreach(kind quick slow)
