@@ -229,7 +229,7 @@ Answer Service::animate(const Query& query, std::string body, const std::atomic<
 
 Answer Service::answer(const std::string& verb, const std::string& path, const Query& query, std::string body,
                        const std::atomic<bool>* stop) const {
-  const bool get = verb == "GET" || verb == "HEAD";
+  const bool get = verb == "GET";
   auto only = [&](bool ok, const char* allowed) -> std::optional<Answer> {
     if (ok) return std::nullopt;
     Answer a = error_answer(405, path + " takes " + allowed);

@@ -6,12 +6,9 @@ Environment (every one required; a missing one or a missing browser fails the te
   TALKHEAD_BIN           the talkhead binary
   TALKHEAD_SERVE_MODEL   a trained model file (with dnn-stream, for the live test)
   TALKHEAD_MINI          the embedded corpus (video/NAME.mpg, align/NAME.align, splits/all.txt)
-  TALKHEAD_TEST_OUT      a directory for screenshots, logs and the made WAV
-Optional: TALKHEAD_SPEECH_INPUTS, the bench tool that writes a corpus sentence as a WAV
-(default: speech_inputs beside TALKHEAD_BIN); without it the WAV is decoded by the browser
-from the server's own mp4 answer.
+  TALKHEAD_TEST_OUT      a directory for screenshots, logs and the microphone's WAV
+The fake microphone plays the first sentence's real speech (`talkhead audio` makes the WAV).
 """
-import base64
 import functools
 import json
 import os
@@ -25,7 +22,6 @@ import unittest
 import urllib.error
 import urllib.parse
 import urllib.request
-import wave
 
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
@@ -162,56 +158,13 @@ def start_chromium(out, extra_args=()):
     return driver
 
 
-def write_wav(path, samples_s16, rate):
-    with wave.open(path, "wb") as w:
-        w.setnchannels(1)
-        w.setsampwidth(2)
-        w.setframerate(rate)
-        w.writeframes(samples_s16)
-
-
-# In the page's origin: the sentence as the server's mp4 answer, its audio decoded at 16 kHz,
-# returned as base64 s16le.
-DECODE_SCRIPT = """
-const [name, transcript, done] = arguments;
-(async () => {
-  const media = await (await fetch('v1/samples/' + name)).arrayBuffer();
-  const q = new URLSearchParams({format: 'mp4', transcript, name: name + '.mpg'});
-  const res = await fetch('v1/animate?' + q, {method: 'POST', body: media,
-                                             headers: {'Content-Type': 'application/octet-stream'}});
-  if (!res.ok) throw new Error('mp4: HTTP ' + res.status + ' ' + await res.text());
-  const audio = await new OfflineAudioContext(1, 1, 16000).decodeAudioData(await res.arrayBuffer());
-  const x = audio.getChannelData(0), pcm = new Int16Array(x.length);
-  for (let i = 0; i < x.length; i++) pcm[i] = Math.max(-32768, Math.min(32767, Math.round(x[i] * 32768)));
-  let text = '';
-  const bytes = new Uint8Array(pcm.buffer);
-  for (let i = 0; i < bytes.length; i += 0x8000) text += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  done({pcm: btoa(text)});
-})().catch((e) => done({error: String(e)}));
-"""
-
-
-def speech_wav(binary, mini, server_url, name, out):
-    """A 16-bit PCM WAV of the sentence `name`, real speech for the fake microphone."""
-    path = os.path.join(out, "wav", name + ".wav")
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    tool = os.environ.get("TALKHEAD_SPEECH_INPUTS") or os.path.join(os.path.dirname(binary), "speech_inputs")
-    if os.access(tool, os.X_OK):
-        split = os.path.join(out, "wav", "split.txt")
-        with open(split, "w") as f:
-            f.write(name + "\n")
-        subprocess.run([tool, mini, split, os.path.dirname(path)], check=True, timeout=120)
-        return required_file(path, "the WAV speech_inputs was to write")
-    driver = start_chromium(out)
-    try:
-        driver.get(server_url)
-        result = driver.execute_async_script(DECODE_SCRIPT, name, transcript_of(mini, name))
-    finally:
-        driver.quit()
-    if "error" in result:
-        raise AssertionError(f"the sentence's audio could not be made into a WAV: {result['error']}")
-    write_wav(path, base64.b64decode(result["pcm"]), 16000)
-    return path
+def speech_wav(binary, media, out):
+    """The sentence's sound as a 16 kHz 16-bit PCM WAV, real speech for the fake microphone."""
+    path = os.path.join(out, os.path.splitext(os.path.basename(media))[0] + ".wav")
+    made = subprocess.run([binary, "audio", media, "-o", path], capture_output=True, text=True, timeout=120)
+    if made.returncode != 0:
+        raise AssertionError(f"talkhead audio failed ({made.returncode}): {made.stderr}")
+    return required_file(path, "the WAV talkhead audio was to write")
 
 
 def with_diagnostics(test):
@@ -244,7 +197,7 @@ class BrowserTest(unittest.TestCase):
         cls.transcript = transcript_of(cls.mini, cls.sentence)
         try:
             cls.server = Server(cls.binary, cls.model, cls.mini, cls.out)
-            wav = speech_wav(cls.binary, cls.mini, cls.server.url, cls.sentence, cls.out)
+            wav = speech_wav(cls.binary, cls.media, cls.out)
             cls.driver = start_chromium(cls.out, [f"--use-file-for-fake-audio-capture={wav}"])
         except BaseException:
             cls.print_diagnostics()
@@ -285,6 +238,12 @@ class BrowserTest(unittest.TestCase):
         print("--- browser console:")
         for entry in cls.console_seen[-60:]:
             print(f"{entry.get('level')}: {entry.get('message')}")
+        try:
+            status = cls.driver.execute_script(
+                "return [document.getElementById('status')?.textContent, JSON.stringify(window.talkheadPage)]")
+            print(f"--- page: status {status[0]!r}, talkheadPage {status[1]}")
+        except Exception as e:
+            print(f"(no page state: {e})")
 
     # ------------------------------------------------------------------ helpers
 
@@ -293,6 +252,15 @@ class BrowserTest(unittest.TestCase):
 
     def page_state(self):
         return self.js("return window.talkheadPage || null")
+
+    def wait_for_page(self, predicate, timeout, what, interval=0.2):
+        """wait_until, but an error the page shows fails at once, with its text."""
+        def check():
+            error = (self.page_state() or {}).get("lastError")
+            if error:
+                raise AssertionError(f"the page showed an error while waiting for {what}: {error}")
+            return predicate()
+        return wait_until(check, timeout, what, interval)
 
     def text(self, element_id):
         return self.driver.find_element(By.ID, element_id).get_attribute("textContent").strip()
@@ -359,15 +327,15 @@ class BrowserTest(unittest.TestCase):
         button = self.driver.find_element(By.ID, "animate-button")
         wait_until(button.is_enabled, 10, "the Animate button to be enabled")
         button.click()
-        shown = wait_until(lambda: re.fullmatch(r"\d+", self.text("frame-count")), ANIMATE_TIMEOUT,
-                           "the frame count", interval=0.5)
+        shown = self.wait_for_page(lambda: re.fullmatch(r"\d+", self.text("frame-count")), ANIMATE_TIMEOUT,
+                                   "the frame count", interval=0.5)
         with open(self.media, "rb") as f:
             expected = self.post_animate(f.read(), format="frames", transcript=self.transcript,
                                          name=os.path.basename(self.media))
         self.assertEqual(int(shown.group(0)), expected["frames"])
         self.assertEqual(self.page_state()["framesShown"], expected["frames"])
-        wait_until(lambda: self.js("return document.getElementById('result-video').src"), ANIMATE_TIMEOUT,
-                   "the video", interval=0.5)
+        self.wait_for_page(lambda: self.js("return document.getElementById('result-video').src"), ANIMATE_TIMEOUT,
+                           "the video", interval=0.5)
         video = self.driver.execute_async_script("""
             const done = arguments[arguments.length - 1], v = document.getElementById('result-video');
             const report = () => done({src: v.currentSrc, duration: v.duration, error: v.error && v.error.message});
@@ -387,7 +355,7 @@ class BrowserTest(unittest.TestCase):
         button = self.driver.find_element(By.ID, "live-button")
         wait_until(button.is_enabled, 10, "the live button to be enabled (does the model stream?)")
         button.click()
-        wait_until(lambda: int(self.text("live-frames") or 0) >= 30, LIVE_TIMEOUT, "30 live frames")
+        self.wait_for_page(lambda: int(self.text("live-frames") or 0) >= 30, LIVE_TIMEOUT, "30 live frames")
         hashes = []
         for _ in range(10):
             hashes.append(self.canvas_hash("live-canvas"))
@@ -397,7 +365,7 @@ class BrowserTest(unittest.TestCase):
         self.driver.save_screenshot(os.path.join(self.out, "live.png"))
         frames = int(self.text("live-frames"))
         button.click()
-        wait_until(lambda: button.text == "Start live", 30, "the live stream to end")
+        self.wait_for_page(lambda: button.text == "Start live", 30, "the live stream to end")
         self.assertIsNone(self.page_state()["lastError"], self.text("status"))
         self.assertGreaterEqual(self.page_state()["liveFrames"], frames)
         self.assert_no_severe_console_entries()
