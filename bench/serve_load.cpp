@@ -5,10 +5,11 @@
 //
 // LIST is a batch list (`synth --batch`'s: MEDIA<TAB>TRANSCRIPT per line). `clients` threads
 // each post lines one after another (round robin over LIST) for `seconds`; meanwhile
-// `streams` WebSocket streams each send FILE's 16 kHz PCM in 40 ms messages at real time,
-// again and again. Prints one JSON object: lines answered, lines per second, latency p50/p99,
+// `streams` WebSocket streams each send FILE's 16 kHz PCM in 40 ms messages at real time
+// (each message when the last of its audio would have been heard), again and again. Prints one JSON object: lines answered, lines per second, latency p50/p99,
 // errors (any status but 200, a 503 too), live frames, the frames' lag behind real time
-// (p50/p99: from the moment the audio of a frame's end was sent to its message's arrival) and
+// (p50/p99: from the moment the end of a frame's audio was heard to its message's arrival:
+// the look-ahead, the 40 ms of a message, the processing and the wait behind the others) and
 // the server's peak RSS over the first and the last 20 s (from /proc/PID/status).
 #include <boost/asio.hpp>
 #include <boost/beast.hpp>
@@ -131,7 +132,7 @@ class PacedStream : public std::enable_shared_from_this<PacedStream> {
     start_ = Clock::now();
     sent_ = 0;
     read();
-    tick();
+    wait_for_next_piece();
   }
 
  private:
@@ -154,9 +155,15 @@ class PacedStream : public std::enable_shared_from_this<PacedStream> {
         ++self->stats_.errors;
         return;
       }
-      self->timer_.expires_at(self->start_ + std::chrono::microseconds(self->sent_ * 1000000 / 16000));
-      self->timer_.async_wait([self](beast::error_code) { self->tick(); });
+      self->wait_for_next_piece();
     });
+  }
+
+  // A piece is sent once all its audio would have been heard, as a microphone delivers it.
+  void wait_for_next_piece() {
+    const std::size_t end = std::min(sent_ + kPiece, pcm_.size() / 2);
+    timer_.expires_at(start_ + std::chrono::microseconds(end * 1000000 / 16000));
+    timer_.async_wait([self = shared_from_this()](beast::error_code) { self->tick(); });
   }
 
   void read() {

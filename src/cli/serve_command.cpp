@@ -64,6 +64,8 @@ void add_serve_command(CLI::App& app, Actions& actions) {
   cmd->add_option("--workers", s.workers, "Threads that animate")->capture_default_str();
   cmd->add_option("--queue", s.queue, "Requests that may wait for a worker (beyond: 503)")->capture_default_str();
   cmd->add_option("--max-streams", s.max_streams, "Concurrent live WebSocket streams")->capture_default_str();
+  cmd->add_option("--max-connections", s.max_connections, "Open connections (beyond: closed at once)")
+      ->capture_default_str();
   cmd->add_option("--read-timeout", s.read_timeout_s, "Seconds to read a request's header, and its body")
       ->capture_default_str();
   cmd->add_option("--idle-timeout", s.idle_timeout_s, "Seconds a kept-alive connection or a silent stream may idle")

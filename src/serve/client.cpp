@@ -75,11 +75,13 @@ HttpReply HttpClient::request(const std::string& verb, const std::string& target
   for (const auto& [k, v] : headers) req.set(k, v);
   req.body() = body;
   req.prepare_payload();
-  try {
-    return impl_->once(req);
-  } catch (const boost::system::system_error&) {  // a kept-alive connection the server closed
-    impl_->stream.reset();
-    impl_->buffer.clear();
+  if (impl_->stream) {  // a kept-alive connection: the server may have closed it meanwhile
+    try {
+      return impl_->once(req);
+    } catch (const boost::system::system_error&) {
+      impl_->stream.reset();
+      impl_->buffer.clear();
+    }
   }
   try {
     return impl_->once(req);

@@ -23,7 +23,8 @@ class HttpClient {
  public:
   HttpClient(std::string host, unsigned short port);
   ~HttpClient();
-  // `headers`: extra request headers. Reconnects once when the server had closed the connection.
+  // `headers`: extra request headers. On a kept-alive connection that fails, tries once more on
+  // a new one (the server may have closed it while idle); a new connection's failure is thrown.
   HttpReply request(const std::string& verb, const std::string& target, const std::string& body = "",
                     const std::map<std::string, std::string>& headers = {});
 

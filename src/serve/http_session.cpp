@@ -42,7 +42,14 @@ bool has_dot_dot(const std::string& path) {
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
   HttpSession(std::shared_ptr<ServerState> state, tcp::socket socket)
-      : state_(std::move(state)), stream_(std::move(socket)) {}
+      : state_(std::move(state)), stream_(std::move(socket)) {
+    ++state_->connections;
+  }
+  ~HttpSession() {
+    done_reading();
+    done_counting();
+    --state_->connections;
+  }
 
   void run() {
     net::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->read_header(); });
@@ -54,7 +61,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void read_header() {
     parser_.emplace();
     parser_->header_limit(static_cast<std::uint32_t>(options().max_header_bytes));
-    parser_->body_limit(options().max_body_bytes);
+    parser_->body_limit(boost::none);  // set once the header passed its checks (413 comes after 401)
     // A first request must arrive within the read timeout; the next one on a kept-alive
     // connection within the idle timeout.
     stream_.expires_after(seconds(first_ ? options().read_timeout_s : options().idle_timeout_s));
@@ -65,17 +72,30 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
   void on_header(beast::error_code ec) {
     if (ec) return on_read_error(ec);
+    ++state_->in_flight;  // from here to the end of its answer, stopping waits for it
+    counted_ = true;
     const auto& req = parser_->get();
     const auto target = parse_target(req.target());
     if (!target) return reply(error_answer(400, "the request target is not a path"), false);
     target_ = *target;
     if (has_dot_dot(target_.path)) return reply(error_answer(400, "a path may not contain '..'"), false);
     if (state_->stopping) return reply(busy("the server is stopping"), false);
-    if (target_.path.rfind("/v1/", 0) == 0 && !authorised(req))
-      return reply(unauthorised(), false);
+    const bool api = target_.path.rfind("/v1/", 0) == 0;
+    if (api && !same_origin(req))
+      return reply(error_answer(403, "requests from pages of another origin are refused (see --cors)"), false);
+    // A preflight carries no credentials: answered before the token is asked for.
+    if (req.method() == http::verb::options && !options().cors_origin.empty()) return reply(preflight(), false);
+    if (api && !authorised(req)) return reply(unauthorised(), false);
     if (websocket::is_upgrade(req)) return upgrade();
     if (const auto length = parser_->content_length(); length && *length > options().max_body_bytes)
       return reply(too_large(), false);
+    parser_->body_limit(options().max_body_bytes);
+    if (Service::is_work(target_.path)) {  // a place in the queue is held while the body comes
+      if (state_->reading_work + state_->work.pending() >= options().workers + options().queue)
+        return reply(busy("every worker is busy and the queue is full"), false);
+      ++state_->reading_work;
+      reading_ = true;
+    }
     // curl and others wait for "100 Continue" before sending a large body.
     if (beast::iequals(req[http::field::expect], "100-continue")) {
       auto cont = std::make_shared<http::response<http::empty_body>>(http::status::continue_, req.version());
@@ -106,19 +126,17 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   }
 
   void on_body(beast::error_code ec) {
+    done_reading();
     if (ec) return on_read_error(ec);
     Request req = parser_->release();
     keep_alive_ = req.keep_alive();
     const std::string verb(req.method_string());
-    if (verb == "OPTIONS" && !options().cors_origin.empty()) return reply(preflight(), keep_alive_);
     if (target_.path.rfind("/v1/", 0) != 0) {
       if (verb != "GET") return reply(error_answer(405, "static files take GET"), keep_alive_);
       return reply(static_file(options().web_root, target_.path), keep_alive_);
     }
     if (!Service::is_work(target_.path))
       return reply(state_->service.answer(verb, target_.path, target_.query, std::move(req.body())), keep_alive_);
-    ++state_->in_flight;
-    counted_ = true;
     auto job = [self = shared_from_this(), verb, body = std::move(req.body())]() mutable {
       Answer a = self->state_->abandon ? busy("the server is stopping")
                                        : self->state_->service.answer(verb, self->target_.path, self->target_.query,
@@ -145,7 +163,20 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       return reply(busy("already " + std::to_string(options().max_streams) + " live streams"), false);
     }
     stream_.expires_never();  // the WebSocket keeps its own timeouts
+    done_counting();          // the stream is counted as a stream from here
     start_stream_session(state_, std::move(stream_), parser_->release());
+  }
+
+  // A browser names the page's origin on cross-origin requests and on every WebSocket: only
+  // the server's own page, or the --cors origin, may use the API (no other site's page may
+  // drive a loopback server, e.g. open all its streams).
+  bool same_origin(const Request& req) const {
+    const auto origin = req.find(http::field::origin);
+    if (origin == req.end()) return true;  // not a browser, or a same-origin GET
+    const std::string o(origin->value());
+    if (!options().cors_origin.empty() && o == options().cors_origin) return true;
+    const std::string host(req[http::field::host]);
+    return !host.empty() && (o == "http://" + host || o == "https://" + host);
   }
 
   bool authorised(const Request& req) const {
@@ -206,6 +237,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     if (counted_) --state_->in_flight;
     counted_ = false;
   }
+  void done_reading() {
+    if (reading_) --state_->reading_work;
+    reading_ = false;
+  }
 
   // Half-closes, then reads what the client still sends for a moment: a client cut off
   // while it sends (a body over the limit, a refused token) then reads the answer instead of
@@ -228,7 +263,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
   Target target_;
-  bool first_ = true, keep_alive_ = false, counted_ = false;
+  bool first_ = true, keep_alive_ = false, counted_ = false, reading_ = false;
   std::array<char, 8192> discard_;
 };
 

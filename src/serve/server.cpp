@@ -36,7 +36,8 @@ void ServerOptions::validate() const {
   if (!is_loopback(host) && token.empty())
     throw InputError("--host", host + " is not loopback: give --token so that strangers cannot use the server");
   if (workers < 1 || workers > 256) throw InputError("--workers", "must be in [1, 256]");
-  if (queue > 100000) throw InputError("--queue", "must be at most 100000");
+  if (queue < 1 || queue > 100000) throw InputError("--queue", "must be in [1, 100000]");
+  if (max_connections < 1) throw InputError("--max-connections", "must be at least 1");
   if (max_body_bytes < 1024) throw InputError("--max-body", "must be at least 1 KB");
   if (!(max_seconds > 0)) throw InputError("--max-seconds", "must be positive");
   if (!(read_timeout_s > 0) || !(idle_timeout_s > 0) || !(grace_s >= 0))
@@ -47,8 +48,8 @@ void ServerOptions::validate() const {
 
 struct Server::Impl {
   Impl(const Service& service, ServerOptions options)
-      : state(std::make_shared<ServerState>(service, std::move(options))), acceptor(io), signals(io, SIGINT, SIGTERM),
-        grace(io) {}
+      : state(std::make_shared<ServerState>(service, std::move(options))), control(io.get_executor()),
+        acceptor(control), signals(control, SIGINT, SIGTERM), timer(control) {}
 
   void listen() {
     const auto& o = state->options;
@@ -63,11 +64,36 @@ struct Server::Impl {
     port = acceptor.local_endpoint().port();
   }
 
+  // On the control strand, as everything that touches the acceptor, the signals and the timer.
   void accept() {
     acceptor.async_accept(net::make_strand(io), [this](beast::error_code ec, tcp::socket socket) {
-      if (!acceptor.is_open()) return;  // stopping
-      if (!ec) start_http_session(state, std::move(socket));
+      if (state->stopping) return;
+      if (ec) {  // out of descriptors, say: try again in a moment rather than spin
+        timer.expires_after(std::chrono::milliseconds(100));
+        return timer.async_wait([this](beast::error_code) { accept(); });
+      }
+      if (state->connections < state->options.max_connections) {
+        start_http_session(state, std::move(socket));
+      } else {
+        beast::error_code ignored;  // over the cap: refused at once
+        socket.close(ignored);
+      }
       accept();
+    });
+  }
+
+  void on_signal() {
+    signals.async_wait([this](beast::error_code ec, int) {
+      if (ec) return;
+      if (!state->stopping) {
+        begin_stop();
+        on_signal();  // a second signal stops at once
+        return;
+      }
+      logger().warn("serve: a second signal: stopping now");
+      cut_off = true;
+      state->abandon = true;
+      io.stop();
     });
   }
 
@@ -75,10 +101,10 @@ struct Server::Impl {
   void begin_stop() {
     if (state->stopping.exchange(true)) return;
     logger().info("serve: stopping: {} request(s) and {} stream(s) in flight", state->in_flight.load(),
-             state->streams.load());
+                  state->streams.load());
     beast::error_code ec;
     acceptor.close(ec);
-    signals.cancel(ec);
+    timer.cancel();
     close_live_streams(*state, websocket::close_code::going_away, "the server is stopping");
     deadline = std::chrono::steady_clock::now() +
                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -92,18 +118,19 @@ struct Server::Impl {
       cut_off = true;
       state->abandon = true;  // what still runs is cancelled at its next stage
       logger().warn("serve: {} request(s) and {} stream(s) cut off by the grace period", state->in_flight.load(),
-               state->streams.load());
+                    state->streams.load());
       return io.stop();
     }
-    grace.expires_after(std::chrono::milliseconds(50));
-    grace.async_wait([this](beast::error_code) { wait_for_work(); });
+    timer.expires_after(std::chrono::milliseconds(50));
+    timer.async_wait([this](beast::error_code) { wait_for_work(); });
   }
 
   net::io_context io;
-  std::shared_ptr<ServerState> state;
+  std::shared_ptr<ServerState> state;  // outlives every session: none is destroyed on a worker
+  net::strand<net::io_context::executor_type> control;
   tcp::acceptor acceptor;
   net::signal_set signals;
-  net::steady_timer grace;
+  net::steady_timer timer;  // accept back-off, then the drain's polling
   std::chrono::steady_clock::time_point deadline;
   unsigned short port = 0;
   bool cut_off = false;
@@ -119,22 +146,22 @@ Server::~Server() = default;
 
 int Server::run(const std::function<void(unsigned short)>& listening) {
   Impl& s = *impl_;
-  s.signals.async_wait([&s](beast::error_code ec, int) {
-    if (!ec) s.begin_stop();
+  net::dispatch(s.control, [&s] {
+    s.on_signal();
+    s.accept();
   });
-  s.accept();
   if (listening) listening(s.port);
   // Two threads read and write (their work is small); animation runs on the workers.
   std::thread second([&s] { s.io.run(); });
   s.io.run();
   second.join();
   s.state->abandon = true;
-  s.state->work.close();
+  s.state->work.join();  // what a worker still runs ends before the service it uses goes
   return s.cut_off ? 1 : 0;
 }
 
 void Server::stop() {
-  net::post(impl_->io, [this] { impl_->begin_stop(); });
+  net::post(impl_->control, [this] { impl_->begin_stop(); });
 }
 
 }  // namespace talkhead::serve

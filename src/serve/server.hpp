@@ -10,13 +10,16 @@
 // (max_body_bytes, 413 beyond), the time to read a whole request (read_timeout_s: a client
 // sending a byte a second is dropped), idle keep-alive connections (idle_timeout_s), a
 // WebSocket message (max_message_bytes) and a stream's audio (max_seconds), concurrent streams
-// (max_streams; 503 beyond). Work runs on `workers` threads behind a queue of `queue` requests;
-// beyond it, 503 with Retry-After. With a token every /v1 request needs
+// (max_streams; 503 beyond), open connections (max_connections). Work runs on `workers` threads
+// behind a queue of `queue` requests (a request whose body is being read holds its place); beyond
+// it, 503 with Retry-After, told before the body is read. A request carrying an Origin other
+// than the server's own (or --cors's) is refused (403): another site's page cannot use it. With a token every /v1 request needs
 // "Authorization: Bearer TOKEN" (compared in constant time; a WebSocket may give ?token=
 // instead, as browsers cannot set its headers); the constructor refuses (InputError "--host")
 // a host that is not loopback without one. Static files come from web_root only. On SIGINT or
 // SIGTERM (or stop()) the server stops accepting, lets the requests in flight finish within
-// grace_s, closes live streams with 1001 (going away), and run() returns.
+// grace_s, closes live streams with 1001 (going away), and run() returns; a second signal
+// stops at once.
 #pragma once
 #include <filesystem>
 #include <functional>
@@ -42,6 +45,7 @@ struct ServerOptions {
   std::size_t workers = 2;                  // threads that animate
   std::size_t queue = 32;                   // requests waiting for a worker
   std::size_t max_streams = 8;              // concurrent WebSocket streams
+  std::size_t max_connections = 256;        // open connections; beyond, new ones are closed at once
   double grace_s = 10;                      // for requests in flight when stopping
   void validate() const;                    // InputError naming the option
 };
@@ -51,7 +55,8 @@ class Server {
   Server(const Service& service, ServerOptions options);
   ~Server();
   // Serves until a signal or stop(); `listening` is called once with the port bound.
-  // Returns 0 when every request in flight finished, 1 when the grace period cut some off.
+  // Returns 0 when every request and stream in flight finished, 1 when the grace period (or a
+  // second signal) cut some off. Every worker has ended when it returns.
   int run(const std::function<void(unsigned short port)>& listening = {});
   // From any thread: as SIGTERM.
   void stop();

@@ -32,8 +32,10 @@ struct ServerState {
   WorkQueue work;
   std::atomic<bool> stopping{false};   // no new requests; those in flight finish
   std::atomic<bool> abandon{false};    // the grace period is over: cancel what still runs
-  std::atomic<std::size_t> in_flight{0};
+  std::atomic<std::size_t> in_flight{0};    // requests from their header to their answer's end
+  std::atomic<std::size_t> reading_work{0}; // work requests whose body is being read
   std::atomic<std::size_t> streams{0};
+  std::atomic<std::size_t> connections{0};
 
   std::mutex live_mutex;
   std::vector<std::weak_ptr<StreamSession>> live;  // to close when stopping

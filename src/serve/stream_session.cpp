@@ -26,7 +26,8 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
     t.handshake_timeout = std::chrono::seconds(10);
     t.idle_timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(o.idle_timeout_s));
-    t.keep_alive_pings = true;  // a client that is only slow to speak is pinged, not dropped
+    // No pings: a pong would count as the client's activity, and a silent stream is to end.
+    t.keep_alive_pings = false;
     ws_.set_option(t);
     ws_.read_message_max(o.max_message_bytes);
     ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
@@ -39,6 +40,9 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
     }
     ws_.async_accept(upgrade, [self = shared_from_this()](beast::error_code ec) {
       if (ec) return;
+      self->accepted_ = true;
+      if (self->closed_ || self->state_->stopping)  // asked to close during the handshake
+        return self->send_close(websocket::close_code::going_away, "the server is stopping");
       self->read();
     });
   }
@@ -114,34 +118,43 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
 
   void write() {
     if (outbox_.empty()) {
-      writing_ = false;
-      if (ended_) close(websocket::close_code::normal, "");
+      if (ended_ && !closed_) {  // the last frame is out: the normal close
+        closed_ = true;
+        send_close(websocket::close_code::normal, "");
+      }
       return;
     }
     writing_ = true;
     ws_.text(true);
     ws_.async_write(net::buffer(outbox_.front()), [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      if (ec) return;
+      self->writing_ = false;
+      if (ec) return;  // the connection is gone: nothing more is sent
       self->outbox_.pop_front();
-      if (self->pending_close_) return std::exchange(self->pending_close_, nullptr)();
+      if (self->close_after_write_) return self->send_close(self->close_code_, self->close_reason_);
       self->write();
     });
   }
 
+  // Ends the stream with `code`: at once, or after the frame being written, or (during the
+  // handshake) once the handshake is done; one write at a time on a WebSocket.
   void close(websocket::close_code code, std::string reason) {
     if (closed_) return;
     closing_ = closed_ = true;
     if (reason.size() > 123) reason.resize(123);  // a close frame's reason: at most 123 bytes
     // The frames not yet sent are dropped; one being written stays until its write ends.
     outbox_.erase(outbox_.begin() + (writing_ && !outbox_.empty() ? 1 : 0), outbox_.end());
-    auto go = [self = shared_from_this(), code, reason] {
-      self->ws_.async_close(websocket::close_reason(code, reason), [self](beast::error_code) {});
-    };
-    if (writing_) {  // one write at a time: the close goes after the frame being written
-      pending_close_ = go;
+    if (!accepted_) return;  // the handshake's completion sends it
+    if (writing_) {
+      close_after_write_ = true;
+      close_code_ = code;
+      close_reason_ = std::move(reason);
       return;
     }
-    go();
+    send_close(code, reason);
+  }
+
+  void send_close(websocket::close_code code, const std::string& reason) {
+    ws_.async_close(websocket::close_reason(code, reason), [self = shared_from_this()](beast::error_code) {});
   }
 
   static constexpr std::size_t kMaxOutbox = 2000;  // 80 s of frames
@@ -152,9 +165,11 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
   std::unique_ptr<StreamAnimator> animator_;
   std::vector<float> pcm_;
   std::deque<std::string> outbox_;
-  std::function<void()> pending_close_;
   std::size_t samples_ = 0;
-  bool writing_ = false, ended_ = false, closing_ = false, closed_ = false;
+  bool accepted_ = false, writing_ = false, ended_ = false, closing_ = false, closed_ = false;
+  bool close_after_write_ = false;
+  websocket::close_code close_code_ = websocket::close_code::normal;
+  std::string close_reason_;
 };
 
 void start_stream_session(std::shared_ptr<ServerState> state, beast::tcp_stream stream, Request upgrade) {

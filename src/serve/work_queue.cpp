@@ -6,9 +6,12 @@ WorkQueue::WorkQueue(std::size_t workers, std::size_t capacity) : capacity_(capa
   for (std::size_t i = 0; i < workers; ++i) threads_.emplace_back([this] { work(); });
 }
 
-WorkQueue::~WorkQueue() {
+WorkQueue::~WorkQueue() { join(); }
+
+void WorkQueue::join() {
   close();
-  for (auto& t : threads_) t.join();
+  for (auto& t : threads_)
+    if (t.joinable()) t.join();
 }
 
 bool WorkQueue::try_submit(std::function<void()> job) {

@@ -4,8 +4,8 @@
 //
 // Contract: try_submit() never blocks: it returns false when `capacity` jobs are already
 // waiting or the queue is closed. Jobs run in submission order on `workers` threads; a job
-// must not throw (the server's catch everything). close() refuses new jobs; the destructor
-// closes, lets the jobs already queued run, and joins the threads.
+// must not throw (the server's catch everything). close() refuses new jobs; join() and the
+// destructor close, let the jobs already queued run, and join the threads.
 #pragma once
 #include <condition_variable>
 #include <cstddef>
@@ -26,6 +26,8 @@ class WorkQueue {
 
   bool try_submit(std::function<void()> job);
   void close();
+  // close(), then waits for every job taken to end. Idempotent; not from a job.
+  void join();
   // Jobs waiting and running.
   std::size_t pending() const;
 

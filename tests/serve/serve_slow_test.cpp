@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <future>
+#include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sys/socket.h>
 #include <netinet/in.h>
@@ -224,6 +226,20 @@ TEST_F(Serve, BadStreamsAreClosedWithACodeAndAReason) {
   EXPECT_THROW(StreamClient("127.0.0.1", port(), "/v1/stream?method=dnn-window"), std::runtime_error);
 }
 
+// A stream whose client sends nothing ends after the idle timeout (3 s here): it holds a slot.
+TEST_F(Serve, ASilentStreamIsClosed) {
+  StreamClient s("127.0.0.1", port(), "/v1/stream");
+  const auto t0 = std::chrono::steady_clock::now();
+  bool ended = false;
+  try {
+    ended = !s.read();  // no frame can come: the read ends when the server drops the stream
+  } catch (const std::runtime_error&) {
+    ended = true;
+  }
+  EXPECT_TRUE(ended);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(20));
+}
+
 TEST_F(Serve, StreamsBeyondTheLimitAreRefused) {
   StreamClient a("127.0.0.1", port(), "/v1/stream"), b("127.0.0.1", port(), "/v1/stream");
   try {
@@ -253,6 +269,17 @@ TEST_F(Serve, BadRequestsGetOneClearAnswer) {
   expect_json_error(client().request("GET", "/../etc/passwd"), 400, "..");
   expect_json_error(client().request("GET", "/v1/samples/..%2F..%2Fetc"), 400, "..");
   expect_json_error(client().request("GET", "/.hidden"), 404, "no file");
+}
+
+// Another site's page may not drive the server (a loopback server has no token).
+TEST_F(Serve, PagesOfAnotherOriginAreRefused) {
+  const std::string host = "127.0.0.1:" + std::to_string(port());
+  expect_json_error(client().request("GET", "/v1/health", "", {{"Origin", "http://evil.example"}}), 403, "origin");
+  EXPECT_EQ(client().request("GET", "/v1/health", "", {{"Origin", "http://" + host}, {"Host", host}}).status, 200u);
+  EXPECT_THROW(StreamClient("127.0.0.1", port(), "/v1/stream", {{"Origin", "http://evil.example"}}),
+               std::runtime_error);
+  EXPECT_EQ(client().request("GET", "/", "", {{"Origin", "http://evil.example"}}).status, 200u)
+      << "the page itself holds nothing and is served to anyone";
 }
 
 TEST_F(Serve, SamplesAreTheCorpusSentences) {
@@ -306,6 +333,25 @@ TEST(ServeToken, EveryApiRequestNeedsTheToken) {
   }
   // No speech at all: the stream says so in its close.
   EXPECT_EQ(ok.close_code(), 1007);
+  EXPECT_EQ(server.stop(), 0) << slurp(log);
+}
+
+// With --cors and a token: the preflight is answered without the token, the request needs it.
+TEST(ServeCors, ThePreflightNeedsNoTokenAndTheRequestDoes) {
+  const auto log = temp_dir("serve-cors") / "server.log";
+  ServerProcess server(fixture().model, {"--token", "t0k", "--cors", "https://app.example"}, log);
+  HttpClient c("127.0.0.1", server.port());
+  const std::map<std::string, std::string> from_app{{"Origin", "https://app.example"}};
+  const auto pre = c.request("OPTIONS", "/v1/animate", "", from_app);
+  EXPECT_EQ(pre.status, 204u);
+  EXPECT_EQ(pre.headers.at("access-control-allow-origin"), "https://app.example");
+  EXPECT_NE(pre.headers.at("access-control-allow-headers").find("Authorization"), std::string::npos);
+  expect_json_error(c.request("GET", "/v1/health", "", from_app), 401, "Bearer");
+  auto with_token = from_app;
+  with_token["Authorization"] = "Bearer t0k";
+  const auto ok = c.request("GET", "/v1/health", "", with_token);
+  EXPECT_EQ(ok.status, 200u);
+  EXPECT_EQ(ok.headers.at("access-control-allow-origin"), "https://app.example");
   EXPECT_EQ(server.stop(), 0) << slurp(log);
 }
 
