@@ -71,7 +71,7 @@ target_link_libraries(test_serve_slow PRIVATE th_serve GTest::gtest)
 target_include_directories(test_serve_slow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_serve_slow PRIVATE TALKHEAD_BIN="$<TARGET_FILE:talkhead>")
 add_dependencies(test_serve_slow talkhead)
-gtest_discover_tests(test_serve_slow PROPERTIES LABELS serve-slow TIMEOUT 600 DISCOVERY_TIMEOUT 60
+gtest_discover_tests(test_serve_slow DISCOVERY_TIMEOUT 60 PROPERTIES LABELS serve-slow TIMEOUT 600
                      FIXTURES_REQUIRED serve_model ENVIRONMENT "TALKHEAD_SERVE_FIXTURE=${serve_fixture}")
 find_program(CHROMIUM chromium)
 find_program(CHROMEDRIVER chromedriver)

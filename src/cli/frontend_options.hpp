@@ -73,8 +73,8 @@ struct LabelArgs {
 
 // prepare_split with the command's front-end options, listing skipped sentences on stderr.
 inline PreparedSplit prepare_corpus(const std::string& dir, const std::string& split, const FrontEndArgs& args,
-                                     bool recognize = false) {
-  PreparedSplit out = prepare_split(dir, split, args.options(), args.cache(), args.skip_bad, recognize);
+                                     bool recognize = false, const Shard& shard = {}) {
+  PreparedSplit out = prepare_split(dir, split, args.options(), args.cache(), args.skip_bad, recognize, shard);
   for (const auto& s : out.skipped) std::cerr << "talkhead: skipped: " << s << "\n";
   return out;
 }

@@ -1,6 +1,7 @@
 // talkhead train | synth | eval
 #include <fmt/format.h>
 
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <algorithm>
@@ -107,7 +108,7 @@ int run_methods(const MethodsCommand& c) {
 }
 
 struct SynthCommand {
-  std::string model, media, output, method, exports, batch;
+  std::string model, media, output, method, exports, batch, shard;
   ExportOptions export_options;
   bool no_smoothness = false;
   bool strict_face = false;
@@ -128,8 +129,9 @@ nlohmann::json synth_line(const Animator& animator, const std::filesystem::path&
 
 // --batch: every line into OUTDIR/NAME/, one line per thread; a failed line is reported and
 // the others go on; exit 1 at the end if any failed.
-int run_batch_list(const Animator& animator, const SynthRequest& request, const SynthCommand& c) {
-  const auto lines = read_batch(c.batch);
+int run_batch_list(const Animator& animator, const SynthRequest& request, const SynthCommand& c,
+                   const Shard& shard) {
+  const auto lines = lines_of_shard(read_batch(c.batch), shard);
   std::vector<nlohmann::json> summaries(lines.size());
   const auto errors = run_batch(lines, [&](const BatchLine& line) {
     summaries[&line - lines.data()] =
@@ -155,6 +157,7 @@ int run_batch_list(const Animator& animator, const SynthRequest& request, const 
 
 int run_synth(const SynthCommand& c) {
   if (c.batch.empty() == c.media.empty()) throw UsageError("give either MEDIA or --batch LIST");
+  if (!c.shard.empty() && c.batch.empty()) throw UsageError("--shard takes part of a --batch list");
   if (!c.batch.empty() && c.labels.source(false).kind != LabelSource::Kind::recognize)
     throw UsageError("--batch takes its labels from the list (a transcript per line, or a label file beside the media)");
   const LabelSource labels = c.labels.source(false);  // two label sources: a usage error, before any work
@@ -165,7 +168,9 @@ int run_synth(const SynthCommand& c) {
   request.strict_face = c.strict_face;
   request.frontend = c.frontend.options();
   request.exports = c.export_options;
+  Shard shard;
   check_options([&] {
+    if (!c.shard.empty()) shard = Shard::parse(c.shard);
     request.synthesis.validate();
     if (!c.exports.empty()) request.exports.names = parse_exports(c.exports);
     request.exports.validate();
@@ -179,7 +184,7 @@ int run_synth(const SynthCommand& c) {
     for (const auto& m : animator.methods()) held += " " + m;
     throw UsageError("--method: " + c.model + " has no method '" + c.method + "'; it has" + held);
   }
-  if (!c.batch.empty()) return run_batch_list(animator, request, c);
+  if (!c.batch.empty()) return run_batch_list(animator, request, c, shard);
   print_json(synth_line(animator, c.media, labels, request, c.output));
   return 0;
 }
@@ -221,15 +226,44 @@ void print_evaluation(const Evaluation& e, bool recognised) {
 namespace {
 
 struct EvalCommand {
-  std::vector<std::string> models;
-  std::string corpus, split, methods;
+  std::vector<std::string> models, merge;
+  std::string corpus, split, methods, shard;
   bool json = false, recognize = false, no_smoothness = false;
   SynthesisOptions options;
   FrontEndArgs frontend;
 };
 
+// --merge: the evaluations of a split's shards as the table of one run.
+int run_eval_merge(const EvalCommand& c) {
+  std::vector<std::pair<std::string, nlohmann::json>> files;
+  for (const auto& f : c.merge) {
+    std::ifstream in(f);
+    if (!in) throw InputError(f, "cannot be read");
+    auto j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_discarded()) throw InputError(f, "is not JSON");
+    files.emplace_back(f, std::move(j));
+  }
+  const MergedEvaluation m = merge_evaluations(files);
+  if (c.json) {
+    print_json(evaluation_json(m.evaluation, m.labels, m.names, m.positions));
+    return 0;
+  }
+  print_evaluation(m.evaluation, m.labels == LabelOrigin::recognised);
+  return 0;
+}
+
 int run_eval(const EvalCommand& c) {
-  check_options([&] { c.options.validate(); });
+  if (!c.merge.empty()) {
+    if (!c.models.empty() || !c.corpus.empty() || !c.shard.empty())
+      throw UsageError("--merge takes evaluation files alone (no --model, CORPUS or --shard)");
+    return run_eval_merge(c);
+  }
+  if (c.models.empty() || c.corpus.empty()) throw UsageError("give --model M and CORPUS (or --merge FILES)");
+  Shard shard;
+  check_options([&] {
+    c.options.validate();
+    if (!c.shard.empty()) shard = Shard::parse(c.shard);
+  });
   if (!c.methods.empty())
     for (auto& m : split(c.methods, ','))
       if (!find_method_type(trim(m)))
@@ -238,17 +272,23 @@ int run_eval(const EvalCommand& c) {
   for (const auto& m : c.models) loaded.push_back(TalkingHeadModel::load(m));
   std::vector<const TalkingHeadModel*> models;
   for (const auto& m : loaded) models.push_back(&m);
-  auto data = prepare_corpus(c.corpus, c.split, c.frontend, c.recognize);
+  auto data = prepare_corpus(c.corpus, c.split, c.frontend, c.recognize, shard);
   SynthesisOptions o = c.options;
   o.smoothness = !c.no_smoothness;
   std::vector<std::string> methods;
   if (!c.methods.empty())
     for (auto& m : split(c.methods, ',')) methods.push_back(trim(m));
-  Evaluation e = evaluate(models, data.sentences, data.media, methods, o, c.frontend.cache());
+  // An empty shard (more shards than sentences) evaluates nothing: an empty evaluation.
+  Evaluation e = data.sentences.empty() ? Evaluation{}
+                                        : evaluate(models, data.sentences, data.media, methods, o, c.frontend.cache());
   if (c.json) {
-    nlohmann::json j = evaluation_json(e, c.recognize ? LabelOrigin::recognised : LabelOrigin::aligned);
+    std::vector<std::string> names;
+    for (const auto& s : data.sentences) names.push_back(s.name);
+    nlohmann::json j =
+        evaluation_json(e, c.recognize ? LabelOrigin::recognised : LabelOrigin::aligned, names, data.positions);
     j["corpus"] = c.corpus;
     j["split"] = c.split;
+    if (!shard.whole()) j["shard"] = shard.text();
     print_json(j);
     return 0;
   }
@@ -400,6 +440,7 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   synth->add_option("--batch", s->batch,
                     "File of lines MEDIA<TAB>TRANSCRIPT (no transcript: a .lab/.TextGrid/.align beside the media, "
                     "else recognition): each into OUTDIR/NAME/, the model loaded once, lines in parallel");
+  synth->add_option("--shard", s->shard, "With --batch: only part I of N of its lines (I/N, a stable partition by name)");
   s->labels.add_to(synth);  // none given: phone recognition
   synth->add_option("--method", s->method,
                     "Method, by name or alias: any the model holds ('talkhead methods' lists them; "
@@ -423,10 +464,12 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   auto e = std::make_shared<EvalCommand>();
   auto* ev = app.add_subcommand("eval", "AMSE and ACC (the paper's Table 1) of synthesis against fitted video");
   ev->add_option("--model", e->models, "Model file; repeat for several")
-      ->required()
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  ev->add_option("CORPUS", e->corpus, "Corpus directory")->required();
+  ev->add_option("CORPUS", e->corpus, "Corpus directory");
+  ev->add_option("--shard", e->shard, "Only part I of N of the split (I/N, a stable partition by name)");
+  ev->add_option("--merge", e->merge, "Evaluation files (eval --json of shards) to merge into one table")
+      ->allow_extra_args(true);
   ev->add_option("--split", e->split, "Test sentences (e.g. splits/test.txt)");
   ev->add_option("--methods", e->methods, "Comma-separated method names (default: all the models provide)");
   ev->add_flag("--json", e->json, "Print JSON");

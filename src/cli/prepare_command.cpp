@@ -12,15 +12,20 @@ namespace talkhead::cli {
 namespace {
 
 struct PrepareCommand {
-  std::string corpus, split;
+  std::string corpus, split, shard;
   bool json = false;
   FrontEndArgs frontend;
 };
 
 int run_prepare(const PrepareCommand& c) {
   Corpus corpus = scan_corpus(c.corpus);
+  Shard shard;
+  check_options([&] {
+    if (!c.shard.empty()) shard = Shard::parse(c.shard);
+  });
   auto sentences = c.split.empty() ? corpus.sentences : read_split(c.split, corpus);
   if (sentences.empty()) throw InputError(c.corpus, "no sentences");
+  std::erase_if(sentences, [&](const SentenceFiles& s) { return !shard.holds(s.name); });
   auto report = prepare(sentences, c.frontend.options(), c.frontend.cache(), c.frontend.skip_bad);
   std::size_t frames = 0;
   std::map<std::string, int> sources;
@@ -50,6 +55,7 @@ void add_prepare_command(CLI::App& app, Actions& actions) {
   auto* cmd = app.add_subcommand("prepare", "Compute and cache the MFCC and phone labels of every sentence");
   cmd->add_option("CORPUS", c->corpus, "Corpus directory")->required();
   cmd->add_option("--split", c->split, "Only the sentences listed in this file");
+  cmd->add_option("--shard", c->shard, "Only part I of N of them (I/N, a stable partition by name)");
   cmd->add_flag("--json", c->json, "Print the summary as JSON");
   c->frontend.add_to(cmd);
   actions.push_back({cmd, [c] { return run_prepare(*c); }});

@@ -108,12 +108,21 @@ Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const st
         throw InputError(media[e % test.size()].string(), x.problem());
       }
     }
+  std::vector<std::string> names;
+  for (const auto& c : chosen) names.push_back(c.name);
+  return summarise_evaluation(names, std::move(scores), std::move(seconds));
+}
+
+Evaluation summarise_evaluation(const std::vector<std::string>& names, std::vector<std::vector<SentenceScore>> scores,
+                                std::vector<std::vector<double>> seconds) {
   Evaluation e;
-  e.sentences = test.size();
-  for (std::size_t j = 0; j < chosen.size(); ++j) {
-    e.methods.push_back(summarise(chosen[j].name, scores[j]));
+  e.sentences = scores.empty() ? 0 : scores.front().size();
+  for (std::size_t j = 0; j < names.size(); ++j) {
+    e.methods.push_back(summarise(names[j], scores[j]));
     for (double s : seconds[j]) e.methods.back().synthesis_seconds += s;
   }
+  e.scores = std::move(scores);
+  e.seconds = std::move(seconds);
   return e;
 }
 

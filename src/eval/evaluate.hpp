@@ -16,7 +16,16 @@ namespace talkhead {
 struct Evaluation {
   std::vector<MethodSummary> methods;
   std::size_t sentences = 0;
+  // What the summaries are made of, so that shards of one evaluation can be merged into it:
+  // per method (as `methods`), per sentence (in the test's order) its score and seconds.
+  std::vector<std::vector<SentenceScore>> scores;
+  std::vector<std::vector<double>> seconds;
 };
+
+// The summaries of per-sentence scores and seconds (scores[j][i], seconds[j][i] of method
+// names[j]): what evaluate() returns for them, so a merge of shards equals one run.
+Evaluation summarise_evaluation(const std::vector<std::string>& names, std::vector<std::vector<SentenceScore>> scores,
+                                std::vector<std::vector<double>> seconds);
 
 Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const std::vector<SentenceData>& test,
                     const std::vector<std::filesystem::path>& media, std::vector<std::string> methods,

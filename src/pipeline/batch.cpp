@@ -56,6 +56,11 @@ std::vector<BatchLine> read_batch(const std::filesystem::path& list) {
   return out;
 }
 
+std::vector<BatchLine> lines_of_shard(std::vector<BatchLine> lines, const Shard& shard) {
+  std::erase_if(lines, [&](const BatchLine& l) { return !shard.holds(l.name); });
+  return lines;
+}
+
 std::vector<std::string> run_batch(const std::vector<BatchLine>& lines,
                                    const std::function<void(const BatchLine&)>& work) {
   std::vector<std::string> errors(lines.size());

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/shard.hpp"
 #include "phonetics/labeler.hpp"
 
 namespace talkhead {
@@ -26,6 +27,9 @@ struct BatchLine {
 // LIST: one line per utterance, `MEDIA<TAB>TRANSCRIPT` or `MEDIA` alone; relative media paths
 // are taken from the list's directory; empty lines and lines starting with # are skipped.
 std::vector<BatchLine> read_batch(const std::filesystem::path& list);
+
+// The lines whose name `shard` holds, in the list's order (may be none).
+std::vector<BatchLine> lines_of_shard(std::vector<BatchLine> lines, const Shard& shard);
 
 std::vector<std::string> run_batch(const std::vector<BatchLine>& lines,
                                    const std::function<void(const BatchLine&)>& work);

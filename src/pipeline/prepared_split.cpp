@@ -1,22 +1,34 @@
 #include "pipeline/prepared_split.hpp"
 
+#include <map>
+
 #include "core/error.hpp"
 
 namespace talkhead {
 
 PreparedSplit prepare_split(const std::filesystem::path& dir, const std::filesystem::path& split,
-                            const FrontEndOptions& options, const Cache& cache, bool skip_bad, bool recognise) {
+                            const FrontEndOptions& options, const Cache& cache, bool skip_bad, bool recognise,
+                            const Shard& shard) {
   Corpus corpus = scan_corpus(dir);
-  auto sentences = split.empty() ? corpus.sentences : read_split(split, corpus);
-  if (sentences.empty()) throw InputError(dir.string(), "no sentences");
+  const auto whole = split.empty() ? corpus.sentences : read_split(split, corpus);
+  if (whole.empty()) throw InputError(dir.string(), "no sentences");
+  std::vector<SentenceFiles> sentences;
+  std::map<std::string, std::size_t> position;
+  for (std::size_t i = 0; i < whole.size(); ++i)
+    if (shard.holds(whole[i].name)) {
+      sentences.push_back(whole[i]);
+      position[whole[i].name] = i;
+    }
+  PreparedSplit out;
+  if (sentences.empty()) return out;  // an empty shard
   if (recognise)
     for (auto& s : sentences) s.lab = s.textgrid = s.align = s.transcript = std::nullopt;
   auto report = prepare(sentences, options, cache, skip_bad);
-  PreparedSplit out;
   out.skipped = std::move(report.skipped);
   for (auto& d : report.sentences) {
     for (const auto& s : sentences)
       if (s.name == d.name) out.media.push_back(s.media);
+    out.positions.push_back(position.at(d.name));
     out.sentences.push_back(std::move(d));
   }
   return out;

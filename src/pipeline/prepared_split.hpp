@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/shard.hpp"
 #include "frontend/frontend.hpp"
 
 namespace talkhead {
@@ -16,13 +17,15 @@ namespace talkhead {
 struct PreparedSplit {
   std::vector<SentenceData> sentences;
   std::vector<std::filesystem::path> media;
-  std::vector<std::string> skipped;  // "FILE: problem" per sentence left out
+  std::vector<std::size_t> positions;  // each sentence's place in the whole split (or corpus)
+  std::vector<std::string> skipped;    // "FILE: problem" per sentence left out
 };
 
 // `split` empty: every sentence of the corpus. `recognise`: label every sentence by phone
-// recognition, ignoring its label files.
+// recognition, ignoring its label files. `shard`: only the sentences whose name it holds (a
+// shard may be empty; the whole split may not).
 PreparedSplit prepare_split(const std::filesystem::path& corpus, const std::filesystem::path& split,
                             const FrontEndOptions& options, const Cache& cache, bool skip_bad = false,
-                            bool recognise = false);
+                            bool recognise = false, const Shard& shard = {});
 
 }  // namespace talkhead

@@ -3,6 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
 
 namespace talkhead {
 
@@ -41,15 +45,119 @@ std::string stream_frame_json(const StreamFrame& f, std::optional<double> proces
   return line + "}";
 }
 
-nlohmann::json evaluation_json(const Evaluation& e, LabelOrigin labels) {
+namespace {
+
+nlohmann::json maybe(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+double number_or_nan(const nlohmann::json& j) {
+  return j.is_number() ? j.get<double>() : std::numeric_limits<double>::quiet_NaN();
+}
+
+nlohmann::json sentence_json(const SentenceScore& s, double seconds, const std::string& name, std::size_t position) {
+  return {{"name", name},
+          {"position", position},
+          {"mse", s.mse},
+          {"cc", s.cc},
+          {"nmse", s.nmse},
+          {"lip_rmse_px", s.lip_rmse_px},
+          {"cc_by_param", std::vector<double>(s.cc_by_param.data(), s.cc_by_param.data() + s.cc_by_param.size())},
+          {"cc_speech", maybe(s.cc_speech)},
+          {"cc_silence", maybe(s.cc_silence)},
+          {"seconds", seconds}};
+}
+
+SentenceScore sentence_score(const nlohmann::json& j) {
+  SentenceScore s;
+  s.mse = j.at("mse").get<double>();
+  s.cc = j.at("cc").get<double>();
+  s.nmse = j.at("nmse").get<double>();
+  s.lip_rmse_px = j.at("lip_rmse_px").get<double>();
+  const auto by_param = j.at("cc_by_param").get<std::vector<double>>();
+  s.cc_by_param = Eigen::Map<const Eigen::VectorXd>(by_param.data(), static_cast<Eigen::Index>(by_param.size()));
+  s.cc_speech = number_or_nan(j.at("cc_speech"));
+  s.cc_silence = number_or_nan(j.at("cc_silence"));
+  return s;
+}
+
+}  // namespace
+
+nlohmann::json evaluation_json(const Evaluation& e, LabelOrigin labels, const std::vector<std::string>& names,
+                               const std::vector<std::size_t>& positions) {
   nlohmann::json j = {{"sentences", e.sentences}, {"labels", to_string(labels)}, {"methods", nlohmann::json::array()}};
-  for (const auto& m : e.methods)
-    j["methods"].push_back({{"name", m.name}, {"amse", m.amse}, {"amse_sd", m.amse_sd}, {"acc", m.acc},
-                            {"acc_sd", m.acc_sd}, {"nmse", m.nmse}, {"lip_rmse_px", m.lip_rmse_px},
-                            {"acc_speech", m.acc_speech}, {"acc_silence", m.acc_silence},
-                            {"acc_by_param", m.acc_by_param},
-                            {"synthesis_s_per_sentence", m.synthesis_seconds / std::max<std::size_t>(1, m.sentences)}});
+  for (std::size_t k = 0; k < e.methods.size(); ++k) {
+    const MethodSummary& m = e.methods[k];
+    nlohmann::json row = {{"name", m.name}, {"amse", m.amse}, {"amse_sd", m.amse_sd}, {"acc", m.acc},
+                          {"acc_sd", m.acc_sd}, {"nmse", m.nmse}, {"lip_rmse_px", m.lip_rmse_px},
+                          {"acc_speech", m.acc_speech}, {"acc_silence", m.acc_silence},
+                          {"acc_by_param", m.acc_by_param},
+                          {"synthesis_s_per_sentence", m.synthesis_seconds / std::max<std::size_t>(1, m.sentences)}};
+    if (!names.empty() && k < e.scores.size()) {
+      row["per_sentence"] = nlohmann::json::array();
+      for (std::size_t i = 0; i < e.scores[k].size() && i < names.size(); ++i)
+        row["per_sentence"].push_back(sentence_json(e.scores[k][i], e.seconds[k][i], names[i],
+                                                    i < positions.size() ? positions[i] : i));
+    }
+    j["methods"].push_back(std::move(row));
+  }
   return j;
+}
+
+MergedEvaluation merge_evaluations(const std::vector<std::pair<std::string, nlohmann::json>>& files) {
+  struct Row {
+    std::size_t position;
+    std::string name;
+    std::vector<SentenceScore> scores;
+    std::vector<double> seconds;
+  };
+  std::vector<std::string> methods;
+  std::optional<std::string> labels;
+  std::map<std::size_t, Row> rows;  // by place in the split
+  for (const auto& [file, j] : files) {
+    try {
+      if (j.at("sentences").get<std::size_t>() == 0) continue;  // an empty shard
+      std::vector<std::string> names;
+      for (const auto& m : j.at("methods")) names.push_back(m.at("name").get<std::string>());
+      const std::string l = j.at("labels").get<std::string>();
+      if (!labels) {
+        labels = l;
+        methods = names;
+      }
+      if (names != methods) throw InputError(file, "evaluates other methods than " + files.front().first);
+      if (l != *labels) throw InputError(file, "has " + l + " labels, the others " + *labels);
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        const auto& m = j["methods"][k];
+        if (!m.contains("per_sentence"))
+          throw InputError(file, "has no per-sentence scores (not written by talkhead eval --json)");
+        for (const auto& s : m["per_sentence"]) {
+          const auto position = s.at("position").get<std::size_t>();
+          Row& r = rows[position];
+          if (k == 0) {
+            if (!r.name.empty()) throw InputError(file, "sentence " + r.name + " is also in another file");
+            r.position = position;
+            r.name = s.at("name").get<std::string>();
+          }
+          r.scores.push_back(sentence_score(s));
+          r.seconds.push_back(s.at("seconds").get<double>());
+        }
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(file, std::string("is not an evaluation of talkhead eval --json (") + e.what() + ")");
+    }
+  }
+  MergedEvaluation out;
+  out.labels = labels == std::string("recognised") ? LabelOrigin::recognised : LabelOrigin::aligned;
+  std::vector<std::vector<SentenceScore>> scores(methods.size());
+  std::vector<std::vector<double>> seconds(methods.size());
+  for (const auto& [position, r] : rows) {
+    if (r.scores.size() != methods.size()) throw InputError(r.name, "is not scored by every method");
+    out.names.push_back(r.name);
+    out.positions.push_back(position);
+    for (std::size_t k = 0; k < methods.size(); ++k) {
+      scores[k].push_back(r.scores[k]);
+      seconds[k].push_back(r.seconds[k]);
+    }
+  }
+  out.evaluation = summarise_evaluation(methods, std::move(scores), std::move(seconds));
+  return out;
 }
 
 nlohmann::json methods_json(const TalkingHeadModel& model) {

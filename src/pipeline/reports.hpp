@@ -18,8 +18,26 @@ namespace talkhead {
 nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem::path& out);
 
 // {"sentences", "labels", "methods": [{"name", "amse", "amse_sd", "acc", "acc_sd", "nmse",
-//  "lip_rmse_px", "acc_speech", "acc_silence", "acc_by_param", "synthesis_s_per_sentence"}]}.
-nlohmann::json evaluation_json(const Evaluation& e, LabelOrigin labels);
+//  "lip_rmse_px", "acc_speech", "acc_silence", "acc_by_param", "synthesis_s_per_sentence",
+//  "per_sentence"?}]}. With the sentences' names and their places in the whole split, each
+// method also lists "per_sentence": [{"name", "position", "mse", "cc", "nmse", "lip_rmse_px",
+// "cc_by_param", "cc_speech", "cc_silence" (null where undefined), "seconds"}], exact (every
+// double as it round-trips), so that merge_evaluations() of shards gives one run's table.
+nlohmann::json evaluation_json(const Evaluation& e, LabelOrigin labels, const std::vector<std::string>& names = {},
+                               const std::vector<std::size_t>& positions = {});
+
+// Evaluations of disjoint shards of one split (evaluation_json with per-sentence scores, each
+// with the file it came from) as the one evaluation of them all: sentences in the order of
+// their places in the split, so the means are bit for bit those of one run. InputError naming
+// the file for one without per-sentence scores, other methods or labels than the first's, or
+// a sentence another file has too.
+struct MergedEvaluation {
+  Evaluation evaluation;
+  LabelOrigin labels = LabelOrigin::aligned;
+  std::vector<std::string> names;
+  std::vector<std::size_t> positions;
+};
+MergedEvaluation merge_evaluations(const std::vector<std::pair<std::string, nlohmann::json>>& files);
 
 // {"methods": [names], "types": [{"name", "aliases", "summary", "reads_audio", "reads_phones",
 //  "settings", "context_frames"}], "default_aligned", "default_recognised", "validation":

@@ -52,15 +52,22 @@ class Serve : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     log_ = std::filesystem::temp_directory_path() / ("talkhead-serve-test-" + std::to_string(::getpid()) + ".log");
-    server_ = new ServerProcess(fixture().model,
-                                {"--samples", mini_corpus().string(), "--max-body", "2", "--max-seconds", "5",
-                                 "--read-timeout", "2", "--idle-timeout", "3", "--max-streams", "2"},
-                                log_);
+    try {
+      server_ = new ServerProcess(fixture().model,
+                                  {"--samples", mini_corpus().string(), "--max-body", "2", "--max-seconds", "5",
+                                   "--read-timeout", "2", "--idle-timeout", "3", "--max-streams", "2"},
+                                  log_);
+    } catch (const std::exception& e) {
+      setup_error_ = e.what();  // each test fails with it
+    }
   }
   static void TearDownTestSuite() {
+    if (!server_) return;
     EXPECT_EQ(server_->stop(), 0) << slurp(log_);
     delete server_;
+    server_ = nullptr;
   }
+  void SetUp() override { ASSERT_NE(server_, nullptr) << "no server: " << setup_error_; }
   static unsigned short port() { return server_->port(); }
   static HttpClient client() { return HttpClient("127.0.0.1", port()); }
   // POST /v1/animate with `body` and the query.
@@ -68,9 +75,10 @@ class Serve : public ::testing::Test {
     return client().request("POST", "/v1/animate?" + query, body);
   }
   void TearDown() override {  // whatever a test did, the server still answers
-    EXPECT_EQ(client().request("GET", "/v1/health").status, 200u) << slurp(log_);
+    if (server_) EXPECT_EQ(client().request("GET", "/v1/health").status, 200u) << slurp(log_);
   }
   static inline ServerProcess* server_ = nullptr;
+  static inline std::string setup_error_;
   static inline std::filesystem::path log_;
 };
 
