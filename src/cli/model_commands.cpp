@@ -22,9 +22,9 @@ namespace {
 
 struct TrainCommand {
   std::string output, switching = "vlmm", state_report, points = "lower-face";
-  std::string corpus, split, validation;
+  std::string corpus, split, validation, methods;
   TrainRequest request;
-  bool print_options = false;
+  bool print_options = false, json = false;
   FrontEndArgs frontend;
 };
 
@@ -50,6 +50,12 @@ int run_train(TrainCommand& c) {
   r.frontend = c.frontend.options();
   r.skip_bad = c.frontend.skip_bad;
   r.skipped = [](const std::string& s) { std::cerr << "talkhead: skipped: " << s << "\n"; };
+  for (const auto& name : split(c.methods, ',')) {  // names or aliases, as the registry's names
+    if (trim(name).empty()) continue;
+    const MethodType* t = find_method_type(trim(name));
+    if (!t) throw UsageError("--methods: no method is called '" + trim(name) + "'; methods: " + method_type_list());
+    r.options.methods.only.push_back(t->name);
+  }
   TrainOptions resolved;
   check_options([&] {
     r.options.aam.points = PointSet::parse(c.points);
@@ -74,6 +80,11 @@ int run_train(TrainCommand& c) {
   if (report.scoring_seconds > 0) std::cerr << ", validation scores " << report.scoring_seconds << " s";
   std::cerr << ") -> " << c.output << "\n";
   print_method_scores(std::cerr, model);
+  if (c.json) {
+    nlohmann::json j = training_json(report, model);
+    j["model"] = c.output;
+    print_json(j);
+  }
   return 0;
 }
 
@@ -194,7 +205,8 @@ int run_synth(const SynthCommand& c) {
 void print_method_scores(std::ostream& out, const TalkingHeadModel& model) {
   const auto& scores = model.method_scores();
   if (scores.empty()) {
-    out << "no validation scores (trained without --validation): synth defaults to " << model.paper_method()
+    out << "no validation scores (trained without --validation): synth defaults to "
+        << model.default_method(LabelOrigin::aligned)
         << "\n";
     return;
   }
@@ -375,6 +387,10 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   train->add_option("--validation", t->validation,
                     "Sentences choosing the methods' settings and the default method (splits/validation.txt)");
   train->add_option("-o,--output", t->output, "Model file to write (required unless --print-options)");
+  train->add_option("--methods", t->methods,
+                    "Train only these methods (comma list of names or aliases) and what they need; the SSGPDM's "
+                    "state models only when one of its methods is named (default: every method)");
+  train->add_flag("--json", t->json, "Also print a JSON report: each stage's and each method's seconds, the scores");
   train->add_flag("--print-options", t->print_options,
                   "Print the options training would run with (JSON: every network's settings) and exit");
   train->add_option("--switching", t->switching, "Switching states: vlmm, or phoneme (the paper's comparison)")

@@ -1,5 +1,7 @@
 #include "methods/registry.hpp"
 
+#include <algorithm>
+
 #include <chrono>
 #include <exception>
 
@@ -148,7 +150,17 @@ void MethodOptions::share_network_options(std::uint64_t seed) {
   stream_network.seed = shared.seed;
 }
 
+bool MethodOptions::trains(const MethodType& row) const {
+  if (only.empty()) return row.wanted ? row.wanted(*this) : true;
+  return std::find(only.begin(), only.end(), row.name) != only.end();
+}
+
 void MethodOptions::validate() const {
+  for (const auto& name : only) {
+    const MethodType* t = find_method_type(name);
+    if (!t || t->name != name)
+      throw InputError("--methods", "no method is called '" + name + "'; methods: " + method_type_list());
+  }
   phone_network.validate();
   audio_network.validate();
   stream_network.validate();
@@ -163,7 +175,7 @@ std::vector<MethodPtr> train_methods(const MethodTrainingData& train, const Meth
   options.validate();
   std::vector<const MethodType*> rows;
   for (const auto& t : method_types())
-    if (t.train && t.wanted(options)) rows.push_back(&t);
+    if (t.train && options.trains(t)) rows.push_back(&t);
   std::vector<MethodPtr> out(rows.size());
   std::vector<double> took(rows.size(), 0);
   // A method that fails names itself (item_error): a library's exception or running out of

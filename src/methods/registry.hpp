@@ -29,6 +29,8 @@
 namespace talkhead {
 
 // How the trained methods are trained (the SSGPDM's options are the talking head's).
+struct MethodType;
+
 struct MethodOptions {
   bool networks = true;                    // train dnn-window and dnn-window-audio
   nn::WindowNetworkOptions phone_network;  // dnn-window
@@ -53,6 +55,12 @@ struct MethodOptions {
   // loses", and stores its training data: +37 MB on GRID's 250 sentences).
   bool sparse_sgpdm_on = false;
   SparseSgpdmOptions sparse_sgpdm;
+  // `train --methods`: the registry names (no aliases) to train, overriding the flags above;
+  // empty: what the flags ask for. The SSGPDM's rows name its state models (trained by the
+  // talking head, model/talking_head.hpp: TrainOptions::trains_state_models).
+  std::vector<std::string> only;
+  // Whether a row is to be trained: named in `only`, or (when it is empty) wanted by the flags.
+  bool trains(const MethodType& row) const;
 
   // The rule every client applies after setting options from its user: the two window
   // networks share one set of options (phone_network's) but each keeps its own input window;
@@ -60,6 +68,7 @@ struct MethodOptions {
   // (dropout, learning rate, weight decay, batch, epochs, patience); every network gets
   // `seed`.
   void share_network_options(std::uint64_t seed);
+  // Every part's validate(); `only` names rows of the registry (InputError("--methods", ...)).
   void validate() const;
 };
 

@@ -1,4 +1,4 @@
-// Talking-head model file (version 8; version 7 is read too): one binary record (core/binary.hpp), magic
+// Talking-head model file (version 9; versions 7 and 8 are read too): one binary record (core/binary.hpp), magic
 // "THMODEL\0", then the state models' SGPDM records one after another, each with its own
 // checksum (the file ends with the last), so that a load checks the model record's bytes and
 // leaves the state models, four fifths of the file, for their first use. The model record's
@@ -10,7 +10,8 @@
 // (0: untrained), then the trained methods (name and parameters each), the methods' validation
 // scores (v3), and a sample of the state models' training frames (v7: the speaker's mouth
 // range without reading the state models), and the training sentences' AAM fit PSNRs (v8:
-// whether a video's face is the speaker's).
+// whether a video's face is the speaker's). Version 9: a model may hold no state models at all
+// (trained with --methods naming other methods alone): every state's record is then empty.
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -29,8 +30,8 @@ constexpr char kMagic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
 // 4: SGPDM records with inducing points (version 2), the sgpdm-sparse method;
 // 5: the background frame's 68 landmarks; 6: XXH3 checksums, SGPDM records with predictors
 // (version 4); 7: the state models' records after the model record, each checked on its own;
-// 8: the training sentences' fit PSNRs
-constexpr std::uint32_t kVersion = 8;
+// 8: the training sentences' fit PSNRs; 9: models without state models
+constexpr std::uint32_t kVersion = 9;
 constexpr std::uint32_t kOldestVersion = 7;
 }  // namespace
 
@@ -150,11 +151,30 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
   }
   if (end != in.size())
     throw InputError(origin, "talkhead model has bytes after its last state model");
-  for (std::uint64_t s = 0; s < states; ++s)
+  const bool no_state_models =
+      std::all_of(records.begin(), records.end(), [](const StateModels::Extent& e) { return e.size == 0; });
+  if (no_state_models && version < 9) r.fail("has no state models");
+  for (std::uint64_t s = 0; s < states && !no_state_models; ++s)
     if (records[core.fallback[s]].size == 0) r.fail("has a state whose fallback has no model");
+  // Each state model, when it is read, must fit the audio and visual sizes checked here.
+  const auto k = m.aam_.params();
+  StateModels::Check fits = [k, audio = core.input_width(m.audio_mean_.size()), origin](const gp::Sgpdm& g) {
+    if (g.visual_params().log_w.size() != k || g.audio_params().log_w.size() != audio)
+      throw InputError(origin, "talkhead model has a state model of another audio or visual size");
+  };
+  if (file) {
+    core.models = StateModels(file, std::move(records), std::move(fits));
+  } else {  // the records' bytes are the caller's: read them now, from `in`
+    StateModels::Models models(records.size());
+    for (std::size_t s = 0; s < records.size(); ++s)
+      if (records[s].size > 0)
+        models[s] = StateModels::read_record(in.substr(records[s].offset, records[s].size), origin, fits);
+    core.models = StateModels(std::move(models));
+  }
   auto nb = r.count(64);
   for (std::uint64_t b = 0; b < nb; ++b) m.trained_.push_back(read_method(r));
   m.assemble_methods();
+  if (m.methods().empty()) r.fail("holds no method");
   const auto methods = m.methods();
   for (auto n = r.count(256); n > 0; --n) {
     MethodScore s;
@@ -183,24 +203,9 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
     if (!std::is_sorted(m.training_fit_psnr_.begin(), m.training_fit_psnr_.end())) r.fail("has unsorted training fit PSNRs");
   }
   if (!r.at_end()) r.fail("has bytes after its last field");
-  const auto k = m.aam_.params();
   if (m.audio_mean_.size() != m.audio_sd_.size() || m.mean_offset_.size() != k || !(m.visual_scale_ > 0) ||
       (m.audio_sd_.array() <= 0).any())
     r.fail("has inconsistent normalisations");
-  // Each state model, when it is read, must fit the audio and visual sizes checked here.
-  StateModels::Check fits = [k, audio = core.input_width(m.audio_mean_.size()), origin](const gp::Sgpdm& g) {
-    if (g.visual_params().log_w.size() != k || g.audio_params().log_w.size() != audio)
-      throw InputError(origin, "talkhead model has a state model of another audio or visual size");
-  };
-  if (file) {
-    core.models = StateModels(file, std::move(records), std::move(fits));
-  } else {  // the records' bytes are the caller's: read them now, from `in`
-    StateModels::Models models(records.size());
-    for (std::size_t s = 0; s < records.size(); ++s)
-      if (records[s].size > 0)
-        models[s] = StateModels::read_record(in.substr(records[s].offset, records[s].size), origin, fits);
-    core.models = StateModels(std::move(models));
-  }
   for (const auto& b : m.trained_)
     if (!b->fits(m.audio_mean_.size(), k)) r.fail("has a method '" + b->name() + "' of another size");
   if (!std::isfinite(m.background_pose_.a) || (m.background_pose_.a == 0 && m.background_pose_.b == 0))

@@ -50,10 +50,13 @@ std::vector<std::string> TalkingHeadModel::methods() const {
   return out;
 }
 
+bool TalkingHeadModel::has_state_models() const { return ssgpdm_->models.has(Vlmm::kStart); }
+
 void TalkingHeadModel::assemble_methods() {
   methods_.clear();
-  for (auto algorithm : {SsgpdmAlgorithm::optimise, SsgpdmAlgorithm::predict})
-    methods_.push_back(std::make_shared<SsgpdmMethod>(ssgpdm_, algorithm));
+  if (has_state_models())
+    for (auto algorithm : {SsgpdmAlgorithm::optimise, SsgpdmAlgorithm::predict})
+      methods_.push_back(std::make_shared<SsgpdmMethod>(ssgpdm_, algorithm));
   methods_.insert(methods_.end(), trained_.begin(), trained_.end());
 }
 
@@ -87,7 +90,8 @@ std::string TalkingHeadModel::default_method(LabelOrigin labels) const {
   const MethodScore* best = nullptr;
   for (const auto& s : method_scores_)
     if (s.labels == labels && (!best || s.acc > best->acc)) best = &s;
-  return best ? best->method : paper_method();
+  if (best) return best->method;
+  return has_state_models() || methods_.empty() ? paper_method() : methods_.front()->name();
 }
 
 SynthesisResult TalkingHeadModel::animate(const std::string& name, const FeatureMatrix& audio,

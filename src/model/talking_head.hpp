@@ -45,6 +45,9 @@ struct TrainOptions {
   int label_step = 3;
   // The other methods' options: which are trained, the sliding-window networks' settings.
   MethodOptions methods;
+  // Whether the state models (the SSGPDM's methods) are trained: always, unless
+  // methods.only names other methods alone (`train --methods dnn-window`).
+  bool trains_state_models() const;
   // Every part's validate(), and 2 <= min_frames_per_state <= max_frames_per_state. Throws
   // InputError("options", ...). train() calls it before any work.
   void validate() const;
@@ -146,8 +149,12 @@ class TalkingHeadModel {
   // the model is shared; InputError("method scores", ...) for a method the model does not hold.
   void set_method_scores(std::vector<MethodScore> scores);
   // The method with the best stored validation ACC for labels of this origin; without scores,
-  // paper_method().
+  // paper_method(), or for a model without state models the first method it holds (in
+  // registry order).
   std::string default_method(LabelOrigin labels) const;
+  // Whether it holds the SSGPDM (state models); a model trained with `--methods` naming
+  // other methods alone does not.
+  bool has_state_models() const;
   // The paper's method for this model's switching: ssgpdm-<vlmm|phoneme>-optimise (Algorithm 1).
   std::string paper_method() const;
 

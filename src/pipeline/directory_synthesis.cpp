@@ -1,6 +1,7 @@
 #include "pipeline/directory_synthesis.hpp"
 
 #include "core/error.hpp"
+#include "methods/registry.hpp"
 
 namespace talkhead {
 
@@ -27,9 +28,12 @@ DirectorySynthesis synthesize_to_directory(const Animator& animator, const Media
   }
   d.video = out / "video.mp4";
   d.warnings = d.summary.warnings;  // the media policy's, already logged
-  if (d.summary.unseen_phone_frames)
+  if (d.summary.unseen_phone_frames) {
+    const MethodType* t = find_method_type(d.summary.method);
     d.warnings.push_back(media.name() + ": " + std::to_string(d.summary.unseen_phone_frames) +
-                         " frames have phones the model never saw; they use the start state's model");
+                         " frames have phones the model never saw" +
+                         (t && t->state_models ? "; they use the start state's model" : ""));
+  }
   return d;
 }
 

@@ -33,6 +33,35 @@ nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem
   return j;
 }
 
+nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& model) {
+  nlohmann::json j = {{"sentences", report.sentences},
+                      {"frames", report.frames},
+                      {"states", report.states},
+                      {"trained_states", report.trained},
+                      {"seconds", report.seconds},
+                      {"stages",
+                       {{"aam_and_fits", report.frontend_seconds},
+                        {"state_models", report.sgpdm_seconds},
+                        {"validation_scores", report.scoring_seconds}}},
+                      {"methods", nlohmann::json::array()},
+                      {"default_aligned", model.default_method(LabelOrigin::aligned)},
+                      {"default_recognised", model.default_method(LabelOrigin::recognised)},
+                      {"validation", nlohmann::json::array()}};
+  for (const auto& name : model.methods()) {
+    nlohmann::json m = {{"name", name}, {"settings", model.method(name).settings()}};
+    for (const auto& [trained, seconds] : report.method_seconds)
+      if (trained == name) m["seconds"] = seconds;
+    j["methods"].push_back(std::move(m));
+  }
+  for (const auto& s : model.method_scores())
+    j["validation"].push_back({{"method", s.method},
+                               {"labels", to_string(s.labels)},
+                               {"acc", s.acc},
+                               {"amse", s.amse},
+                               {"sentences", s.sentences}});
+  return j;
+}
+
 std::string stream_frame_json(const StreamFrame& f, std::optional<double> processing_ms) {
   std::string line =
       fmt::format(R"({{"frame":{},"t":{:.2f},"latency_ms":{:.1f},"params":[)", f.index, f.time, f.latency_ms);

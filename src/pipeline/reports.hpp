@@ -44,6 +44,13 @@ MergedEvaluation merge_evaluations(const std::vector<std::pair<std::string, nloh
 //  [{"method", "labels", "acc", "amse", "sentences"}]}.
 nlohmann::json methods_json(const TalkingHeadModel& model);
 
+// What a training did and cost (`train --json`): {"sentences", "frames", "states",
+// "trained_states", "seconds", "stages": {"aam_and_fits", "state_models", "validation_scores"}
+// (seconds), "methods": [{"name", "seconds"?, "settings"}] (every method the model holds; the
+// SSGPDM's share the state models' seconds, listed in stages), "default_aligned",
+// "default_recognised", "validation": [{"method", "labels", "acc", "amse", "sentences"}]}.
+nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& model);
+
 // One live frame as `talkhead stream` prints it, on one line without its newline:
 // {"frame", "t", "latency_ms", "params": [...], "landmarks": [[x, y], ...], "cue"}, then
 // "processing_ms" when given (the service's measured time to decide the frame).

@@ -1,0 +1,100 @@
+// `train --methods`: only the methods asked for (and what they need), a model without the
+// SSGPDM that synth, eval and methods take; `train --json`: what each stage and method cost.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+#include "test_paths.hpp"
+
+namespace talkhead::test {
+namespace {
+
+struct Trainings {
+  std::filesystem::path dir;
+  nlohmann::json full, alone;
+};
+
+// The same small training twice: every method, then dnn-window alone.
+const Trainings& trainings() {
+  static const Trainings t = [] {
+    Trainings x;
+    x.dir = temp_dir("train-methods");
+    std::ifstream in(mini_corpus() / "splits/train.txt");
+    std::string name, train, validation;
+    for (int k = 0; k < 11 && in >> name; ++k) (k < 8 ? train : validation) += name + "\n";
+    put(x.dir / "train.txt", train);
+    put(x.dir / "validation.txt", validation);
+    const std::string base = "-q train " + quote(mini_corpus().string()) + " --split " +
+                             quote((x.dir / "train.txt").string()) + " --validation " +
+                             quote((x.dir / "validation.txt").string()) + " --cache " +
+                             quote((x.dir / "cache").string()) +
+                             " --max-frames 20 --texture-scale 0.25 --train-iterations 10 --dnn-hidden 32"
+                             " --dnn-depth 1 --dnn-epochs 3 --stream-hidden 32 --stream-depth 1 --json -o ";
+    auto full = run_talkhead(base + quote((x.dir / "full.thm").string()));
+    EXPECT_EQ(full.exit_code, 0) << full.err;
+    auto alone = run_talkhead(base + quote((x.dir / "alone.thm").string()) + " --methods dnn-window");
+    EXPECT_EQ(alone.exit_code, 0) << alone.err;
+    x.full = nlohmann::json::parse(full.out, nullptr, false);
+    x.alone = nlohmann::json::parse(alone.out, nullptr, false);
+    return x;
+  }();
+  return t;
+}
+
+double acc_of(const nlohmann::json& j, const std::string& method, const std::string& labels) {
+  for (const auto& v : j["validation"])
+    if (v["method"] == method && v["labels"] == labels) return v["acc"].get<double>();
+  ADD_FAILURE() << "no " << labels << " score of " << method << " in " << j.dump();
+  return -1;
+}
+
+TEST(CliTrainMethods, ANetworkAloneScoresAsInTheFullTraining) {
+  const auto& t = trainings();
+  ASSERT_TRUE(t.full.is_object() && t.alone.is_object());
+  ASSERT_EQ(t.alone["methods"].size(), 1u);
+  EXPECT_EQ(t.alone["methods"][0]["name"], "dnn-window");
+  EXPECT_EQ(t.alone["trained_states"], 0);
+  EXPECT_GT(t.full["trained_states"].get<int>(), 0);
+  for (const std::string labels : {"aligned", "recognised"})
+    EXPECT_EQ(acc_of(t.alone, "dnn-window", labels), acc_of(t.full, "dnn-window", labels)) << labels;
+  EXPECT_EQ(t.alone["default_aligned"], "dnn-window");
+}
+
+TEST(CliTrainMethods, TheJsonReportsEveryStageAndMethod) {
+  const auto& t = trainings();
+  for (const char* stage : {"aam_and_fits", "state_models", "validation_scores"})
+    EXPECT_GE(t.full["stages"][stage].get<double>(), 0.0) << stage;
+  EXPECT_GT(t.full["seconds"].get<double>(), t.full["stages"]["aam_and_fits"].get<double>());
+  std::size_t timed = 0;
+  for (const auto& m : t.full["methods"]) timed += m.contains("seconds");
+  EXPECT_EQ(timed, t.full["methods"].size() - 2) << "every method but the SSGPDM's two (timed as state_models)";
+  EXPECT_EQ(t.full["model"], (t.dir / "full.thm").string());
+}
+
+TEST(CliTrainMethods, AModelWithoutTheSsgpdmSynthesisesEvaluatesAndLists) {
+  const auto& t = trainings();
+  const std::string model = quote((t.dir / "alone.thm").string());
+  const auto methods = run_talkhead("methods --model " + model + " --json");
+  ASSERT_EQ(methods.exit_code, 0) << methods.err;
+  EXPECT_EQ(nlohmann::json::parse(methods.out)["methods"], nlohmann::json::array({"dnn-window"}));
+  const auto synth = run_talkhead("-q synth --model " + model + " " + quote(mini_video("bbaf3s").string()) +
+                                  " --transcript 'bin blue at f three soon' -o " + quote((t.dir / "s").string()));
+  ASSERT_EQ(synth.exit_code, 0) << synth.err;
+  EXPECT_EQ(nlohmann::json::parse(synth.out)["method"], "dnn-window");
+  const auto paper = run_talkhead("-q synth --model " + model + " " + quote(mini_video("bbaf3s").string()) +
+                                  " --method optimise -o " + quote((t.dir / "p").string()));
+  EXPECT_EQ(paper.exit_code, 2) << "the model has no SSGPDM: " << paper.err;
+  const auto eval = run_talkhead("-q eval --model " + model + " " + quote(mini_corpus().string()) + " --split " +
+                                 quote((t.dir / "validation.txt").string()) + " --json --cache " +
+                                 quote((t.dir / "cache").string()));
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_EQ(nlohmann::json::parse(eval.out)["methods"].size(), 1u);
+  const auto bad = run_talkhead("train " + quote(mini_corpus().string()) + " -o x.thm --methods no-such");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("no-such"), std::string::npos) << bad.err;
+}
+
+}  // namespace
+}  // namespace talkhead::test
