@@ -47,7 +47,11 @@ int run_cues_batch(const CuesCommand& c, const CueExporter& exporter, const Anim
                    const LabelerOptions& labeler, const Shard& shard) {
   const auto lines = lines_of_shard(read_batch(c.batch), shard);
   const std::filesystem::path out = c.output;
-  std::filesystem::create_directories(out);
+  if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
+    throw InputError(out.string(), "exists and is not a directory");
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw InputError(out.string(), "cannot be created (" + ec.message() + ")");
   const auto errors = run_batch(lines, [&](const BatchLine& line) {
     write_file_atomic(out / (line.name + exporter.extension()),
                       cue_text(c, exporter, animator, line.media, line.labels, labeler));

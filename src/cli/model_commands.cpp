@@ -25,6 +25,7 @@ struct TrainCommand {
   std::string corpus, split, validation, methods;
   TrainRequest request;
   bool print_options = false, json = false;
+  CLI::Option* methods_option = nullptr;  // given, even empty
   FrontEndArgs frontend;
 };
 
@@ -40,22 +41,36 @@ void write_state_report(const std::string& path, const TalkingHeadModel& model, 
   write_file_atomic(path, out.str());
 }
 
+// --methods: names or aliases, as the registry's names. It names what is trained, so the flags
+// that switch methods on or off may not be given with it.
+void set_methods(const TrainCommand& c, TrainOptions& o) {
+  const MethodOptions& m = o.methods;
+  if (!m.networks || !m.stream_network_on || m.sparse_sgpdm_on)
+    throw UsageError("--methods names what is trained: give it without --no-networks, --no-stream-network or --sparse-sgpdm");
+  const std::string switching = o.switching == Switching::vlmm ? "vlmm" : "phoneme";
+  for (const auto& part : split(c.methods, ',')) {
+    const std::string name = trim(part);
+    const MethodType* t = find_method_type(name);
+    if (!t) throw UsageError("--methods: no method is called '" + name + "'; methods: " + method_type_list());
+    if (t->state_models && name == t->name && name.find("-" + switching + "-") == std::string::npos)
+      throw UsageError("--methods: " + name + " is not trained with --switching " + switching);
+    o.methods.only.push_back(t->name);
+  }
+  if (o.methods.only.empty()) throw UsageError("--methods names no method");
+}
+
 int run_train(TrainCommand& c) {
   TrainRequest& r = c.request;
   if (c.switching == "phoneme") r.options.switching = Switching::phoneme;
   else if (c.switching != "vlmm") throw UsageError("--switching must be vlmm or phoneme");
+  // After --switching (an SSGPDM name must be of its kind), before the paper's configuration.
   r.corpus = c.corpus;
   r.split = c.split;
   r.validation = c.validation;
   r.frontend = c.frontend.options();
   r.skip_bad = c.frontend.skip_bad;
   r.skipped = [](const std::string& s) { std::cerr << "talkhead: skipped: " << s << "\n"; };
-  for (const auto& name : split(c.methods, ',')) {  // names or aliases, as the registry's names
-    if (trim(name).empty()) continue;
-    const MethodType* t = find_method_type(trim(name));
-    if (!t) throw UsageError("--methods: no method is called '" + trim(name) + "'; methods: " + method_type_list());
-    r.options.methods.only.push_back(t->name);
-  }
+  if (c.methods_option && c.methods_option->count()) set_methods(c, r.options);
   TrainOptions resolved;
   check_options([&] {
     r.options.aam.points = PointSet::parse(c.points);
@@ -71,8 +86,11 @@ int run_train(TrainCommand& c) {
   model.save(c.output);
   if (!c.state_report.empty()) write_state_report(c.state_report, model, report);
   std::cerr << "train: " << report.sentences << " sentences, " << report.frames << " frames, " << report.states
-            << " states (" << report.trained << " trained, " << report.fallen_back << " use a suffix state's model), "
-            << model.aam().params() << " AAM parameters, methods";
+            << " states ("
+            << (model.has_state_models() ? std::to_string(report.trained) + " trained, " +
+                                               std::to_string(report.fallen_back) + " use a suffix state's model"
+                                         : std::string("no state models: --methods names no SSGPDM method"))
+            << "), " << model.aam().params() << " AAM parameters, methods";
   for (const auto& b : model.trained_methods()) std::cerr << " " << b->name() << " (" << b->settings() << ")";
   std::cerr << std::fixed << std::setprecision(1) << "; " << report.seconds << " s (AAM and fits "
             << report.frontend_seconds << " s, SGPDMs " << report.sgpdm_seconds << " s";
@@ -266,8 +284,9 @@ int run_eval_merge(const EvalCommand& c) {
 
 int run_eval(const EvalCommand& c) {
   if (!c.merge.empty()) {
-    if (!c.models.empty() || !c.corpus.empty() || !c.shard.empty())
-      throw UsageError("--merge takes evaluation files alone (no --model, CORPUS or --shard)");
+    if (!c.models.empty() || !c.corpus.empty() || !c.shard.empty() || !c.split.empty() || !c.methods.empty() ||
+        c.recognize)
+      throw UsageError("--merge takes evaluation files alone (no --model, CORPUS, --split, --shard, --methods or --recognize)");
     return run_eval_merge(c);
   }
   if (c.models.empty() || c.corpus.empty()) throw UsageError("give --model M and CORPUS (or --merge FILES)");
@@ -387,7 +406,7 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   train->add_option("--validation", t->validation,
                     "Sentences choosing the methods' settings and the default method (splits/validation.txt)");
   train->add_option("-o,--output", t->output, "Model file to write (required unless --print-options)");
-  train->add_option("--methods", t->methods,
+  t->methods_option = train->add_option("--methods", t->methods,
                     "Train only these methods (comma list of names or aliases) and what they need; the SSGPDM's "
                     "state models only when one of its methods is named (default: every method)");
   train->add_flag("--json", t->json, "Also print a JSON report: each stage's and each method's seconds, the scores");

@@ -18,11 +18,11 @@ struct PrepareCommand {
 };
 
 int run_prepare(const PrepareCommand& c) {
-  Corpus corpus = scan_corpus(c.corpus);
   Shard shard;
   check_options([&] {
     if (!c.shard.empty()) shard = Shard::parse(c.shard);
   });
+  Corpus corpus = scan_corpus(c.corpus);
   auto sentences = c.split.empty() ? corpus.sentences : read_split(c.split, corpus);
   if (sentences.empty()) throw InputError(c.corpus, "no sentences");
   std::erase_if(sentences, [&](const SentenceFiles& s) { return !shard.holds(s.name); });

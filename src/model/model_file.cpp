@@ -154,26 +154,14 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
   const bool no_state_models =
       std::all_of(records.begin(), records.end(), [](const StateModels::Extent& e) { return e.size == 0; });
   if (no_state_models && version < 9) r.fail("has no state models");
+  // With state models, the start state has its own (every other state may fall back to it).
+  if (!no_state_models && (records[Vlmm::kStart].size == 0 || core.fallback[Vlmm::kStart] != Vlmm::kStart))
+    r.fail("has no model of its start state");
   for (std::uint64_t s = 0; s < states && !no_state_models; ++s)
     if (records[core.fallback[s]].size == 0) r.fail("has a state whose fallback has no model");
-  // Each state model, when it is read, must fit the audio and visual sizes checked here.
-  const auto k = m.aam_.params();
-  StateModels::Check fits = [k, audio = core.input_width(m.audio_mean_.size()), origin](const gp::Sgpdm& g) {
-    if (g.visual_params().log_w.size() != k || g.audio_params().log_w.size() != audio)
-      throw InputError(origin, "talkhead model has a state model of another audio or visual size");
-  };
-  if (file) {
-    core.models = StateModels(file, std::move(records), std::move(fits));
-  } else {  // the records' bytes are the caller's: read them now, from `in`
-    StateModels::Models models(records.size());
-    for (std::size_t s = 0; s < records.size(); ++s)
-      if (records[s].size > 0)
-        models[s] = StateModels::read_record(in.substr(records[s].offset, records[s].size), origin, fits);
-    core.models = StateModels(std::move(models));
-  }
   auto nb = r.count(64);
   for (std::uint64_t b = 0; b < nb; ++b) m.trained_.push_back(read_method(r));
-  m.assemble_methods();
+  m.assemble_methods(!no_state_models);
   if (m.methods().empty()) r.fail("holds no method");
   const auto methods = m.methods();
   for (auto n = r.count(256); n > 0; --n) {
@@ -203,9 +191,24 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
     if (!std::is_sorted(m.training_fit_psnr_.begin(), m.training_fit_psnr_.end())) r.fail("has unsorted training fit PSNRs");
   }
   if (!r.at_end()) r.fail("has bytes after its last field");
+  const auto k = m.aam_.params();
   if (m.audio_mean_.size() != m.audio_sd_.size() || m.mean_offset_.size() != k || !(m.visual_scale_ > 0) ||
       (m.audio_sd_.array() <= 0).any())
     r.fail("has inconsistent normalisations");
+  // Each state model, when it is read, must fit the audio and visual sizes checked here.
+  StateModels::Check fits = [k, audio = core.input_width(m.audio_mean_.size()), origin](const gp::Sgpdm& g) {
+    if (g.visual_params().log_w.size() != k || g.audio_params().log_w.size() != audio)
+      throw InputError(origin, "talkhead model has a state model of another audio or visual size");
+  };
+  if (file) {
+    core.models = StateModels(file, std::move(records), std::move(fits));
+  } else {  // the records' bytes are the caller's: read them now, from `in`
+    StateModels::Models models(records.size());
+    for (std::size_t s = 0; s < records.size(); ++s)
+      if (records[s].size > 0)
+        models[s] = StateModels::read_record(in.substr(records[s].offset, records[s].size), origin, fits);
+    core.models = StateModels(std::move(models));
+  }
   for (const auto& b : m.trained_)
     if (!b->fits(m.audio_mean_.size(), k)) r.fail("has a method '" + b->name() + "' of another size");
   if (!std::isfinite(m.background_pose_.a) || (m.background_pose_.a == 0 && m.background_pose_.b == 0))

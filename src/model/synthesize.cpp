@@ -52,9 +52,9 @@ std::vector<std::string> TalkingHeadModel::methods() const {
 
 bool TalkingHeadModel::has_state_models() const { return ssgpdm_->models.has(Vlmm::kStart); }
 
-void TalkingHeadModel::assemble_methods() {
+void TalkingHeadModel::assemble_methods(bool state_models) {
   methods_.clear();
-  if (has_state_models())
+  if (state_models)
     for (auto algorithm : {SsgpdmAlgorithm::optimise, SsgpdmAlgorithm::predict})
       methods_.push_back(std::make_shared<SsgpdmMethod>(ssgpdm_, algorithm));
   methods_.insert(methods_.end(), trained_.begin(), trained_.end());

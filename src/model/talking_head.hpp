@@ -232,7 +232,7 @@ class TalkingHeadModel {
 
  private:
   // methods_ from the SSGPDM's algorithms and trained_, in the registry's order.
-  void assemble_methods();
+  void assemble_methods(bool state_models);  // the SSGPDM's methods first when it has state models
   // reference_features() drawn from the state models: at most max_frames rows (0: all).
   Eigen::MatrixXd sample_training_frames(std::size_t max_frames) const;
 

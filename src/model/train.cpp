@@ -66,6 +66,7 @@ std::vector<SubSequence> capped(std::vector<SubSequence> subs, int cap, std::uin
 Eigen::MatrixXd sample_rows(const std::vector<Eigen::MatrixXd>& sentences, std::size_t max_rows) {
   std::size_t total = 0;
   for (const auto& m : sentences) total += static_cast<std::size_t>(m.rows());
+  if (total == 0) throw InputError("training data", "has no frames");
   const std::size_t n = std::min(total, max_rows);
   Eigen::MatrixXd out(static_cast<Eigen::Index>(n), sentences.at(0).cols());
   std::size_t s = 0, first = 0;
@@ -288,8 +289,9 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     }
     ++fallen;
   }
+  const bool state_models = models[Vlmm::kStart].has_value();
   core.models = StateModels(std::move(models));
-  m.assemble_methods();
+  m.assemble_methods(state_models);
   if (m.methods().empty()) throw InputError("--methods", "names no method this training makes");
   m.reference_ = m.has_state_models() ? m.sample_training_frames(kReferenceFrames) : sample_rows(visual, kReferenceFrames);
   // As the model file requires: finite, in [0, 200] dB (a perfect fit's PSNR is infinite).

@@ -16,9 +16,11 @@ std::pair<std::string, std::string> choose_method(const TalkingHeadModel& model,
                                                   LabelOrigin origin) {
   // A name or an alias; an unknown one is InputError("method", ...), listing the model's methods.
   if (!asked.empty()) return {model.method(asked).name(), "--method"};
-  const std::string why = model.method_scores().empty()
+  const std::string why = !model.method_scores().empty()
+                              ? std::string("best validation ACC with ") + to_string(origin) + " labels"
+                          : model.has_state_models()
                               ? std::string("the paper's method (the model holds no validation scores)")
-                              : std::string("best validation ACC with ") + to_string(origin) + " labels";
+                              : std::string("the model's first method (it holds no validation scores, nor the SSGPDM)");
   return {model.default_method(origin), why};
 }
 

@@ -8,6 +8,9 @@
 #include <map>
 #include <optional>
 
+#include "core/error.hpp"
+#include "core/shard.hpp"
+
 namespace talkhead {
 
 nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem::path& out) {
@@ -130,15 +133,46 @@ nlohmann::json evaluation_json(const Evaluation& e, LabelOrigin labels, const st
   return j;
 }
 
+namespace {
+
+// The shards of one split: the same corpus and split, one N, each I once, every I there.
+void check_shards_cover_the_split(const std::vector<std::pair<std::string, nlohmann::json>>& files) {
+  std::optional<std::size_t> count;
+  std::map<std::size_t, std::string> seen;
+  const auto& [first, head] = files.front();
+  for (const auto& [file, j] : files) {
+    for (const char* key : {"corpus", "split"})
+      if (j.value(key, std::string()) != head.value(key, std::string()))
+        throw InputError(file, std::string("evaluates another ") + key + " than " + first);
+    Shard shard;
+    try {
+      shard = Shard::parse(j.value("shard", std::string("0/1")));
+    } catch (const InputError& e) {
+      throw InputError(file, "has a bad shard (" + e.problem() + ")");
+    }
+    if (count && *count != shard.count)
+      throw InputError(file, "is shard " + shard.text() + ", the files before it of " + std::to_string(*count));
+    count = shard.count;
+    if (auto [it, fresh] = seen.emplace(shard.index, file); !fresh)
+      throw InputError(file, "is shard " + shard.text() + ", as " + it->second + " is");
+  }
+  for (std::size_t i = 0; i < *count; ++i)
+    if (!seen.count(i))
+      throw InputError(first, "shard " + std::to_string(i) + "/" + std::to_string(*count) +
+                                  " of its split is missing from the files to merge");
+}
+
+}  // namespace
+
 MergedEvaluation merge_evaluations(const std::vector<std::pair<std::string, nlohmann::json>>& files) {
   struct Row {
-    std::size_t position;
-    std::string name;
+    std::string name, file;
     std::vector<SentenceScore> scores;
     std::vector<double> seconds;
   };
+  if (files.empty()) throw InputError("--merge", "names no files");
   std::vector<std::string> methods;
-  std::optional<std::string> labels;
+  std::optional<std::string> labels, reference;  // the first file with sentences sets them
   std::map<std::size_t, Row> rows;  // by place in the split
   for (const auto& [file, j] : files) {
     try {
@@ -146,24 +180,34 @@ MergedEvaluation merge_evaluations(const std::vector<std::pair<std::string, nloh
       std::vector<std::string> names;
       for (const auto& m : j.at("methods")) names.push_back(m.at("name").get<std::string>());
       const std::string l = j.at("labels").get<std::string>();
-      if (!labels) {
+      if (!reference) {
+        reference = file;
         labels = l;
         methods = names;
       }
-      if (names != methods) throw InputError(file, "evaluates other methods than " + files.front().first);
-      if (l != *labels) throw InputError(file, "has " + l + " labels, the others " + *labels);
+      if (names != methods) throw InputError(file, "evaluates other methods than " + *reference);
+      if (l != *labels) throw InputError(file, "has " + l + " labels, " + *reference + " " + *labels);
+      // Every method scores the same sentences, in the same order, as the file's first.
+      std::vector<std::pair<std::size_t, std::string>> sentences;
       for (std::size_t k = 0; k < names.size(); ++k) {
         const auto& m = j["methods"][k];
         if (!m.contains("per_sentence"))
           throw InputError(file, "has no per-sentence scores (not written by talkhead eval --json)");
-        for (const auto& s : m["per_sentence"]) {
-          const auto position = s.at("position").get<std::size_t>();
-          Row& r = rows[position];
-          if (k == 0) {
-            if (!r.name.empty()) throw InputError(file, "sentence " + r.name + " is also in another file");
-            r.position = position;
-            r.name = s.at("name").get<std::string>();
-          }
+        std::vector<std::pair<std::size_t, std::string>> these;
+        for (const auto& s : m["per_sentence"])
+          these.emplace_back(s.at("position").get<std::size_t>(), s.at("name").get<std::string>());
+        if (k == 0) sentences = these;
+        if (these != sentences) throw InputError(file, "scores other sentences by " + names[k] + " than by " + names[0]);
+      }
+      for (const auto& [position, name] : sentences) {
+        if (const auto it = rows.find(position); it != rows.end())
+          throw InputError(file, "sentence " + name + " is also in " + it->second.file);
+        rows[position] = {name, file, {}, {}};
+      }
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        std::size_t i = 0;
+        for (const auto& s : j["methods"][k]["per_sentence"]) {
+          Row& r = rows[sentences[i++].first];
           r.scores.push_back(sentence_score(s));
           r.seconds.push_back(s.at("seconds").get<double>());
         }
@@ -172,12 +216,12 @@ MergedEvaluation merge_evaluations(const std::vector<std::pair<std::string, nloh
       throw InputError(file, std::string("is not an evaluation of talkhead eval --json (") + e.what() + ")");
     }
   }
+  check_shards_cover_the_split(files);
   MergedEvaluation out;
   out.labels = labels == std::string("recognised") ? LabelOrigin::recognised : LabelOrigin::aligned;
   std::vector<std::vector<SentenceScore>> scores(methods.size());
   std::vector<std::vector<double>> seconds(methods.size());
   for (const auto& [position, r] : rows) {
-    if (r.scores.size() != methods.size()) throw InputError(r.name, "is not scored by every method");
     out.names.push_back(r.name);
     out.positions.push_back(position);
     for (std::size_t k = 0; k < methods.size(); ++k) {

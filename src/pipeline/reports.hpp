@@ -29,8 +29,9 @@ nlohmann::json evaluation_json(const Evaluation& e, LabelOrigin labels, const st
 // Evaluations of disjoint shards of one split (evaluation_json with per-sentence scores, each
 // with the file it came from) as the one evaluation of them all: sentences in the order of
 // their places in the split, so the means are bit for bit those of one run. InputError naming
-// the file for one without per-sentence scores, other methods or labels than the first's, or
-// a sentence another file has too.
+// the file for one without per-sentence scores, other methods, labels, corpus or split than
+// the others', methods scoring different sentences, a sentence or shard another file has too,
+// or a shard of the split missing (the files' "shard" I/N: every I of one N, once).
 struct MergedEvaluation {
   Evaluation evaluation;
   LabelOrigin labels = LabelOrigin::aligned;

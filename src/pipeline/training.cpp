@@ -64,7 +64,8 @@ nlohmann::json train_options_json(const TrainOptions& o) {
           {"dnn_window_audio", network_json(m.audio_network)},
           {"dnn_stream", m.stream_network_on ? network_json(m.stream_network) : nlohmann::json()},
           {"stream_lookahead", m.stream_lookahead},
-          {"sgpdm_sparse", m.sparse_sgpdm_on}};
+          {"sgpdm_sparse", m.sparse_sgpdm_on},
+          {"methods", m.only}};
 }
 
 TalkingHeadModel train_from_corpus(const TrainRequest& request, const Cache& cache, TrainReport* report) {

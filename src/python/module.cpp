@@ -89,6 +89,13 @@ TrainOptions train_options_of(const py::dict& options) {
     else if (k == "stream_hidden") o.methods.stream_network.hidden = value.cast<int>();
     else if (k == "stream_depth") o.methods.stream_network.depth = value.cast<int>();
     else if (k == "sparse_sgpdm") o.methods.sparse_sgpdm_on = value.cast<bool>();
+    else if (k == "methods") {  // as `train --methods`: names or aliases
+      for (const auto& name : value.cast<std::vector<std::string>>()) {
+        const MethodType* t = find_method_type(name);
+        if (!t) throw UsageError("train: methods: no method is called '" + name + "'; methods: " + method_type_list());
+        o.methods.only.push_back(t->name);
+      }
+    }
     else throw UsageError("train: unknown option '" + k + "'");
   }
   return o;

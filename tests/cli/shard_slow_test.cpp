@@ -76,6 +76,11 @@ TEST(CliShards, EvalShardsMergeIntoExactlyTheTableOfOneRun) {
   EXPECT_EQ(other.exit_code, 1);
   EXPECT_NE(other.err.find("other.json"), std::string::npos) << other.err;
   EXPECT_EQ(run_talkhead("eval --merge" + files + " --shard 0/2").exit_code, 2);
+  // A shard missing (a failed job) is not a smaller table but an error.
+  const auto missing = run_talkhead("eval --merge " + quote((dir / "shard0.json").string()) + " " +
+                                    quote((dir / "shard2.json").string()));
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("1/3"), std::string::npos) << missing.err;
 }
 
 std::string batch_list(const std::filesystem::path& dir) {

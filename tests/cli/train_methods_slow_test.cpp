@@ -94,6 +94,10 @@ TEST(CliTrainMethods, AModelWithoutTheSsgpdmSynthesisesEvaluatesAndLists) {
   const auto bad = run_talkhead("train " + quote(mini_corpus().string()) + " -o x.thm --methods no-such");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("no-such"), std::string::npos) << bad.err;
+  // --methods names what is trained: the flags that switch methods may not contradict it.
+  for (const std::string args : {"--methods dnn-window --no-networks", "--methods dnn-window --sparse-sgpdm",
+                                 "--methods ''", "--methods ssgpdm-phoneme-optimise"})
+    EXPECT_EQ(run_talkhead("train " + quote(mini_corpus().string()) + " -o x.thm " + args).exit_code, 2) << args;
 }
 
 }  // namespace

@@ -56,6 +56,15 @@ class Quick(unittest.TestCase):
         alone = talkhead.train_options({"dnn_hidden": 48})
         self.assertEqual(alone["dnn_window_audio"]["hidden"], 48)
         self.assertEqual(alone["dnn_stream"]["hidden"], 256)
+        # methods= is train --methods: names or aliases, as the registry's names.
+        only = talkhead.train_options({"methods": ["dnn-window", "optimise"]})
+        cli_only = json.loads(subprocess.run(
+            [os.environ["TALKHEAD_BIN"], "train", MINI, "--print-options", "--methods", "dnn-window,optimise"],
+            check=True, capture_output=True, text=True).stdout)
+        self.assertEqual(only["methods"], ["dnn-window", "ssgpdm-vlmm-optimise"])
+        self.assertEqual(only, cli_only)
+        with self.assertRaises(Exception):
+            talkhead.train_options({"methods": ["no-such-method"]})
 
     def test_media_as_bytes_reads_as_the_file_does(self):
         with open(VIDEO, "rb") as f:
