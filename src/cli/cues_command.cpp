@@ -21,22 +21,10 @@ struct CuesCommand {
   LabelArgs labels;
 };
 
-// Cues that follow the model's synthesised mouth (no rendering, no fit of an input video).
-LipSync from_model(const CuesCommand& c, const Animator& animator, const std::filesystem::path& media,
-                   const LabelSource& source, const LabelerOptions& labeler) {
-  AnimateOptions o;
-  o.method = c.method;
-  o.render = false;
-  o.fit_input_video = false;
-  o.frontend.labeler = labeler;
-  const Animation a = animator.animate(media, source, o);
-  return lip_sync_of_animation(a, animator.model(), animator.mouth_range(), c.cues);
-}
-
 // One media file's cue file text.
 std::string cue_text(const CuesCommand& c, const CueExporter& exporter, const Animator* animator,
                      const std::filesystem::path& media, const LabelSource& source, const LabelerOptions& labeler) {
-  const LipSync sync = animator ? from_model(c, *animator, media, source, labeler)
+  const LipSync sync = animator ? lip_sync_following_model(*animator, media, source, c.method, labeler, c.cues)
                                 : lip_sync_of_media(media, source, labeler, c.cues);
   return exporter.text(sync.track, {media.string(), sync.seconds, c.dat_fps, c.cues.idle_shape()});
 }

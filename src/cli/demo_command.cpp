@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/installed.hpp"
 #include "cli/frontend_options.hpp"
 #include "cli/model_tables.hpp"
 
@@ -21,10 +22,9 @@ struct DemoOptions {
 };
 
 std::filesystem::path installed_corpus() {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw InputError("demo", "cannot find the binary's folder; give --corpus");
-  return exe.parent_path().parent_path() / TALKHEAD_DATADIR / "talkhead" / "grid-s1-mini";
+  auto dir = installed_data("grid-s1-mini");
+  if (dir.empty()) throw InputError("demo", "cannot find the binary's folder; give --corpus");
+  return dir;
 }
 
 int run_demo(const DemoOptions& o) {

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/installed.hpp"
 #include "core/error.hpp"
 #include "serve/server.hpp"
 #include <talkhead/talkhead.hpp>
@@ -18,24 +19,16 @@ struct ServeCommand {
   serve::ServerOptions server;
 };
 
-// BINDIR/../share/talkhead/NAME: where the install (and the build tree) put the page and corpus.
-std::filesystem::path beside_binary(const std::string& name) {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) return {};
-  return exe.parent_path().parent_path() / TALKHEAD_DATADIR / "talkhead" / name;
-}
-
 int run_serve(ServeCommand c) {
   if (!(c.max_body_mb > 0 && c.max_body_mb <= 4096)) throw UsageError("--max-body must be in (0, 4096] MB");
   c.server.max_body_bytes = static_cast<std::size_t>(c.max_body_mb * (1 << 20));
-  c.server.web_root = c.web.empty() ? beside_binary("web") : std::filesystem::path(c.web);
+  c.server.web_root = c.web.empty() ? installed_data("web") : std::filesystem::path(c.web);
   if (c.web.empty() && !std::filesystem::is_regular_file(c.server.web_root / "index.html")) c.server.web_root.clear();
   check_options([&] { c.server.validate(); });
   serve::ServiceOptions service_options;
   service_options.max_seconds = c.server.max_seconds;
   service_options.max_body_bytes = c.server.max_body_bytes;
-  service_options.samples = c.samples.empty() ? beside_binary("grid-s1-mini") : std::filesystem::path(c.samples);
+  service_options.samples = c.samples.empty() ? installed_data("grid-s1-mini") : std::filesystem::path(c.samples);
   if (c.samples.empty() && !std::filesystem::is_directory(service_options.samples)) service_options.samples.clear();
   const Animator animator = Animator::load(c.model, FrontEndOptions{});
   const serve::Service service(animator, service_options);

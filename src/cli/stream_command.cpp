@@ -66,18 +66,16 @@ void stream_stdin(StreamAnimator& animator, FrameWriter& out, bool f32) {
     if (n == 0) break;
     bytes.insert(bytes.end(), buf, buf + n);
     const std::size_t whole = bytes.size() / width * width;
-    samples.clear();
-    for (std::size_t i = 0; i < whole; i += width) {
-      if (f32) {
+    if (f32) {
+      samples.clear();
+      for (std::size_t i = 0; i < whole; i += width) {
         float v;
         std::memcpy(&v, &bytes[i], 4);
         if (!std::isfinite(v)) throw InputError("standard input", "holds a sample that is not a finite number");
         samples.push_back(v);
-      } else {
-        std::int16_t v;
-        std::memcpy(&v, &bytes[i], 2);
-        samples.push_back(static_cast<float>(v) / 32768.0f);
       }
+    } else {
+      samples_of_s16le(reinterpret_cast<const char*>(bytes.data()), whole / 2, samples);
     }
     bytes.erase(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(whole));
     out.write(animator.push(samples.data(), samples.size()));

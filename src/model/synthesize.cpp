@@ -129,6 +129,18 @@ Eigen::MatrixXd TalkingHeadModel::to_params(const Eigen::MatrixXd& features) con
   return params;
 }
 
+std::vector<int> TalkingHeadModel::output_landmark_ids() const {
+  if (background_landmarks_.rows() != 68) return aam_.points().indices;
+  std::vector<int> ids(68);
+  for (int i = 0; i < 68; ++i) ids[i] = i;
+  return ids;
+}
+
+Shape TalkingHeadModel::output_landmarks(const Eigen::RowVectorXd& params, const Similarity& pose) const {
+  if (background_landmarks_.rows() == 68) return landmarks68(params, pose);
+  return pose.apply(aam_.shape_of(params.transpose()));
+}
+
 Shape TalkingHeadModel::landmarks68(const Eigen::RowVectorXd& params, const Similarity& pose) const {
   Shape all = Shape::Constant(68, 2, std::numeric_limits<double>::quiet_NaN());
   if (background_landmarks_.rows() == 68) {
@@ -145,24 +157,33 @@ Shape TalkingHeadModel::landmarks68(const Eigen::RowVectorXd& params, const Simi
 
 const Eigen::MatrixXd& TalkingHeadModel::reference_features() const { return reference_; }
 
+Eigen::MatrixXd TalkingHeadModel::evenly_sampled(
+    const std::vector<std::size_t>& sizes, Eigen::Index cols, std::size_t max_rows,
+    const std::function<Eigen::RowVectorXd(std::size_t, std::size_t)>& row) {
+  std::size_t total = 0;
+  for (std::size_t n : sizes) total += n;
+  const std::size_t n = max_rows == 0 || total <= max_rows ? total : max_rows;
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(n), cols);
+  std::size_t p = 0, first = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t g = k * total / n;
+    while (g >= first + sizes[p]) first += sizes[p++];
+    out.row(static_cast<Eigen::Index>(k)) = row(p, g - first);
+  }
+  return out;
+}
+
 Eigen::MatrixXd TalkingHeadModel::sample_training_frames(std::size_t max_frames) const {
   std::vector<const gp::Sgpdm*> trained;
-  std::size_t total = 0;
+  std::vector<std::size_t> sizes;
   for (const auto& m : ssgpdm_->models.all())
     if (m) {
       trained.push_back(&*m);
-      total += static_cast<std::size_t>(m->size());
+      sizes.push_back(static_cast<std::size_t>(m->size()));
     }
-  const std::size_t n = max_frames == 0 || total <= max_frames ? total : max_frames;
-  Eigen::MatrixXd out(static_cast<Eigen::Index>(n), aam_.params());
-  // Row k is training vector k * total / n, counted over the state models in state order.
-  std::size_t s = 0, first = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t g = k * total / n;
-    while (g >= first + static_cast<std::size_t>(trained[s]->size())) first += static_cast<std::size_t>(trained[s++]->size());
-    out.row(static_cast<Eigen::Index>(k)) = trained[s]->visual_vector(static_cast<Eigen::Index>(g - first));
-  }
-  return out;
+  return evenly_sampled(sizes, aam_.params(), max_frames, [&](std::size_t s, std::size_t r) -> Eigen::RowVectorXd {
+    return trained[s]->visual_vector(static_cast<Eigen::Index>(r));
+  });
 }
 
 Eigen::MatrixXd TalkingHeadModel::ground_truth(const SentenceFit& fit) const {

@@ -7,6 +7,7 @@
 // background frame) and is immutable after train() or load(); animate() is const and may run
 // concurrently. Results do not depend on the number of threads.
 #pragma once
+#include <functional>
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
@@ -212,6 +213,11 @@ class TalkingHeadModel {
   Shape landmarks68(const Eigen::RowVectorXd& params, const Similarity& pose) const;
   // The same on the background frame.
   Shape landmarks68(const Eigen::RowVectorXd& params) const { return landmarks68(params, background_pose_); }
+  // The points every JSON output gives (live frames, the service's frames; JSON has no NaN):
+  // all 68 for a model with background landmarks (every model this talkhead trains), else the
+  // AAM's points alone. output_landmarks() are their (x, y) at `pose`, in that order.
+  std::vector<int> output_landmark_ids() const;
+  Shape output_landmarks(const Eigen::RowVectorXd& params, const Similarity& pose) const;
 
   void save(const std::filesystem::path& path) const;
   // The model file, its model record checked by its checksum; the state models' records are
@@ -235,6 +241,11 @@ class TalkingHeadModel {
   void assemble_methods(bool state_models);  // the SSGPDM's methods first when it has state models
   // reference_features() drawn from the state models: at most max_frames rows (0: all).
   Eigen::MatrixXd sample_training_frames(std::size_t max_frames) const;
+  // Rows k * total / n (k < n = min(total, max_rows); 0: all) of parts whose rows are counted
+  // in order: sizes[p] rows in part p, row(p, r) each one. Every sample of training frames.
+  static Eigen::MatrixXd evenly_sampled(const std::vector<std::size_t>& sizes, Eigen::Index cols,
+                                        std::size_t max_rows,
+                                        const std::function<Eigen::RowVectorXd(std::size_t, std::size_t)>& row);
 
   std::shared_ptr<SsgpdmVlmm> ssgpdm_ = std::make_shared<SsgpdmVlmm>();  // shared with its methods
   AppearanceModel aam_;

@@ -61,23 +61,6 @@ std::vector<SubSequence> capped(std::vector<SubSequence> subs, int cap, std::uin
   return out;
 }
 
-// Rows k * total / n of the sentences' rows in order (n = min(total, max_rows)): the speaker's
-// frames for a model without state models to sample them from.
-Eigen::MatrixXd sample_rows(const std::vector<Eigen::MatrixXd>& sentences, std::size_t max_rows) {
-  std::size_t total = 0;
-  for (const auto& m : sentences) total += static_cast<std::size_t>(m.rows());
-  if (total == 0) throw InputError("training data", "has no frames");
-  const std::size_t n = std::min(total, max_rows);
-  Eigen::MatrixXd out(static_cast<Eigen::Index>(n), sentences.at(0).cols());
-  std::size_t s = 0, first = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t g = k * total / n;
-    while (g >= first + static_cast<std::size_t>(sentences[s].rows())) first += static_cast<std::size_t>(sentences[s++].rows());
-    out.row(static_cast<Eigen::Index>(k)) = sentences[s].row(static_cast<Eigen::Index>(g - first));
-  }
-  return out;
-}
-
 int frames_of(const std::vector<SubSequence>& subs) {
   int n = 0;
   for (const auto& s : subs) n += static_cast<int>(s.end - s.start);
@@ -219,7 +202,8 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   // 4. One SGPDM per state with enough data, in parallel across states (none when the
   // methods asked for are others: the VLMM still labels each frame's state).
   std::vector<std::size_t> todo;
-  for (std::size_t s = 0; s < S && options.trains_state_models(); ++s)
+  const bool trains_state_models = options.trains_state_models();
+  for (std::size_t s = 0; s < S && trains_state_models; ++s)
     if (frames_of(subs[s]) >= options.min_frames_per_state && subs[s].size() >= 2) todo.push_back(s);
   StateModels::Models models(S);
   std::vector<std::exception_ptr> errors(S);
@@ -265,7 +249,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   }
   if (out_of_memory) throw InputError("training data", "out of memory while training the state models");
   const double sgpdm_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_states).count();
-  if (!models[Vlmm::kStart] && options.trains_state_models()) {
+  if (!models[Vlmm::kStart] && trains_state_models) {
     if (errors[Vlmm::kStart]) std::rethrow_exception(errors[Vlmm::kStart]);
     throw InputError("training data", "too little data to train the start state's model");
   }
@@ -293,7 +277,17 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
   core.models = StateModels(std::move(models));
   m.assemble_methods(state_models);
   if (m.methods().empty()) throw InputError("--methods", "names no method this training makes");
-  m.reference_ = m.has_state_models() ? m.sample_training_frames(kReferenceFrames) : sample_rows(visual, kReferenceFrames);
+  if (m.has_state_models()) {
+    m.reference_ = m.sample_training_frames(kReferenceFrames);
+  } else {  // the training frames themselves
+    std::vector<std::size_t> rows;
+    for (const auto& v : visual) rows.push_back(static_cast<std::size_t>(v.rows()));
+    if (frames == 0) throw InputError("training data", "has no frames");
+    m.reference_ = evenly_sampled(rows, m.aam_.params(), kReferenceFrames,
+                                  [&](std::size_t s, std::size_t r) -> Eigen::RowVectorXd {
+                                    return visual[s].row(static_cast<Eigen::Index>(r));
+                                  });
+  }
   // As the model file requires: finite, in [0, 200] dB (a perfect fit's PSNR is infinite).
   for (const auto& f : fits)
     if (!std::isnan(f.psnr_db)) m.training_fit_psnr_.push_back(std::clamp(f.psnr_db, 0.0, 200.0));

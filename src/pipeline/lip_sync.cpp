@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "core/frame_rate.hpp"
 #include "core/text.hpp"
+#include "pipeline/animator.hpp"
 #include "pipeline/media_tools.hpp"
 
 namespace talkhead {
@@ -73,6 +74,18 @@ Eigen::MatrixXd mouth_measures(const TalkingHeadModel& model, const Eigen::Matri
 
 MouthRange speaker_mouth_range(const TalkingHeadModel& model) {
   return MouthRange::of(mouth_measures(model, model.to_params(model.reference_features())));
+}
+
+LipSync lip_sync_following_model(const Animator& animator, const MediaSource& media, const LabelSource& labels,
+                                 const std::string& method, const LabelerOptions& labeler, const CueOptions& cues,
+                                 const ProgressHook& progress) {
+  AnimateOptions o;
+  o.progress = progress;
+  o.method = method;
+  o.render = false;
+  o.fit_input_video = false;
+  o.frontend.labeler = labeler;
+  return lip_sync_of_animation(animator.animate(media, labels, o), animator.model(), animator.mouth_range(), cues);
 }
 
 LipSync lip_sync_of_animation(const Animation& a, const TalkingHeadModel& model, const MouthRange& range,

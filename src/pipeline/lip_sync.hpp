@@ -16,6 +16,8 @@
 
 namespace talkhead {
 
+class Animator;  // pipeline/animator.hpp
+
 struct LipSync {
   CueTrack track;           // mouth shapes and visemes
   double seconds = 0;       // the audio's duration
@@ -42,6 +44,13 @@ MouthRange speaker_mouth_range(const TalkingHeadModel& model);
 // and phones, visemes from its phones, controls and ARKit weights over `range`.
 LipSync lip_sync_of_animation(const Animation& a, const TalkingHeadModel& model, const MouthRange& range,
                               const CueOptions& cues = {});
+
+// The same from the media's speech as `animator` synthesises it by `method` (empty: the
+// model's best for the labels): no rendering, no fit of an input video. What `cues --model`
+// and the service's cue formats with cues=model write.
+LipSync lip_sync_following_model(const Animator& animator, const MediaSource& media, const LabelSource& labels,
+                                 const std::string& method, const LabelerOptions& labeler = {},
+                                 const CueOptions& cues = {}, const ProgressHook& progress = {});
 
 // The export names: every cue format (cue_exporters()) and "mouth" (mouth.csv, mouth.json);
 // "all" in a list stands for every one.

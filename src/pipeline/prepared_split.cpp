@@ -26,9 +26,9 @@ PreparedSplit prepare_split(const std::filesystem::path& dir, const std::filesys
   auto report = prepare(sentences, options, cache, skip_bad);
   out.skipped = std::move(report.skipped);
   for (auto& d : report.sentences) {
-    for (const auto& s : sentences)
-      if (s.name == d.name) out.media.push_back(s.media);
-    out.positions.push_back(position.at(d.name));
+    const std::size_t at = position.at(d.name);  // read_split refuses a name twice
+    out.media.push_back(whole[at].media);
+    out.positions.push_back(at);
     out.sentences.push_back(std::move(d));
   }
   return out;

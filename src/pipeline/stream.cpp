@@ -1,5 +1,7 @@
 #include "pipeline/stream.hpp"
 
+#include <cstring>
+
 #include <algorithm>
 #include <chrono>
 #include <thread>
@@ -28,13 +30,8 @@ constexpr double kQuietC0 = -0.5;
 }  // namespace
 
 StreamAnimator::StreamAnimator(const TalkingHeadModel& model, const CueOptions& cues)
-    : model_(model), network_(stream_network(model)), cues_(cues), range_(speaker_mouth_range(model)) {
-  if (model.background_landmarks().rows() == 68) {
-    ids_.resize(68);
-    for (int i = 0; i < 68; ++i) ids_[i] = i;
-  } else {
-    ids_ = model.aam().points().indices;
-  }
+    : model_(model), network_(stream_network(model)), cues_(cues), ids_(model.output_landmark_ids()),
+      range_(speaker_mouth_range(model)) {
   cues_.validate();
   model.normalise_audio(FeatureMatrix::Zero(1, mfcc_.options().num_ceps));  // the model's MFCC size, or InputError
 }
@@ -81,9 +78,7 @@ StreamFrame StreamAnimator::frame(std::size_t u, double latency_ms) const {
   f.latency_ms = latency_ms;
   const Eigen::MatrixXd pose_free = model_.to_params(features);
   f.params = pose_free.row(0) + model_.mean_offset();
-  const Shape shape = model_.background_landmarks().rows() == 68
-                          ? model_.landmarks68(f.params)
-                          : model_.background_pose().apply(model_.aam().shape_of(f.params.transpose()));
+  const Shape shape = model_.output_landmarks(f.params, model_.background_pose());
   f.landmarks.resize(2 * shape.rows());
   for (Eigen::Index i = 0; i < shape.rows(); ++i) f.landmarks.segment(2 * i, 2) = shape.row(i);
   const Eigen::RowVectorXd controls = normalise_mouth(mouth_measures(model_, pose_free), range_).row(0);
@@ -118,6 +113,15 @@ std::vector<StreamFrame> StreamAnimator::finish() {
     ++emitted_;
   }
   return out;
+}
+
+void samples_of_s16le(const char* bytes, std::size_t samples, std::vector<float>& out) {
+  out.resize(samples);
+  for (std::size_t i = 0; i < samples; ++i) {
+    std::int16_t v;
+    std::memcpy(&v, bytes + 2 * i, 2);
+    out[i] = static_cast<float>(v) / 32768.0f;
+  }
 }
 
 void stream_media(StreamAnimator& animator, const MediaSource& media, bool realtime,

@@ -69,6 +69,11 @@ class StreamAnimator {
   bool finished_ = false;
 };
 
+// Raw little-endian 16-bit PCM as push() takes it (v / 32768): `talkhead stream` and the
+// service's live streams read their bytes through this one rule, so their frames agree.
+// `bytes` holds 2 * `samples` bytes; `out` is resized to `samples`.
+void samples_of_s16le(const char* bytes, std::size_t samples, std::vector<float>& out);
+
 // A media file's audio through `animator` in 40 ms pieces, each piece's frames handed to
 // `emit` (then finish()'s); with `realtime`, a piece is pushed only when its audio would have
 // been heard. InputError naming the file when it cannot be decoded.

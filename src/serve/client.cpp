@@ -1,32 +1,16 @@
 #include "serve/client.hpp"
 
-#include <boost/asio.hpp>
-#include <boost/beast.hpp>
 #include <boost/url.hpp>
+#include <boost/url/rfc/unreserved_chars.hpp>
 #include <cctype>
 #include <stdexcept>
 
+#include "serve/beast.hpp"
+
 namespace talkhead::serve {
 
-namespace beast = boost::beast;
-namespace http = beast::http;
-namespace websocket = beast::websocket;
-namespace net = boost::asio;
-using tcp = net::ip::tcp;
-
 std::string url_encode(const std::string& text) {
-  static const char* hex = "0123456789ABCDEF";
-  std::string out;
-  for (unsigned char c : text) {
-    if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~') {
-      out += static_cast<char>(c);
-    } else {
-      out += '%';
-      out += hex[c >> 4];
-      out += hex[c & 15];
-    }
-  }
-  return out;
+  return boost::urls::encode(text, boost::urls::unreserved_chars);  // RFC 3986, upper-case hex
 }
 
 struct HttpClient::Impl {

@@ -2,22 +2,15 @@
 // worker queue, and the counters by which stopping waits for work in flight.
 #pragma once
 #include <atomic>
-#include <boost/asio.hpp>
-#include <boost/beast.hpp>
 #include <memory>
 #include <mutex>
 #include <vector>
 
+#include "serve/beast.hpp"
 #include "serve/server.hpp"
 #include "serve/work_queue.hpp"
 
 namespace talkhead::serve {
-
-namespace beast = boost::beast;
-namespace http = beast::http;
-namespace websocket = beast::websocket;
-namespace net = boost::asio;
-using tcp = net::ip::tcp;
 
 using Request = http::request<http::string_body>;
 

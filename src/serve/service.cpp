@@ -32,19 +32,6 @@ bool is_cue_format(const std::string& f) {
   return std::any_of(all.begin(), all.end(), [&](const auto& e) { return e->name() == f; });
 }
 
-// The points every 68-point output of the model gives (as StreamAnimator's landmark_ids).
-std::vector<int> landmark_ids(const TalkingHeadModel& model) {
-  if (model.background_landmarks().rows() != 68) return model.aam().points().indices;
-  std::vector<int> ids(68);
-  for (int i = 0; i < 68; ++i) ids[i] = i;
-  return ids;
-}
-
-Shape frame_landmarks(const TalkingHeadModel& model, const Eigen::RowVectorXd& params, const Similarity& pose) {
-  if (model.background_landmarks().rows() == 68) return model.landmarks68(params, pose);
-  return pose.apply(model.aam().shape_of(params.transpose()));
-}
-
 char cue_at(const std::vector<MouthCue>& cues, double t) {
   auto it = std::upper_bound(cues.begin(), cues.end(), t, [](double x, const MouthCue& c) { return x < c.start; });
   return it == cues.begin() ? 'X' : std::prev(it)->shape;
@@ -56,14 +43,14 @@ json frames_json(const Animation& a, const LipSync& sync, const TalkingHeadModel
   json j = {{"method", a.method},         {"method_chosen_by", a.chosen_by},
             {"labels", to_string(a.labels)}, {"fps", kFrameRate},
             {"frames", a.params.rows()},  {"width", bg.width},
-            {"height", bg.height},        {"landmark_ids", landmark_ids(model)},
+            {"height", bg.height},        {"landmark_ids", model.output_landmark_ids()},
             {"warnings", a.warnings},     {"data", json::array()},
             {"cues", json::array()}};
   for (const auto& c : sync.track.mouth) j["cues"].push_back({{"t", c.start}, {"shape", std::string(1, c.shape)}});
   json& data = j["data"];
   for (Eigen::Index k = 0; k < a.params.rows(); ++k) {
     const Similarity& pose = a.poses.size() == static_cast<std::size_t>(a.params.rows()) ? a.poses[k] : a.poses.at(0);
-    const Shape s = frame_landmarks(model, a.params.row(k), pose);
+    const Shape s = model.output_landmarks(a.params.row(k), pose);
     json points = json::array();
     for (Eigen::Index p = 0; p < s.rows(); ++p) points.push_back({s(p, 0), s(p, 1)});
     const double t = static_cast<double>(k) / kFrameRate;
@@ -152,7 +139,7 @@ Answer Service::health() const {
                       {"formats", formats()},
                       {"stream", can_stream_},
                       {"frame", {{"width", bg.width}, {"height", bg.height}}},
-                      {"landmark_ids", landmark_ids(animator_.model())},
+                      {"landmark_ids", animator_.model().output_landmark_ids()},
                       {"max_seconds", options_.max_seconds},
                       {"max_body_bytes", options_.max_body_bytes}});
 }
@@ -204,8 +191,7 @@ Answer Service::animate(const Query& query, std::string body, const std::atomic<
   quick.progress = progress;
   if (is_cue_format(format)) {
     const LipSync sync = cues_from == "phones" ? lip_sync_of_media(media, labels, {}, cues)
-                                               : lip_sync_of_animation(animator_.animate(media, labels, quick),
-                                                                       animator_.model(), animator_.mouth_range(), cues);
+                                               : lip_sync_following_model(animator_, media, labels, method, {}, cues, progress);
     const CueExporter& e = cue_exporter(format);
     const std::string type = format == "tsv" || format == "dat" ? "text/plain; charset=utf-8"
                              : format == "xml"                  ? "application/xml"

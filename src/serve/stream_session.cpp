@@ -96,12 +96,7 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
       return close(websocket::close_code::policy_error,
                    "the stream is over " + std::to_string(static_cast<long>(state_->options.max_seconds)) + " s");
     const auto t0 = std::chrono::steady_clock::now();
-    pcm_.resize(bytes.size() / 2);
-    for (std::size_t i = 0; i < pcm_.size(); ++i) {
-      std::int16_t v;
-      std::memcpy(&v, bytes.data() + 2 * i, 2);
-      pcm_[i] = static_cast<float>(v) / 32768.0f;  // as `talkhead stream` reads s16le
-    }
+    samples_of_s16le(bytes.data(), bytes.size() / 2, pcm_);  // as `talkhead stream` reads it
     send(animator_->push(pcm_.data(), pcm_.size()), t0);
   }
 

@@ -99,6 +99,9 @@ TEST(CliShards, BatchShardsTogetherAreTheWholeBatch) {
     const auto j = json_of(run_talkhead("-q cues --batch " + quote(list) + " --shard " + std::to_string(i) +
                                         "/2 -o " + quote((dir / "cues").string())));
     EXPECT_EQ(j["failed"], 0);
+    // A partition, not one shard taking everything: 6 names hashed into 2 shards.
+    EXPECT_GT(j["lines"].size(), 0u) << "shard " << i << "/2 holds no line";
+    EXPECT_LT(j["lines"].size(), 6u) << "shard " << i << "/2 holds every line";
     for (const auto& l : j["lines"]) EXPECT_TRUE(names.insert(l["name"].get<std::string>()).second);
   }
   EXPECT_EQ(names.size(), 6u);
