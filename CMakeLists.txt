@@ -143,10 +143,16 @@ if(TALKHEAD_PYTHON AND NOT TALKHEAD_SANITIZE)
   set(PYBIND11_FINDPYTHON ON)
   find_package(Python COMPONENTS Interpreter Development REQUIRED)
   find_package(pybind11 CONFIG REQUIRED)
+  # A package: the compiled module (talkhead._talkhead) and its Python parts (talkhead.distributed).
   pybind11_add_module(talkhead_python src/python/module.cpp)
-  set_target_properties(talkhead_python PROPERTIES OUTPUT_NAME talkhead LIBRARY_OUTPUT_DIRECTORY
-                                                   ${CMAKE_BINARY_DIR}/python)
+  set_target_properties(talkhead_python PROPERTIES OUTPUT_NAME _talkhead LIBRARY_OUTPUT_DIRECTORY
+                                                   ${CMAKE_BINARY_DIR}/python/talkhead)
   target_link_libraries(talkhead_python PRIVATE talkhead::talkhead)
+  file(GLOB talkhead_python_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/python/talkhead/*.py)
+  foreach(source ${talkhead_python_sources})
+    get_filename_component(name ${source} NAME)
+    configure_file(${source} ${CMAKE_BINARY_DIR}/python/talkhead/${name} COPYONLY)
+  endforeach()
 endif()
 
 # cmake --install: the binary, the libraries with a CMake package (find_package(talkhead)),

@@ -309,20 +309,14 @@ int run_eval(const EvalCommand& c) {
   std::vector<std::string> methods;
   if (!c.methods.empty())
     for (auto& m : split(c.methods, ',')) methods.push_back(trim(m));
-  // An empty shard (more shards than sentences) evaluates nothing: an empty evaluation.
-  Evaluation e = data.sentences.empty() ? Evaluation{}
-                                        : evaluate(models, data.sentences, data.media, methods, o, c.frontend.cache());
+  const LabelOrigin labels = c.recognize ? LabelOrigin::recognised : LabelOrigin::aligned;
   if (c.json) {
-    std::vector<std::string> names;
-    for (const auto& s : data.sentences) names.push_back(s.name);
-    nlohmann::json j =
-        evaluation_json(e, c.recognize ? LabelOrigin::recognised : LabelOrigin::aligned, names, data.positions);
-    j["corpus"] = c.corpus;
-    j["split"] = c.split;
-    if (!shard.whole()) j["shard"] = shard.text();
-    print_json(j);
+    print_json(evaluate_split_json(models, data, methods, o, c.frontend.cache(), labels, c.corpus, c.split, shard));
     return 0;
   }
+  const Evaluation e = data.sentences.empty()
+                           ? Evaluation{}
+                           : evaluate(models, data.sentences, data.media, methods, o, c.frontend.cache());
   print_evaluation(e, c.recognize);
   return 0;
 }

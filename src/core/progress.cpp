@@ -7,12 +7,16 @@
 namespace talkhead {
 namespace {
 std::atomic<bool> g_quiet{false};
-}
+thread_local bool t_silent = false;
+}  // namespace
 
 void Progress::set_quiet(bool quiet) { g_quiet = quiet; }
 
+Progress::Silence::Silence() : previous_(t_silent) { t_silent = true; }
+Progress::Silence::~Silence() { t_silent = previous_; }
+
 Progress::Progress(std::string label, std::size_t total)
-    : label_(std::move(label)), total_(total), enabled_(!g_quiet && ::isatty(STDERR_FILENO)),
+    : label_(std::move(label)), total_(total), enabled_(!g_quiet && !t_silent && ::isatty(STDERR_FILENO)),
       start_(std::chrono::steady_clock::now()), last_draw_(start_) {}
 
 Progress::~Progress() {

@@ -16,6 +16,18 @@ class Progress {
   void tick(std::size_t n = 1);
   // Global switch for --quiet.
   static void set_quiet(bool quiet);
+  // While one lives, bars made on this thread draw nothing (a task graph's tasks run under
+  // one bar of the graph's).
+  class Silence {
+   public:
+    Silence();
+    ~Silence();
+    Silence(const Silence&) = delete;
+    Silence& operator=(const Silence&) = delete;
+
+   private:
+    bool previous_;
+  };
 
  private:
   void draw(std::size_t done);

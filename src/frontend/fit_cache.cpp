@@ -13,6 +13,8 @@ namespace {
 constexpr char kMagic[8] = {'T', 'H', 'F', 'I', 'T', '\0', '\0', '\0'};
 constexpr std::uint32_t kFitVersion = 2;  // 2: XXH3 checksum
 
+}  // namespace
+
 std::string serialise_fit(const SentenceFit& f) {
   BinaryWriter w;
   w.put_matrix(f.params);
@@ -48,8 +50,6 @@ SentenceFit deserialise_fit(const std::string& bytes, const std::string& origin)
   f.detections = r.get<std::uint64_t>();
   return f;
 }
-
-}  // namespace
 
 std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::vector<std::filesystem::path>& media,
                                        const Cache& cache, std::vector<std::string>* messages) {

@@ -5,6 +5,7 @@
 #include <optional>
 #include <sstream>
 
+#include "core/binary.hpp"
 #include "core/error.hpp"
 #include "core/failpoint.hpp"
 #include "core/parallel.hpp"
@@ -159,6 +160,67 @@ PrepareReport prepare(const std::vector<SentenceFiles>& sentences, const FrontEn
     }
   }
   return report;
+}
+
+}  // namespace talkhead
+
+namespace talkhead {
+namespace {
+constexpr char kPreparedMagic[8] = {'T', 'H', 'P', 'R', 'E', 'P', '\0', '\0'};
+constexpr std::uint32_t kPreparedVersion = 1;
+}  // namespace
+
+std::string serialise(const PreparedSplit& p) {
+  BinaryWriter w;
+  w.put<std::uint64_t>(p.sentences.size());
+  for (std::size_t i = 0; i < p.sentences.size(); ++i) {
+    const SentenceData& d = p.sentences[i];
+    w.put_string(d.name);
+    w.put<std::uint64_t>(d.frames);
+    w.put_matrix(d.audio);
+    w.put<std::uint64_t>(d.labels.size());
+    for (const auto& l : d.labels) {
+      w.put_string(l.phone);
+      w.put_string(l.word);
+    }
+    w.put_string(d.label_source);
+    w.put<double>(d.seconds);
+    w.put_string(p.media.at(i).string());
+    w.put<std::uint64_t>(p.positions.at(i));
+  }
+  w.put<std::uint64_t>(p.skipped.size());
+  for (const auto& s : p.skipped) w.put_string(s);
+  std::string out;
+  write_record(out, kPreparedMagic, kPreparedVersion, w.bytes());
+  return out;
+}
+
+PreparedSplit deserialise_prepared(std::string_view bytes, const std::string& origin) {
+  std::size_t pos = 0;
+  BinaryReader r = read_record(bytes, pos, kPreparedMagic, kPreparedVersion, origin, "prepared sentences");
+  PreparedSplit p;
+  for (auto n = r.count(1u << 24); n > 0; --n) {
+    SentenceData d;
+    d.name = r.string();
+    d.frames = r.count(10'000'000);
+    d.audio = r.matrix();
+    for (auto k = r.count(10'000'000); k > 0; --k) {
+      FrameLabel l;
+      l.phone = r.string();
+      l.word = r.string();
+      d.labels.push_back(std::move(l));
+    }
+    d.label_source = r.string();
+    d.seconds = r.real();
+    if (static_cast<std::size_t>(d.audio.rows()) != d.frames || d.labels.size() != d.frames)
+      r.fail("has a sentence whose features and labels differ in length");
+    p.sentences.push_back(std::move(d));
+    p.media.emplace_back(r.string());
+    p.positions.push_back(r.count(1u << 24));
+  }
+  for (auto n = r.count(1u << 24); n > 0; --n) p.skipped.push_back(r.string());
+  if (!r.at_end()) r.fail("has bytes after its last field");
+  return p;
 }
 
 }  // namespace talkhead

@@ -66,6 +66,20 @@ struct PrepareReport {
 PrepareReport prepare(const std::vector<SentenceFiles>& sentences, const FrontEndOptions& options,
                       const Cache& cache, bool skip_bad);
 
+// Sentences of a split prepared for training or evaluation (pipeline/prepared_split.hpp):
+// their features and labels, and their media files in the same order.
+struct PreparedSplit {
+  std::vector<SentenceData> sentences;
+  std::vector<std::filesystem::path> media;
+  std::vector<std::size_t> positions;  // each sentence's place in the whole split (or corpus)
+  std::vector<std::string> skipped;    // "FILE: problem" per sentence left out
+};
+
+// Its bytes, exactly (what a task hands on, core/task_graph.hpp); read back with InputError
+// naming `origin` for bytes that are not such a record.
+std::string serialise(const PreparedSplit& p);
+PreparedSplit deserialise_prepared(std::string_view bytes, const std::string& origin);
+
 // Cache serialisation (exposed for tests).
 std::string serialise(const SentenceData& d);
 SentenceData deserialise(const std::string& bytes, const std::string& origin);

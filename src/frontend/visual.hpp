@@ -77,6 +77,11 @@ void trim_to_frames(SentenceFit& fit, std::size_t frames, const std::string& ori
 // returns the mean, which renders the sequence back.
 Eigen::RowVectorXd normalise_pose(Eigen::MatrixXd& params);
 
+// A fit's bytes, exactly (the cache's record, and what a task hands on); read back with
+// InputError naming `origin` for bytes that are not such a record.
+std::string serialise_fit(const SentenceFit& fit);
+SentenceFit deserialise_fit(const std::string& bytes, const std::string& origin);
+
 // Fits (cached by media and model bytes) of sentences, in parallel with a progress bar. A
 // sentence that cannot be fitted throws, or with `errors` leaves an empty fit (no rows) and
 // its "FILE: problem" in errors[i].

@@ -169,6 +169,16 @@ void MethodOptions::validate() const {
     throw InputError("options", "the stream network needs no output context and a look-ahead within its input context");
 }
 
+MethodPtr train_method(const MethodType& row, const MethodTrainingData& train, const MethodTrainingData& validation,
+                       const MethodOptions& options) {
+  try {
+    failpoint("method");
+    return row.train(train, validation, options);
+  } catch (...) {
+    throw item_error(row.name, "training it");
+  }
+}
+
 std::vector<MethodPtr> train_methods(const MethodTrainingData& train, const MethodTrainingData& validation,
                                      const MethodOptions& options,
                                      std::vector<std::pair<std::string, double>>* seconds) {
@@ -181,14 +191,9 @@ std::vector<MethodPtr> train_methods(const MethodTrainingData& train, const Meth
   // A method that fails names itself (item_error): a library's exception or running out of
   // memory becomes the one-line error the user sees.
   auto train_row = [&](std::size_t k) {
-    try {
-      const auto t0 = std::chrono::steady_clock::now();
-      failpoint("method");
-      out[k] = rows[k]->train(train, validation, options);
-      took[k] = seconds_since(t0);
-    } catch (...) {
-      throw item_error(rows[k]->name, "training it");
-    }
+    const auto t0 = std::chrono::steady_clock::now();
+    out[k] = train_method(*rows[k], train, validation, options);
+    took[k] = seconds_since(t0);
   };
   // In table order; consecutive rows that train on one core each run two side by side.
   for (std::size_t a = 0; a < rows.size();) {

@@ -103,6 +103,10 @@ std::string method_type_list();
 std::vector<MethodPtr> train_methods(const MethodTrainingData& train, const MethodTrainingData& validation,
                                      const MethodOptions& options = {},
                                      std::vector<std::pair<std::string, double>>* seconds = nullptr);
+// One row of the table trained (what train_methods() does for each): InputError naming the
+// row when its training fails.
+MethodPtr train_method(const MethodType& row, const MethodTrainingData& train, const MethodTrainingData& validation,
+                       const MethodOptions& options);
 // A trained method's record (its name, then what its row's read() reads); fails on a name no
 // trained row has.
 MethodPtr read_method(BinaryReader& r);

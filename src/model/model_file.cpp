@@ -35,7 +35,9 @@ constexpr std::uint32_t kVersion = 9;
 constexpr std::uint32_t kOldestVersion = 7;
 }  // namespace
 
-void TalkingHeadModel::save(const std::filesystem::path& path) const {
+void TalkingHeadModel::save(const std::filesystem::path& path) const { write_file_atomic(path, bytes()); }
+
+std::string TalkingHeadModel::bytes() const {
   BinaryWriter w;
   const SsgpdmVlmm& core = *ssgpdm_;
   w.put<std::uint8_t>(core.switching == Switching::vlmm ? 0 : 1);
@@ -80,7 +82,7 @@ void TalkingHeadModel::save(const std::filesystem::path& path) const {
   std::string out;
   write_record(out, kMagic, kVersion, w.bytes());
   out += state_records;
-  write_file_atomic(path, out);
+  return out;
 }
 
 TalkingHeadModel TalkingHeadModel::load(const std::filesystem::path& path) {

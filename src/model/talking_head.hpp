@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/task_graph.hpp"
 #include "face/aam.hpp"
 #include "frontend/frontend.hpp"
 #include "frontend/visual.hpp"
@@ -78,7 +79,10 @@ struct TrainReport {
   double sgpdm_seconds = 0;       // the per-state SGPDMs
   double scoring_seconds = 0;     // every method on the validation sentences
   std::vector<std::pair<std::string, double>> method_seconds;  // each trained method's
+  // Every task of the training graph (model/training_graph.hpp), as it ran. The stage
+  // figures above are sums of their tasks' seconds, which may have run side by side.
   std::vector<StateTrainReport> state_models;  // every trained state, in state order
+  std::vector<TaskTiming> tasks;
 };
 
 // Where a sentence's phone labels came from: its transcript or alignment, or phone recognition.
@@ -220,6 +224,8 @@ class TalkingHeadModel {
   Shape output_landmarks(const Eigen::RowVectorXd& params, const Similarity& pose) const;
 
   void save(const std::filesystem::path& path) const;
+  // The model file's bytes (what save() writes).
+  std::string bytes() const;
   // The model file, its model record checked by its checksum; the state models' records are
   // left in the file, held open, and read on first use (state_models.hpp), each checked by its
   // own checksum and the checks read() makes.
@@ -237,6 +243,7 @@ class TalkingHeadModel {
                                const std::shared_ptr<const OpenFile>& file);
 
  private:
+  friend class TrainingSteps;  // the training's tasks (model/training_graph.cpp) build a model in parts
   // methods_ from the SSGPDM's algorithms and trained_, in the registry's order.
   void assemble_methods(bool state_models);  // the SSGPDM's methods first when it has state models
   // reference_features() drawn from the state models: at most max_frames rows (0: all).

@@ -14,13 +14,6 @@
 
 namespace talkhead {
 
-struct PreparedSplit {
-  std::vector<SentenceData> sentences;
-  std::vector<std::filesystem::path> media;
-  std::vector<std::size_t> positions;  // each sentence's place in the whole split (or corpus)
-  std::vector<std::string> skipped;    // "FILE: problem" per sentence left out
-};
-
 // `split` empty: every sentence of the corpus. `recognise`: label every sentence by phone
 // recognition, ignoring its label files. `shard`: only the sentences whose name it holds (a
 // shard may be empty; the whole split may not).

@@ -62,6 +62,12 @@ nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& 
                                {"acc", s.acc},
                                {"amse", s.amse},
                                {"sentences", s.sentences}});
+  j["tasks"] = nlohmann::json::array();
+  for (const auto& t : report.tasks)
+    j["tasks"].push_back({{"id", t.id}, {"inputs", t.inputs}, {"start", t.start}, {"seconds", t.seconds}});
+  double critical = 0;
+  const auto path = critical_path(report.tasks, &critical);
+  j["critical_path"] = {{"seconds", critical}, {"tasks", path}};
   return j;
 }
 
@@ -265,6 +271,22 @@ nlohmann::json method_types_json() {
                  {"reads_audio", t.reads_audio},
                  {"reads_phones", t.reads_phones},
                  {"state_models", t.state_models}});
+  return j;
+}
+
+nlohmann::json evaluate_split_json(const std::vector<const TalkingHeadModel*>& models, const PreparedSplit& data,
+                                   const std::vector<std::string>& methods, const SynthesisOptions& options,
+                                   const Cache& cache, LabelOrigin labels, const std::string& corpus,
+                                   const std::string& split, const Shard& shard) {
+  // An empty shard (more shards than sentences) evaluates nothing: an empty evaluation.
+  const Evaluation e =
+      data.sentences.empty() ? Evaluation{} : evaluate(models, data.sentences, data.media, methods, options, cache);
+  std::vector<std::string> names;
+  for (const auto& s : data.sentences) names.push_back(s.name);
+  nlohmann::json j = evaluation_json(e, labels, names, data.positions);
+  j["corpus"] = corpus;
+  j["split"] = split;
+  if (!shard.whole()) j["shard"] = shard.text();
   return j;
 }
 

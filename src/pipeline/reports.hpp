@@ -7,7 +7,9 @@
 #include <optional>
 #include <string>
 
+#include "core/shard.hpp"
 #include "eval/evaluate.hpp"
+#include "frontend/frontend.hpp"
 #include "pipeline/directory_synthesis.hpp"
 #include "pipeline/stream.hpp"
 
@@ -25,6 +27,14 @@ nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem
 // double as it round-trips), so that merge_evaluations() of shards gives one run's table.
 nlohmann::json evaluation_json(const Evaluation& e, LabelOrigin labels, const std::vector<std::string>& names = {},
                                const std::vector<std::size_t>& positions = {});
+
+// `eval --json` of a prepared corpus split or shard of it (`data`; empty: an empty
+// evaluation): evaluation_json() of evaluate() with the sentences' names and places, and
+// "corpus", "split" and (for part of the split) "shard", which merge_evaluations() checks.
+nlohmann::json evaluate_split_json(const std::vector<const TalkingHeadModel*>& models, const PreparedSplit& data,
+                                   const std::vector<std::string>& methods, const SynthesisOptions& options,
+                                   const Cache& cache, LabelOrigin labels, const std::string& corpus,
+                                   const std::string& split, const Shard& shard);
 
 // Evaluations of disjoint shards of one split (evaluation_json with per-sentence scores, each
 // with the file it came from) as the one evaluation of them all: sentences in the order of
@@ -49,7 +59,9 @@ nlohmann::json methods_json(const TalkingHeadModel& model);
 // "trained_states", "seconds", "stages": {"aam_and_fits", "state_models", "validation_scores"}
 // (seconds), "methods": [{"name", "seconds"?, "settings"}] (every method the model holds; the
 // SSGPDM's share the state models' seconds, listed in stages), "default_aligned",
-// "default_recognised", "validation": [{"method", "labels", "acc", "amse", "sentences"}]}.
+// "default_recognised", "validation": [{"method", "labels", "acc", "amse", "sentences"}],
+// "tasks": [{"id", "inputs", "start", "seconds"}] (the training graph's, as they ran),
+// "critical_path": {"seconds", "tasks"}}.
 nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& model);
 
 // One live frame as `talkhead stream` prints it, on one line without its newline:

@@ -1,27 +1,81 @@
 #include "pipeline/training.hpp"
 
+#include <array>
 #include <chrono>
+#include <map>
+#include <memory>
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/binary.hpp"
+#include "corpus/corpus.hpp"
 #include "eval/evaluate.hpp"
+#include "model/training_graph.hpp"
 
 namespace talkhead {
+
+namespace {
+
+// Scores of one method: with aligned labels, then (when given) recognised ones.
+std::string score_task(const TaskInputs& in, const std::string& method, std::size_t chunks, bool recognised,
+                       const Cache& cache) {
+  const TalkingHeadModel model = TalkingHeadModel::read(in.at("model"), "trained model");
+  const PreparedSplit aligned = prepared_part(in, TrainingPart::validation, chunks);
+  BinaryWriter w;
+  auto add = [&](const PreparedSplit& p, LabelOrigin origin) {
+    const MethodSummary s = evaluate({&model}, p.sentences, p.media, {method}, SynthesisOptions{}, cache).methods.at(0);
+    w.put<std::uint8_t>(origin == LabelOrigin::aligned ? 0 : 1);
+    w.put<double>(s.acc);
+    w.put<double>(s.amse);
+    w.put<std::uint64_t>(s.sentences);
+  };
+  add(aligned, LabelOrigin::aligned);
+  if (recognised) {
+    const PreparedSplit p = prepared_part(in, TrainingPart::recognised, chunks);
+    if (p.media != aligned.media) throw InputError("validation split", "sentences differ between label kinds");
+    add(p, LabelOrigin::recognised);
+  }
+  return w.bytes();
+}
+
+// One scores/METHOD task per method the model will hold.
+void add_scoring(TaskGraph& g, const TrainOptions& options, std::size_t chunks, bool recognised, const Cache& cache) {
+  if (chunks == 0) return;
+  std::vector<std::string> inputs{"model"};
+  for (std::size_t k = 0; k < chunks; ++k) {
+    inputs.push_back(training::chunk_id("frontend", TrainingPart::validation, k));
+    if (recognised) inputs.push_back(training::chunk_id("frontend", TrainingPart::recognised, k));
+  }
+  for (const auto& method : training::methods_of(options))
+    g.add({"scores/" + method, inputs, [method, chunks, recognised, cache](const TaskInputs& in) {
+             return score_task(in, method, chunks, recognised, cache);
+           }});
+}
+
+TalkingHeadModel run_training(const TaskGraph& graph, TrainReport* report,
+                              const std::function<void(const std::string&)>& skipped = {}) {
+  LocalRunOptions o;
+  o.progress_label = "training";
+  if (skipped)
+    o.done = [&](const Task& t, const std::string& result) {
+      for (const auto& s : skipped_by(t.id, result)) skipped(s);
+    };
+  const LocalRun run = run_locally(graph, o);
+  TalkingHeadModel m = trained_model_of(run.results, run.timings, report);
+  if (report) report->seconds = run.seconds;
+  return m;
+}
+
+}  // namespace
 
 TalkingHeadModel train_model(const PreparedSplit& train, const TrainOptions& options, const Cache& cache,
                              TrainReport* report, const PreparedSplit& validation, const PreparedSplit& recognised) {
   if (!recognised.sentences.empty() && recognised.media != validation.media)
     throw std::invalid_argument("train_model: validation and recognised sentences differ");
-  TalkingHeadModel model =
-      TalkingHeadModel::train(train.sentences, train.media, options, cache, report, validation.sentences, validation.media);
-  if (validation.sentences.empty()) return model;
-  const auto t0 = std::chrono::steady_clock::now();
-  model.set_method_scores(score_methods(model, validation.sentences, recognised.sentences, validation.media, cache));
-  if (report) {
-    report->scoring_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    report->seconds += report->scoring_seconds;
-  }
-  return model;
+  if (train.sentences.size() < 2) throw InputError("training data", "at least 2 training sentences are needed");
+  TaskGraph graph = talkhead::training_graph(TrainingSource::of(train, validation, recognised), options, cache);
+  add_scoring(graph, options, training::chunks(validation.sentences.size()), !recognised.sentences.empty(), cache);
+  return run_training(graph, report);
 }
 
 TrainOptions resolved_train_options(const TrainRequest& request) {
@@ -68,23 +122,78 @@ nlohmann::json train_options_json(const TrainOptions& o) {
           {"methods", m.only}};
 }
 
-TalkingHeadModel train_from_corpus(const TrainRequest& request, const Cache& cache, TrainReport* report) {
+TaskGraph training_graph(const TrainRequest& request, const Cache& cache) {
   const TrainOptions options = resolved_train_options(request);
-  auto prepare = [&](const std::filesystem::path& split, bool recognise) {
-    PreparedSplit p = prepare_split(request.corpus, split, request.frontend, cache, request.skip_bad, recognise);
-    if (request.skipped)
-      for (const auto& s : p.skipped) request.skipped(s);
+  const Corpus corpus = scan_corpus(request.corpus);
+  auto sentences_of = [&](const std::filesystem::path& split) {
+    auto s = split.empty() ? corpus.sentences : read_split(split, corpus);
+    if (s.empty()) throw InputError(request.corpus.string(), "no sentences");
+    return s;
+  };
+  auto parts = std::make_shared<std::array<std::vector<SentenceFiles>, 3>>();
+  (*parts)[0] = sentences_of(request.split);
+  if (!request.validation.empty()) {
+    (*parts)[1] = (*parts)[2] = sentences_of(request.validation);
+    for (auto& s : (*parts)[2]) s.lab = s.textgrid = s.align = s.transcript = std::nullopt;  // recognised
+  }
+  TrainingSource source;
+  source.train = (*parts)[0].size();
+  source.validation = (*parts)[1].size();
+  source.recognised = source.validation > 0;
+  source.prepare = [parts, frontend = request.frontend, cache, skip_bad = request.skip_bad](
+                       TrainingPart part, std::size_t first, std::size_t last) {
+    const auto& all = (*parts)[static_cast<std::size_t>(part)];
+    const std::vector<SentenceFiles> chunk(all.begin() + first, all.begin() + last);
+    PrepareReport report = prepare(chunk, frontend, cache, skip_bad);
+    std::map<std::string, std::size_t> at;
+    for (std::size_t i = first; i < last; ++i) at[all[i].name] = i;
+    PreparedSplit p;
+    p.skipped = std::move(report.skipped);
+    for (auto& d : report.sentences) {
+      const std::size_t i = at.at(d.name);
+      p.media.push_back(all[i].media);
+      p.positions.push_back(i);
+      p.sentences.push_back(std::move(d));
+    }
     return p;
   };
-  const PreparedSplit train = prepare(request.split, false);
-  PreparedSplit validation, recognised;  // the same sentences by phone recognition, to score methods without text
-  if (!request.validation.empty()) {
-    validation = prepare(request.validation, false);
-    recognised = prepare(request.validation, true);
-    if (recognised.media != validation.media)
-      throw InputError(request.validation.string(), "sentences differ between label kinds");
+  TaskGraph g = talkhead::training_graph(source, options, cache);
+  add_scoring(g, options, training::chunks(source.validation), source.recognised, cache);
+  return g;
+}
+
+TalkingHeadModel trained_model_of(const std::map<std::string, std::string>& results,
+                                  const std::vector<TaskTiming>& timings, TrainReport* report) {
+  TalkingHeadModel m = trained_model(results, timings, report);
+  std::vector<MethodScore> aligned, recognised;
+  for (const auto& method : m.methods()) {
+    const auto it = results.find("scores/" + method);
+    if (it == results.end()) continue;
+    BinaryReader r(it->second, 0, it->second.size(), "training task", "scores");
+    while (!r.at_end()) {
+      MethodScore s{method};
+      s.labels = r.get<std::uint8_t>() == 0 ? LabelOrigin::aligned : LabelOrigin::recognised;
+      s.acc = r.get<double>();
+      s.amse = r.get<double>();
+      s.sentences = r.get<std::uint64_t>();
+      (s.labels == LabelOrigin::aligned ? aligned : recognised).push_back(s);
+    }
   }
-  return train_model(train, options, cache, report, validation, recognised);
+  aligned.insert(aligned.end(), recognised.begin(), recognised.end());
+  if (!aligned.empty()) m.set_method_scores(std::move(aligned));
+  if (report)
+    for (const auto& t : timings)
+      if (t.id.rfind("scores/", 0) == 0) report->scoring_seconds += t.seconds;
+  return m;
+}
+
+std::vector<std::string> skipped_by(const std::string& task, const std::string& result) {
+  if (task.rfind("frontend/", 0) != 0) return {};
+  return deserialise_prepared(result, task).skipped;
+}
+
+TalkingHeadModel train_from_corpus(const TrainRequest& request, const Cache& cache, TrainReport* report) {
+  return run_training(training_graph(request, cache), report, request.skipped);
 }
 
 }  // namespace talkhead

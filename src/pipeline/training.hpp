@@ -10,10 +10,12 @@
 #pragma once
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "core/task_graph.hpp"
 #include "model/talking_head.hpp"
 #include "pipeline/prepared_split.hpp"
 
@@ -45,7 +47,21 @@ TrainOptions resolved_train_options(const TrainRequest& request);
 // train_options() returns): the SSGPDM's, the AAM's, every network's.
 nlohmann::json train_options_json(const TrainOptions& options);
 
-// Prepares the splits (the validation split twice: aligned and recognised) and trains.
+// Prepares the splits (the validation split twice: aligned and recognised) and trains: the
+// graph below, run on this machine's cores.
 TalkingHeadModel train_from_corpus(const TrainRequest& request, const Cache& cache, TrainReport* report = nullptr);
+
+// The training of a request as tasks (model/training_graph.hpp), with its front end read from
+// the corpus (sentences it cannot read left out when skip_bad) and, with validation
+// sentences, the tasks frontend/recognised/K and scores/METHOD that score every method. Any
+// executor may run it; trained_model_of() makes the model of its results, what
+// train_from_corpus() gives. Building the graph reads the corpus's listing and the split files,
+// nothing else (InputError as prepare_split).
+TaskGraph training_graph(const TrainRequest& request, const Cache& cache);
+TalkingHeadModel trained_model_of(const std::map<std::string, std::string>& results,
+                                  const std::vector<TaskTiming>& timings = {}, TrainReport* report = nullptr);
+// The sentences a front-end task left out ("FILE: problem" each), given its id and result;
+// none for another task.
+std::vector<std::string> skipped_by(const std::string& task, const std::string& result);
 
 }  // namespace talkhead

@@ -8,8 +8,13 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <malloc.h>
+
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <limits>
+#include <map>
 #include <memory>
 
 #include <talkhead/talkhead.hpp>
@@ -113,9 +118,34 @@ MediaSource media_source(const py::object& media, const std::string& name) {
   return MediaSource(media.cast<std::filesystem::path>());
 }
 
+// A training as tasks, for an executor in Python (talkhead.distributed): the graph of
+// pipeline/training.hpp for one request.
+struct TrainingTasks {
+  TrainRequest request;
+  Cache cache;
+  TaskGraph graph;
+};
+
+std::map<std::string, std::string> bytes_map(const py::dict& d) {
+  std::map<std::string, std::string> out;
+  for (auto [k, v] : d) out[py::str(k)] = std::string(v.cast<py::bytes>());
+  return out;
+}
+
+// The files of a directory, by name (what a line's synthesis returns to the client).
+py::dict files_of(const std::filesystem::path& dir) {
+  py::dict out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    std::ifstream in(e.path(), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    out[py::str(e.path().filename().string())] = py::bytes(bytes);
+  }
+  return out;
+}
+
 }  // namespace
 
-PYBIND11_MODULE(talkhead, m) {
+PYBIND11_MODULE(_talkhead, m) {
   m.doc() = "talkhead: speech-driven facial animation (the SSGPDM-VLMM, baselines, sliding-window networks)";
   m.def("method_types", [] { return from_json(method_types_json()); },
         "Every method of the registry: name, aliases, summary, what it reads");
@@ -262,4 +292,141 @@ PYBIND11_MODULE(talkhead, m) {
       py::arg("model"), py::arg("corpus"), py::kw_only(), py::arg("split") = std::filesystem::path(),
       py::arg("methods") = std::vector<std::string>{}, py::arg("recognize") = false, py::arg("cache") = py::none(),
       "AMSE and ACC (Table 1) of the model's methods on a corpus split, as a dict");
+
+  // Dask starts its workers with MALLOC_TRIM_THRESHOLD_=65536, which also fixes glibc's mmap
+  // threshold at 128 KiB: every larger Eigen temporary is mapped and unmapped anew, and the
+  // heap's top is given back after almost every free (measured: the embedded corpus's training
+  // tasks took 42 s in such a process against 24 s). Thresholds of 32 and 64 MiB end the churn
+  // and still give memory back in large pieces.
+  m.def("_tune_allocator_for_workers", [] {
+        mallopt(M_MMAP_THRESHOLD, 32 << 20);
+        mallopt(M_TRIM_THRESHOLD, 64 << 20);
+      },
+        "Raises glibc's mmap and trim thresholds to 32 and 64 MiB in this process (talkhead.distributed's workers)");
+  m.def("versions", [] { return library_versions(); },
+        "The versions of talkhead and of the libraries that shape its numbers (a worker whose versions "
+        "differ would compute other bytes)");
+
+  py::class_<TrainingTasks, std::shared_ptr<TrainingTasks>>(
+      m, "TrainingGraph",
+      "A training as tasks (what `talkhead train` runs on one machine), for another executor: each task "
+      "reads its inputs' bytes and returns bytes; model() makes the model of every task's result")
+      .def(py::init([](const std::filesystem::path& corpus, const std::filesystem::path& split,
+                       const std::filesystem::path& validation, std::optional<std::string> cache, py::dict options,
+                       bool skip_bad) {
+             auto t = std::make_shared<TrainingTasks>();
+             t->request.corpus = corpus;
+             t->request.split = split;
+             t->request.validation = validation;
+             t->request.options = train_options_of(options);
+             t->request.skip_bad = skip_bad;
+             t->cache = cache_of(cache);
+             t->graph = training_graph(t->request, t->cache);
+             return t;
+           }),
+           py::arg("corpus"), py::kw_only(), py::arg("split") = std::filesystem::path(),
+           py::arg("validation") = std::filesystem::path(), py::arg("cache") = py::none(),
+           py::arg("options") = py::dict(), py::arg("skip_bad") = false)
+      .def_property_readonly("tasks",
+                             [](const TrainingTasks& t) {
+                               std::vector<std::tuple<std::string, std::vector<std::string>, bool>> out;
+                               for (const auto& task : t.graph.tasks()) out.emplace_back(task.id, task.inputs, task.wide);
+                               return out;
+                             },
+                             "(id, input ids, wide) of every task, each after its inputs")
+      .def(
+          "run",
+          [](const TrainingTasks& t, const std::string& id, const py::dict& inputs) {
+            const auto in = bytes_map(inputs);
+            std::string out;
+            {
+              py::gil_scoped_release release;
+              out = t.graph.run(id, in);
+            }
+            return py::bytes(out);
+          },
+          py::arg("id"), py::arg("inputs"), "Runs one task given its inputs' results by id; returns its result")
+      .def(
+          "skipped", [](const TrainingTasks&, const std::string& id, const py::bytes& result) {
+            return skipped_by(id, std::string(result));
+          },
+          py::arg("id"), py::arg("result"), "The sentences a front-end task left out ('FILE: problem' each)")
+      .def(
+          "model",
+          [](const TrainingTasks&, const py::dict& results) {
+            const auto r = bytes_map(results);
+            py::gil_scoped_release release;
+            return std::make_shared<Animator>(trained_model_of(r));
+          },
+          py::arg("results"), "The trained model of every task's result by id (what `talkhead train` writes)");
+
+  m.def(
+      "evaluate_shard",
+      [](const ModelPtr& model, const std::filesystem::path& corpus, const std::filesystem::path& split,
+         const std::string& shard, std::vector<std::string> methods, bool recognize, std::optional<std::string> cache) {
+        nlohmann::json j;
+        {
+          py::gil_scoped_release release;
+          const Shard part = shard.empty() ? Shard{} : Shard::parse(shard);
+          const Cache c = cache_of(cache);
+          const PreparedSplit data = prepare_split(corpus, split, {}, c, false, recognize, part);
+          SynthesisOptions o;
+          o.smoothness = true;  // as eval without --no-smoothness
+          j = evaluate_split_json({&model->model()}, data, methods, o, c,
+                                  recognize ? LabelOrigin::recognised : LabelOrigin::aligned, corpus.string(),
+                                  split.string(), part);
+        }
+        return from_json(j);
+      },
+      py::arg("model"), py::arg("corpus"), py::kw_only(), py::arg("split") = std::filesystem::path(),
+      py::arg("shard") = "", py::arg("methods") = std::vector<std::string>{}, py::arg("recognize") = false,
+      py::arg("cache") = py::none(),
+      "What `talkhead eval --json --shard I/N` prints: one shard's evaluation with per-sentence scores");
+
+  m.def(
+      "merge_evaluations",
+      [](const std::vector<std::pair<std::string, std::string>>& files) {
+        std::vector<std::pair<std::string, nlohmann::json>> parsed;
+        for (const auto& [name, text] : files) {
+          auto j = nlohmann::json::parse(text, nullptr, false);
+          if (j.is_discarded()) throw InputError(name, "is not JSON");
+          parsed.emplace_back(name, std::move(j));
+        }
+        const MergedEvaluation e = merge_evaluations(parsed);
+        return from_json(evaluation_json(e.evaluation, e.labels, e.names, e.positions));
+      },
+      py::arg("files"),
+      "What `talkhead eval --merge --json` prints for (name, JSON text) of each shard's evaluation");
+
+  m.def("batch_lines", [](const std::filesystem::path& list) {
+        std::vector<std::pair<std::string, std::string>> lines;
+        for (const auto& l : read_batch(list)) lines.emplace_back(l.name, l.media.string());
+        return lines;
+      }, py::arg("list"), "(output name, media path) of each line of a batch list (synth --batch LIST), in order");
+
+  m.def(
+      "synthesize_batch_line",
+      [](const ModelPtr& model, const std::filesystem::path& list, std::size_t index, const std::filesystem::path& work,
+         const std::filesystem::path& output, const std::string& method) {
+        nlohmann::json summary;
+        {
+          py::gil_scoped_release release;
+          const auto lines = read_batch(list);
+          if (index >= lines.size()) throw InputError(list.string(), "has no line " + std::to_string(index + 1));
+          const BatchLine& line = lines[index];
+          SynthRequest request;
+          request.method = method;
+          request.synthesis.smoothness = true;  // as synth without --no-smoothness
+          DirectorySynthesis d = synthesize_to_directory(*model, line.media, line.labels, request, work);
+          // The summary names the files where the client puts them.
+          d.video = output / d.video.filename();
+          for (auto& p : d.exports) p = output / p.filename();
+          summary = synthesis_json(d, output);
+        }
+        return py::make_tuple(from_json(summary), files_of(work));
+      },
+      py::arg("model"), py::arg("list"), py::arg("index"), py::kw_only(), py::arg("work"), py::arg("output"),
+      py::arg("method") = "",
+      "Line `index` of a batch list synthesised as `synth --batch` does into the directory `work`; returns "
+      "(its summary, naming the files under `output`, and {file name: bytes} of what it wrote)");
 }
