@@ -94,6 +94,11 @@ if(TARGET talkhead_python)
     set_tests_properties(python.${kind} PROPERTIES LABELS ${label} TIMEOUT ${timeout} ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TALKHEAD_MINI=${PROJECT_SOURCE_DIR}/data/grid-s1-mini;TALKHEAD_CACHE=${CMAKE_BINARY_DIR}/python-test-cache;TALKHEAD_BIN=$<TARGET_FILE:talkhead>")
   endforeach()
+  # talkhead.distributed on loopback clusters (Debian's python3-distributed).
+  add_test(NAME python.distributed COMMAND ${Python_EXECUTABLE} -m unittest -v test_distributed
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.distributed PROPERTIES LABELS python-slow TIMEOUT 900 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TALKHEAD_MINI=${PROJECT_SOURCE_DIR}/data/grid-s1-mini;TALKHEAD_CACHE=${CMAKE_BINARY_DIR}/distributed-test-cache;TALKHEAD_BIN=$<TARGET_FILE:talkhead>")
 endif()
 
 # The installed package: cmake --install, an external program built with find_package(talkhead).

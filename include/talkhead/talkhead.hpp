@@ -44,4 +44,4 @@
 #include "pipeline/reports.hpp"
 #include "pipeline/stream.hpp"
 #include "pipeline/training.hpp"
-#include "pipeline/versions.hpp"
+#include "model/versions.hpp"

@@ -138,8 +138,9 @@ LocalRun run_locally(const TaskGraph& graph, const LocalRunOptions& options) {
         s.errors[i] = error;
         s.failed = true;
       } else {
+        run.timings.push_back({tasks[i].id, tasks[i].inputs, since(start),
+                               std::chrono::duration<double>(end - start).count(), result.size()});
         run.results[tasks[i].id] = std::move(result);
-        run.timings.push_back({tasks[i].id, tasks[i].inputs, since(start), std::chrono::duration<double>(end - start).count()});
         s.finished[i] = 1;
         ++s.completed;
       }

@@ -66,6 +66,7 @@ struct TaskTiming {
   std::string id;
   std::vector<std::string> inputs;
   double start = 0, seconds = 0;  // since the run started; wall time
+  std::size_t bytes = 0;          // of its result
 };
 
 // The chain of tasks, each an input of the next, whose seconds add up to the most: what no

@@ -1,4 +1,4 @@
-// Talking-head model file (version 9; versions 7 and 8 are read too): one binary record (core/binary.hpp), magic
+// Talking-head model file (version 10; versions 7 to 9 are read too): one binary record (core/binary.hpp), magic
 // "THMODEL\0", then the state models' SGPDM records one after another, each with its own
 // checksum (the file ends with the last), so that a load checks the model record's bytes and
 // leaves the state models, four fifths of the file, for their first use. The model record's
@@ -12,10 +12,13 @@
 // range without reading the state models), and the training sentences' AAM fit PSNRs (v8:
 // whether a video's face is the speaker's). Version 9: a model may hold no state models at all
 // (trained with --methods naming other methods alone): every state's record is then empty.
+// Version 10: the versions of the libraries that shaped its numbers (model/versions.hpp), JSON.
 #include <algorithm>
 #include <cmath>
 #include <exception>
 #include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
 #include "core/binary.hpp"
@@ -30,8 +33,8 @@ constexpr char kMagic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
 // 4: SGPDM records with inducing points (version 2), the sgpdm-sparse method;
 // 5: the background frame's 68 landmarks; 6: XXH3 checksums, SGPDM records with predictors
 // (version 4); 7: the state models' records after the model record, each checked on its own;
-// 8: the training sentences' fit PSNRs; 9: models without state models
-constexpr std::uint32_t kVersion = 9;
+// 8: the training sentences' fit PSNRs; 9: models without state models; 10: built-with versions
+constexpr std::uint32_t kVersion = 10;
 constexpr std::uint32_t kOldestVersion = 7;
 }  // namespace
 
@@ -79,6 +82,7 @@ std::string TalkingHeadModel::bytes() const {
   }
   w.put_matrix(reference_);
   w.put_matrix(Eigen::Map<const Eigen::VectorXd>(training_fit_psnr_.data(), static_cast<Eigen::Index>(training_fit_psnr_.size())));
+  w.put_string(nlohmann::json(built_with_).dump());
   std::string out;
   write_record(out, kMagic, kVersion, w.bytes());
   out += state_records;
@@ -191,6 +195,14 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
       r.fail("has bad training fit PSNRs");
     m.training_fit_psnr_.assign(psnr.data(), psnr.data() + psnr.size());
     if (!std::is_sorted(m.training_fit_psnr_.begin(), m.training_fit_psnr_.end())) r.fail("has unsorted training fit PSNRs");
+  }
+  if (version >= 10) {
+    const auto j = nlohmann::json::parse(r.string(), nullptr, false);
+    if (!j.is_object() || j.size() > 64) r.fail("has bad library versions");
+    for (const auto& [k, v] : j.items()) {
+      if (!v.is_string()) r.fail("has bad library versions");
+      m.built_with_[k] = v.get<std::string>();
+    }
   }
   if (!r.at_end()) r.fail("has bytes after its last field");
   const auto k = m.aam_.params();

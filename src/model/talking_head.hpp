@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -188,6 +189,10 @@ class TalkingHeadModel {
   // against a threshold of 31.2, while the same videos mirrored, recoloured or stretched fit
   // at 22-28 dB.
   static constexpr double kFaceMarginDb = 7.0;
+
+  // The versions of talkhead and the libraries that shaped the model's numbers, as its
+  // training recorded them (model/versions.hpp); empty for a model file before version 10.
+  const std::map<std::string, std::string>& built_with() const { return built_with_; }
   std::optional<double> face_psnr_threshold() const;
 
   const AppearanceModel& aam() const { return aam_; }
@@ -268,6 +273,7 @@ class TalkingHeadModel {
   std::vector<MethodScore> method_scores_;
   Eigen::MatrixXd reference_;                     // reference_features()
   std::vector<double> training_fit_psnr_;         // training_fit_psnr()
+  std::map<std::string, std::string> built_with_;  // built_with()
   std::string origin_ = "model";  // the file it was loaded from, for errors
 };
 

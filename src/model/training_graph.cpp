@@ -15,6 +15,7 @@
 #include "core/frame_rate.hpp"
 #include "core/log.hpp"
 #include "face/landmarks.hpp"
+#include "model/versions.hpp"
 
 namespace talkhead {
 
@@ -447,6 +448,7 @@ class TrainingSteps {
     Features f = read(features_bytes);
     TalkingHeadModel m = std::move(f.base);
     m.aam_ = aam_of(aam_bytes);
+    m.built_with_ = library_versions();
     SsgpdmVlmm& core = *m.ssgpdm_;
     const std::size_t S = core.vlmm.state_count();
     StateResults states = state_results(buckets, S);

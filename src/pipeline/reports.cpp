@@ -64,7 +64,7 @@ nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& 
                                {"sentences", s.sentences}});
   j["tasks"] = nlohmann::json::array();
   for (const auto& t : report.tasks)
-    j["tasks"].push_back({{"id", t.id}, {"inputs", t.inputs}, {"start", t.start}, {"seconds", t.seconds}});
+    j["tasks"].push_back({{"id", t.id}, {"inputs", t.inputs}, {"start", t.start}, {"seconds", t.seconds}, {"bytes", t.bytes}});
   double critical = 0;
   const auto path = critical_path(report.tasks, &critical);
   j["critical_path"] = {{"seconds", critical}, {"tasks", path}};
@@ -244,7 +244,8 @@ nlohmann::json methods_json(const TalkingHeadModel& model) {
                       {"types", nlohmann::json::array()},
                       {"default_aligned", model.default_method(LabelOrigin::aligned)},
                       {"default_recognised", model.default_method(LabelOrigin::recognised)},
-                      {"validation", nlohmann::json::array()}};
+                      {"validation", nlohmann::json::array()},
+                      {"built_with", model.built_with()}};
   for (const auto& name : model.methods()) {
     const Method& m = model.method(name);
     const MethodType* t = find_method_type(name);

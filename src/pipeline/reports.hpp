@@ -52,7 +52,8 @@ MergedEvaluation merge_evaluations(const std::vector<std::pair<std::string, nloh
 
 // {"methods": [names], "types": [{"name", "aliases", "summary", "reads_audio", "reads_phones",
 //  "settings", "context_frames"}], "default_aligned", "default_recognised", "validation":
-//  [{"method", "labels", "acc", "amse", "sentences"}]}.
+//  [{"method", "labels", "acc", "amse", "sentences"}], "built_with": {library: version} (what the
+//  training recorded, model/versions.hpp; empty before model file version 10)}.
 nlohmann::json methods_json(const TalkingHeadModel& model);
 
 // What a training did and cost (`train --json`): {"sentences", "frames", "states",
@@ -60,7 +61,7 @@ nlohmann::json methods_json(const TalkingHeadModel& model);
 // (seconds), "methods": [{"name", "seconds"?, "settings"}] (every method the model holds; the
 // SSGPDM's share the state models' seconds, listed in stages), "default_aligned",
 // "default_recognised", "validation": [{"method", "labels", "acc", "amse", "sentences"}],
-// "tasks": [{"id", "inputs", "start", "seconds"}] (the training graph's, as they ran),
+// "tasks": [{"id", "inputs", "start", "seconds", "bytes"}] (the training graph's, as they ran),
 // "critical_path": {"seconds", "tasks"}}.
 nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& model);
 

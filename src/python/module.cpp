@@ -198,6 +198,8 @@ PYBIND11_MODULE(_talkhead, m) {
       .def_property_readonly("methods", &Animator::methods)
       .def_property_readonly("params", [](const Animator& a) { return a.model().aam().params(); })
       .def_property_readonly("states", [](const Animator& a) { return a.model().state_count(); })
+      .def_property_readonly("built_with", [](const Animator& a) { return a.model().built_with(); },
+                             "The versions of talkhead and its numerical libraries the model was trained with")
       .def_property_readonly("validation_scores",
                              [](const Animator& a) { return from_json(methods_json(a.model())["validation"]); })
       .def("save", [](const Animator& a, const std::filesystem::path& p) { a.model().save(p); }, py::arg("path"))

@@ -5,6 +5,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <map>
+
 #include "cli_runner.hpp"
 #include "test_paths.hpp"
 
@@ -71,6 +74,31 @@ TEST(CliTrainMethods, TheJsonReportsEveryStageAndMethod) {
   for (const auto& m : t.full["methods"]) timed += m.contains("seconds");
   EXPECT_EQ(timed, t.full["methods"].size() - 2) << "every method but the SSGPDM's two (timed as state_models)";
   EXPECT_EQ(t.full["model"], (t.dir / "full.thm").string());
+}
+
+// The training graph as it ran: every task once with its inputs, and a critical path that is a
+// chain of inputs whose seconds add up to the figure given.
+TEST(CliTrainMethods, TheJsonListsTheTasksAndTheirCriticalPath) {
+  const auto& t = trainings();
+  std::map<std::string, nlohmann::json> tasks;
+  for (const auto& task : t.full["tasks"]) tasks[task["id"].get<std::string>()] = task;
+  EXPECT_EQ(tasks.size(), t.full["tasks"].size()) << "a task listed twice";
+  for (const char* id : {"aam", "features", "model", "method/dnn-window", "states/0", "scores/dnn-window"})
+    EXPECT_TRUE(tasks.count(id)) << id;
+  EXPECT_GT(tasks.at("model")["bytes"].get<double>(), 0);
+  const auto& path = t.full["critical_path"]["tasks"];
+  ASSERT_GE(path.size(), 3u);
+  double seconds = 0;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const auto& task = tasks.at(path[k].get<std::string>());
+    seconds += task["seconds"].get<double>();
+    if (k > 0) {
+      const auto& inputs = task["inputs"];
+      EXPECT_NE(std::find(inputs.begin(), inputs.end(), path[k - 1]), inputs.end()) << path[k - 1] << " -> " << path[k];
+    }
+  }
+  EXPECT_NEAR(seconds, t.full["critical_path"]["seconds"].get<double>(), 1e-9);
+  EXPECT_LE(seconds, t.full["seconds"].get<double>());
 }
 
 TEST(CliTrainMethods, AModelWithoutTheSsgpdmSynthesisesEvaluatesAndLists) {

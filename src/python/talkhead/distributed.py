@@ -94,10 +94,13 @@ def train(client, corpus, *, split=None, validation=None, out, cache=None, optio
     versions = talkhead.versions()
     run = uuid.uuid4().hex[:12]
     futures = {}
-    for task, inputs, _wide in graph.tasks:
+    tasks = graph.tasks
+    for rank, (task, inputs, _wide) in enumerate(tasks):
+        # The graph's order first, as `talkhead train` runs it: the long networks start as soon
+        # as their input is ready, and the state models fill the other workers.
         futures[task] = client.submit(_run_training_task, versions, spec, task, inputs,
                                       *[futures[i] for i in inputs], key=f"talkhead-train-{run}-{task}",
-                                      pure=False, retries=retries)
+                                      pure=False, retries=retries, priority=len(tasks) - rank)
     try:
         results = dict(zip(futures, client.gather(list(futures.values()))))
     finally:

@@ -1,4 +1,4 @@
-#include "pipeline/versions.hpp"
+#include "model/versions.hpp"
 
 #include <Eigen/Core>
 #include <dlib/revision.h>
