@@ -36,14 +36,21 @@ void Progress::tick(std::size_t n) {
   draw(done);
 }
 
+void Progress::set_detail(std::string detail) {
+  if (!enabled_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  detail_ = std::move(detail);
+  draw(done_.load());
+}
+
 void Progress::draw(std::size_t done) {
   double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   double frac = total_ ? static_cast<double>(done) / total_ : 1.0;
   double eta = done ? elapsed * (total_ - done) / done : 0.0;
   constexpr int kWidth = 30;
   int filled = static_cast<int>(frac * kWidth);
-  std::fprintf(stderr, "\r%s [%-*.*s] %zu/%zu  %.0fs elapsed, ETA %.0fs ", label_.c_str(), kWidth, filled,
-               "##############################", done, total_, elapsed, eta);
+  std::fprintf(stderr, "\r%s [%-*.*s] %zu/%zu  %.0fs elapsed, ETA %.0fs %s\x1b[K", label_.c_str(), kWidth, filled,
+               "##############################", done, total_, elapsed, eta, detail_.c_str());
   std::fflush(stderr);
 }
 

@@ -14,6 +14,8 @@ class Progress {
   Progress(std::string label, std::size_t total);
   ~Progress();
   void tick(std::size_t n = 1);
+  // Text drawn after the bar (what is running now), until set again.
+  void set_detail(std::string detail);
   // Global switch for --quiet.
   static void set_quiet(bool quiet);
   // While one lives, bars made on this thread draw nothing (a task graph's tasks run under
@@ -32,6 +34,7 @@ class Progress {
  private:
   void draw(std::size_t done);
   std::string label_;
+  std::string detail_;  // under mutex_
   std::size_t total_;
   std::atomic<std::size_t> done_{0};
   bool enabled_;

@@ -92,6 +92,13 @@ struct Scheduler {
     return std::nullopt;
   }
   bool over() const { return completed == started.size() || (failed && running == 0); }
+  // The tasks running now, for the progress bar.
+  std::string now_running() const {
+    std::string out;
+    for (std::size_t i = 0; i < started.size(); ++i)
+      if (started[i] && !finished[i] && !errors[i]) out += (out.empty() ? "" : ", ") + graph.tasks()[i].id;
+    return out;
+  }
 };
 
 }  // namespace
@@ -115,6 +122,7 @@ LocalRun run_locally(const TaskGraph& graph, const LocalRunOptions& options) {
       const std::size_t i = *next;
       s.started[i] = 1;
       ++s.running;
+      progress.set_detail(s.now_running());
       std::map<std::string, const std::string*> in;
       for (std::size_t k : s.inputs[i]) in[tasks[k].id] = &run.results.at(tasks[k].id);
       lock.unlock();
