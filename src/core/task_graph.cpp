@@ -122,35 +122,45 @@ LocalRun run_locally(const TaskGraph& graph, const LocalRunOptions& options) {
       const std::size_t i = *next;
       s.started[i] = 1;
       ++s.running;
-      progress.set_detail(s.now_running());
-      std::map<std::string, const std::string*> in;
-      for (std::size_t k : s.inputs[i]) in[tasks[k].id] = &run.results.at(tasks[k].id);
-      lock.unlock();
-      const auto start = std::chrono::steady_clock::now();
-      std::string result;
+      // Every step may throw (an allocation): each error is the task's, so that none leaves
+      // the thread (which would terminate the program).
       std::exception_ptr error;
+      std::map<std::string, const std::string*> in;
       try {
-        result = run_task(tasks[i], TaskInputs(std::move(in)), threads);
-        if (options.done) {
-          std::lock_guard g(done_mutex);
-          options.done(tasks[i], result);
-        }
+        progress.set_detail(s.now_running());
+        for (std::size_t k : s.inputs[i]) in[tasks[k].id] = &run.results.at(tasks[k].id);
       } catch (...) {
         error = std::current_exception();
       }
+      lock.unlock();
+      const auto start = std::chrono::steady_clock::now();
+      std::string result;
+      if (!error) try {
+          result = run_task(tasks[i], TaskInputs(std::move(in)), threads);
+          if (options.done) {
+            std::lock_guard g(done_mutex);
+            options.done(tasks[i], result);
+          }
+        } catch (...) {
+          error = std::current_exception();
+        }
       const auto end = std::chrono::steady_clock::now();
       progress.tick();
       lock.lock();
       --s.running;
+      if (!error) try {
+          run.timings.push_back({tasks[i].id, tasks[i].inputs, since(start),
+                                 std::chrono::duration<double>(end - start).count(), result.size()});
+          run.results[tasks[i].id] = std::move(result);
+          s.finished[i] = 1;
+          ++s.completed;
+          progress.set_detail(s.now_running());
+        } catch (...) {
+          error = std::current_exception();
+        }
       if (error) {
         s.errors[i] = error;
         s.failed = true;
-      } else {
-        run.timings.push_back({tasks[i].id, tasks[i].inputs, since(start),
-                               std::chrono::duration<double>(end - start).count(), result.size()});
-        run.results[tasks[i].id] = std::move(result);
-        s.finished[i] = 1;
-        ++s.completed;
       }
       s.changed.notify_all();
     }

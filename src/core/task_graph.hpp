@@ -10,9 +10,10 @@
 // Contract: tasks are added after every task they read (the order added is a topological
 // order) and ids are unique (std::invalid_argument otherwise). A task's result may depend only
 // on its inputs' bytes, never on the thread count or on which executor runs it.
-// run_locally() runs ready tasks (each as run_task() does) in the order they were added, at most `threads` at once; the
-// first task to fail (in the order added) stops the run, and its exception is rethrown once
-// the tasks already running have finished.
+// run_locally() runs ready tasks (each as run_task() does) in the order they were added, at
+// most `threads` at once (a wide one with `threads` OpenMP threads of its own); the first task
+// to fail (in the order added) stops the run, and its exception is rethrown once the tasks
+// already running have finished.
 #pragma once
 #include <cstddef>
 #include <functional>
@@ -37,8 +38,8 @@ struct Task {
   std::string id;                   // "stage" or "stage/part"
   std::vector<std::string> inputs;  // ids of the tasks whose results it reads
   std::function<std::string(const TaskInputs&)> run;
-  // It runs OpenMP loops of its own across every core (the local executor lets it; the
-  // others run single-threaded, one task a core).
+  // It runs OpenMP loops of its own across every core (run_task gives it the threads it is
+  // asked for; the other tasks run single-threaded, one task a core).
   bool wide = false;
 };
 

@@ -80,9 +80,9 @@ struct TrainReport {
   double sgpdm_seconds = 0;       // the per-state SGPDMs
   double scoring_seconds = 0;     // every method on the validation sentences
   std::vector<std::pair<std::string, double>> method_seconds;  // each trained method's
+  std::vector<StateTrainReport> state_models;  // every trained state, in state order
   // Every task of the training graph (model/training_graph.hpp), as it ran. The stage
   // figures above are sums of their tasks' seconds, which may have run side by side.
-  std::vector<StateTrainReport> state_models;  // every trained state, in state order
   std::vector<TaskTiming> tasks;
 };
 

@@ -244,6 +244,8 @@ class TrainingSteps {
 
   // Prototype frames drawn from the labels, marked up, and the AAM built on them.
   static std::string aam(const PreparedSplit& train, const TrainOptions& options) {
+    // Before any work on the faces: the first task that sees every training sentence.
+    if (train.sentences.size() < 2) throw InputError("training data", "at least 2 training sentences are needed");
     logger().info("building the appearance model");
     AamBuildReport report;
     const AppearanceModel aam =
@@ -363,7 +365,8 @@ class TrainingSteps {
       if (s % training::kStateBuckets == bucket) mine.push_back(s);
     w.put<std::uint64_t>(mine.size());
     for (std::size_t s : mine) {
-      w.put<std::uint64_t>(s);
+      BinaryWriter e;  // the state's entry, appended whole (an allocation may fail half-way)
+      e.put<std::uint64_t>(s);
       const std::string state = s == Vlmm::kStart ? "the start state" : "state " + core.vlmm.context_text(s);
       try {
         failpoint("state-model");
@@ -383,16 +386,19 @@ class TrainingSteps {
         const gp::Sgpdm model = gp::Sgpdm::train(Y, Z, lengths, options.sgpdm, "state " + core.vlmm.context_text(s), &gr);
         std::string record;
         model.write(record);
-        w.put<std::uint8_t>(1);
-        w.put_string(record);
+        e.put<std::uint8_t>(1);
+        e.put_string(record);
         for (int v : {n, static_cast<int>(lengths.size()), gr.optimiser.iterations, gr.optimiser.evaluations})
-          w.put<std::int32_t>(v);
-        w.put<std::uint8_t>(gr.optimiser.converged);
-        w.put<double>(gr.initial_objective);
-        w.put<double>(gr.final_objective);
+          e.put<std::int32_t>(v);
+        e.put<std::uint8_t>(gr.optimiser.converged);
+        e.put<double>(gr.initial_objective);
+        e.put<double>(gr.final_objective);
+        w.put_bytes(e.bytes());
       } catch (const std::bad_alloc&) {
+        w.put<std::uint64_t>(s);
         w.put<std::uint8_t>(2);
       } catch (...) {
+        w.put<std::uint64_t>(s);
         w.put<std::uint8_t>(0);
         put_error(w, item_error(state, "training its model"));
       }
@@ -417,6 +423,7 @@ class TrainingSteps {
       for (auto n = r.count(states); n > 0; --n) {
         const auto s = r.count(states - 1);
         const auto kind = r.get<std::uint8_t>();
+        if (kind > 2 || out.models[s] || out.errors[s]) r.fail("has a bad or repeated state entry");
         if (kind == 2) {
           out.out_of_memory = true;
         } else if (kind == 0) {
@@ -436,6 +443,7 @@ class TrainingSteps {
           reports[s] = t;
         }
       }
+      if (!r.at_end()) r.fail("has bytes after its last state");
     }
     for (const auto& t : reports)
       if (t) out.reports.push_back(*t);
@@ -648,7 +656,8 @@ TaskGraph training_graph(const TrainingSource& source, const TrainOptions& optio
            }});
     model_inputs.push_back("states/" + std::to_string(j));
   }
-  // Needed by no task here: last, to fill the cores while the networks train.
+  // Needed by no task here (by the scores): last in the graph's order, so any other ready
+  // task runs first; with no inputs they are ready from the start.
   if (source.recognised) add_frontend(TrainingPart::recognised, source.validation);
   g.add({"model", model_inputs, [options](const TaskInputs& in) {
            std::vector<const std::string*> methods, buckets;

@@ -16,9 +16,10 @@
 //
 // Contract: the graph's tasks are functions of their inputs' bytes, of the files the source
 // reads and of the cache (which only saves work), so every executor gives the same bytes, and
-// those of the serial training this replaced. trained_model() reads the results of every task
-// but the recognised front end; it throws what the training would (InputError for too little
-// data, a start state that cannot be modelled, no method). Chunks hold kChunk sentences.
+// those of the serial training this replaced (run with serial BLAS). The tasks throw what the
+// training did (InputError for too few sentences, in `aam`; a start state that cannot be
+// modelled or no method, in `model`). trained_model() reads the `model` result, and for its
+// report `features` and every `states/J`. Chunks hold kChunk sentences.
 #pragma once
 #include <functional>
 #include <map>

@@ -42,19 +42,4 @@ std::map<std::string, std::string> library_versions() {
   };
 }
 
-std::string version_differences(const std::map<std::string, std::string>& ours,
-                                const std::map<std::string, std::string>& theirs) {
-  std::string out;
-  auto value = [](const std::map<std::string, std::string>& m, const std::string& k) {
-    const auto it = m.find(k);
-    return it == m.end() ? std::string("none") : it->second;
-  };
-  std::map<std::string, std::string> keys = ours;
-  keys.insert(theirs.begin(), theirs.end());
-  for (const auto& [k, unused] : keys)
-    if (value(ours, k) != value(theirs, k))
-      out += (out.empty() ? "" : ", ") + k + ": " + value(ours, k) + " here, " + value(theirs, k) + " there";
-  return out;
-}
-
 }  // namespace talkhead

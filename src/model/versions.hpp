@@ -12,9 +12,4 @@ namespace talkhead {
 // talkhead, compiler and target, Eigen, OpenBLAS (with its kernel), FFmpeg's libraries, dlib.
 std::map<std::string, std::string> library_versions();
 
-// The entries in which `theirs` differs from `ours` ("NAME: OURS here, THEIRS there", comma
-// separated); empty when they agree.
-std::string version_differences(const std::map<std::string, std::string>& ours,
-                                const std::map<std::string, std::string>& theirs);
-
 }  // namespace talkhead

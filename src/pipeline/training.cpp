@@ -22,6 +22,7 @@ std::string score_task(const TaskInputs& in, const std::string& method, std::siz
   const TalkingHeadModel model = TalkingHeadModel::read(in.at("model"), "trained model");
   const PreparedSplit aligned = prepared_part(in, TrainingPart::validation, chunks);
   BinaryWriter w;
+  if (aligned.sentences.empty()) return w.bytes();  // every one left out: no scores, as without validation
   auto add = [&](const PreparedSplit& p, LabelOrigin origin) {
     const MethodSummary s = evaluate({&model}, p.sentences, p.media, {method}, SynthesisOptions{}, cache).methods.at(0);
     w.put<std::uint8_t>(origin == LabelOrigin::aligned ? 0 : 1);

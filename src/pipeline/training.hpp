@@ -35,8 +35,9 @@ struct TrainRequest {
   bool paper = false;                // the paper's configuration (TrainOptions::use_paper_configuration)
   FrontEndOptions frontend;
   bool skip_bad = false;             // leave out sentences that cannot be read
-  // Called with "FILE: problem" for each sentence left out, as the splits are prepared (before
-  // training, which may still fail); may be empty.
+  // Called with "FILE: problem" for each sentence left out, as each chunk's front end is done
+  // (one call at a time, from the thread that prepared it; training may still fail); may be
+  // empty.
   std::function<void(const std::string&)> skipped;
 };
 

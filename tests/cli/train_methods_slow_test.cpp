@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <map>
+#include <thread>
 
 #include "cli_runner.hpp"
 #include "test_paths.hpp"
@@ -69,7 +70,11 @@ TEST(CliTrainMethods, TheJsonReportsEveryStageAndMethod) {
   const auto& t = trainings();
   for (const char* stage : {"aam_and_fits", "state_models", "validation_scores"})
     EXPECT_GE(t.full["stages"][stage].get<double>(), 0.0) << stage;
-  EXPECT_GT(t.full["seconds"].get<double>(), t.full["stages"]["aam_and_fits"].get<double>());
+  // A stage's figure sums its tasks' seconds, which ran side by side: at most the wall time
+  // on every core.
+  EXPECT_GT(t.full["stages"]["aam_and_fits"].get<double>(), 0.0);
+  EXPECT_LE(t.full["stages"]["aam_and_fits"].get<double>(),
+            t.full["seconds"].get<double>() * std::max(1u, std::thread::hardware_concurrency()));
   std::size_t timed = 0;
   for (const auto& m : t.full["methods"]) timed += m.contains("seconds");
   EXPECT_EQ(timed, t.full["methods"].size() - 2) << "every method but the SSGPDM's two (timed as state_models)";

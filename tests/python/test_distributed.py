@@ -49,7 +49,8 @@ class Fixture:
         self.test = self.split("test", names("test.txt", 10)[4:8])
         self.model = os.path.join(self.dir, "cli.thm")
         subprocess.run([BIN, "--quiet", "train", MINI, "--split", self.train, "--validation", self.validation,
-                        "-o", self.model, "--cache", CACHE] + FLAGS, check=True, stdout=subprocess.DEVNULL)
+                        "-o", self.model, "--cache", CACHE] + FLAGS, check=True, stdout=subprocess.DEVNULL,
+                       timeout=300)
 
     def split(self, name, sentences):
         path = os.path.join(self.dir, name + ".txt")
@@ -97,10 +98,11 @@ class LocalClusterTest(unittest.TestCase):
         os.makedirs(out_dir)
         out = os.path.join(out_dir, "m.thm")
         done = {}
-        trainer = threading.Thread(target=lambda: done.update(model=FIXTURE.train_with(self.client, out)))
+        trainer = threading.Thread(target=lambda: done.update(model=FIXTURE.train_with(self.client, out)),
+                                   daemon=True)
         trainer.start()
         killed = None
-        deadline = time.time() + 300
+        deadline = time.time() + 120
         while killed is None and trainer.is_alive() and time.time() < deadline:
             for worker, keys in self.client.processing().items():
                 if any("-states/" in k or "-method/" in k for k in keys):
@@ -109,7 +111,7 @@ class LocalClusterTest(unittest.TestCase):
                     killed = worker
                     break
             time.sleep(0.05)
-        trainer.join(600)
+        trainer.join(300)
         self.assertIsNotNone(killed, "no worker was caught training a state model or a method")
         self.assertIn("model", done)
         self.assertEqual(bytes_of(out), bytes_of(FIXTURE.model))
@@ -122,7 +124,7 @@ class LocalClusterTest(unittest.TestCase):
                 "skip_bad": False}
         future = self.client.submit(thd._run_training_task, versions, spec, "frontend/train/0", [], pure=False)
         with self.assertRaisesRegex(talkhead.Error, "eigen: 0.0.0 on the client"):
-            future.result()
+            future.result(timeout=120)
 
 
 class SchedulerAndWorkersTest(unittest.TestCase):
@@ -134,7 +136,9 @@ class SchedulerAndWorkersTest(unittest.TestCase):
         scheduler_file = os.path.join(cls.dir, "scheduler.json")
         bindir = os.path.dirname(sys.executable)
         env = dict(os.environ)
-        cls.processes = [subprocess.Popen([os.path.join(bindir, "dask-scheduler"), "--host", "127.0.0.1", "--port",
+        cls.processes = []
+        cls.addClassCleanup(cls.stop_processes)  # also when setUpClass fails half-way
+        cls.processes += [subprocess.Popen([os.path.join(bindir, "dask-scheduler"), "--host", "127.0.0.1", "--port",
                                            "0", "--no-dashboard", "--scheduler-file", scheduler_file],
                                           env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
         deadline = time.time() + 60
@@ -151,6 +155,9 @@ class SchedulerAndWorkersTest(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         cls.client.close()
+
+    @classmethod
+    def stop_processes(cls):
         for p in reversed(cls.processes):
             p.terminate()
         for p in cls.processes:
@@ -168,7 +175,7 @@ class SchedulerAndWorkersTest(unittest.TestCase):
             f.write(f"{self.dir}/missing.wav\tbin blue\n")  # a line that fails, as in synth --batch
         serial = os.path.join(self.dir, "serial")
         run = subprocess.run([BIN, "--quiet", "synth", "--model", FIXTURE.model, "--batch", lines, "-o", serial],
-                             stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+                             stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, timeout=300)
         self.assertEqual(run.returncode, 1)  # the missing line
         expected = json.loads(run.stdout)
         out = os.path.join(self.dir, "distributed")
@@ -190,7 +197,7 @@ class SchedulerAndWorkersTest(unittest.TestCase):
 
     def test_evaluate_gives_the_table_of_one_run(self):
         run = subprocess.run([BIN, "--quiet", "eval", "--model", FIXTURE.model, MINI, "--split", FIXTURE.test,
-                              "--json", "--cache", CACHE], stdout=subprocess.PIPE, check=True)
+                              "--json", "--cache", CACHE], stdout=subprocess.PIPE, check=True, timeout=300)
         expected = json.loads(run.stdout)
         merged = thd.evaluate(self.client, FIXTURE.model, MINI, split=FIXTURE.test, shards=3, cache=CACHE)
         self.assertEqual(merged["sentences"], 4)

@@ -25,8 +25,9 @@ synth_batch() the files of `talkhead synth --batch`, and evaluate() the table of
 import json
 import os
 import socket
-import tempfile
 import shutil
+import tempfile
+import threading
 import uuid
 
 import talkhead
@@ -52,26 +53,32 @@ def _check_versions(client_versions):
                          f"differ from the client's, so its results would too ({differences})")
 
 
-_graphs = {}   # per worker process: a training's graph, by its request
-_models = {}   # per worker process: a model, by path and modification time
+_lock = threading.Lock()  # a worker may run tasks on several threads
+_graphs = {}   # per worker process: the last training's graph, by its request
+_models = {}   # per worker process: the last model, by path and modification time
 
 
 def _graph(spec):
     key = json.dumps(spec, sort_keys=True)
-    if key not in _graphs:
-        _graphs.clear()  # one training at a time per process is the common case
-        _graphs[key] = talkhead.TrainingGraph(spec["corpus"], split=spec["split"], validation=spec["validation"],
-                                              cache=spec["cache"], options=spec["options"],
-                                              skip_bad=spec["skip_bad"])
-    return _graphs[key]
+    with _lock:
+        graph = _graphs.get(key)
+        if graph is None:
+            graph = talkhead.TrainingGraph(spec["corpus"], split=spec["split"], validation=spec["validation"],
+                                           cache=spec["cache"], options=spec["options"], skip_bad=spec["skip_bad"])
+            _graphs.clear()  # one training at a time per process is the common case
+            _graphs[key] = graph
+        return graph
 
 
 def _model(path):
     key = (path, os.stat(path).st_mtime_ns)
-    if key not in _models:
-        _models.clear()
-        _models[key] = talkhead.Model.load(path)
-    return _models[key]
+    with _lock:
+        model = _models.get(key)
+        if model is None:
+            model = talkhead.Model.load(path)
+            _models.clear()
+            _models[key] = model
+        return model
 
 
 def _run_training_task(versions, spec, task, input_ids, *inputs):
@@ -101,10 +108,16 @@ def train(client, corpus, *, split=None, validation=None, out, cache=None, optio
         futures[task] = client.submit(_run_training_task, versions, spec, task, inputs,
                                       *[futures[i] for i in inputs], key=f"talkhead-train-{run}-{task}",
                                       pure=False, retries=retries, priority=len(tasks) - rank)
+    # Only what the model is made of comes back here (and the front end's, which lists the
+    # sentences left out); Dask frees every other result once the tasks reading it are done.
+    wanted = {t: f for t, f in futures.items() if t == "model" or t.startswith(("scores/", "frontend/"))}
+    for task, future in futures.items():
+        if task not in wanted:
+            future.release()
     try:
-        results = dict(zip(futures, client.gather(list(futures.values()))))
+        results = dict(zip(wanted, client.gather(list(wanted.values()))))
     finally:
-        for f in futures.values():
+        for f in wanted.values():
             f.release()
     if on_skipped:
         for task, result in results.items():
@@ -124,6 +137,8 @@ def _synth_line(versions, model, batch, index, name, method):
         return {"ok": True, "summary": summary, "files": files}
     except talkhead.Error as e:  # the line's own failure: reported for it, the batch goes on
         return {"ok": False, "error": str(e)}
+    except MemoryError:  # as synth --batch reports a line that runs out of memory
+        return {"ok": False, "error": f"{batch}: line {index + 1}: out of memory while animating it"}
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
@@ -143,8 +158,6 @@ def synth_batch(client, model, lines, outdir, *, method="", retries=1):
     into OUTDIR/NAME/ here as its task finishes. Returns synth --batch's summary
     ({"lines": [{"name", "media", "ok", ...}], "failed": n}); a failed line is reported in it and
     the others go on."""
-    from distributed import as_completed
-
     batch = talkhead.batch_lines(os.fspath(lines))
     versions = talkhead.versions()
     run = uuid.uuid4().hex[:12]
@@ -153,6 +166,16 @@ def synth_batch(client, model, lines, outdir, *, method="", retries=1):
                for i, (name, _media) in enumerate(batch)}
     os.makedirs(outdir, exist_ok=True)
     done = [None] * len(batch)
+    try:
+        _collect(futures, batch, os.fspath(outdir), done)
+    finally:  # a batch stopped by an error (a refused worker, a lost one) leaves nothing running
+        client.cancel([f for f in futures if not f.done()])
+    return {"lines": done, "failed": sum(1 for e in done if not e["ok"])}
+
+
+def _collect(futures, batch, outdir, done):
+    from distributed import as_completed
+
     for future in as_completed(futures):
         i = futures[future]
         result = future.result()
@@ -160,18 +183,17 @@ def synth_batch(client, model, lines, outdir, *, method="", retries=1):
         name, media = batch[i]
         entry = {"name": name, "media": media, "ok": result["ok"]}
         if result["ok"]:
-            _write_line(os.fspath(outdir), name, result["files"])
+            _write_line(outdir, name, result["files"])
             summary = result["summary"]
             for key in ("video", "compare"):  # named under OUTDIR, as synth --batch names them
                 if key in summary:
-                    summary[key] = os.path.join(os.fspath(outdir), summary[key])
+                    summary[key] = os.path.join(outdir, summary[key])
             if "exports" in summary:
-                summary["exports"] = [os.path.join(os.fspath(outdir), e) for e in summary["exports"]]
+                summary["exports"] = [os.path.join(outdir, e) for e in summary["exports"]]
             entry.update(summary)
         else:
             entry["error"] = result["error"]
         done[i] = entry
-    return {"lines": done, "failed": sum(1 for e in done if not e["ok"])}
 
 
 def _evaluate_shard(versions, model, corpus, split, shard, methods, recognize, cache):
