@@ -21,13 +21,17 @@ std::string quote(const std::string& s) {
 }
 
 RunResult run_talkhead(const std::string& args, const std::filesystem::path& input) {
+  return run_program(TALKHEAD_BIN, args, input);
+}
+
+RunResult run_program(const std::filesystem::path& program, const std::string& args, const std::filesystem::path& input) {
   auto dir = std::filesystem::temp_directory_path() / "talkhead-tests";
   std::filesystem::create_directories(dir);
   static int counter = 0;
   std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
   auto out = dir / ("out_" + tag), err = dir / ("err_" + tag);
   const std::string in = input.empty() ? std::string("/dev/null") : quote(input.string());
-  std::string cmd = quote(TALKHEAD_BIN) + " " + args + " <" + in + " >" + quote(out) + " 2>" + quote(err);
+  std::string cmd = quote(program.string()) + " " + args + " <" + in + " >" + quote(out) + " 2>" + quote(err);
   // fork + wait4 rather than system(): wait4 reports the peak memory of this run alone.
   int status = -1;
   struct rusage usage {};

@@ -13,6 +13,9 @@ struct RunResult {
 // `args` is appended to the binary's path and run by /bin/sh; quote paths yourself. Standard
 // input is `input` (empty: /dev/null).
 RunResult run_talkhead(const std::string& args, const std::filesystem::path& input = {});
+// The same for another program (e.g. a bench tool beside the talkhead binary).
+RunResult run_program(const std::filesystem::path& program, const std::string& args,
+                      const std::filesystem::path& input = {});
 std::string quote(const std::string& s);
 
 int lines(const std::string& s);

@@ -1,6 +1,7 @@
 // talkhead train | synth | eval
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -228,15 +229,22 @@ void print_method_scores(std::ostream& out, const TalkingHeadModel& model) {
         << "\n";
     return;
   }
-  auto acc = [&](const std::string& m, LabelOrigin o) -> std::string {
+  auto find = [&](const std::string& m, LabelOrigin o) -> const MethodScore* {
     for (const auto& s : scores)
-      if (s.method == m && s.labels == o) return fmt::format("{:.4f}", s.acc);
-    return "-";
+      if (s.method == m && s.labels == o) return &s;
+    return nullptr;
   };
-  out << fmt::format("{:<24}{:>10}{:>12}   (validation ACC, {} sentences)\n", "method", "aligned", "recognised",
-                     scores.front().sentences);
-  for (const auto& m : model.methods())
-    out << fmt::format("{:<24}{:>10}{:>12}\n", m, acc(m, LabelOrigin::aligned), acc(m, LabelOrigin::recognised));
+  auto number = [](const MethodScore* s, double v, int decimals) -> std::string {
+    return s && std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "-";
+  };
+  out << fmt::format("{:<24}{:>10}{:>12}{:>11}{:>9}   (validation, {} sentences; lips: aligned, against dlib's tracks)\n",
+                     "method", "ACC", "ACC recog", "open r sp", "LMD px", scores.front().sentences);
+  for (const auto& m : model.methods()) {
+    const MethodScore* a = find(m, LabelOrigin::aligned);
+    const MethodScore* r = find(m, LabelOrigin::recognised);
+    out << fmt::format("{:<24}{:>10}{:>12}{:>11}{:>9}\n", m, number(a, a ? a->acc : 0, 4), number(r, r ? r->acc : 0, 4),
+                       number(a, a ? a->lips.opening_cc_speech : 0, 3), number(a, a ? a->lips.lmd_px : 0, 2));
+  }
   out << "synth's default: " << model.default_method(LabelOrigin::aligned) << " with a transcript or alignment, "
       << model.default_method(LabelOrigin::recognised) << " with recognised phones\n";
 }
@@ -244,13 +252,16 @@ void print_method_scores(std::ostream& out, const TalkingHeadModel& model) {
 void print_evaluation(const Evaluation& e, bool recognised) {
   std::cout << e.sentences << " test sentences" << (recognised ? " (labels by phone recognition)" : "") << "\n";
   std::cout << std::left << std::setw(26) << "method" << std::right << std::setw(22) << "AMSE" << std::setw(20)
-            << "ACC" << std::setw(9) << "NMSE" << std::setw(11) << "lip px" << "\n";
+            << "ACC" << std::setw(9) << "NMSE" << std::setw(11) << "lip px" << std::setw(9) << "LMD px" << std::setw(9)
+            << "open r" << std::setw(11) << "open r sp" << std::setw(9) << "width r" << "\n";
+  auto lip = [](double v, int decimals) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "-"; };
   std::cout << std::fixed;
   for (const auto& m : e.methods)
     std::cout << std::left << std::setw(26) << m.name << std::right << std::setprecision(5) << std::setw(10) << m.amse
               << " +- " << std::setw(8) << m.amse_sd << std::setprecision(4) << std::setw(9) << m.acc << " +- "
               << std::setw(7) << m.acc_sd << std::setw(9) << m.nmse << std::setprecision(2) << std::setw(11)
-              << m.lip_rmse_px << "\n";
+              << m.lip_rmse_px << std::setw(9) << lip(m.lips.lmd_px, 2) << std::setw(9) << lip(m.lips.opening_cc, 3)
+              << std::setw(11) << lip(m.lips.opening_cc_speech, 3) << std::setw(9) << lip(m.lips.width_cc, 3) << "\n";
 }
 
 namespace {

@@ -8,6 +8,36 @@
 #include "core/progress.hpp"
 
 namespace talkhead {
+namespace {
+
+// Whether the AAM models every mouth point (48-67) the lip measures read.
+bool has_mouth(const PointSet& points) {
+  int mouth = 0;
+  for (int i : points.indices) mouth += i >= 48 && i < 68;
+  return mouth == 20;
+}
+
+// Frames inside words: labels other than silence (none without labels).
+std::vector<bool> speech_frames(const std::vector<FrameLabel>& labels) {
+  std::vector<bool> speech(labels.size());
+  for (std::size_t k = 0; k < labels.size(); ++k) speech[k] = labels[k].phone != "SIL";
+  return speech;
+}
+
+}  // namespace
+
+LipScore lips_against_tracks(const std::vector<LipPoints>& track, const SentenceFit& fit,
+                             const std::vector<FrameLabel>& labels) {
+  if (fit.detected68.size() != track.size() || fit.failed.size() != track.size()) return {};
+  std::vector<bool> found(track.size());
+  for (std::size_t k = 0; k < track.size(); ++k) found[k] = !fit.failed[k];
+  const auto speech = labels.size() == track.size() ? speech_frames(labels) : std::vector<bool>{};
+  return compare_lips(track, fit.detected68, speech, found);
+}
+
+LipScore fit_lips(const SentenceFit& fit, const std::vector<FrameLabel>& labels) {
+  return lips_against_tracks(fit.landmarks68, fit, labels);
+}
 
 SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const Eigen::MatrixXd& features,
                     const std::vector<FrameLabel>& labels) {
@@ -17,8 +47,7 @@ SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const
   s.cc_by_param = correlation_by_param(features, truth);
   s.cc = s.cc_by_param.mean();
   if (labels.size() == static_cast<std::size_t>(features.rows())) {
-    std::vector<bool> speech(labels.size());
-    for (std::size_t k = 0; k < labels.size(); ++k) speech[k] = labels[k].phone != "SIL";
+    std::vector<bool> speech = speech_frames(labels);
     s.cc_speech = mean_correlation_over(features, truth, speech);
     speech.flip();
     s.cc_silence = mean_correlation_over(features, truth, speech);
@@ -29,12 +58,20 @@ SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const
   Eigen::RowVectorXd offset = fit.params.colwise().mean();
   const Eigen::MatrixXd params = model.to_params(features);
   const auto& set = aam.points().indices;
+  // For the lip measures, the synthesis is placed with the sentence's mean pose: the fit's
+  // pose of each frame follows the jaw (its scale grows as the mouth opens), so placing it
+  // frame by frame would lend even a still mouth the real one's opening.
+  const Similarity sentence_pose = mean_similarity(fit.poses, fit.failed);
+  std::vector<LipPoints> synthesised(static_cast<std::size_t>(params.rows()), LipPoints::Zero(68, 2));
   double sq = 0;
   std::size_t n = 0;
   for (Eigen::Index k = 0; k < params.rows(); ++k) {
-    if (fit.failed[k]) continue;
     Eigen::VectorXd c = (params.row(k) + offset).transpose();
-    Shape shape = fit.poses[k].apply(aam.shape_of(c));
+    const Shape model_frame = aam.shape_of(c);
+    const Shape placed = sentence_pose.apply(model_frame);
+    for (std::size_t i = 0; i < set.size(); ++i) synthesised[k].row(set[i]) = placed.row(i);
+    if (fit.failed[k]) continue;
+    const Shape shape = fit.poses[k].apply(model_frame);
     for (std::size_t i = 0; i < set.size(); ++i)
       if (set[i] >= 48) {
         sq += (shape.row(i) - fit.landmarks68[k].row(set[i])).squaredNorm();
@@ -42,6 +79,7 @@ SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const
       }
   }
   s.lip_rmse_px = n ? std::sqrt(sq / n) : 0.0;
+  if (has_mouth(aam.points())) s.lips = lips_against_tracks(synthesised, fit, labels);
   return s;
 }
 
@@ -133,7 +171,7 @@ std::vector<MethodScore> score_methods(const TalkingHeadModel& model, const std:
   auto add = [&](const std::vector<SentenceData>& data, LabelOrigin origin) {
     if (data.empty()) return;
     for (const auto& m : evaluate({&model}, data, media, {}, SynthesisOptions{}, cache).methods)
-      out.push_back({m.name, origin, m.acc, m.amse, m.sentences});
+      out.push_back({m.name, origin, m.acc, m.amse, m.sentences, m.lips});
   };
   add(aligned, LabelOrigin::aligned);
   add(recognised, LabelOrigin::recognised);

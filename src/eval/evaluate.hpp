@@ -39,7 +39,19 @@ std::vector<MethodScore> score_methods(const TalkingHeadModel& model, const std:
 
 // Scores of one synthesis against a fit (exposed for tests and the synth command).
 // With `labels` (one per frame), also the correlation over speech and over silence frames.
+// Its lips (SentenceScore::lips) are the synthesis' mouth, placed with the fit's sentence
+// offset and mean pose (mean_similarity: the pose of each frame follows the jaw), against
+// dlib's own points on the video (SentenceFit::detected68), over the frames where a face was
+// found; unknown when the AAM lacks a mouth point (48-67).
 SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const Eigen::MatrixXd& features,
                     const std::vector<FrameLabel>& labels = {});
+
+// A track of 68-point shapes (one per frame of the fit; only 48-67 are read) against the
+// fit's dlib points, with speech frames by `labels` (phones other than SIL; none when the
+// labels are not one per frame); unknown when the lengths differ.
+LipScore lips_against_tracks(const std::vector<LipPoints>& track, const SentenceFit& fit,
+                             const std::vector<FrameLabel>& labels = {});
+// The AAM fit's own lips against dlib's: the ceiling a synthesis through this AAM can reach.
+LipScore fit_lips(const SentenceFit& fit, const std::vector<FrameLabel>& labels = {});
 
 }  // namespace talkhead

@@ -29,6 +29,18 @@ Similarity Similarity::then(const Similarity& o) const {
 
 double Similarity::scale() const { return std::hypot(a, b); }
 
+Similarity mean_similarity(const std::vector<Similarity>& poses, const std::vector<bool>& skip) {
+  Similarity m{0, 0, 0, 0};
+  double n = 0;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    if (k < skip.size() && skip[k]) continue;
+    m.a += poses[k].a, m.b += poses[k].b, m.tx += poses[k].tx, m.ty += poses[k].ty;
+    ++n;
+  }
+  if (n == 0) return {};
+  return {m.a / n, m.b / n, m.tx / n, m.ty / n};
+}
+
 Similarity fit_similarity(const Shape& from, const Shape& to) {
   if (from.rows() != to.rows() || from.rows() < 2) throw std::invalid_argument("fit_similarity: shapes differ in size");
   const Eigen::RowVector2d mf = from.colwise().mean(), mt = to.colwise().mean();

@@ -23,6 +23,11 @@ struct Similarity {
 
 Similarity fit_similarity(const Shape& from, const Shape& to);
 
+// The mean of the poses whose `skip` entry is false (all when skip is empty): a, b, tx and ty
+// averaged, which for the small rotations of a head is the pose between them. The identity
+// when every pose is skipped.
+Similarity mean_similarity(const std::vector<Similarity>& poses, const std::vector<bool>& skip = {});
+
 struct ProcrustesResult {
   Shape mean;                       // centred, Frobenius norm 1
   std::vector<Similarity> to_mean;  // shape i -> mean frame

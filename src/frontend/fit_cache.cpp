@@ -11,7 +11,7 @@ namespace talkhead {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'H', 'F', 'I', 'T', '\0', '\0', '\0'};
-constexpr std::uint32_t kFitVersion = 2;  // 2: XXH3 checksum
+constexpr std::uint32_t kFitVersion = 3;  // 2: XXH3 checksum; 3: dlib's own points
 
 }  // namespace
 
@@ -23,6 +23,7 @@ std::string serialise_fit(const SentenceFit& f) {
     for (double v : {f.poses[k].a, f.poses[k].b, f.poses[k].tx, f.poses[k].ty}) w.put<double>(v);
     w.put<std::uint8_t>(f.failed[k]);
     w.put_matrix(f.landmarks68[k]);
+    w.put_matrix(f.detected68[k]);
   }
   w.put<double>(f.landmark_rmse);
   w.put<double>(f.psnr_db);
@@ -43,7 +44,9 @@ SentenceFit deserialise_fit(const std::string& bytes, const std::string& origin)
     f.poses.push_back({r.real(), r.real(), r.real(), r.real()});
     f.failed.push_back(r.get<std::uint8_t>() != 0);
     r.matrix_into(f.landmarks68.emplace_back());
-    if (f.landmarks68.back().rows() != 68) r.fail("has a landmark set that is not 68 points");
+    r.matrix_into(f.detected68.emplace_back());
+    if (f.landmarks68.back().rows() != 68 || f.detected68.back().rows() != 68)
+      r.fail("has a landmark set that is not 68 points");
   }
   f.landmark_rmse = r.real();
   f.psnr_db = r.real();
@@ -67,8 +70,8 @@ std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::ve
     for (std::size_t i = 0; i < media.size(); ++i) {
       try {
         failpoint("fit");
-        // 2: frames decoded under the media policy.
-        const std::string key = "fit2|" + file_checksum(media[i]) + "|" + model_sum;
+        // 2: frames decoded under the media policy; 3: with dlib's own points.
+        const std::string key = "fit3|" + file_checksum(media[i]) + "|" + model_sum;
         std::optional<SentenceFit> fit;
         if (auto bytes = cache.get(key)) {
           try {

@@ -103,6 +103,7 @@ void trim_to_frames(SentenceFit& fit, std::size_t frames, const std::string& ori
   fit.params.conservativeResize(static_cast<Eigen::Index>(frames), Eigen::NoChange);
   fit.poses.resize(std::min(fit.poses.size(), frames));
   fit.landmarks68.resize(std::min(fit.landmarks68.size(), frames));
+  fit.detected68.resize(std::min(fit.detected68.size(), frames));
   fit.failed.resize(std::min(fit.failed.size(), frames));
 }
 
@@ -125,6 +126,7 @@ SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& 
   out.params.resize(n, aam.params());
   out.poses.resize(n);
   out.landmarks68.resize(n);
+  out.detected68.resize(n);
   out.failed.assign(n, true);
   const auto& set = aam.points().indices;
   std::optional<Shape> previous;
@@ -160,6 +162,7 @@ SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& 
     Shape full = *marks;
     for (std::size_t i = 0; i < set.size(); ++i) full.row(set[i]) = fit.shape.row(i);
     out.landmarks68[k] = full;
+    out.detected68[k] = *marks;
     out.failed[k] = false;
     previous = *marks;
   }
@@ -175,6 +178,7 @@ SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& 
       out.params.row(k) = out.params.row(src);
       out.poses[k] = out.poses[src];
       out.landmarks68[k] = out.landmarks68[src];
+      out.detected68[k] = out.detected68[src];
       break;
     }
   }

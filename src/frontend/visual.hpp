@@ -52,6 +52,9 @@ struct SentenceFit {
   Eigen::MatrixXd params;            // frames x combined parameters (not pose-normalised)
   std::vector<Similarity> poses;     // per frame
   std::vector<Shape> landmarks68;    // per frame: fitted points in dlib numbering (others from the detector)
+  // Per frame: dlib's own 68 points (tracked from frame to frame, detected afresh where the
+  // AAM's texture error says the track slid off), the face model's independent reference.
+  std::vector<Shape> detected68;
   std::vector<bool> failed;          // frames with no face, filled from a neighbour
   double landmark_rmse = 0;          // px, fitted points vs detector, over frames with a face
   double psnr_db = 0;                // mean reconstruction PSNR inside the face

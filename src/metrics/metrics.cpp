@@ -76,18 +76,23 @@ MethodSummary summarise(const std::string& name, const std::vector<SentenceScore
   for (const auto& s : scores)
     for (std::size_t p = 0; p < m.acc_by_param.size() && p < static_cast<std::size_t>(s.cc_by_param.size()); ++p)
       m.acc_by_param[p] += s.cc_by_param[p] / n;
-  auto mean_defined = [&](double SentenceScore::*field) {
+  // The mean of a measure over the sentences where it is defined.
+  auto mean_defined = [&](auto get) {
     double sum = 0;
     int used = 0;
     for (const auto& s : scores)
-      if (std::isfinite(s.*field)) {
-        sum += s.*field;
+      if (const double v = get(s); std::isfinite(v)) {
+        sum += v;
         ++used;
       }
     return used ? sum / used : std::numeric_limits<double>::quiet_NaN();
   };
-  m.acc_speech = mean_defined(&SentenceScore::cc_speech);
-  m.acc_silence = mean_defined(&SentenceScore::cc_silence);
+  m.acc_speech = mean_defined([](const SentenceScore& s) { return s.cc_speech; });
+  m.acc_silence = mean_defined([](const SentenceScore& s) { return s.cc_silence; });
+  m.lips.opening_cc = mean_defined([](const SentenceScore& s) { return s.lips.opening_cc; });
+  m.lips.opening_cc_speech = mean_defined([](const SentenceScore& s) { return s.lips.opening_cc_speech; });
+  m.lips.width_cc = mean_defined([](const SentenceScore& s) { return s.lips.width_cc; });
+  m.lips.lmd_px = mean_defined([](const SentenceScore& s) { return s.lips.lmd_px; });
   if (scores.size() > 1) {
     for (const auto& s : scores) {
       m.amse_sd += (s.mse - m.amse) * (s.mse - m.amse);

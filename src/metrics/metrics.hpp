@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "metrics/lip_measures.hpp"
+
 namespace talkhead {
 
 double mse(const Eigen::MatrixXd& synthesis, const Eigen::MatrixXd& truth);
@@ -30,6 +32,9 @@ struct SentenceScore {
   // r over speech frames and over silence frames (by the sentence's phone labels); NaN when
   // unknown or too few frames.
   double cc_speech = std::numeric_limits<double>::quiet_NaN(), cc_silence = std::numeric_limits<double>::quiet_NaN();
+  // The synthesis' lips against dlib's tracks of the real video (lip_measures.hpp); unknown
+  // where the sentence has no such track.
+  LipScore lips;
 };
 
 struct MethodSummary {
@@ -38,6 +43,8 @@ struct MethodSummary {
   double amse = 0, amse_sd = 0, acc = 0, acc_sd = 0, nmse = 0, lip_rmse_px = 0;
   std::vector<double> acc_by_param;     // mean over sentences of each parameter's r
   double acc_speech = 0, acc_silence = 0;  // means over the sentences where they are defined
+  // Means over the sentences where they are defined (NaN where none is): LipScore's fields.
+  LipScore lips;
   double synthesis_seconds = 0;  // total over sentences, one core each
 };
 

@@ -1,4 +1,4 @@
-// Talking-head model file (version 10; versions 7 to 9 are read too): one binary record (core/binary.hpp), magic
+// Talking-head model file (version 11; versions 7 to 10 are read too): one binary record (core/binary.hpp), magic
 // "THMODEL\0", then the state models' SGPDM records one after another, each with its own
 // checksum (the file ends with the last), so that a load checks the model record's bytes and
 // leaves the state models, four fifths of the file, for their first use. The model record's
@@ -13,6 +13,8 @@
 // whether a video's face is the speaker's). Version 9: a model may hold no state models at all
 // (trained with --methods naming other methods alone): every state's record is then empty.
 // Version 10: the versions of the libraries that shaped its numbers (model/versions.hpp), JSON.
+// Version 11: each validation score holds its lip measures against dlib's tracks (4 doubles,
+// NaN where unknown).
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -33,8 +35,9 @@ constexpr char kMagic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
 // 4: SGPDM records with inducing points (version 2), the sgpdm-sparse method;
 // 5: the background frame's 68 landmarks; 6: XXH3 checksums, SGPDM records with predictors
 // (version 4); 7: the state models' records after the model record, each checked on its own;
-// 8: the training sentences' fit PSNRs; 9: models without state models; 10: built-with versions
-constexpr std::uint32_t kVersion = 10;
+// 8: the training sentences' fit PSNRs; 9: models without state models; 10: built-with versions;
+// 11: lip measures in the validation scores
+constexpr std::uint32_t kVersion = 11;
 constexpr std::uint32_t kOldestVersion = 7;
 }  // namespace
 
@@ -79,6 +82,7 @@ std::string TalkingHeadModel::bytes() const {
     w.put<double>(m.acc);
     w.put<double>(m.amse);
     w.put<std::uint64_t>(m.sentences);
+    for (double v : {m.lips.opening_cc, m.lips.opening_cc_speech, m.lips.width_cc, m.lips.lmd_px}) w.put<double>(v);
   }
   w.put_matrix(reference_);
   w.put_matrix(Eigen::Map<const Eigen::VectorXd>(training_fit_psnr_.data(), static_cast<Eigen::Index>(training_fit_psnr_.size())));
@@ -181,6 +185,11 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
     s.acc = r.real();
     s.amse = r.real();
     s.sentences = r.count(1u << 24);
+    if (version >= 11)
+      for (double* v : {&s.lips.opening_cc, &s.lips.opening_cc_speech, &s.lips.width_cc, &s.lips.lmd_px}) {
+        *v = r.get<double>();
+        if (!std::isnan(*v) && !std::isfinite(*v)) r.fail("has a bad lip score");
+      }
     m.method_scores_.push_back(s);
   }
   r.matrix_into(m.reference_);

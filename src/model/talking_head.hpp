@@ -21,6 +21,7 @@
 #include "frontend/frontend.hpp"
 #include "frontend/visual.hpp"
 #include "methods/registry.hpp"
+#include "metrics/lip_measures.hpp"
 #include "model/ssgpdm_vlmm.hpp"
 
 namespace talkhead {
@@ -97,6 +98,7 @@ struct MethodScore {
   LabelOrigin labels = LabelOrigin::aligned;
   double acc = 0, amse = 0;
   std::size_t sentences = 0;
+  LipScore lips;  // means over the sentences (lip_measures.hpp); unknown in files before version 11
 };
 
 struct SynthesisResult {

@@ -126,7 +126,7 @@ Animation Animator::animate(const MediaSource& media, const LabelSource& labels,
       a.truth ? Eigen::RowVectorXd(a.truth->params.colwise().mean()) : model_.mean_offset();
   a.params = a.synthesis.params.rowwise() + offset;
   a.poses = a.truth ? a.truth->poses : std::vector<Similarity>{model_.background_pose()};
-  if (a.truth) a.score = score(model_, *a.truth, a.synthesis.features);
+  if (a.truth) a.score = score(model_, *a.truth, a.synthesis.features, a.input.labels);
 
   const auto& set = aam.points().indices;
   a.landmark_ids.assign(set.begin(), set.end());

@@ -12,6 +12,38 @@
 #include "core/shard.hpp"
 
 namespace talkhead {
+namespace {
+
+nlohmann::json maybe(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+double number_or_nan(const nlohmann::json& j) {
+  return j.is_number() ? j.get<double>() : std::numeric_limits<double>::quiet_NaN();
+}
+
+nlohmann::json lips_json(const LipScore& l) {
+  return {{"opening_cc", maybe(l.opening_cc)},
+          {"opening_cc_speech", maybe(l.opening_cc_speech)},
+          {"width_cc", maybe(l.width_cc)},
+          {"lmd_px", maybe(l.lmd_px)}};
+}
+
+LipScore lips_of(const nlohmann::json& j) {
+  return {number_or_nan(j.at("opening_cc")), number_or_nan(j.at("opening_cc_speech")),
+          number_or_nan(j.at("width_cc")), number_or_nan(j.at("lmd_px"))};
+}
+
+nlohmann::json validation_json(const TalkingHeadModel& model) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& s : model.method_scores())
+    rows.push_back({{"method", s.method},
+                    {"labels", to_string(s.labels)},
+                    {"acc", s.acc},
+                    {"amse", s.amse},
+                    {"lips", lips_json(s.lips)},
+                    {"sentences", s.sentences}});
+  return rows;
+}
+
+}  // namespace
 
 nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem::path& out) {
   const AnimationSummary& s = d.summary;
@@ -31,6 +63,7 @@ nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem
     j["mse"] = s.score->mse;
     j["cc"] = s.score->cc;
     j["lip_rmse_px"] = s.score->lip_rmse_px;
+    j["lips"] = lips_json(s.score->lips);
     j["compare"] = (out / "compare.mp4").string();
   }
   return j;
@@ -56,12 +89,7 @@ nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& 
       if (trained == name) m["seconds"] = seconds;
     j["methods"].push_back(std::move(m));
   }
-  for (const auto& s : model.method_scores())
-    j["validation"].push_back({{"method", s.method},
-                               {"labels", to_string(s.labels)},
-                               {"acc", s.acc},
-                               {"amse", s.amse},
-                               {"sentences", s.sentences}});
+  j["validation"] = validation_json(model);
   j["tasks"] = nlohmann::json::array();
   for (const auto& t : report.tasks)
     j["tasks"].push_back({{"id", t.id}, {"inputs", t.inputs}, {"start", t.start}, {"seconds", t.seconds}, {"bytes", t.bytes}});
@@ -85,11 +113,6 @@ std::string stream_frame_json(const StreamFrame& f, std::optional<double> proces
 
 namespace {
 
-nlohmann::json maybe(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-double number_or_nan(const nlohmann::json& j) {
-  return j.is_number() ? j.get<double>() : std::numeric_limits<double>::quiet_NaN();
-}
-
 nlohmann::json sentence_json(const SentenceScore& s, double seconds, const std::string& name, std::size_t position) {
   return {{"name", name},
           {"position", position},
@@ -100,6 +123,7 @@ nlohmann::json sentence_json(const SentenceScore& s, double seconds, const std::
           {"cc_by_param", std::vector<double>(s.cc_by_param.data(), s.cc_by_param.data() + s.cc_by_param.size())},
           {"cc_speech", maybe(s.cc_speech)},
           {"cc_silence", maybe(s.cc_silence)},
+          {"lips", lips_json(s.lips)},
           {"seconds", seconds}};
 }
 
@@ -113,6 +137,7 @@ SentenceScore sentence_score(const nlohmann::json& j) {
   s.cc_by_param = Eigen::Map<const Eigen::VectorXd>(by_param.data(), static_cast<Eigen::Index>(by_param.size()));
   s.cc_speech = number_or_nan(j.at("cc_speech"));
   s.cc_silence = number_or_nan(j.at("cc_silence"));
+  s.lips = lips_of(j.at("lips"));
   return s;
 }
 
@@ -126,7 +151,7 @@ nlohmann::json evaluation_json(const Evaluation& e, LabelOrigin labels, const st
     nlohmann::json row = {{"name", m.name}, {"amse", m.amse}, {"amse_sd", m.amse_sd}, {"acc", m.acc},
                           {"acc_sd", m.acc_sd}, {"nmse", m.nmse}, {"lip_rmse_px", m.lip_rmse_px},
                           {"acc_speech", m.acc_speech}, {"acc_silence", m.acc_silence},
-                          {"acc_by_param", m.acc_by_param},
+                          {"acc_by_param", m.acc_by_param}, {"lips", lips_json(m.lips)},
                           {"synthesis_s_per_sentence", m.synthesis_seconds / std::max<std::size_t>(1, m.sentences)}};
     if (!names.empty() && k < e.scores.size()) {
       row["per_sentence"] = nlohmann::json::array();
@@ -257,9 +282,7 @@ nlohmann::json methods_json(const TalkingHeadModel& model) {
                           {"settings", m.settings()},
                           {"context_frames", m.context_frames()}});
   }
-  for (const auto& s : model.method_scores())
-    j["validation"].push_back({{"method", s.method}, {"labels", to_string(s.labels)}, {"acc", s.acc},
-                               {"amse", s.amse}, {"sentences", s.sentences}});
+  j["validation"] = validation_json(model);
   return j;
 }
 

@@ -29,6 +29,7 @@ std::string score_task(const TaskInputs& in, const std::string& method, std::siz
     w.put<double>(s.acc);
     w.put<double>(s.amse);
     w.put<std::uint64_t>(s.sentences);
+    for (double v : {s.lips.opening_cc, s.lips.opening_cc_speech, s.lips.width_cc, s.lips.lmd_px}) w.put<double>(v);
   };
   add(aligned, LabelOrigin::aligned);
   if (recognised) {
@@ -177,6 +178,8 @@ TalkingHeadModel trained_model_of(const std::map<std::string, std::string>& resu
       s.acc = r.get<double>();
       s.amse = r.get<double>();
       s.sentences = r.get<std::uint64_t>();
+      for (double* v : {&s.lips.opening_cc, &s.lips.opening_cc_speech, &s.lips.width_cc, &s.lips.lmd_px})
+        *v = r.get<double>();
       (s.labels == LabelOrigin::aligned ? aligned : recognised).push_back(s);
     }
   }

@@ -189,6 +189,10 @@ PYBIND11_MODULE(_talkhead, m) {
         d["mse"] = l.a.score->mse;
         d["cc"] = l.a.score->cc;
         d["lip_rmse_px"] = l.a.score->lip_rmse_px;
+        // Against dlib's own points on the video (NaN where unknown): as eval --json's lips.
+        const LipScore& lips = l.a.score->lips;
+        d["lips"] = py::dict(py::arg("opening_cc") = lips.opening_cc, py::arg("opening_cc_speech") = lips.opening_cc_speech,
+                             py::arg("width_cc") = lips.width_cc, py::arg("lmd_px") = lips.lmd_px);
         return d;
       });
 

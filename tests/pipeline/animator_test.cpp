@@ -7,6 +7,7 @@
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "eval/evaluate.hpp"
 #include "small_model.hpp"
 #include "test_paths.hpp"
 
@@ -56,6 +57,18 @@ TEST(Animator, AnimatesAVideoByEveryMethodWithPlacementAndScore) {
     ASSERT_TRUE(r.score.has_value());
     // Landmarks lie on the recording's face: near the fitted lips, in its pixels.
     EXPECT_LT(r.score->lip_rmse_px, 10.0);
+    // Its lips against dlib's own points on the recording: this small model's mouth follows
+    // the real one's opening a little (0.24 measured; a still mouth scores 0).
+    EXPECT_GT(r.score->lips.opening_cc, 0.1);
+    EXPECT_TRUE(std::isfinite(r.score->lips.opening_cc_speech));
+    EXPECT_TRUE(std::isfinite(r.score->lips.width_cc));
+    EXPECT_GT(r.score->lips.lmd_px, 0.0);
+    EXPECT_LT(r.score->lips.lmd_px, 5.0);
+    // The AAM's fit of the same video is closer to dlib's lips than any synthesis.
+    const LipScore ceiling = fit_lips(*r.truth, r.input.labels);
+    EXPECT_GT(ceiling.opening_cc, r.score->lips.opening_cc);
+    EXPECT_GT(ceiling.opening_cc_speech, r.score->lips.opening_cc_speech);
+    EXPECT_LT(ceiling.lmd_px, r.score->lips.lmd_px);
   }
 }
 
