@@ -41,6 +41,7 @@ int run_demo(const DemoOptions& o) {
   TrainRequest request;
   request.corpus = corpus;
   request.split = splits / "train.txt";
+  request.hold_out = false;  // a first result in a minute: trained on all 40, no validation scores
   request.frontend = o.frontend.options();
   request.skip_bad = o.frontend.skip_bad;
   request.skipped = [](const std::string& s) { std::cerr << "talkhead: skipped: " << s << "\n"; };

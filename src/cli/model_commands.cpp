@@ -25,7 +25,7 @@ struct TrainCommand {
   std::string output, switching = "vlmm", state_report, points = "lower-face";
   std::string corpus, split, validation, methods;
   TrainRequest request;
-  bool print_options = false, json = false;
+  bool print_options = false, json = false, no_validation = false;
   CLI::Option* methods_option = nullptr;  // given, even empty
   FrontEndArgs frontend;
 };
@@ -68,6 +68,7 @@ int run_train(TrainCommand& c) {
   r.corpus = c.corpus;
   r.split = c.split;
   r.validation = c.validation;
+  r.hold_out = !c.no_validation;
   r.frontend = c.frontend.options();
   r.skip_bad = c.frontend.skip_bad;
   r.skipped = [](const std::string& s) { std::cerr << "talkhead: skipped: " << s << "\n"; };
@@ -85,6 +86,12 @@ int run_train(TrainCommand& c) {
   TrainReport report;
   auto model = train_from_corpus(r, c.frontend.cache(), &report);
   model.save(c.output);
+  if (!report.held_out.empty())
+    std::cerr << "train: validation: " << report.held_out.size() << " of the " << report.held_out.size() + report.sentences
+              << " sentences held out (by name and --seed; --validation FILE chooses them, --no-validation none)\n";
+  else if (r.validation.empty() && r.hold_out)
+    std::cerr << "train: no validation: fewer than " << kMinSentencesToHoldOut
+              << " sentences to hold any out (give --validation FILE)\n";
   if (!c.state_report.empty()) write_state_report(c.state_report, model, report);
   std::cerr << "train: " << report.sentences << " sentences, " << report.frames << " frames, " << report.states
             << " states ("
@@ -224,7 +231,7 @@ int run_synth(const SynthCommand& c) {
 void print_method_scores(std::ostream& out, const TalkingHeadModel& model) {
   const auto& scores = model.method_scores();
   if (scores.empty()) {
-    out << "no validation scores (trained without --validation): synth defaults to "
+    out << "no validation scores (trained without validation sentences): synth defaults to "
         << model.default_method(LabelOrigin::aligned)
         << "\n";
     return;
@@ -408,8 +415,14 @@ void add_model_commands(CLI::App& app, Actions& actions) {
   auto* train = app.add_subcommand("train", "Train a talking head (AAM, VLMM, one SGPDM per state) on a corpus");
   train->add_option("CORPUS", t->corpus, "Corpus directory")->required();
   train->add_option("--split", t->split, "Training sentences (e.g. splits/train.txt)");
-  train->add_option("--validation", t->validation,
-                    "Sentences choosing the methods' settings and the default method (splits/validation.txt)");
+  auto* validation = train->add_option(
+      "--validation", t->validation,
+      "Sentences choosing the methods' settings and the default method (splits/validation.txt); without it, "
+      "10 % of the training sentences are held out (when there are at least 20)");
+  train->add_flag("--no-validation", t->no_validation,
+                  "Hold nothing out: train on every sentence, store no validation scores (synth then defaults to the "
+                  "paper's method)")
+      ->excludes(validation);
   train->add_option("-o,--output", t->output, "Model file to write (required unless --print-options)");
   t->methods_option = train->add_option("--methods", t->methods,
                     "Train only these methods (comma list of names or aliases) and what they need; the SSGPDM's "

@@ -85,6 +85,8 @@ struct TrainReport {
   // Every task of the training graph (model/training_graph.hpp), as it ran. The stage
   // figures above are sums of their tasks' seconds, which may have run side by side.
   std::vector<TaskTiming> tasks;
+  // The training sentences held out to validate when no validation split was given.
+  std::vector<std::string> held_out;
 };
 
 // Where a sentence's phone labels came from: its transcript or alignment, or phone recognition.

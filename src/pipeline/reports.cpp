@@ -90,6 +90,7 @@ nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& 
     j["methods"].push_back(std::move(m));
   }
   j["validation"] = validation_json(model);
+  j["held_out"] = report.held_out;  // the training sentences held out to validate (no --validation)
   j["tasks"] = nlohmann::json::array();
   for (const auto& t : report.tasks)
     j["tasks"].push_back({{"id", t.id}, {"inputs", t.inputs}, {"start", t.start}, {"seconds", t.seconds}, {"bytes", t.bytes}});

@@ -1,6 +1,8 @@
 #include "pipeline/training.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -8,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/binary.hpp"
+#include "core/text.hpp"
 #include "corpus/corpus.hpp"
 #include "eval/evaluate.hpp"
 #include "model/training_graph.hpp"
@@ -52,6 +55,23 @@ void add_scoring(TaskGraph& g, const TrainOptions& options, std::size_t chunks, 
     g.add({"scores/" + method, inputs, [method, chunks, recognised, cache](const TaskInputs& in) {
              return score_task(in, method, chunks, recognised, cache);
            }});
+}
+
+// The held-out sentences of `train`, moved out of it.
+std::vector<SentenceFiles> hold_out(std::vector<SentenceFiles>& train, std::uint64_t seed) {
+  std::vector<std::string> names;
+  for (const auto& s : train) names.push_back(s.name);
+  const std::vector<std::size_t> held = held_out_validation(names, seed);
+  std::vector<SentenceFiles> out, kept;
+  for (std::size_t i = 0, h = 0; i < train.size(); ++i)
+    if (h < held.size() && held[h] == i) {
+      out.push_back(train[i]);
+      ++h;
+    } else {
+      kept.push_back(train[i]);
+    }
+  train = std::move(kept);
+  return out;
 }
 
 TalkingHeadModel run_training(const TaskGraph& graph, TrainReport* report,
@@ -134,10 +154,10 @@ TaskGraph training_graph(const TrainRequest& request, const Cache& cache) {
   };
   auto parts = std::make_shared<std::array<std::vector<SentenceFiles>, 3>>();
   (*parts)[0] = sentences_of(request.split);
-  if (!request.validation.empty()) {
-    (*parts)[1] = (*parts)[2] = sentences_of(request.validation);
-    for (auto& s : (*parts)[2]) s.lab = s.textgrid = s.align = s.transcript = std::nullopt;  // recognised
-  }
+  if (!request.validation.empty()) (*parts)[1] = sentences_of(request.validation);
+  else if (request.hold_out) (*parts)[1] = hold_out((*parts)[0], options.seed);
+  (*parts)[2] = (*parts)[1];
+  for (auto& s : (*parts)[2]) s.lab = s.textgrid = s.align = s.transcript = std::nullopt;  // recognised
   TrainingSource source;
   source.train = (*parts)[0].size();
   source.validation = (*parts)[1].size();
@@ -196,8 +216,34 @@ std::vector<std::string> skipped_by(const std::string& task, const std::string& 
   return deserialise_prepared(result, task).skipped;
 }
 
+std::vector<std::size_t> held_out_validation(const std::vector<std::string>& names, std::uint64_t seed) {
+  if (names.size() < kMinSentencesToHoldOut) return {};
+  const auto count = std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(kHeldOutShare * names.size())));
+  std::vector<std::pair<std::uint64_t, std::size_t>> order;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    order.emplace_back(fnv1a64(std::to_string(seed) + "|" + names[i]), i);
+  std::sort(order.begin(), order.end());
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < count; ++k) out.push_back(order[k].second);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::string> held_out_sentences(const TrainRequest& request) {
+  if (!request.validation.empty() || !request.hold_out) return {};
+  const auto corpus = scan_corpus(request.corpus);
+  const auto train = request.split.empty() ? corpus.sentences : read_split(request.split, corpus);
+  std::vector<std::string> names;
+  for (const auto& s : train) names.push_back(s.name);
+  std::vector<std::string> out;
+  for (std::size_t i : held_out_validation(names, resolved_train_options(request).seed)) out.push_back(names[i]);
+  return out;
+}
+
 TalkingHeadModel train_from_corpus(const TrainRequest& request, const Cache& cache, TrainReport* report) {
-  return run_training(training_graph(request, cache), report, request.skipped);
+  TalkingHeadModel m = run_training(training_graph(request, cache), report, request.skipped);
+  if (report) report->held_out = held_out_sentences(request);
+  return m;
 }
 
 }  // namespace talkhead

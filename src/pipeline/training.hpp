@@ -28,7 +28,11 @@ TalkingHeadModel train_model(const PreparedSplit& train, const TrainOptions& opt
 struct TrainRequest {
   std::filesystem::path corpus;
   std::filesystem::path split;       // empty: every sentence of the corpus
-  std::filesystem::path validation;  // empty: no validation sentences (no stored scores)
+  // Sentences validating the methods' settings and scoring them for synthesis to choose by.
+  // Empty: held out of the training sentences by held_out_validation() unless hold_out is
+  // false (then no validation, no stored scores).
+  std::filesystem::path validation;
+  bool hold_out = true;
   // As the user sets them: options.methods.phone_network is the networks' shared settings
   // (MethodOptions::share_network_options), options.seed every network's seed.
   TrainOptions options;
@@ -41,6 +45,18 @@ struct TrainRequest {
   std::function<void(const std::string&)> skipped;
 };
 
+// Without a validation split, training holds out kHeldOutShare of the training sentences
+// (rounded, at least 2) when it has at least kMinSentencesToHoldOut: those whose hash of the
+// seed and their name is smallest, so the choice is the same on every machine and moves by
+// at most a sentence or two when sentences are added. Fewer sentences: none held out.
+inline constexpr double kHeldOutShare = 0.1;
+inline constexpr std::size_t kMinSentencesToHoldOut = 20;
+// The positions in `names` held out, increasing.
+std::vector<std::size_t> held_out_validation(const std::vector<std::string>& names, std::uint64_t seed);
+// The names of the sentences `request` holds out (none with a validation split or without
+// hold_out). Reads the corpus's listing and the split file (InputError as prepare_split).
+std::vector<std::string> held_out_sentences(const TrainRequest& request);
+
 // The options training runs with: the paper's configuration when asked, then the networks'
 // sharing rule; validated (InputError("options", ...)).
 TrainOptions resolved_train_options(const TrainRequest& request);
@@ -49,7 +65,7 @@ TrainOptions resolved_train_options(const TrainRequest& request);
 nlohmann::json train_options_json(const TrainOptions& options);
 
 // Prepares the splits (the validation split twice: aligned and recognised) and trains: the
-// graph below, run on this machine's cores.
+// graph below, run on this machine's cores. The report names the sentences held out.
 TalkingHeadModel train_from_corpus(const TrainRequest& request, const Cache& cache, TrainReport* report = nullptr);
 
 // The training of a request as tasks (model/training_graph.hpp), with its front end read from

@@ -267,18 +267,21 @@ PYBIND11_MODULE(_talkhead, m) {
   m.def(
       "train",
       [](const std::filesystem::path& corpus, const std::filesystem::path& split,
-         const std::filesystem::path& validation, std::optional<std::string> cache, py::dict options) {
+         const std::filesystem::path& validation, std::optional<std::string> cache, py::dict options, bool hold_out) {
         TrainRequest request;
         request.corpus = corpus;
         request.split = split;
         request.validation = validation;
+        request.hold_out = hold_out;
         request.options = train_options_of(options);
         py::gil_scoped_release release;
         return std::make_shared<Animator>(train_from_corpus(request, cache_of(cache)));
       },
       py::arg("corpus"), py::kw_only(), py::arg("split") = std::filesystem::path(),
       py::arg("validation") = std::filesystem::path(), py::arg("cache") = py::none(), py::arg("options") = py::dict(),
-      "Trains a model on a corpus split as `talkhead train` does (options, named as its flags: max_frames, "
+      py::arg("hold_out") = true,
+      "Trains a model on a corpus split as `talkhead train` does (without validation=, a share of the training "
+      "sentences held out unless hold_out=False; options, named as its flags: max_frames, "
       "train_iterations, texture_scale, seed, networks, dnn_hidden, dnn_depth, dnn_epochs, stream_hidden, "
       "stream_depth, sparse_sgpdm)");
 
@@ -319,11 +322,12 @@ PYBIND11_MODULE(_talkhead, m) {
       "reads its inputs' bytes and returns bytes; model() makes the model of every task's result")
       .def(py::init([](const std::filesystem::path& corpus, const std::filesystem::path& split,
                        const std::filesystem::path& validation, std::optional<std::string> cache, py::dict options,
-                       bool skip_bad) {
+                       bool skip_bad, bool hold_out) {
              auto t = std::make_shared<TrainingTasks>();
              t->request.corpus = corpus;
              t->request.split = split;
              t->request.validation = validation;
+             t->request.hold_out = hold_out;
              t->request.options = train_options_of(options);
              t->request.skip_bad = skip_bad;
              t->cache = cache_of(cache);
@@ -332,7 +336,7 @@ PYBIND11_MODULE(_talkhead, m) {
            }),
            py::arg("corpus"), py::kw_only(), py::arg("split") = std::filesystem::path(),
            py::arg("validation") = std::filesystem::path(), py::arg("cache") = py::none(),
-           py::arg("options") = py::dict(), py::arg("skip_bad") = false)
+           py::arg("options") = py::dict(), py::arg("skip_bad") = false, py::arg("hold_out") = true)
       .def_property_readonly("tasks",
                              [](const TrainingTasks& t) {
                                std::vector<std::tuple<std::string, std::vector<std::string>, bool>> out;

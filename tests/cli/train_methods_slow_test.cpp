@@ -133,5 +133,41 @@ TEST(CliTrainMethods, AModelWithoutTheSsgpdmSynthesisesEvaluatesAndLists) {
     EXPECT_EQ(run_talkhead("train " + quote(mini_corpus().string()) + " -o x.thm " + args).exit_code, 2) << args;
 }
 
+// Without --validation, 10 % of 20 or more training sentences are held out, scored and chosen
+// by; --no-validation holds none out.
+TEST(CliTrainMethods, WithoutAValidationSplitTrainingHoldsOutAndScores) {
+  const auto dir = temp_dir("train-held-out");
+  std::ifstream in(mini_corpus() / "splits/train.txt");
+  std::string name, train;
+  for (int k = 0; k < 20 && in >> name; ++k) train += name + "\n";
+  put(dir / "train.txt", train);
+  const std::string base = "-q train " + quote(mini_corpus().string()) + " --split " + quote((dir / "train.txt").string()) +
+                           " --cache " + quote((dir / "cache").string()) +
+                           " --max-frames 20 --texture-scale 0.25 --methods phone-regression --json -o ";
+  auto r = run_talkhead(base + quote((dir / "held.thm").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["held_out"].size(), 2u) << j.dump();
+  EXPECT_EQ(j["sentences"], 18);
+  for (const auto& held : j["held_out"]) EXPECT_NE(train.find(held.get<std::string>() + "\n"), std::string::npos);
+  ASSERT_EQ(j["validation"].size(), 2u);  // phone-regression with aligned and with recognised phones
+  EXPECT_EQ(j["validation"][0]["sentences"], 2);
+  EXPECT_EQ(j["default_aligned"], "phone-regression");
+  const auto synth = run_talkhead("-q synth --model " + quote((dir / "held.thm").string()) + " " +
+                                  quote(mini_video("bbaf3s").string()) + " --transcript 'bin blue at f three soon' -o " +
+                                  quote((dir / "s").string()));
+  ASSERT_EQ(synth.exit_code, 0) << synth.err;
+  EXPECT_NE(nlohmann::json::parse(synth.out)["method_chosen_by"].get<std::string>().find("validation"), std::string::npos)
+      << synth.out;
+
+  r = run_talkhead(base + quote((dir / "none.thm").string()) + " --no-validation");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto none = nlohmann::json::parse(r.out);
+  EXPECT_EQ(none["held_out"].size(), 0u);
+  EXPECT_EQ(none["sentences"], 20);
+  EXPECT_EQ(none["validation"].size(), 0u);
+  EXPECT_EQ(run_talkhead(base + "x.thm --no-validation --validation " + quote((dir / "train.txt").string())).exit_code, 2);
+}
+
 }  // namespace
 }  // namespace talkhead::test

@@ -2,7 +2,9 @@
 // params.csv back from disk, the JSON reports, synthesis into a directory.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
@@ -15,6 +17,36 @@
 #include "test_paths.hpp"
 
 using namespace talkhead;
+
+TEST(HeldOutValidation, ATenthOfTwentyOrMoreSentencesByNameAndSeed) {
+  std::vector<std::string> names;
+  for (int k = 0; k < 19; ++k) names.push_back("s" + std::to_string(k));
+  EXPECT_TRUE(held_out_validation(names, 1).empty()) << "fewer than 20: none held out";
+  names.push_back("s19");
+  const auto twenty = held_out_validation(names, 1);
+  EXPECT_EQ(twenty.size(), 2u);
+  EXPECT_TRUE(std::is_sorted(twenty.begin(), twenty.end()));
+  for (int k = 20; k < 250; ++k) names.push_back("s" + std::to_string(k));
+  const auto held = held_out_validation(names, 1);
+  ASSERT_EQ(held.size(), 25u);
+  EXPECT_EQ(held, held_out_validation(names, 1));
+  EXPECT_NE(held, held_out_validation(names, 2)) << "another seed, other sentences";
+  // Stable: the order of the names does not matter, and one more sentence moves at most one.
+  std::vector<std::string> reversed(names.rbegin(), names.rend());
+  std::vector<std::string> a, b;
+  for (std::size_t i : held) a.push_back(names[i]);
+  for (std::size_t i : held_out_validation(reversed, 1)) b.push_back(reversed[i]);
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  EXPECT_EQ(a, b);
+  names.push_back("s250");
+  std::vector<std::string> c;
+  for (std::size_t i : held_out_validation(names, 1)) c.push_back(names[i]);
+  std::sort(c.begin(), c.end());
+  std::vector<std::string> common;
+  std::set_intersection(a.begin(), a.end(), c.begin(), c.end(), std::back_inserter(common));
+  EXPECT_GE(common.size(), 24u);
+}
 
 namespace {
 

@@ -64,7 +64,8 @@ def _graph(spec):
         graph = _graphs.get(key)
         if graph is None:
             graph = talkhead.TrainingGraph(spec["corpus"], split=spec["split"], validation=spec["validation"],
-                                           cache=spec["cache"], options=spec["options"], skip_bad=spec["skip_bad"])
+                                           cache=spec["cache"], options=spec["options"], skip_bad=spec["skip_bad"],
+                                           hold_out=spec["hold_out"])
             _graphs.clear()  # one training at a time per process is the common case
             _graphs[key] = graph
         return graph
@@ -91,12 +92,13 @@ def _str(path):
 
 
 def train(client, corpus, *, split=None, validation=None, out, cache=None, options=None, skip_bad=False,
-          retries=1, on_skipped=None):
+          hold_out=True, retries=1, on_skipped=None):
     """Trains a model as `talkhead train` does, each task of its graph a Dask task; writes `out`
     (atomically) and returns the talkhead.Model. options= as talkhead.train's; on_skipped(message)
-    is called for each sentence left out with skip_bad=True."""
+    is called for each sentence left out with skip_bad=True. Without validation=, a share of the
+    training sentences is held out to validate, as by `talkhead train`, unless hold_out=False."""
     spec = {"corpus": _str(corpus), "split": _str(split), "validation": _str(validation), "cache": cache,
-            "options": dict(options or {}), "skip_bad": bool(skip_bad)}
+            "options": dict(options or {}), "skip_bad": bool(skip_bad), "hold_out": bool(hold_out)}
     graph = _graph(spec)  # here: the task list (it reads the corpus listing and split files only)
     versions = talkhead.versions()
     run = uuid.uuid4().hex[:12]
