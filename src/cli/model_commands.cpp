@@ -93,7 +93,9 @@ int run_train(TrainCommand& c) {
     std::cerr << "train: no validation: fewer than " << kMinSentencesToHoldOut
               << " sentences to hold any out (give --validation FILE)\n";
   if (!c.state_report.empty()) write_state_report(c.state_report, model, report);
-  std::cerr << "train: " << report.sentences << " sentences, " << report.frames << " frames, " << report.states
+  std::cerr << "train: " << report.sentences << " sentences"
+            << (report.utterances != report.sentences ? " (" + std::to_string(report.utterances) + " utterances)" : "")
+            << ", " << report.frames << " frames, " << report.states
             << " states ("
             << (model.has_state_models() ? std::to_string(report.trained) + " trained, " +
                                                std::to_string(report.fallen_back) + " use a suffix state's model"

@@ -134,11 +134,12 @@ SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& 
   std::size_t fitted = 0;
   for (std::size_t k = 0; k < n; ++k) {
     std::optional<Shape> marks;
-    if (previous) {
-      marks = detector.track(frames[k], *previous);
-    } else {
+    if (!previous || k % kRedetectFrames == 0) {
       marks = detector.detect(frames[k]);
       ++out.detections;
+      if (!marks && previous) marks = detector.track(frames[k], *previous);
+    } else {
+      marks = detector.track(frames[k], *previous);
     }
     if (!marks) continue;
     AamFit fit = aam.search(frames[k], aam.project(frames[k], aam.points().select(*marks)));

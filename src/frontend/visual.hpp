@@ -67,6 +67,11 @@ class NoFaceFound : public InputError {
   explicit NoFaceFound(const std::string& origin) : InputError(origin, "no face found in any frame") {}
 };
 
+// Frames between fresh face detections while tracking: a track carried frame to frame drifts
+// over a long take (its box follows its own points), so every 3 s the face is detected
+// afresh, as it was at the start of every GRID sentence (75 frames).
+inline constexpr std::size_t kRedetectFrames = 75;
+
 SentenceFit fit_sentence(const AppearanceModel& aam, const std::filesystem::path& media, LandmarkDetector& detector);
 SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& frames, LandmarkDetector& detector,
                        const std::string& origin);

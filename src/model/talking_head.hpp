@@ -76,6 +76,8 @@ struct StateTrainReport {
 
 struct TrainReport {
   std::size_t sentences = 0, frames = 0, states = 0, trained = 0, fallen_back = 0, no_face_frames = 0;
+  // What training counted in: the sentences, a long take cut into several (frontend/utterances.hpp).
+  std::size_t utterances = 0;
   double seconds = 0;             // everything
   double frontend_seconds = 0;    // AAM build and fits (cached fits are fast)
   double sgpdm_seconds = 0;       // the per-state SGPDMs

@@ -2,6 +2,7 @@
 // training graph (model/training_graph.hpp) run on this machine.
 #include "core/error.hpp"
 #include "model/talking_head.hpp"
+#include "frontend/utterances.hpp"
 #include "model/training_graph.hpp"
 #include "phonetics/phones.hpp"
 
@@ -53,7 +54,7 @@ TalkingHeadModel TalkingHeadModel::train(const std::vector<SentenceData>& senten
     throw std::invalid_argument("TalkingHeadModel::train: sentences and media differ");
   if (validation.size() != validation_media.size())
     throw std::invalid_argument("TalkingHeadModel::train: validation sentences and media differ");
-  if (sentences.size() < 2) throw InputError("training data", "at least 2 training sentences are needed");
+  if (utterance_count(sentences) < 2) throw InputError("training data", kTooFewUtterances);
   auto split = [](const std::vector<SentenceData>& s, const std::vector<std::filesystem::path>& m) {
     PreparedSplit p{s, m, {}, {}};
     for (std::size_t i = 0; i < s.size(); ++i) p.positions.push_back(i);

@@ -15,6 +15,7 @@
 #include "core/frame_rate.hpp"
 #include "core/log.hpp"
 #include "face/landmarks.hpp"
+#include "frontend/utterances.hpp"
 #include "model/versions.hpp"
 
 namespace talkhead {
@@ -228,7 +229,7 @@ class TrainingSteps {
     std::vector<Eigen::MatrixXd> state_inputs;  // per training sentence
     std::vector<std::vector<SubSequence>> subs;  // per state
     std::vector<std::size_t> todo;               // the states with enough data for a model
-    std::uint64_t sentences = 0, frames = 0, no_face = 0;
+    std::uint64_t sentences = 0, utterances = 0, frames = 0, no_face = 0;
   };
 
   static TalkingHeadModel skeleton(const TrainOptions& options) {
@@ -245,7 +246,7 @@ class TrainingSteps {
   // Prototype frames drawn from the labels, marked up, and the AAM built on them.
   static std::string aam(const PreparedSplit& train, const TrainOptions& options) {
     // Before any work on the faces: the first task that sees every training sentence.
-    if (train.sentences.size() < 2) throw InputError("training data", "at least 2 training sentences are needed");
+    if (utterance_count(train.sentences) < 2) throw InputError("training data", kTooFewUtterances);
     logger().info("building the appearance model");
     AamBuildReport report;
     const AppearanceModel aam =
@@ -267,11 +268,14 @@ class TrainingSteps {
     return w.bytes();
   }
 
-  static std::string features(const std::string& aam_bytes, const PreparedSplit& train,
-                              const std::vector<SentenceFit>& fits, const PreparedSplit& validation,
-                              const std::vector<SentenceFit>& vfits, const TrainOptions& options) {
+  static std::string features(const std::string& aam_bytes, PreparedSplit train, std::vector<SentenceFit> fits,
+                              PreparedSplit validation, std::vector<SentenceFit> vfits, const TrainOptions& options) {
+    // Everything below counts in utterances: a long take is several (frontend/utterances.hpp).
+    const std::size_t files = train.sentences.size();
+    cut_into_utterances(train, &fits);
+    cut_into_utterances(validation, &vfits);
     const auto& sentences = train.sentences;
-    if (sentences.size() < 2) throw InputError("training data", "at least 2 training sentences are needed");
+    if (sentences.size() < 2) throw InputError("training data", kTooFewUtterances);
     const AppearanceModel aam = aam_of(aam_bytes);
     Features f{skeleton(options)};
     TalkingHeadModel& m = f.base;
@@ -294,7 +298,8 @@ class TrainingSteps {
       sum += sentences[i].audio.colwise().sum();
       sq += sentences[i].audio.array().square().matrix().colwise().sum();
     }
-    f.sentences = sentences.size();
+    f.sentences = files;
+    f.utterances = sentences.size();
     m.audio_mean_ = sum / static_cast<double>(f.frames);
     m.audio_sd_ = ((sq / static_cast<double>(f.frames)).array() - m.audio_mean_.array().square()).sqrt().max(1e-6);
     m.background_ = decode_video(train.media[0], {kFrameRate, true}).frames.at(0).image;
@@ -511,6 +516,7 @@ class TrainingSteps {
     for (std::size_t j = 0; j < training::kStateBuckets; ++j) buckets.push_back(&results.at("states/" + std::to_string(j)));
     const StateResults states = state_results(buckets, S);
     report.sentences = f.sentences;
+    report.utterances = f.utterances;
     report.frames = f.frames;
     report.no_face_frames = f.no_face;
     report.states = S;
@@ -553,7 +559,7 @@ class TrainingSteps {
     }
     w.put<std::uint64_t>(f.todo.size());
     for (std::size_t s : f.todo) w.put<std::uint64_t>(s);
-    for (std::uint64_t v : {f.sentences, f.frames, f.no_face}) w.put<std::uint64_t>(v);
+    for (std::uint64_t v : {f.sentences, f.utterances, f.frames, f.no_face}) w.put<std::uint64_t>(v);
     return w.bytes();
   }
 
@@ -590,6 +596,7 @@ class TrainingSteps {
     f.todo.resize(r.count(1u << 24));
     for (auto& s : f.todo) s = r.get<std::uint64_t>();
     f.sentences = r.get<std::uint64_t>();
+    f.utterances = r.get<std::uint64_t>();
     f.frames = r.get<std::uint64_t>();
     f.no_face = r.get<std::uint64_t>();
     return f;

@@ -7,6 +7,7 @@
 #include <cstdlib>
 
 #include "core/error.hpp"
+#include "core/log.hpp"
 #include "core/text.hpp"
 #include "corpus/label_files.hpp"
 #include "phonetics/phones.hpp"
@@ -314,8 +315,21 @@ PhoneAlignment PhoneAligner::align_transcript(AudioReader& audio, const std::vec
   if (next_word == words.size()) {  // the words ended before the audio
     out.push_back({begin / kDecoderRate, frames / kDecoderRate, "SIL", "sil"});
   } else {
-    const WordRun rest = decode(begin, frames, next_word, words.size(), false);
-    if (rest.segs.empty()) throw InputError(origin, "the transcript could not be aligned to the audio");
+    WordRun rest = decode(begin, frames, next_word, words.size(), false);
+    if (rest.segs.empty()) {
+      // Audio cut short (an edited take) ends inside the transcript: align the words that fit
+      // and say which were left out, rather than nothing at all.
+      rest = decode(begin, frames, next_word, words.size(), true);
+      if (rest.segs.empty()) throw InputError(origin, "the transcript could not be aligned to the audio");
+      std::size_t aligned = next_word;
+      for (long w : rest.word_of)
+        if (w >= 0) aligned = std::max<std::size_t>(aligned, static_cast<std::size_t>(w) + 1);
+      std::string left;
+      for (std::size_t w = aligned; w < words.size(); ++w) left += (left.empty() ? "" : " ") + words[w];
+      stats_.left_out += words.size() - aligned;
+      logger().warn("{}: the audio ends before the transcript does: its last {} word(s) ('{}') left out", origin,
+                    words.size() - aligned, left);
+    }
     append(rest, rest.segs.size());
   }
   return tidy(std::move(out));

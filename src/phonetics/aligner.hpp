@@ -34,6 +34,7 @@ struct AlignStats {
   std::size_t words = 0;
   std::size_t retried = 0;   // decoded only with a widened span
   std::size_t uniform = 0;   // no decoding fitted: phones spread evenly over the span
+  std::size_t left_out = 0;  // transcript words after the end of the audio (align_transcript)
 };
 
 class PhoneAligner {
@@ -51,7 +52,9 @@ class PhoneAligner {
   // 5 KB a second, not for its samples.
   PhoneAlignment align_words(AudioReader& audio, const Segments& words, const std::string& origin);
   // Aligns a transcript over the whole utterance: the words in order, each as its variants,
-  // optional silence between them (in windows past options.single_pass_seconds).
+  // optional silence between them (in windows past options.single_pass_seconds). Audio that
+  // ends inside the transcript (cut short) keeps the words that fit: the others are left out
+  // with a warning naming `origin` (stats().left_out counts them).
   PhoneAlignment align_transcript(const Audio& audio, const std::vector<std::string>& words,
                                   const std::string& origin);
   PhoneAlignment align_transcript(AudioReader& audio, const std::vector<std::string>& words,

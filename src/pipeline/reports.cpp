@@ -71,6 +71,7 @@ nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem
 
 nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& model) {
   nlohmann::json j = {{"sentences", report.sentences},
+                      {"utterances", report.utterances},
                       {"frames", report.frames},
                       {"states", report.states},
                       {"trained_states", report.trained},

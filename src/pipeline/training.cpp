@@ -13,6 +13,7 @@
 #include "core/text.hpp"
 #include "corpus/corpus.hpp"
 #include "eval/evaluate.hpp"
+#include "frontend/utterances.hpp"
 #include "model/training_graph.hpp"
 
 namespace talkhead {
@@ -94,7 +95,7 @@ TalkingHeadModel train_model(const PreparedSplit& train, const TrainOptions& opt
                              TrainReport* report, const PreparedSplit& validation, const PreparedSplit& recognised) {
   if (!recognised.sentences.empty() && recognised.media != validation.media)
     throw std::invalid_argument("train_model: validation and recognised sentences differ");
-  if (train.sentences.size() < 2) throw InputError("training data", "at least 2 training sentences are needed");
+  if (utterance_count(train.sentences) < 2) throw InputError("training data", kTooFewUtterances);
   TaskGraph graph = talkhead::training_graph(TrainingSource::of(train, validation, recognised), options, cache);
   add_scoring(graph, options, training::chunks(validation.sentences.size()), !recognised.sentences.empty(), cache);
   return run_training(graph, report);

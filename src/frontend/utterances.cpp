@@ -1,0 +1,96 @@
+#include "frontend/utterances.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+namespace talkhead {
+namespace {
+
+template <typename T>
+std::vector<T> slice(const std::vector<T>& v, const UtteranceSpan& s) {
+  return std::vector<T>(v.begin() + static_cast<std::ptrdiff_t>(s.first),
+                        v.begin() + static_cast<std::ptrdiff_t>(s.first + s.frames));
+}
+
+SentenceData piece_of(const SentenceData& d, const UtteranceSpan& s) {
+  SentenceData out;
+  out.name = fmt::format("{}@{:06d}", d.name, s.first);
+  out.frames = s.frames;
+  out.audio = d.audio.middleRows(static_cast<Eigen::Index>(s.first), static_cast<Eigen::Index>(s.frames));
+  out.labels = slice(d.labels, s);
+  out.label_source = d.label_source;
+  out.seconds = d.frames ? d.seconds * static_cast<double>(s.frames) / static_cast<double>(d.frames) : 0.0;
+  return out;
+}
+
+SentenceFit piece_of(const SentenceFit& f, const UtteranceSpan& s) {
+  SentenceFit out = f;  // the sentence-level figures (fit error, PSNR, detections) stay
+  out.params = f.params.middleRows(static_cast<Eigen::Index>(s.first), static_cast<Eigen::Index>(s.frames));
+  out.poses = slice(f.poses, s);
+  out.landmarks68 = slice(f.landmarks68, s);
+  out.detected68 = f.detected68.empty() ? f.detected68 : slice(f.detected68, s);
+  out.failed = slice(f.failed, s);
+  return out;
+}
+
+}  // namespace
+
+std::vector<UtteranceSpan> utterance_spans(const std::vector<FrameLabel>& labels) {
+  const std::size_t n = labels.size();
+  if (n == 0) return {};
+  if (n <= kWholeUtteranceFrames) return {{0, n}};
+  std::vector<std::size_t> cuts;  // frames where an utterance starts, after the first
+  std::size_t start = 0;
+  for (std::size_t k = 0; k < n;) {
+    if (labels[k].phone != "SIL") {
+      ++k;
+      continue;
+    }
+    std::size_t end = k;
+    while (end < n && labels[end].phone == "SIL") ++end;
+    const std::size_t middle = k + (end - k) / 2;
+    if (end - k >= kMinPauseFrames && k > 0 && end < n && middle - start >= kMinUtteranceFrames &&
+        n - middle >= kMinUtteranceFrames) {
+      cuts.push_back(middle);
+      start = middle;
+    }
+    k = end;
+  }
+  std::vector<UtteranceSpan> out;
+  std::size_t first = 0;
+  for (std::size_t c : cuts) {
+    out.push_back({first, c - first});
+    first = c;
+  }
+  out.push_back({first, n - first});
+  return out;
+}
+
+std::size_t utterance_count(const std::vector<SentenceData>& sentences) {
+  std::size_t n = 0;
+  for (const auto& s : sentences) n += utterance_spans(s.labels).size();
+  return n;
+}
+
+void cut_into_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits) {
+  if (fits && fits->size() != split.sentences.size())
+    throw std::invalid_argument("cut_into_utterances: one fit per sentence is needed");
+  PreparedSplit out;
+  out.skipped = split.skipped;
+  std::vector<SentenceFit> cut_fits;
+  for (std::size_t i = 0; i < split.sentences.size(); ++i) {
+    const SentenceData& d = split.sentences[i];
+    const auto spans = utterance_spans(d.labels);
+    for (const auto& s : spans) {
+      out.sentences.push_back(spans.size() == 1 ? d : piece_of(d, s));
+      out.media.push_back(split.media[i]);
+      if (i < split.positions.size()) out.positions.push_back(split.positions[i]);
+      if (fits) cut_fits.push_back(spans.size() == 1 ? (*fits)[i] : piece_of((*fits)[i], s));
+    }
+  }
+  split = std::move(out);
+  if (fits) *fits = std::move(cut_fits);
+}
+
+}  // namespace talkhead

@@ -1,0 +1,111 @@
+// Long recordings cut into utterances at pauses: spans with known answers.
+#include <gtest/gtest.h>
+
+#include "frontend/utterances.hpp"
+
+using namespace talkhead;
+
+namespace {
+
+// Labels from runs: each pair is (phone, frames).
+std::vector<FrameLabel> runs(const std::vector<std::pair<std::string, std::size_t>>& parts) {
+  std::vector<FrameLabel> out;
+  for (const auto& [phone, n] : parts)
+    for (std::size_t k = 0; k < n; ++k) out.push_back({phone, phone == "SIL" ? "" : "w"});
+  return out;
+}
+
+}  // namespace
+
+TEST(Utterances, AFileOfTenSecondsOrLessIsOne) {
+  const auto labels = runs({{"SIL", 20}, {"AA", 60}, {"SIL", 30}, {"B", 60}, {"SIL", 20}});  // 190 frames
+  const auto spans = utterance_spans(labels);
+  ASSERT_EQ(spans.size(), 1u);
+  EXPECT_EQ(spans[0].first, 0u);
+  EXPECT_EQ(spans[0].frames, 190u);
+  EXPECT_TRUE(utterance_spans({}).empty());
+}
+
+TEST(Utterances, ALongTakeIsCutInTheMiddleOfItsPauses) {
+  // Speech 100, a pause of 10 at 100 (cut at 105), speech 100, a 3-frame gap (too short),
+  // speech 100, a pause of 20 at 313 (cut at 323), speech 80, silence ending the take (no cut).
+  const auto labels = runs({{"AA", 100}, {"SIL", 10}, {"B", 100}, {"SIL", 3}, {"C", 100}, {"SIL", 20}, {"D", 80}, {"SIL", 10}});
+  const auto spans = utterance_spans(labels);
+  ASSERT_EQ(spans.size(), 3u);
+  EXPECT_EQ(spans[0].first, 0u);
+  EXPECT_EQ(spans[0].frames, 105u);
+  EXPECT_EQ(spans[1].first, 105u);
+  EXPECT_EQ(spans[2].first, 323u);
+  EXPECT_EQ(spans[2].first + spans[2].frames, labels.size());
+  EXPECT_EQ(spans[1].first + spans[1].frames, spans[2].first);
+}
+
+TEST(Utterances, CutsTooCloseToTheLastOrTheEndAreSkipped) {
+  // Pauses every 30 frames of speech: a cut only once 50 frames have passed since the last.
+  std::vector<std::pair<std::string, std::size_t>> parts;
+  for (int k = 0; k < 12; ++k) parts.insert(parts.end(), {{"AA", 30}, {"SIL", 6}});
+  const auto labels = runs(parts);  // 432 frames; the last pause ends the take (no cut there)
+  const auto spans = utterance_spans(labels);
+  ASSERT_GE(spans.size(), 2u);
+  std::size_t covered = 0;
+  for (const auto& s : spans) {
+    EXPECT_EQ(s.first, covered);
+    EXPECT_GE(s.frames, kMinUtteranceFrames);
+    covered += s.frames;
+  }
+  EXPECT_EQ(covered, labels.size());
+  // A long take with no pause at all stays whole.
+  EXPECT_EQ(utterance_spans(runs({{"AA", 400}})).size(), 1u);
+}
+
+TEST(Utterances, SentencesAndFitsAreCutAlike) {
+  PreparedSplit split;
+  SentenceData d;
+  d.name = "take";
+  d.labels = runs({{"AA", 150}, {"SIL", 10}, {"B", 150}});
+  d.frames = d.labels.size();
+  d.audio = FeatureMatrix::Zero(static_cast<Eigen::Index>(d.frames), 3);
+  for (Eigen::Index k = 0; k < d.audio.rows(); ++k) d.audio(k, 0) = static_cast<double>(k);
+  d.seconds = d.frames / 25.0;
+  SentenceData short_one = d;
+  short_one.name = "line";
+  short_one.labels.resize(100);
+  short_one.frames = 100;
+  short_one.audio.conservativeResize(100, Eigen::NoChange);
+  split.sentences = {d, short_one};
+  split.media = {"take.mp4", "line.mp4"};
+  split.positions = {0, 1};
+  std::vector<SentenceFit> fits(2);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const std::size_t n = split.sentences[i].frames;
+    fits[i].params = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), 2);
+    for (std::size_t k = 0; k < n; ++k) fits[i].params(static_cast<Eigen::Index>(k), 1) = static_cast<double>(k);
+    fits[i].poses.resize(n);
+    fits[i].landmarks68.assign(n, Shape::Zero(68, 2));
+    fits[i].detected68.assign(n, Shape::Zero(68, 2));
+    fits[i].failed.assign(n, false);
+  }
+  cut_into_utterances(split, &fits);
+  ASSERT_EQ(split.sentences.size(), 3u);
+  ASSERT_EQ(fits.size(), 3u);
+  EXPECT_EQ(split.sentences[0].name, "take@000000");
+  EXPECT_EQ(split.sentences[1].name, "take@000155");
+  EXPECT_EQ(split.sentences[2].name, "line");  // short: one utterance, its name unchanged
+  EXPECT_EQ(split.media, (std::vector<std::filesystem::path>{"take.mp4", "take.mp4", "line.mp4"}));
+  EXPECT_EQ(split.positions, (std::vector<std::size_t>{0, 0, 1}));
+  for (std::size_t i = 0; i < 3; ++i) {
+    SCOPED_TRACE(i);
+    const auto& s = split.sentences[i];
+    EXPECT_EQ(s.labels.size(), s.frames);
+    EXPECT_EQ(static_cast<std::size_t>(s.audio.rows()), s.frames);
+    EXPECT_EQ(static_cast<std::size_t>(fits[i].params.rows()), s.frames);
+    EXPECT_EQ(fits[i].poses.size(), s.frames);
+    EXPECT_EQ(fits[i].detected68.size(), s.frames);
+    // The same frames of audio and fit: the first frame's index survives in both.
+    EXPECT_EQ(s.audio(0, 0), fits[i].params(0, 1));
+  }
+  EXPECT_EQ(split.sentences[1].audio(0, 0), 155.0);
+  EXPECT_NEAR(split.sentences[0].seconds + split.sentences[1].seconds, d.seconds, 1e-12);
+  fits.emplace_back();
+  EXPECT_THROW(cut_into_utterances(split, &fits), std::invalid_argument);
+}
