@@ -127,8 +127,8 @@ int run(int argc, char** argv) {
     std::cerr << "usage: lip_report MODEL LIST [--cache DIR]\n";
     return 2;
   }
+  const std::vector<Line> lines = read_list(argv[2]);  // first: a bad list costs no model load
   const TalkingHeadModel model = TalkingHeadModel::load(argv[1]);
-  const std::vector<Line> lines = read_list(argv[2]);
   const Cache cache = argc == 5 ? Cache(argv[4]) : Cache();
   std::vector<std::filesystem::path> videos;
   for (const auto& l : lines) videos.push_back(l.video);

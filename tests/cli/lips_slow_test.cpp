@@ -89,13 +89,20 @@ TEST(CliLips, LipReportOfASynthesisEqualsEvalsFigures) {
 }
 
 TEST(CliLips, LipReportRefusesABadListWithOneLine) {
-  const auto& t = trained();
   const auto dir = temp_dir("cli-lips-bad");
   put(dir / "list.tsv", "only-one-field\n");
-  auto r = lip_report(quote(t.model.string()) + " " + quote((dir / "list.tsv").string()));
+  // The list is read before the model: no model is needed to refuse it.
+  const std::string model = quote((dir / "no-model.thm").string());
+  auto r = lip_report(model + " " + quote((dir / "list.tsv").string()));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("list.tsv:1"), std::string::npos) << r.err;
-  r = lip_report(quote(t.model.string()));
+  r = lip_report(model);
   EXPECT_EQ(r.exit_code, 2);
+  // A good list and a model that is not there: one line naming the model.
+  put(dir / "good.tsv", "a.mpg\tout\n");
+  r = lip_report(model + " " + quote((dir / "good.tsv").string()));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("no-model.thm"), std::string::npos) << r.err;
 }
