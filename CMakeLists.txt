@@ -186,3 +186,8 @@ if(TALKHEAD_BENCH)
     add_subdirectory(bench)
   endif()
 endif()
+# The slow CLI tests run two of bench's tools (lip_report, make_takes); a build without bench
+# (the sanitized one runs the quick tests only) has neither.
+if(TARGET test_cli_slow AND TARGET lip_report AND TARGET make_takes)
+  add_dependencies(test_cli_slow lip_report make_takes)
+endif()

@@ -56,7 +56,6 @@ talkhead_test(pipeline th_pipeline)
 talkhead_test(render th_render)
 talkhead_test(cues th_cues)
 talkhead_test(cli th_media test_crafted_media)
-add_dependencies(test_cli_slow lip_report make_takes)  # bench tools its tests run
 
 # The service: quick tests of its parts; slow ones against a running `talkhead serve` with a
 # model trained once by the serve.model fixture, and the web page in headless Chromium.
