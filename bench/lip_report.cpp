@@ -129,6 +129,9 @@ int run(int argc, char** argv) {
   }
   const std::vector<Line> lines = read_list(argv[2]);  // first: a bad list costs no model load
   const TalkingHeadModel model = TalkingHeadModel::load(argv[1]);
+  int mouth = 0;
+  for (int i : model.aam().points().indices) mouth += i >= 48 && i < 68;
+  if (mouth != 20) throw InputError(argv[1], "its face model lacks mouth points (48-67): its lips cannot be measured");
   const Cache cache = argc == 5 ? Cache(argv[4]) : Cache();
   std::vector<std::filesystem::path> videos;
   for (const auto& l : lines) videos.push_back(l.video);
@@ -146,7 +149,7 @@ int run(int argc, char** argv) {
     trim_to_frames(fit, n, lines[i].video.string());
     track.resize(n);
     const auto labels = speech_labels(lines[i].labels, n);
-    const LipScore s = lips_against_tracks(track, fit, labels), c = fit_lips(fit, labels);
+    const LipScore s = lips_against_tracks(track, fit, labels), c = fit_lips(model.aam(), fit, labels);
     synthesis.add(s);
     ceiling.add(c);
     std::cout << nlohmann::json{{"video", lines[i].video.string()}, {"frames", n}, {"synthesis", lips_json(s)},

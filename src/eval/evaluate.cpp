@@ -35,8 +35,16 @@ LipScore lips_against_tracks(const std::vector<LipPoints>& track, const Sentence
   return compare_lips(track, fit.detected68, speech, found);
 }
 
-LipScore fit_lips(const SentenceFit& fit, const std::vector<FrameLabel>& labels) {
-  return lips_against_tracks(fit.landmarks68, fit, labels);
+LipScore fit_lips(const AppearanceModel& aam, const SentenceFit& fit, const std::vector<FrameLabel>& labels) {
+  if (!has_mouth(aam.points())) return {};
+  const Similarity pose = mean_similarity(fit.poses, fit.failed);
+  const auto& set = aam.points().indices;
+  std::vector<LipPoints> track(static_cast<std::size_t>(fit.params.rows()), LipPoints::Zero(68, 2));
+  for (Eigen::Index k = 0; k < fit.params.rows(); ++k) {
+    const Shape placed = pose.apply(aam.shape_of(fit.params.row(k).transpose()));
+    for (std::size_t i = 0; i < set.size(); ++i) track[k].row(set[i]) = placed.row(i);
+  }
+  return lips_against_tracks(track, fit, labels);
 }
 
 SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const Eigen::MatrixXd& features,

@@ -51,7 +51,9 @@ SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const
 // labels are not one per frame); unknown when the lengths differ.
 LipScore lips_against_tracks(const std::vector<LipPoints>& track, const SentenceFit& fit,
                              const std::vector<FrameLabel>& labels = {});
-// The AAM fit's own lips against dlib's: the ceiling a synthesis through this AAM can reach.
-LipScore fit_lips(const SentenceFit& fit, const std::vector<FrameLabel>& labels = {});
+// The AAM fit's own lips against dlib's, placed as a synthesis is (the fit's parameters at the
+// sentence's mean pose): what a synthesis that reproduced the fit exactly would score, the
+// ceiling of one through this AAM. Unknown when the AAM lacks a mouth point.
+LipScore fit_lips(const AppearanceModel& aam, const SentenceFit& fit, const std::vector<FrameLabel>& labels = {});
 
 }  // namespace talkhead

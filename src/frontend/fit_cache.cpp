@@ -70,8 +70,9 @@ std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::ve
     for (std::size_t i = 0; i < media.size(); ++i) {
       try {
         failpoint("fit");
-        // 2: frames decoded under the media policy; 3: with dlib's own points.
-        const std::string key = "fit3|" + file_checksum(media[i]) + "|" + model_sum;
+        // 2: frames decoded under the media policy; 3: with dlib's own points; 4: the face
+        // detected afresh every kRedetectFrames.
+        const std::string key = "fit4|" + file_checksum(media[i]) + "|" + model_sum;
         std::optional<SentenceFit> fit;
         if (auto bytes = cache.get(key)) {
           try {

@@ -81,6 +81,15 @@ void cut_into_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits) {
   std::vector<SentenceFit> cut_fits;
   for (std::size_t i = 0; i < split.sentences.size(); ++i) {
     const SentenceData& d = split.sentences[i];
+    const std::size_t n = d.labels.size();
+    if (static_cast<std::size_t>(d.audio.rows()) != n)
+      throw std::invalid_argument("cut_into_utterances: features and labels differ in length");
+    if (fits) {
+      const SentenceFit& f = (*fits)[i];
+      if (static_cast<std::size_t>(f.params.rows()) != n || f.poses.size() != n || f.landmarks68.size() != n ||
+          f.failed.size() != n || (!f.detected68.empty() && f.detected68.size() != n))
+        throw std::invalid_argument("cut_into_utterances: a fit of another length than its labels");
+    }
     const auto spans = utterance_spans(d.labels);
     for (const auto& s : spans) {
       out.sentences.push_back(spans.size() == 1 ? d : piece_of(d, s));

@@ -38,7 +38,8 @@ std::vector<UtteranceSpan> utterance_spans(const std::vector<FrameLabel>& labels
 // The number of utterances of the sentences (what the 2-sentence minimum of training counts).
 std::size_t utterance_count(const std::vector<SentenceData>& sentences);
 
-// `fits`, when not null, has one fit per sentence of `split`, each of its sentence's frames.
+// Requires one label and one feature row per frame and `fits`, when not null, one fit per
+// sentence of `split` with one entry per frame (std::invalid_argument otherwise).
 void cut_into_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits);
 
 }  // namespace talkhead

@@ -134,9 +134,11 @@ SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& 
   std::size_t fitted = 0;
   for (std::size_t k = 0; k < n; ++k) {
     std::optional<Shape> marks;
+    bool fresh = false;  // marks from a fresh detection, not the track
     if (!previous || k % kRedetectFrames == 0) {
       marks = detector.detect(frames[k]);
       ++out.detections;
+      fresh = marks.has_value();
       if (!marks && previous) marks = detector.track(frames[k], *previous);
     } else {
       marks = detector.track(frames[k], *previous);
@@ -145,7 +147,7 @@ SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& 
     AamFit fit = aam.search(frames[k], aam.project(frames[k], aam.points().select(*marks)));
     // A tracked box can slide off the face; a texture error far above the model's usual one
     // means it has: detect afresh.
-    if (previous && fit.texture_rms > 40) {
+    if (previous && !fresh && fit.texture_rms > 40) {
       ++out.detections;
       marks = detector.detect(frames[k]);
       if (!marks) {

@@ -272,6 +272,8 @@ class TrainingSteps {
                               PreparedSplit validation, std::vector<SentenceFit> vfits, const TrainOptions& options) {
     // Everything below counts in utterances: a long take is several (frontend/utterances.hpp).
     const std::size_t files = train.sentences.size();
+    std::vector<double> file_psnr;  // one per file, not per utterance
+    for (const auto& fit : fits) file_psnr.push_back(fit.psnr_db);
     cut_into_utterances(train, &fits);
     cut_into_utterances(validation, &vfits);
     const auto& sentences = train.sentences;
@@ -308,8 +310,8 @@ class TrainingSteps {
     // animation gives all 68 points); an undetected face leaves them out.
     if (auto marks = LandmarkDetector().detect(m.background_)) m.background_landmarks_ = *marks;
     // As the model file requires: finite, in [0, 200] dB (a perfect fit's PSNR is infinite).
-    for (const auto& fit : fits)
-      if (!std::isnan(fit.psnr_db)) m.training_fit_psnr_.push_back(std::clamp(fit.psnr_db, 0.0, 200.0));
+    for (double psnr : file_psnr)
+      if (!std::isnan(psnr)) m.training_fit_psnr_.push_back(std::clamp(psnr, 0.0, 200.0));
     std::sort(m.training_fit_psnr_.begin(), m.training_fit_psnr_.end());
 
     // The other methods on the same features, settings chosen on the validation sentences.

@@ -17,6 +17,8 @@ namespace talkhead {
 namespace {
 
 constexpr double kDecoderRate = 100.0;    // PocketSphinx frames per second
+// Audio that ends inside its transcript: the last word that fits must end this close to it.
+constexpr double kCutShortSeconds = 0.5;
 constexpr double kEndTolerance = 0.04;    // labels may overrun the audio by one video frame
 
 
@@ -319,11 +321,18 @@ PhoneAlignment PhoneAligner::align_transcript(AudioReader& audio, const std::vec
     if (rest.segs.empty()) {
       // Audio cut short (an edited take) ends inside the transcript: align the words that fit
       // and say which were left out, rather than nothing at all.
+      // Only when some words fit and the last of them runs to within kCutShortSeconds of the
+      // end: a transcript that does not match the audio stays an error.
       rest = decode(begin, frames, next_word, words.size(), true);
-      if (rest.segs.empty()) throw InputError(origin, "the transcript could not be aligned to the audio");
       std::size_t aligned = next_word;
-      for (long w : rest.word_of)
-        if (w >= 0) aligned = std::max<std::size_t>(aligned, static_cast<std::size_t>(w) + 1);
+      int last_word_end = -1;
+      for (std::size_t i = 0; i < rest.segs.size(); ++i)
+        if (rest.word_of[i] >= 0) {
+          aligned = std::max<std::size_t>(aligned, static_cast<std::size_t>(rest.word_of[i]) + 1);
+          last_word_end = rest.segs[i].last_frame;
+        }
+      if (aligned == next_word || last_word_end + kCutShortSeconds * kDecoderRate < frames)
+        throw InputError(origin, "the transcript could not be aligned to the audio");
       std::string left;
       for (std::size_t w = aligned; w < words.size(); ++w) left += (left.empty() ? "" : " ") + words[w];
       stats_.left_out += words.size() - aligned;

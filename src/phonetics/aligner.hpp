@@ -53,8 +53,10 @@ class PhoneAligner {
   PhoneAlignment align_words(AudioReader& audio, const Segments& words, const std::string& origin);
   // Aligns a transcript over the whole utterance: the words in order, each as its variants,
   // optional silence between them (in windows past options.single_pass_seconds). Audio that
-  // ends inside the transcript (cut short) keeps the words that fit: the others are left out
-  // with a warning naming `origin` (stats().left_out counts them).
+  // ends inside the transcript (cut short) keeps the words that fit when the last of them
+  // ends within 0.5 s of the audio's end: the others are left out with a warning naming
+  // `origin` (stats().left_out counts them). Otherwise a transcript that does not fit is an
+  // InputError.
   PhoneAlignment align_transcript(const Audio& audio, const std::vector<std::string>& words,
                                   const std::string& origin);
   PhoneAlignment align_transcript(AudioReader& audio, const std::vector<std::string>& words,

@@ -139,7 +139,7 @@ SentenceScore sentence_score(const nlohmann::json& j) {
   s.cc_by_param = Eigen::Map<const Eigen::VectorXd>(by_param.data(), static_cast<Eigen::Index>(by_param.size()));
   s.cc_speech = number_or_nan(j.at("cc_speech"));
   s.cc_silence = number_or_nan(j.at("cc_silence"));
-  s.lips = lips_of(j.at("lips"));
+  if (j.contains("lips")) s.lips = lips_of(j.at("lips"));  // shards of an older talkhead have none
   return s;
 }
 

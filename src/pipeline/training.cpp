@@ -242,8 +242,9 @@ std::vector<std::string> held_out_sentences(const TrainRequest& request) {
 }
 
 TalkingHeadModel train_from_corpus(const TrainRequest& request, const Cache& cache, TrainReport* report) {
+  const std::vector<std::string> held_out = held_out_sentences(request);
   TalkingHeadModel m = run_training(training_graph(request, cache), report, request.skipped);
-  if (report) report->held_out = held_out_sentences(request);
+  if (report) report->held_out = held_out;
   return m;
 }
 

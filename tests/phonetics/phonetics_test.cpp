@@ -318,3 +318,36 @@ TEST(PhoneRecognizer, LongSpeechIsRecognisedInWindowsLikeInOnePass) {
     EXPECT_EQ(by_default[i].end, in_one[i].end) << i;
   }
 }
+
+// Audio cut inside its transcript's last word keeps the words that fit (and counts the rest
+// as left out); a transcript that does not match the audio is still an error.
+TEST(PhoneAligner, AudioCutShortKeepsTheWordsThatFit) {
+  LongSpeech speech = long_speech(12);
+  // Cut the sound 30 ms into the last word: too short for its phones (a word squeezed into
+  // half its time still aligns, and is kept).
+  const Segment& last = speech.spans.back();
+  const double cut = last.start + 0.03;
+  speech.audio.samples.resize(static_cast<std::size_t>(cut * speech.audio.sample_rate));
+  PhoneAligner aligner(shared_dictionary(), AlignerOptions{{}, 5, 0.0});
+  const auto a = aligner.align_transcript(speech.audio, speech.words, "cut.wav");
+  expect_tidy(a);
+  EXPECT_GE(aligner.stats().left_out, 1u);
+  const auto spoken = words_and_phones(a);
+  ASSERT_GE(spoken.size() + 2, speech.words.size());
+  ASSERT_LT(spoken.size(), speech.words.size());
+  for (std::size_t i = 0; i < spoken.size(); ++i) EXPECT_EQ(spoken[i].first, speech.words[i]) << i;
+
+  // Words of other sentences over this audio: no fit, an error naming the file.
+  std::vector<std::string> other(speech.words.size(), "zero");
+  PhoneAligner strict(shared_dictionary(), AlignerOptions{{}, 5, 0.0});
+  EXPECT_THROW(
+      {
+        try {
+          strict.align_transcript(speech.audio, other, "wrong.wav");
+        } catch (const InputError& e) {
+          EXPECT_NE(std::string(e.what()).find("wrong.wav"), std::string::npos);
+          throw;
+        }
+      },
+      InputError);
+}

@@ -65,7 +65,7 @@ TEST(Animator, AnimatesAVideoByEveryMethodWithPlacementAndScore) {
     EXPECT_GT(r.score->lips.lmd_px, 0.0);
     EXPECT_LT(r.score->lips.lmd_px, 5.0);
     // The AAM's fit of the same video is closer to dlib's lips than any synthesis.
-    const LipScore ceiling = fit_lips(*r.truth, r.input.labels);
+    const LipScore ceiling = fit_lips(a.model().aam(), *r.truth, r.input.labels);
     EXPECT_GT(ceiling.opening_cc, r.score->lips.opening_cc);
     EXPECT_GT(ceiling.opening_cc_speech, r.score->lips.opening_cc_speech);
     EXPECT_LT(ceiling.lmd_px, r.score->lips.lmd_px);
