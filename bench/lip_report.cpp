@@ -33,6 +33,7 @@
 #include "corpus/label_files.hpp"
 #include "eval/evaluate.hpp"
 #include "model/talking_head.hpp"
+#include "pipeline/reports.hpp"
 
 using namespace talkhead;
 
@@ -102,26 +103,6 @@ std::vector<FrameLabel> speech_labels(const std::filesystem::path& path, std::si
   return out;
 }
 
-nlohmann::json lips_json(const LipScore& s) {
-  auto v = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
-  return {{"opening_cc", v(s.opening_cc)}, {"opening_cc_speech", v(s.opening_cc_speech)}, {"width_cc", v(s.width_cc)},
-          {"lmd_px", v(s.lmd_px)}};
-}
-
-struct Means {
-  double sum[4] = {0, 0, 0, 0};
-  int used[4] = {0, 0, 0, 0};
-  void add(const LipScore& s) {
-    const double v[4] = {s.opening_cc, s.opening_cc_speech, s.width_cc, s.lmd_px};
-    for (int i = 0; i < 4; ++i)
-      if (std::isfinite(v[i])) sum[i] += v[i], ++used[i];
-  }
-  LipScore mean() const {
-    auto m = [&](int i) { return used[i] ? sum[i] / used[i] : std::nan(""); };
-    return {m(0), m(1), m(2), m(3)};
-  }
-};
-
 int run(int argc, char** argv) {
   if (argc != 3 && !(argc == 5 && std::string(argv[3]) == "--cache")) {
     std::cerr << "usage: lip_report MODEL LIST [--cache DIR]\n";
@@ -136,7 +117,7 @@ int run(int argc, char** argv) {
   std::vector<std::filesystem::path> videos;
   for (const auto& l : lines) videos.push_back(l.video);
   const std::vector<SentenceFit> fits = fit_sentences(model.aam(), videos, cache);
-  Means synthesis, ceiling;
+  std::vector<SentenceScore> synthesis, ceiling;  // their means as eval's (summarise)
   for (std::size_t i = 0; i < lines.size(); ++i) {
     std::vector<LipPoints> track = read_synthesis(lines[i].synthesis, mean_similarity(fits[i].poses, fits[i].failed));
     const std::size_t frames = fits[i].detected68.size();
@@ -150,15 +131,15 @@ int run(int argc, char** argv) {
     track.resize(n);
     const auto labels = speech_labels(lines[i].labels, n);
     const LipScore s = lips_against_tracks(track, fit, labels), c = fit_lips(model.aam(), fit, labels);
-    synthesis.add(s);
-    ceiling.add(c);
+    synthesis.emplace_back().lips = s;
+    ceiling.emplace_back().lips = c;
     std::cout << nlohmann::json{{"video", lines[i].video.string()}, {"frames", n}, {"synthesis", lips_json(s)},
                                 {"aam_fit", lips_json(c)}}
                      .dump()
               << "\n";
   }
-  std::cout << nlohmann::json{{"sentences", lines.size()}, {"synthesis", lips_json(synthesis.mean())},
-                              {"aam_fit", lips_json(ceiling.mean())}}
+  std::cout << nlohmann::json{{"sentences", lines.size()}, {"synthesis", lips_json(summarise("synthesis", synthesis).lips)},
+                              {"aam_fit", lips_json(summarise("aam_fit", ceiling).lips)}}
                    .dump()
             << "\n";
   return 0;

@@ -19,13 +19,6 @@ double number_or_nan(const nlohmann::json& j) {
   return j.is_number() ? j.get<double>() : std::numeric_limits<double>::quiet_NaN();
 }
 
-nlohmann::json lips_json(const LipScore& l) {
-  return {{"opening_cc", maybe(l.opening_cc)},
-          {"opening_cc_speech", maybe(l.opening_cc_speech)},
-          {"width_cc", maybe(l.width_cc)},
-          {"lmd_px", maybe(l.lmd_px)}};
-}
-
 LipScore lips_of(const nlohmann::json& j) {
   return {number_or_nan(j.at("opening_cc")), number_or_nan(j.at("opening_cc_speech")),
           number_or_nan(j.at("width_cc")), number_or_nan(j.at("lmd_px"))};
@@ -44,6 +37,13 @@ nlohmann::json validation_json(const TalkingHeadModel& model) {
 }
 
 }  // namespace
+
+nlohmann::json lips_json(const LipScore& l) {
+  return {{"opening_cc", maybe(l.opening_cc)},
+          {"opening_cc_speech", maybe(l.opening_cc_speech)},
+          {"width_cc", maybe(l.width_cc)},
+          {"lmd_px", maybe(l.lmd_px)}};
+}
 
 nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem::path& out) {
   const AnimationSummary& s = d.summary;

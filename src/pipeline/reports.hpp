@@ -17,6 +17,10 @@ namespace talkhead {
 
 // {"frames", "method", "method_chosen_by", "labels", "unseen_phone_frames", "video",
 //  "exports"?, "mse"?, "cc"?, "lip_rmse_px"?, "compare"?} (the scores when the media had video).
+// Lip measures as every JSON output gives them: opening_cc, opening_cc_speech, width_cc,
+// lmd_px, null where unknown.
+nlohmann::json lips_json(const LipScore& lips);
+
 nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem::path& out);
 
 // {"sentences", "labels", "methods": [{"name", "amse", "amse_sd", "acc", "acc_sd", "nmse",
