@@ -21,7 +21,9 @@ function(talkhead_test_exe name label sources)
   else()
     set(timeout 600)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" TIMEOUT ${timeout} DISCOVERY_TIMEOUT 60)
+  # ${name}_properties: more test properties of one executable (a fixture it needs).
+  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" TIMEOUT ${timeout} ${${name}_properties}
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 
 function(talkhead_test module)
@@ -52,18 +54,34 @@ talkhead_test(metrics th_metrics)
 talkhead_test(frontend th_frontend)
 talkhead_test(methods th_methods)
 talkhead_test(model th_model th_eval)
+# The pipeline tests share one small model, trained once per CTest run by this fixture.
+add_executable(write_small_model ${CMAKE_CURRENT_SOURCE_DIR}/support/write_small_model.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp)
+target_link_libraries(write_small_model PRIVATE th_pipeline GTest::gtest)
+target_include_directories(write_small_model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set(small_model ${CMAKE_BINARY_DIR}/pipeline-test/small.thm)
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/pipeline-test)
+add_test(NAME pipeline.small_model COMMAND write_small_model ${small_model})
+set_tests_properties(pipeline.small_model PROPERTIES FIXTURES_SETUP pipeline_model LABELS pipeline TIMEOUT 900)
+set(test_pipeline_properties FIXTURES_REQUIRED pipeline_model ENVIRONMENT TALKHEAD_SMALL_MODEL=${small_model})
+set(test_pipeline_slow_properties ${test_pipeline_properties})
 talkhead_test(pipeline th_pipeline)
 talkhead_test(render th_render)
 talkhead_test(cues th_cues)
+# The slow CLI tests and the service's share one model trained through the binary once per
+# CTest run (tests/support/train-test-model).
+set(trained_model ${CMAKE_BINARY_DIR}/trained-test-model)
+add_test(NAME trained_test_model COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/train-test-model
+         $<TARGET_FILE:talkhead> ${PROJECT_SOURCE_DIR}/data/grid-s1-mini ${trained_model})
+set_tests_properties(trained_test_model PROPERTIES FIXTURES_SETUP trained_model LABELS "cli-slow;serve-slow"
+                     TIMEOUT 900)
+set(test_cli_slow_properties FIXTURES_REQUIRED trained_model ENVIRONMENT TALKHEAD_TRAINED_MODEL=${trained_model})
 talkhead_test(cli th_media test_crafted_media)
 
 # The service: quick tests of its parts; slow ones against a running `talkhead serve` with a
-# model trained once by the serve.model fixture, and the web page in headless Chromium.
+# model trained once by the trained_test_model fixture, and the web page in headless Chromium.
 talkhead_test_exe(test_serve serve ${CMAKE_CURRENT_SOURCE_DIR}/serve/serve_test.cpp th_serve)
-set(serve_fixture ${CMAKE_BINARY_DIR}/serve-test)
-add_test(NAME serve.model COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/serve/train-test-model $<TARGET_FILE:talkhead>
-         ${PROJECT_SOURCE_DIR}/data/grid-s1-mini ${serve_fixture})
-set_tests_properties(serve.model PROPERTIES FIXTURES_SETUP serve_model LABELS serve-slow TIMEOUT 900)
+set(serve_fixture ${trained_model})
 add_executable(test_serve_slow ${CMAKE_CURRENT_SOURCE_DIR}/serve/serve_slow_test.cpp
                ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp
                ${CMAKE_CURRENT_SOURCE_DIR}/cli_runner.cpp)
@@ -72,12 +90,12 @@ target_include_directories(test_serve_slow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_serve_slow PRIVATE TALKHEAD_BIN="$<TARGET_FILE:talkhead>")
 add_dependencies(test_serve_slow talkhead)
 gtest_discover_tests(test_serve_slow DISCOVERY_TIMEOUT 60 PROPERTIES LABELS serve-slow TIMEOUT 600
-                     FIXTURES_REQUIRED serve_model ENVIRONMENT "TALKHEAD_SERVE_FIXTURE=${serve_fixture}")
+                     FIXTURES_REQUIRED trained_model ENVIRONMENT "TALKHEAD_SERVE_FIXTURE=${serve_fixture}")
 find_program(CHROMIUM chromium)
 find_program(CHROMEDRIVER chromedriver)
 add_test(NAME serve.browser COMMAND /usr/bin/python3 -m unittest -v browser_test
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/serve)
-set_tests_properties(serve.browser PROPERTIES LABELS serve-slow TIMEOUT 600 FIXTURES_REQUIRED serve_model
+set_tests_properties(serve.browser PROPERTIES LABELS serve-slow TIMEOUT 600 FIXTURES_REQUIRED trained_model
   ENVIRONMENT "TALKHEAD_BIN=$<TARGET_FILE:talkhead>;TALKHEAD_SERVE_MODEL=${serve_fixture}/m.thm;TALKHEAD_SERVE_FIXTURE=${serve_fixture};TALKHEAD_MINI=${PROJECT_SOURCE_DIR}/data/grid-s1-mini;TALKHEAD_TEST_OUT=${CMAKE_BINARY_DIR}/serve-browser")
 
 # The Python module (built unless sanitized): a quick test and a slow one that trains.

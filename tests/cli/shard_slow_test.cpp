@@ -7,22 +7,13 @@
 
 #include "cli_runner.hpp"
 #include "test_paths.hpp"
+#include "trained_cli_model.hpp"
 
 namespace talkhead::test {
 namespace {
 
-// The service tests' tiny model (a few seconds), once per process.
-const std::filesystem::path& tiny_model() {
-  static const std::filesystem::path model = [] {
-    const auto dir = temp_dir("shard-model");
-    const std::string cmd = quote((source_dir() / "tests/serve/train-test-model").string()) + " " +
-                            quote(TALKHEAD_BIN) + " " + quote(mini_corpus().string()) + " " + quote(dir.string()) +
-                            " > " + quote((dir / "log").string()) + " 2>&1";
-    EXPECT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "log");
-    return dir / "m.thm";
-  }();
-  return model;
-}
+// The slow CLI tests' small model (trained_cli_model.hpp).
+const std::filesystem::path& tiny_model() { return trained().model; }
 
 nlohmann::json json_of(const RunResult& r) {
   EXPECT_EQ(r.exit_code, 0) << r.err;

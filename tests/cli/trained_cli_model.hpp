@@ -1,11 +1,13 @@
-// A small model trained through the binary (about a minute), once per test process, for the
-// slow CLI tests: 8 training and 3 validation sentences of the embedded corpus, small
-// everything, every method.
+// The model of the slow CLI tests: 8 training and 3 validation sentences of the embedded corpus,
+// small everything, every method (tests/support/train-test-model). Under CTest the
+// trained_test_model fixture trains it once for the whole run (TALKHEAD_TRAINED_MODEL); each test
+// process copies that folder into its own, so that what a test writes beside the model never
+// meets another's. A test program run by hand trains it once per process.
 #pragma once
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "cli_runner.hpp"
@@ -17,26 +19,20 @@ struct Trained {
   std::filesystem::path dir, model;
 };
 
-// 8 training and 3 validation sentences of the embedded corpus, small everything.
 inline const Trained& trained() {
   static const Trained t = [] {
     Trained x;
     x.dir = temp_dir("cli-methods");
     x.model = x.dir / "m.thm";
-    std::ifstream in(mini_corpus() / "splits/train.txt");
-    std::string name, train, validation;
-    for (int k = 0; k < 11 && in >> name; ++k) (k < 8 ? train : validation) += name + "\n";
-    put(x.dir / "train.txt", train);
-    put(x.dir / "validation.txt", validation);
-    auto r = run_talkhead("-q train " + quote(mini_corpus().string()) + " --split " +
-                          quote((x.dir / "train.txt").string()) + " --validation " +
-                          quote((x.dir / "validation.txt").string()) + " -o " + quote(x.model.string()) +
-                          " --cache " + quote((x.dir / "cache").string()) +
-                          " --max-frames 20 --texture-scale 0.25 --train-iterations 10 --dnn-hidden 32"
-                          " --dnn-depth 1 --dnn-epochs 3 --stream-hidden 32 --stream-depth 1"
-                          " --sparse-sgpdm --sparse-inducing 100 --sparse-iterations 100");
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("synth's default:"), std::string::npos) << r.err;
+    if (const char* fixture = std::getenv("TALKHEAD_TRAINED_MODEL")) {
+      std::filesystem::copy(fixture, x.dir, std::filesystem::copy_options::recursive);
+    } else {
+      const std::string cmd = quote((source_dir() / "tests/support/train-test-model").string()) + " " +
+                              quote(TALKHEAD_BIN) + " " + quote(mini_corpus().string()) + " " +
+                              quote(x.dir.string());
+      EXPECT_EQ(std::system(cmd.c_str()), 0);
+    }
+    EXPECT_NE(slurp(x.dir / "train.log").find("synth's default:"), std::string::npos) << slurp(x.dir / "train.log");
     return x;
   }();
   return t;

@@ -87,13 +87,14 @@ TEST(ColdCache, ModelFromEmptyCachesEqualsModelFromAWarmCache) {
   Corpus c = scan_corpus(test::mini_corpus());
   auto train = read_split(test::mini_corpus() / "splits/train.txt", c);  // all 40, as `make demo`
   const auto dir = test::temp_dir("coldmodel");
-  const Cache a(dir / "a"), b(dir / "b");
-  const std::string cold_a = model_bytes(train, a, dir / "a.thm");
-  const std::string cold_b = model_bytes(train, b, dir / "b.thm");
-  const std::string warm_a = model_bytes(train, a, dir / "warm.thm");
-  ASSERT_FALSE(cold_a.empty());
-  EXPECT_TRUE(cold_a == cold_b) << "two empty caches gave different model files";
-  EXPECT_TRUE(cold_a == warm_a) << "empty and warm cache gave different model files";
+  // Two empty caches agreeing is PrepareIsIndependentOfThreadsAndOrder's part (the cold
+  // entries are the same bytes); here the model trained while filling a cache equals the one
+  // trained from what it holds.
+  const Cache a(dir / "a");
+  const std::string cold = model_bytes(train, a, dir / "cold.thm");
+  const std::string warm = model_bytes(train, a, dir / "warm.thm");
+  ASSERT_FALSE(cold.empty());
+  EXPECT_TRUE(cold == warm) << "empty and warm cache gave different model files";
 }
 
 // The 250 training sentences of the shared corpus (14 differed before the cold path was made deterministic).

@@ -1,6 +1,6 @@
 // `talkhead serve` as a client sees it: every format against the CLI's own output, live
 // streams against `talkhead stream`, every bad input of the service's contract, its limits,
-// its queue and its stop. The model is the serve.model fixture's (tests/serve/train-test-model).
+// its queue and its stop. The model is the trained_test_model fixture's (tests/support/train-test-model).
 #include <gtest/gtest.h>
 
 #include <future>

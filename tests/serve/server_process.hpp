@@ -20,10 +20,10 @@
 
 namespace talkhead::test {
 
-// The model and the speech the CTest fixture made (tests/serve/train-test-model).
+// The model and the speech the CTest fixture made (tests/support/train-test-model).
 inline std::filesystem::path serve_fixture() {
   const char* dir = std::getenv("TALKHEAD_SERVE_FIXTURE");
-  if (!dir) throw std::runtime_error("TALKHEAD_SERVE_FIXTURE is not set (the serve.model fixture's folder)");
+  if (!dir) throw std::runtime_error("TALKHEAD_SERVE_FIXTURE is not set (the trained_test_model fixture's folder)");
   return dir;
 }
 
