@@ -1,6 +1,7 @@
 // Corpus sentences joined into long takes, as a user's own recordings come (docs/results.md).
 //
 //   build/bin/make_takes CORPUS SPLIT OUTDIR [--seconds S] [--audio-shorter S] [--also SPLIT2]
+//                        [--size WxH] [--fps F]
 //
 // The sentences of SPLIT, in its order, are joined into takes of at least S seconds (default
 // 60; the last take holds what is left): OUTDIR/video/take_NNN.mp4 (their frames one after
@@ -11,7 +12,11 @@
 // OUTDIR/takes.tsv lists each take's sentences and first frames; OUTDIR/splits/takes.txt
 // lists the takes. --also links the sentences of SPLIT2 into OUTDIR unchanged (video/ and
 // align/), so that a training on the takes can validate on those sentences
-// (OUTDIR/splits/also.txt). Deterministic: the same input gives the same files.
+// (OUTDIR/splits/also.txt). --size WxH makes the takes' frames W x H, each sentence frame
+// scaled to fill the height (or the width, if narrower) and centred on black, as footage of
+// another camera; --fps F writes F frames a second, frame j showing the sentence frame nearest
+// its time j / F. Deterministic: the same input gives the same files.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -32,7 +37,21 @@ namespace {
 struct Options {
   std::filesystem::path corpus, split, out, also;
   double seconds = 60, audio_shorter = 0;
+  int width = 0, height = 0;  // 0: the corpus' own size
+  double fps = kFrameRate;
 };
+
+const char* const kUsage =
+    "make_takes CORPUS SPLIT OUTDIR [--seconds S] [--audio-shorter S] [--also SPLIT2] [--size WxH] [--fps F]";
+
+void parse_size(const std::string& text, Options& o) {
+  const auto x = text.find('x');
+  if (x == std::string::npos) throw UsageError("--size wants WxH, e.g. 1280x720");
+  o.width = std::stoi(text.substr(0, x));
+  o.height = std::stoi(text.substr(x + 1));
+  if (o.width < 16 || o.height < 16 || o.width > 4096 || o.height > 4096)
+    throw UsageError("--size wants W and H in [16, 4096]");
+}
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -46,10 +65,12 @@ Options parse(int argc, char** argv) {
     if (a == "--seconds") o.seconds = std::stod(value());
     else if (a == "--audio-shorter") o.audio_shorter = std::stod(value());
     else if (a == "--also") o.also = value();
+    else if (a == "--size") parse_size(value(), o);
+    else if (a == "--fps") o.fps = std::stod(value());
     else positional.push_back(a);
   }
-  if (positional.size() != 3 || !(o.seconds > 0) || !(o.audio_shorter >= 0))
-    throw UsageError("make_takes CORPUS SPLIT OUTDIR [--seconds S] [--audio-shorter S] [--also SPLIT2]");
+  if (positional.size() != 3 || !(o.seconds > 0) || !(o.audio_shorter >= 0) || !(o.fps >= 1 && o.fps <= 120))
+    throw UsageError(kUsage);
   o.corpus = positional[0];
   o.split = positional[1];
   o.out = positional[2];
@@ -61,6 +82,21 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
   if (!out) throw InputError(path.string(), "cannot write");
+}
+
+// `image` scaled to fill a width x height canvas' height (or width), centred on black.
+RgbImage on_canvas(const RgbImage& image, int width, int height) {
+  const double scale = std::min(static_cast<double>(width) / image.width, static_cast<double>(height) / image.height);
+  const int w = std::max(1, static_cast<int>(std::lround(image.width * scale)));
+  const int h = std::max(1, static_cast<int>(std::lround(image.height * scale)));
+  const RgbImage scaled = scale_image(image, w, h);
+  RgbImage canvas;
+  canvas.width = width;
+  canvas.height = height;
+  canvas.data.assign(static_cast<std::size_t>(width) * height * 3, 0);
+  const int x0 = (width - w) / 2, y0 = (height - h) / 2;
+  for (int y = 0; y < h; ++y) std::copy_n(scaled.pixel(0, y), w * 3, canvas.pixel(x0, y0 + y));
+  return canvas;
 }
 
 // One take: the sentences' frames and sound one after another, their words and timings.
@@ -93,7 +129,8 @@ void write_take(const std::vector<SentenceFiles>& sentences, const Options& o, c
   // Frames decoded a sentence at a time, as the encoder asks for them.
   std::size_t current = sentences.size();
   Video video;
-  auto frame = [&](std::size_t k) {
+  auto frame = [&](std::size_t j) {
+    const auto k = std::min(frames - 1, static_cast<std::size_t>(std::llround(j * kFrameRate / o.fps)));
     std::size_t i = 0;
     while (i + 1 < firsts.size() && firsts[i + 1] <= k) ++i;
     if (i != current) {
@@ -101,10 +138,11 @@ void write_take(const std::vector<SentenceFiles>& sentences, const Options& o, c
       current = i;
     }
     const std::size_t local = std::min(k - firsts[i], video.frames.size() - 1);
-    return video.frames[local].image;
+    return o.width ? on_canvas(video.frames[local].image, o.width, o.height) : video.frames[local].image;
   };
   std::filesystem::create_directories(o.out / "video");
-  write_mp4(o.out / "video" / (name + ".mp4"), frames, frame, kFrameRate, &sound);
+  const auto count = static_cast<std::size_t>(std::llround(frames * o.fps / kFrameRate));
+  write_mp4(o.out / "video" / (name + ".mp4"), count, frame, o.fps, &sound);
   write_text(o.out / "txt" / (name + ".txt"), words + "\n");
   write_text(o.out / "reference" / (name + ".align"), timings);
   for (std::size_t i = 0; i < sentences.size(); ++i) listing += fmt::format("{}\t{}\t{}\n", name, sentences[i].name, firsts[i]);

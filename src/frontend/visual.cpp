@@ -66,12 +66,17 @@ AppearanceModel build_appearance_model(const std::vector<std::filesystem::path>&
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       try {
         if (!detector) detector = std::make_unique<LandmarkDetector>();
-        Video v = decode_video(media.at(jobs[j].first), {kFrameRate, true});
-        for (std::size_t p : jobs[j].second) {
-          const auto f = prototypes[p].frame;
-          if (f >= v.frames.size()) continue;
-          if (auto shape = detector->detect(v.frames[f].image)) found[p] = std::make_pair(v.frames[f].image, *shape);
-        }
+        // The video is read a frame at a time, up to its last prototype: a long take's frames
+        // are never all in memory.
+        const auto& wanted_here = jobs[j].second;
+        std::size_t last = 0;
+        for (std::size_t p : wanted_here) last = std::max(last, prototypes[p].frame);
+        for_each_video_frame(media.at(jobs[j].first), [&](std::size_t k, VideoFrame& f) {
+          for (std::size_t p : wanted_here)
+            if (prototypes[p].frame == k)
+              if (auto shape = detector->detect(f.image)) found[p] = std::make_pair(f.image, *shape);
+          return k < last;
+        });
       } catch (...) {
         auto e = std::make_exception_ptr(item_error(media.at(jobs[j].first).string(), "marking up its prototype frames"));
 #pragma omp critical
@@ -108,68 +113,80 @@ void trim_to_frames(SentenceFit& fit, std::size_t frames, const std::string& ori
 }
 
 SentenceFit fit_sentence(const AppearanceModel& aam, const std::filesystem::path& media, LandmarkDetector& detector) {
-  Video v = decode_video(media, {kFrameRate, true});
-  std::vector<RgbImage> frames;
-  frames.reserve(v.frames.size());
-  for (auto& f : v.frames) frames.push_back(std::move(f.image));
-  return fit_frames(aam, frames, detector, media.string());
+  FrameFitter fitter(aam, detector, media.string());
+  for_each_video_frame(media, [&](std::size_t, VideoFrame& f) {
+    fitter.add(f.image);
+    return true;
+  });
+  return fitter.finish();
 }
 
 SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& frames, LandmarkDetector& detector,
                        const std::string& origin) {
-  const std::size_t n = frames.size();
-  if (n == 0) throw InputError(origin, "no video frames");
+  FrameFitter fitter(aam, detector, origin);
+  for (const auto& frame : frames) fitter.add(frame);
+  return fitter.finish();
+}
+
+FrameFitter::FrameFitter(const AppearanceModel& aam, LandmarkDetector& detector, std::string origin)
+    : aam_(aam), detector_(detector), origin_(std::move(origin)) {}
+
+void FrameFitter::add(const RgbImage& frame) {
   // The per-frame products are small, and a threaded BLAS sums them in another order: serial
   // BLAS keeps a fit identical whether it runs alone or inside fit_sentences' parallel loop.
   SerialBlas serial;
-  SentenceFit out;
-  out.params.resize(n, aam.params());
-  out.poses.resize(n);
-  out.landmarks68.resize(n);
-  out.detected68.resize(n);
-  out.failed.assign(n, true);
-  const auto& set = aam.points().indices;
-  std::optional<Shape> previous;
-  double rmse_sum = 0, psnr_sum = 0;
-  std::size_t fitted = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    std::optional<Shape> marks;
-    bool fresh = false;  // marks from a fresh detection, not the track
-    if (!previous || k % kRedetectFrames == 0) {
-      marks = detector.detect(frames[k]);
-      ++out.detections;
-      fresh = marks.has_value();
-      if (!marks && previous) marks = detector.track(frames[k], *previous);
-    } else {
-      marks = detector.track(frames[k], *previous);
-    }
-    if (!marks) continue;
-    AamFit fit = aam.search(frames[k], aam.project(frames[k], aam.points().select(*marks)));
-    // A tracked box can slide off the face; a texture error far above the model's usual one
-    // means it has: detect afresh.
-    if (previous && !fresh && fit.texture_rms > 40) {
-      ++out.detections;
-      marks = detector.detect(frames[k]);
-      if (!marks) {
-        previous.reset();
-        continue;
-      }
-      fit = aam.search(frames[k], aam.project(frames[k], aam.points().select(*marks)));
-    }
-    Shape detected = aam.points().select(*marks);
-    rmse_sum += std::sqrt((fit.shape - detected).rowwise().squaredNorm().mean());
-    psnr_sum += aam.psnr(frames[k], fit);
-    ++fitted;
-    out.params.row(k) = fit.c.transpose();
-    out.poses[k] = fit.pose;
-    Shape full = *marks;
-    for (std::size_t i = 0; i < set.size(); ++i) full.row(set[i]) = fit.shape.row(i);
-    out.landmarks68[k] = full;
-    out.detected68[k] = *marks;
-    out.failed[k] = false;
-    previous = *marks;
+  const std::size_t k = params_.size();
+  params_.push_back(Eigen::VectorXd::Zero(aam_.params()));
+  out_.poses.emplace_back();
+  out_.landmarks68.emplace_back();
+  out_.detected68.emplace_back();
+  out_.failed.push_back(true);
+  std::optional<Shape> marks;
+  bool fresh = false;  // marks from a fresh detection, not the track
+  if (!previous_ || k % kRedetectFrames == 0) {
+    marks = detector_.detect(frame);
+    ++out_.detections;
+    fresh = marks.has_value();
+    if (!marks && previous_) marks = detector_.track(frame, *previous_);
+  } else {
+    marks = detector_.track(frame, *previous_);
   }
-  if (fitted == 0) throw NoFaceFound(origin);
+  if (!marks) return;
+  AamFit fit = aam_.search(frame, aam_.project(frame, aam_.points().select(*marks)));
+  // A tracked box can slide off the face; a texture error far above the model's usual one
+  // means it has: detect afresh.
+  if (previous_ && !fresh && fit.texture_rms > 40) {
+    ++out_.detections;
+    marks = detector_.detect(frame);
+    if (!marks) {
+      previous_.reset();
+      return;
+    }
+    fit = aam_.search(frame, aam_.project(frame, aam_.points().select(*marks)));
+  }
+  const Shape detected = aam_.points().select(*marks);
+  rmse_sum_ += std::sqrt((fit.shape - detected).rowwise().squaredNorm().mean());
+  psnr_sum_ += aam_.psnr(frame, fit);
+  ++fitted_;
+  params_[k] = fit.c;
+  out_.poses[k] = fit.pose;
+  const auto& set = aam_.points().indices;
+  Shape full = *marks;
+  for (std::size_t i = 0; i < set.size(); ++i) full.row(set[i]) = fit.shape.row(i);
+  out_.landmarks68[k] = full;
+  out_.detected68[k] = *marks;
+  out_.failed[k] = false;
+  previous_ = *marks;
+}
+
+SentenceFit FrameFitter::finish() {
+  const std::size_t n = params_.size();
+  if (n == 0) throw InputError(origin_, "no video frames");
+  if (fitted_ == 0) throw NoFaceFound(origin_);
+  SentenceFit out = std::move(out_);
+  out.params.resize(static_cast<Eigen::Index>(n), aam_.params());
+  for (std::size_t k = 0; k < n; ++k) out.params.row(static_cast<Eigen::Index>(k)) = params_[k].transpose();
+  params_.clear();
   // Fill faceless frames from the nearest fitted frame (earlier one on ties).
   for (std::size_t k = 0; k < n; ++k) {
     if (!out.failed[k]) continue;
@@ -185,8 +202,8 @@ SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& 
       break;
     }
   }
-  out.landmark_rmse = rmse_sum / fitted;
-  out.psnr_db = psnr_sum / fitted;
+  out.landmark_rmse = rmse_sum_ / fitted_;
+  out.psnr_db = psnr_sum_ / fitted_;
   return out;
 }
 

@@ -8,6 +8,8 @@
 // A sentence with no face in any frame throws InputError naming the media file.
 #pragma once
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "core/cache.hpp"
@@ -72,6 +74,30 @@ class NoFaceFound : public InputError {
 // afresh, as it was at the start of every GRID sentence (75 frames).
 inline constexpr std::size_t kRedetectFrames = 75;
 
+// Fits frames one at a time, in order: what fit_frames gives for the same frames, holding
+// none of them after add() returns (a long take's fit needs memory for its parameters and
+// points, not its pixels).
+class FrameFitter {
+ public:
+  // `aam` and `detector` must outlive the fitter; `origin` names the media in errors.
+  FrameFitter(const AppearanceModel& aam, LandmarkDetector& detector, std::string origin);
+  void add(const RgbImage& frame);
+  // The fit of every frame added; InputError for none, NoFaceFound when none held a face.
+  // The fitter is spent after it.
+  SentenceFit finish();
+
+ private:
+  const AppearanceModel& aam_;
+  LandmarkDetector& detector_;
+  std::string origin_;
+  SentenceFit out_;                      // poses, points and flags so far (params below)
+  std::vector<Eigen::VectorXd> params_;  // per frame
+  std::optional<Shape> previous_;        // the last frame's points, where the track goes on
+  double rmse_sum_ = 0, psnr_sum_ = 0;
+  std::size_t fitted_ = 0;
+};
+
+// The video's frames decoded and fitted one at a time (media/media.hpp's for_each_video_frame).
 SentenceFit fit_sentence(const AppearanceModel& aam, const std::filesystem::path& media, LandmarkDetector& detector);
 SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& frames, LandmarkDetector& detector,
                        const std::string& origin);

@@ -193,7 +193,20 @@ std::size_t media_frame_count(const MediaSource& source, double audio_seconds, d
   return reconcile_frames(source, v.frames.size(), audio_seconds, fps);
 }
 
-Video decode_video(const MediaSource& source, const VideoDecodeOptions& options) {
+namespace {
+
+// What one reading of a video stream learnt, beside its frames.
+struct VideoStreamInfo {
+  double source_fps = 0;
+  int width = 0, height = 0;
+  double header_seconds = 0;  // stated_seconds
+  std::size_t dropped = 0;    // frames with out-of-order times
+};
+
+// Reads the first video stream once, handing every frame the clock accepts to
+// accept(index among the accepted, time, frame), under the frame-size bound.
+template <typename Accept>
+VideoStreamInfo read_video_stream(const MediaSource& source, const VideoDecodeOptions& options, Accept&& accept) {
   const std::string& name = source.name();
   if (!(options.target_fps > 0)) throw InputError(name, "target frame rate must be positive");
   FormatPtr fmt = open_input(source);
@@ -201,30 +214,49 @@ Video decode_video(const MediaSource& source, const VideoDecodeOptions& options)
   CodecPtr dec = open_decoder(fmt.get(), AVMEDIA_TYPE_VIDEO, name, &stream);
   const AVStream* st = fmt->streams[stream];
   check_frame_size(name, dec->width > 0 ? dec->width : 1, dec->height > 0 ? dec->height : 1, options.max_frame_pixels);
-  Video video;
-  video.source_fps = stream_rate(st, options.target_fps);
-  video.fps = options.target_fps;
+  VideoStreamInfo info;
+  info.source_fps = stream_rate(st, options.target_fps);
+  info.header_seconds = stated_seconds(fmt.get(), st);
   const double tb = st->time_base.den > 0 && st->time_base.num > 0 ? av_q2d(st->time_base) : 0.0;
   const double start = st->start_time != AV_NOPTS_VALUE && tb > 0 ? st->start_time * tb : 0.0;
-
-  std::vector<DecodedFrame> decoded;
-  FrameClock clock(source, video.source_fps);
-  RgbConverter to_rgb(name);
+  FrameClock clock(source, info.source_fps);
+  std::size_t accepted = 0;
   for_each_frame(fmt.get(), dec.get(), stream, name, [&](AVFrame* f) {
     const int64_t pts = f->best_effort_timestamp;
     const auto t = clock.next(pts != AV_NOPTS_VALUE && tb > 0 ? pts * tb - start : NAN);
     if (!t) return;
     check_frame_size(name, f->width, f->height, options.max_frame_pixels);
-    if (!decoded.empty() && (f->width != video.width || f->height != video.height))
+    if (accepted && (f->width != info.width || f->height != info.height))
       throw InputError(name, "video frames change size mid-stream");
-    video.width = f->width;
-    video.height = f->height;
-    if (options.pixels) check_frames_memory(name, decoded.size() + 1, f->width, f->height, options.max_decoded_bytes);
-    decoded.push_back({*t, options.pixels ? to_rgb(f) : RgbImage{}});
+    info.width = f->width;
+    info.height = f->height;
+    accept(accepted++, *t, f);
   });
-  if (decoded.empty()) throw InputError(name, "video stream holds no frames");
-  if (clock.dropped())
-    source.warn(std::to_string(clock.dropped()) + " video frames with out-of-order timestamps were dropped");
+  if (!accepted) throw InputError(name, "video stream holds no frames");
+  info.dropped = clock.dropped();
+  if (info.dropped)
+    source.warn(std::to_string(info.dropped) + " video frames with out-of-order timestamps were dropped");
+  return info;
+}
+
+// Thrown by a sink that wants no more frames; caught where the reading began.
+struct StopReading {};
+
+}  // namespace
+
+Video decode_video(const MediaSource& source, const VideoDecodeOptions& options) {
+  const std::string& name = source.name();
+  std::vector<DecodedFrame> decoded;
+  RgbConverter to_rgb(name);
+  const VideoStreamInfo info = read_video_stream(source, options, [&](std::size_t, double t, AVFrame* f) {
+    if (options.pixels) check_frames_memory(name, decoded.size() + 1, f->width, f->height, options.max_decoded_bytes);
+    decoded.push_back({t, options.pixels ? to_rgb(f) : RgbImage{}});
+  });
+  Video video;
+  video.source_fps = info.source_fps;
+  video.fps = options.target_fps;
+  video.width = info.width;
+  video.height = info.height;
 
   std::vector<double> times;
   for (auto& d : decoded) times.push_back(d.time);
@@ -239,7 +271,7 @@ Video decode_video(const MediaSource& source, const VideoDecodeOptions& options)
     check_frames_memory(name, keep.size(), video.width, video.height, options.max_decoded_bytes);
   }
   check_against_header(source, "video", decoded.back().time - decoded.front().time + 1.0 / video.source_fps,
-                       stated_seconds(fmt.get(), st));
+                       info.header_seconds);
   for (std::size_t i = 0; i < keep.size(); ++i) {
     VideoFrame vf;
     vf.time = decoded[keep[i]].time;
@@ -249,6 +281,55 @@ Video decode_video(const MediaSource& source, const VideoDecodeOptions& options)
     video.frames.push_back(std::move(vf));
   }
   return video;
+}
+
+Video for_each_video_frame(const MediaSource& source, const std::function<bool(std::size_t, VideoFrame&)>& sink,
+                           const VideoDecodeOptions& options) {
+  // First the times alone, to choose the frames as decode_video does...
+  std::vector<double> times;
+  const VideoStreamInfo info =
+      read_video_stream(source, options, [&](std::size_t, double t, AVFrame*) { times.push_back(t); });
+  const auto keep = select_frames(times, info.source_fps, options.target_fps);
+  check_against_header(source, "video", times.back() - times.front() + 1.0 / info.source_fps, info.header_seconds);
+  Video video;
+  video.source_fps = info.source_fps;
+  video.fps = options.target_fps;
+  video.width = info.width;
+  video.height = info.height;
+  // ...then the pixels of the chosen ones, each handed on as it is converted.
+  RgbConverter to_rgb(source.name());
+  std::size_t next = 0;  // the next output frame
+  try {
+    read_video_stream(source, options, [&](std::size_t i, double t, AVFrame* f) {
+      if (next >= keep.size() || keep[next] != i) return;
+      VideoFrame vf;
+      vf.time = t;
+      if (options.pixels) vf.image = to_rgb(f);
+      for (; next < keep.size() && keep[next] == i; ++next) {
+        // a frame the resampling repeats is copied for all but its last use
+        const bool repeated = next + 1 < keep.size() && keep[next + 1] == i;
+        VideoFrame out = repeated ? VideoFrame(vf) : std::move(vf);
+        if (!sink(next, out)) throw StopReading{};
+      }
+    });
+  } catch (const StopReading&) {
+    return video;
+  }
+  if (next < keep.size()) throw InputError(source.name(), "video changed while it was read");
+  return video;
+}
+
+RgbImage first_video_frame(const MediaSource& source) {
+  RgbImage first;
+  RgbConverter to_rgb(source.name());
+  try {
+    read_video_stream(source, {}, [&](std::size_t, double, AVFrame* f) {
+      first = to_rgb(f);
+      throw StopReading{};
+    });
+  } catch (const StopReading&) {
+  }
+  return first;
 }
 
 }  // namespace talkhead

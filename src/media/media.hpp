@@ -90,6 +90,22 @@ class AudioReader {
 // Frame times and sizes are held to the media policy (dropped, resampled or refused).
 Video decode_video(const MediaSource& source, const VideoDecodeOptions& options = {});
 
+// The frames decode_video returns, exactly, one at a time: sink(k, frame) receives output frame
+// k for k = 0, 1, ... in order and may move it away; it returns false to stop the reading.
+// Memory holds one frame however long the video (max_decoded_bytes does not apply): the source
+// is read twice, its frame times first (to choose the frames), then the pixels of the chosen.
+// Returns the video's rates and size with no frames; errors as decode_video's.
+Video for_each_video_frame(const MediaSource& source, const std::function<bool(std::size_t, VideoFrame&)>& sink,
+                           const VideoDecodeOptions& options = {});
+
+// decode_video's first frame (every resampling starts with the stream's first), reading no
+// further than it.
+RgbImage first_video_frame(const MediaSource& source);
+
+// `image` scaled to width x height (bicubic, libswscale); std::invalid_argument when the
+// image's data does not match its size or the new size is not positive.
+RgbImage scale_image(const RgbImage& image, int width, int height);
+
 // Writes an MP4 (H.264 video, yuv420p; AAC audio when `audio` is non-null) atomically.
 // All frames must have one size; an odd width or height is stretched by one pixel (yuv420p).
 void write_mp4(const std::filesystem::path& path, const std::vector<RgbImage>& frames, double fps,

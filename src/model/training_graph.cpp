@@ -304,7 +304,7 @@ class TrainingSteps {
     f.utterances = sentences.size();
     m.audio_mean_ = sum / static_cast<double>(f.frames);
     m.audio_sd_ = ((sq / static_cast<double>(f.frames)).array() - m.audio_mean_.array().square()).sqrt().max(1e-6);
-    m.background_ = decode_video(train.media[0], {kFrameRate, true}).frames.at(0).image;
+    m.background_ = first_video_frame(train.media[0]);
     m.background_pose_ = fits[0].poses[0];
     // The points the AAM does not model stay where they are in the background frame (live
     // animation gives all 68 points); an undetected face leaves them out.

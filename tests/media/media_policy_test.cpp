@@ -218,3 +218,70 @@ TEST(MediaPolicy, BytesThatNameOtherFilesDoNotOpenThem) {
     EXPECT_EQ(e.rfind(name + ": not a readable media file", 0), 0u) << (e.empty() ? "the named file was read" : e);
   }
 }
+
+namespace {
+
+// Every frame for_each_video_frame hands on, with its pixels.
+std::vector<VideoFrame> frame_by_frame(const MediaSource& s, std::size_t stop_after = 0) {
+  std::vector<VideoFrame> out;
+  for_each_video_frame(s, [&](std::size_t k, VideoFrame& f) {
+    EXPECT_EQ(k, out.size());
+    out.push_back(std::move(f));
+    return stop_after == 0 || out.size() < stop_after;
+  });
+  return out;
+}
+
+void expect_same_frames(const std::vector<VideoFrame>& a, const std::vector<VideoFrame>& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].time, b[k].time) << what << " frame " << k;
+    EXPECT_TRUE(a[k].image.data == b[k].image.data) << what << " frame " << k;
+  }
+}
+
+}  // namespace
+
+// Frame by frame is the whole decode, exactly: at the corpus' rate, at twice it, at another
+// rate, with frame times that vary (a gap, times going back), and stopped early.
+TEST(MediaPolicy, FrameByFrameGivesTheWholeDecodesFrames) {
+  const MediaSource grid(mini_video("bbaf3s"));
+  expect_same_frames(frame_by_frame(grid), decode_video(grid).frames, "grid");
+  const auto dir = temp_dir("frames");
+  std::vector<RgbImage> images;
+  for (auto& f : decode_video(grid).frames) images.push_back(std::move(f.image));
+  images.resize(30);
+  for (double fps : {50.0, 30.0, 60.0}) {
+    const auto path = dir / ("at" + std::to_string(static_cast<int>(fps)) + ".mp4");
+    write_mp4(path, images, fps, nullptr);
+    expect_same_frames(frame_by_frame(path), decode_video(path).frames, path.filename().string());
+  }
+  auto uneven = regular_ms(25);
+  for (int t : regular_ms(20, 30, 1500)) uneven.push_back(t);  // a gap, then 30 fps
+  uneven[5] = 100;                                               // a time going back
+  const MediaSource vfr = flv({uneven, 0});
+  expect_same_frames(frame_by_frame(vfr), decode_video(vfr).frames, "variable rate");
+  const auto first = frame_by_frame(grid, 3);
+  ASSERT_EQ(first.size(), 3u);
+  EXPECT_TRUE(first[0].image.data == first_video_frame(grid).data);
+  EXPECT_EQ(input_error([&] { frame_by_frame(flv({{}, 0}, "empty.flv")); }).rfind("empty.flv: ", 0), 0u);
+}
+
+TEST(ScaleImage, KeepsAFlatImageFlatAndRefusesBadSizes) {
+  RgbImage flat;
+  flat.width = 8;
+  flat.height = 6;
+  flat.data.assign(8 * 6 * 3, 0);
+  for (std::size_t i = 0; i < flat.data.size(); i += 3) flat.data[i] = 200, flat.data[i + 1] = 100, flat.data[i + 2] = 50;
+  const RgbImage big = scale_image(flat, 20, 15);
+  ASSERT_EQ(big.width, 20);
+  ASSERT_EQ(big.height, 15);
+  for (int y = 0; y < 15; ++y)
+    for (int x = 0; x < 20; ++x) {
+      EXPECT_NEAR(big.pixel(x, y)[0], 200, 2);
+      EXPECT_NEAR(big.pixel(x, y)[2], 50, 2);
+    }
+  EXPECT_THROW(scale_image(flat, 0, 5), std::invalid_argument);
+  flat.data.pop_back();
+  EXPECT_THROW(scale_image(flat, 4, 4), std::invalid_argument);
+}
