@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <algorithm>
@@ -23,7 +24,8 @@ namespace {
 
 struct TrainCommand {
   std::string output, switching = "vlmm", state_report, points = "lower-face";
-  std::string corpus, split, validation, methods;
+  std::string split, validation, methods;
+  std::vector<std::string> inputs, transcripts;  // a corpus directory, or media files
   TrainRequest request;
   bool print_options = false, json = false, no_validation = false;
   CLI::Option* methods_option = nullptr;  // given, even empty
@@ -60,12 +62,41 @@ void set_methods(const TrainCommand& c, TrainOptions& o) {
   if (o.methods.only.empty()) throw UsageError("--methods names no method");
 }
 
+// Minutes of speech and what it covers; a warning when it is too little.
+void print_coverage(const DataCoverage& c) {
+  std::cerr << std::fixed << std::setprecision(1) << "train: " << c.speech_seconds / 60 << " minutes of speech in "
+            << c.seconds / 60 << " minutes; " << c.phones << " of 39 phones, " << c.visemes << " of 12 visemes";
+  if (!c.phones_missing.empty()) {
+    std::cerr << " (never spoken:";
+    for (const auto& p : c.phones_missing) std::cerr << " " << p;
+    std::cerr << ")";
+  }
+  std::cerr << "\n";
+  if (const auto w = coverage_warning(c); !w.empty()) std::cerr << "train: warning: " << w << "\n";
+}
+
+// One corpus directory, or takes: media files with, optionally, one transcript file each.
+void set_inputs(const TrainCommand& c, TrainRequest& r) {
+  if (c.inputs.size() == 1 && std::filesystem::is_directory(c.inputs[0])) {
+    if (!c.transcripts.empty()) throw UsageError("--transcript-file goes with media files, not a corpus directory");
+    r.corpus = c.inputs[0];
+    return;
+  }
+  if (!c.split.empty() || !c.validation.empty())
+    throw UsageError("--split and --validation name sentences of a corpus directory, not of media files");
+  for (const auto& f : c.inputs) {
+    if (std::filesystem::is_directory(f)) throw UsageError("give one corpus directory, or media files: " + f + " is a directory");
+    r.files.emplace_back(f);
+  }
+  r.transcripts.assign(c.transcripts.begin(), c.transcripts.end());
+}
+
 int run_train(TrainCommand& c) {
   TrainRequest& r = c.request;
   if (c.switching == "phoneme") r.options.switching = Switching::phoneme;
   else if (c.switching != "vlmm") throw UsageError("--switching must be vlmm or phoneme");
   // After --switching (an SSGPDM name must be of its kind), before the paper's configuration.
-  r.corpus = c.corpus;
+  set_inputs(c, r);
   r.split = c.split;
   r.validation = c.validation;
   r.hold_out = !c.no_validation;
@@ -107,6 +138,7 @@ int run_train(TrainCommand& c) {
   for (const auto& [name, sec] : report.method_seconds) std::cerr << ", " << name << " " << sec << " s";
   if (report.scoring_seconds > 0) std::cerr << ", validation scores " << report.scoring_seconds << " s";
   std::cerr << ") -> " << c.output << "\n";
+  print_coverage(report.coverage);
   print_method_scores(std::cerr, model);
   if (c.json) {
     nlohmann::json j = training_json(report, model);
@@ -415,7 +447,14 @@ void add_sparse_options(CLI::App* train, MethodOptions& b) {
 void add_model_commands(CLI::App& app, Actions& actions) {
   auto t = std::make_shared<TrainCommand>();
   auto* train = app.add_subcommand("train", "Train a talking head (AAM, VLMM, one SGPDM per state) on a corpus");
-  train->add_option("CORPUS", t->corpus, "Corpus directory")->required();
+  train->add_option("CORPUS|FILE", t->inputs,
+                    "A corpus directory, or the media files (takes) to train on, each with its words in "
+                    "txt/NAME.txt beside it or given by --transcript-file")
+      ->required();
+  train->add_option("--transcript-file", t->transcripts,
+                    "With media files: one transcript (a text file of the words) per file, in their order")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   train->add_option("--split", t->split, "Training sentences (e.g. splits/train.txt)");
   auto* validation = train->add_option(
       "--validation", t->validation,

@@ -18,6 +18,7 @@
 
 #include "core/task_graph.hpp"
 #include "face/aam.hpp"
+#include "frontend/coverage.hpp"
 #include "frontend/frontend.hpp"
 #include "frontend/visual.hpp"
 #include "methods/registry.hpp"
@@ -78,6 +79,7 @@ struct TrainReport {
   std::size_t sentences = 0, frames = 0, states = 0, trained = 0, fallen_back = 0, no_face_frames = 0;
   // What training counted in: the sentences, a long take cut into several (frontend/utterances.hpp).
   std::size_t utterances = 0;
+  DataCoverage coverage;          // of the training utterances (not the held-out ones)
   double seconds = 0;             // everything
   double frontend_seconds = 0;    // AAM build and fits (cached fits are fast)
   double sgpdm_seconds = 0;       // the per-state SGPDMs

@@ -230,6 +230,7 @@ class TrainingSteps {
     std::vector<std::vector<SubSequence>> subs;  // per state
     std::vector<std::size_t> todo;               // the states with enough data for a model
     std::uint64_t sentences = 0, utterances = 0, frames = 0, no_face = 0;
+    DataCoverage coverage;
   };
 
   static TalkingHeadModel skeleton(const TrainOptions& options) {
@@ -280,6 +281,7 @@ class TrainingSteps {
     if (sentences.size() < 2) throw InputError("training data", kTooFewUtterances);
     const AppearanceModel aam = aam_of(aam_bytes);
     Features f{skeleton(options)};
+    f.coverage = data_coverage(sentences);
     TalkingHeadModel& m = f.base;
     SsgpdmVlmm& core = *m.ssgpdm_;
     core.visual_params = aam.params();
@@ -519,6 +521,7 @@ class TrainingSteps {
     const StateResults states = state_results(buckets, S);
     report.sentences = f.sentences;
     report.utterances = f.utterances;
+    report.coverage = f.coverage;
     report.frames = f.frames;
     report.no_face_frames = f.no_face;
     report.states = S;
@@ -562,6 +565,11 @@ class TrainingSteps {
     w.put<std::uint64_t>(f.todo.size());
     for (std::size_t s : f.todo) w.put<std::uint64_t>(s);
     for (std::uint64_t v : {f.sentences, f.utterances, f.frames, f.no_face}) w.put<std::uint64_t>(v);
+    const DataCoverage& c = f.coverage;
+    for (double v : {c.seconds, c.speech_seconds}) w.put<double>(v);
+    for (std::uint64_t v : {c.phones, c.visemes}) w.put<std::uint64_t>(v);
+    w.put<std::uint64_t>(c.phones_missing.size());
+    for (const auto& p : c.phones_missing) w.put_string(p);
     return w.bytes();
   }
 
@@ -601,6 +609,13 @@ class TrainingSteps {
     f.utterances = r.get<std::uint64_t>();
     f.frames = r.get<std::uint64_t>();
     f.no_face = r.get<std::uint64_t>();
+    DataCoverage& c = f.coverage;
+    c.seconds = r.real();
+    c.speech_seconds = r.real();
+    c.phones = r.get<std::uint64_t>();
+    c.visemes = r.get<std::uint64_t>();
+    c.phones_missing.resize(r.count(64));
+    for (auto& p : c.phones_missing) p = r.string();
     return f;
   }
 };

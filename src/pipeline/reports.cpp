@@ -92,6 +92,13 @@ nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& 
   }
   j["validation"] = validation_json(model);
   j["held_out"] = report.held_out;  // the training sentences held out to validate (no --validation)
+  const DataCoverage& c = report.coverage;
+  j["coverage"] = {{"minutes", c.seconds / 60},
+                   {"speech_minutes", c.speech_seconds / 60},
+                   {"phones", c.phones},
+                   {"phones_missing", c.phones_missing},
+                   {"visemes", c.visemes},
+                   {"warning", coverage_warning(c)}};
   j["tasks"] = nlohmann::json::array();
   for (const auto& t : report.tasks)
     j["tasks"].push_back({{"id", t.id}, {"inputs", t.inputs}, {"start", t.start}, {"seconds", t.seconds}, {"bytes", t.bytes}});

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <set>
 #include <stdexcept>
 
 #include "core/error.hpp"
@@ -145,18 +146,68 @@ nlohmann::json train_options_json(const TrainOptions& o) {
           {"methods", m.only}};
 }
 
+namespace {
+
+// The corpus folder a take's labels are kept in: beside it, or above its video/ (audio/, wav/).
+std::filesystem::path labels_root(const std::filesystem::path& media) {
+  const auto parent = media.parent_path().empty() ? std::filesystem::path(".") : media.parent_path();
+  const auto folder = parent.filename().string();
+  return folder == "video" || folder == "audio" || folder == "wav" ? parent.parent_path() : parent;
+}
+
+SentenceFiles take_files(const std::filesystem::path& media) {
+  if (!std::filesystem::is_regular_file(media)) throw InputError(media.string(), "no such file");
+  if (!is_media_extension(media.extension().string()))
+    throw InputError(media.string(), "not a media file (give a video or audio file, or a corpus directory)");
+  const Corpus beside = scan_corpus(labels_root(media));
+  for (const auto& s : beside.sentences)
+    if (std::filesystem::equivalent(s.media, media)) return s;
+  SentenceFiles s;  // a name the folder's scan gives to another file: the take alone
+  s.name = media.stem().string();
+  s.media = media;
+  return s;
+}
+
+std::vector<SentenceFiles> sentences_of_files(const TrainRequest& request) {
+  if (!request.transcripts.empty() && request.transcripts.size() != request.files.size())
+    throw InputError("transcripts", std::to_string(request.transcripts.size()) + " transcripts for " +
+                                        std::to_string(request.files.size()) + " takes (give one per take, in order)");
+  std::vector<SentenceFiles> out;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < request.files.size(); ++i) {
+    SentenceFiles s = take_files(request.files[i]);
+    if (!names.insert(s.name).second)
+      throw InputError(request.files[i].string(), "a second take named " + s.name + " (takes are named by their stems)");
+    if (!request.transcripts.empty()) {
+      if (!std::filesystem::is_regular_file(request.transcripts[i]))
+        throw InputError(request.transcripts[i].string(), "no such transcript file");
+      s.transcript = request.transcripts[i];
+      s.align = s.lab = s.textgrid = std::nullopt;  // the transcript given is the one used
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<SentenceFiles> training_sentences(const TrainRequest& request) {
+  if (!request.files.empty()) return sentences_of_files(request);
+  const Corpus corpus = scan_corpus(request.corpus);
+  auto s = request.split.empty() ? corpus.sentences : read_split(request.split, corpus);
+  if (s.empty()) throw InputError(request.corpus.string(), "no sentences");
+  return s;
+}
+
 TaskGraph training_graph(const TrainRequest& request, const Cache& cache) {
   const TrainOptions options = resolved_train_options(request);
-  const Corpus corpus = scan_corpus(request.corpus);
-  auto sentences_of = [&](const std::filesystem::path& split) {
-    auto s = split.empty() ? corpus.sentences : read_split(split, corpus);
-    if (s.empty()) throw InputError(request.corpus.string(), "no sentences");
-    return s;
-  };
   auto parts = std::make_shared<std::array<std::vector<SentenceFiles>, 3>>();
-  (*parts)[0] = sentences_of(request.split);
-  if (!request.validation.empty()) (*parts)[1] = sentences_of(request.validation);
-  else if (request.hold_out) (*parts)[1] = hold_out((*parts)[0], options.seed);
+  (*parts)[0] = training_sentences(request);
+  if (!request.validation.empty()) {
+    if (request.corpus.empty())
+      throw InputError(request.validation.string(), "a validation split needs the corpus it names (train CORPUS)");
+    (*parts)[1] = read_split(request.validation, scan_corpus(request.corpus));
+  } else if (request.hold_out) (*parts)[1] = hold_out((*parts)[0], options.seed);
   (*parts)[2] = (*parts)[1];
   for (auto& s : (*parts)[2]) s.lab = s.textgrid = s.align = s.transcript = std::nullopt;  // recognised
   TrainingSource source;
@@ -232,8 +283,7 @@ std::vector<std::size_t> held_out_validation(const std::vector<std::string>& nam
 
 std::vector<std::string> held_out_sentences(const TrainRequest& request) {
   if (!request.validation.empty() || !request.hold_out) return {};
-  const auto corpus = scan_corpus(request.corpus);
-  const auto train = request.split.empty() ? corpus.sentences : read_split(request.split, corpus);
+  const auto train = training_sentences(request);
   std::vector<std::string> names;
   for (const auto& s : train) names.push_back(s.name);
   std::vector<std::string> out;

@@ -28,6 +28,12 @@ TalkingHeadModel train_model(const PreparedSplit& train, const TrainOptions& opt
 struct TrainRequest {
   std::filesystem::path corpus;
   std::filesystem::path split;       // empty: every sentence of the corpus
+  // Instead of corpus and split: media files (takes), each one sentence named by its stem.
+  // transcripts, when given, holds one transcript file per take, in order; without it a
+  // take's labels are found as a corpus keeps them (txt/NAME.txt, align/NAME.align, ...)
+  // beside it, or beside its video/, audio/ or wav/ folder.
+  std::vector<std::filesystem::path> files;
+  std::vector<std::filesystem::path> transcripts;
   // Sentences validating the methods' settings and scoring them for synthesis to choose by.
   // Empty: held out of the training sentences by held_out_validation() unless hold_out is
   // false (then no validation, no stored scores).
@@ -56,6 +62,11 @@ std::vector<std::size_t> held_out_validation(const std::vector<std::string>& nam
 // The names of the sentences `request` holds out (none with a validation split or without
 // hold_out). Reads the corpus's listing and the split file (InputError as prepare_split).
 std::vector<std::string> held_out_sentences(const TrainRequest& request);
+
+// The sentences `request` trains on (before any is held out): its files, or the corpus' split
+// (or whole corpus). InputError naming the file for a missing file or one that is not media,
+// two takes of one name, a transcript count that is not the files', or an empty split.
+std::vector<SentenceFiles> training_sentences(const TrainRequest& request);
 
 // The options training runs with: the paper's configuration when asked, then the networks'
 // sharing rule; validated (InputError("options", ...)).

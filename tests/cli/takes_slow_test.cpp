@@ -48,3 +48,62 @@ TEST(CliTakes, OneTakeWithItsTranscriptAndShortSoundTrains) {
   // of padding AAC adds.
   EXPECT_NEAR(j["frames"].get<double>(), 8 * 75 - 20, 1.0);
 }
+
+// Media files on the command line, each with its transcript file: footage of another camera
+// (720 lines, 30 frames a second) trains, and the report says how much speech it holds.
+TEST(CliTakes, MediaFilesWithTranscriptFilesTrainAndReportTheirSpeech) {
+  const auto dir = temp_dir("cli-takes-hd");
+  std::ifstream in(mini_corpus() / "splits/train.txt");
+  std::string name, three, more;
+  for (int k = 0; k < 6 && in >> name; ++k) (k < 3 ? three : more) += name + "\n";
+  put(dir / "a.txt", three);
+  put(dir / "b.txt", more);
+  for (const char* part : {"a", "b"}) {
+    auto r = make_takes(quote(mini_corpus().string()) + " " + quote((dir / (std::string(part) + ".txt")).string()) +
+                        " " + quote((dir / part).string()) + " --seconds 100 --size 1280x720 --fps 30");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // The words elsewhere: only --transcript-file gives them.
+    std::filesystem::rename(dir / part / "txt/take_000.txt", dir / (std::string(part) + "-words.txt"));
+    std::filesystem::rename(dir / part / "video/take_000.mp4", dir / (std::string(part) + ".mp4"));
+  }
+  const std::string files = quote((dir / "a.mp4").string()) + " " + quote((dir / "b.mp4").string());
+  const std::string words = " --transcript-file " + quote((dir / "a-words.txt").string()) + " --transcript-file " +
+                            quote((dir / "b-words.txt").string());
+  auto r = run_talkhead("-q train " + files + words + " --cache " + quote((dir / "cache").string()) +
+                        " --max-frames 20 --texture-scale 0.25 --methods phone-regression --json -o " +
+                        quote((dir / "m.thm").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["sentences"], 2);
+  EXPECT_NEAR(j["frames"].get<double>(), 6 * 75, 6.0);  // resampled to 25 Hz
+  const auto& c = j["coverage"];
+  EXPECT_NEAR(c["minutes"].get<double>(), j["frames"].get<double>() / 25 / 60, 1e-9);
+  // The speech the aligner found is the words' time of GRID's own alignments, within a frame
+  // a word.
+  double words = 0;
+  std::size_t count = 0;
+  for (const char* part : {"a", "b"}) {
+    std::ifstream align(dir / part / "reference/take_000.align");
+    double start, end;
+    std::string word;
+    while (align >> start >> end >> word)
+      if (word != "sil" && word != "sp") words += (end - start) / 25000, ++count;
+  }
+  ASSERT_GT(count, 10u);
+  EXPECT_NEAR(c["speech_minutes"].get<double>() * 60, words, 0.04 * count);
+  EXPECT_EQ(c["phones_missing"].size() + c["phones"].get<std::size_t>(), 39u);
+  EXPECT_NE(c["warning"].get<std::string>().find("s of speech"), std::string::npos) << c.dump();
+  EXPECT_NE(r.err.find("train: warning: "), std::string::npos) << r.err;
+
+  // Usage: a split belongs to a corpus; transcripts are one per file; a file must be media.
+  r = run_talkhead("-q train " + files + " --split " + quote((dir / "a.txt").string()) + " -o x.thm");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  r = run_talkhead("-q train " + files + " --transcript-file " + quote((dir / "a-words.txt").string()) +
+                   " -o " + quote((dir / "x.thm").string()));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("1 transcripts for 2 takes"), std::string::npos) << r.err;
+  r = run_talkhead("-q train " + quote((dir / "a-words.txt").string()) + " -o " + quote((dir / "x.thm").string()));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("a-words.txt: not a media file"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.thm"));
+}

@@ -1,6 +1,7 @@
 // Long recordings cut into utterances at pauses: spans with known answers.
 #include <gtest/gtest.h>
 
+#include "frontend/coverage.hpp"
 #include "frontend/utterances.hpp"
 
 using namespace talkhead;
@@ -108,4 +109,22 @@ TEST(Utterances, SentencesAndFitsAreCutAlike) {
   EXPECT_NEAR(split.sentences[0].seconds + split.sentences[1].seconds, d.seconds, 1e-12);
   fits.emplace_back();
   EXPECT_THROW(cut_into_utterances(split, &fits), std::invalid_argument);
+}
+
+// Minutes of speech and what they cover: frames of SIL or without a label add time, not speech.
+TEST(DataCoverage, CountsSpeechFramesPhonesAndVisemes) {
+  SentenceData a, b;
+  a.frames = 50;
+  for (int k = 0; k < 50; ++k) a.labels.push_back({k < 10 ? "SIL" : k < 30 ? "B" : "AA", ""});
+  b.frames = 25;  // no labels at all
+  const DataCoverage c = data_coverage({a, b});
+  EXPECT_DOUBLE_EQ(c.seconds, 3.0);
+  EXPECT_DOUBLE_EQ(c.speech_seconds, 40.0 / 25);
+  EXPECT_EQ(c.phones, 2u);
+  EXPECT_EQ(c.phones_missing.size(), 37u);
+  EXPECT_EQ(c.visemes, 2u);  // B is bilabial, AA a vowel group
+  const std::string w = coverage_warning(c);
+  EXPECT_NE(w.find("1.6 s of speech"), std::string::npos) << w;  // 40 frames
+  EXPECT_NE(w.find("10 of the 12 visemes are never spoken"), std::string::npos) << w;
+  EXPECT_EQ(data_coverage({b, a}).phones_missing, c.phones_missing);  // order does not matter
 }

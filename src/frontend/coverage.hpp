@@ -1,0 +1,31 @@
+// How much a training set holds: minutes of speech, and which phones and visemes it covers.
+//
+// Contract: data_coverage counts the frames of `sentences` whose label is a phone other than
+// SIL (sentences without labels add frames but no speech); a phone or viseme is covered when
+// one such frame carries it. Deterministic, independent of the order of the sentences.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "frontend/frontend.hpp"
+
+namespace talkhead {
+
+struct DataCoverage {
+  double seconds = 0;         // every frame
+  double speech_seconds = 0;  // frames labelled with a phone other than SIL
+  std::vector<std::string> phones_missing;   // speech phones of phone_set() never seen, in its order
+  std::size_t phones = 0, visemes = 0;        // speech phones and visemes seen (of 39 and of 12)
+};
+
+DataCoverage data_coverage(const std::vector<SentenceData>& sentences);
+
+// Below this much speech a trained model's mouth follows the words markedly worse
+// (docs/recordings.md: validation ACC against minutes of training speech).
+inline constexpr double kMinSpeechMinutes = 4.0;
+
+// The warning training gives for `coverage` ("" when there is enough): too little speech, or
+// visemes never seen.
+std::string coverage_warning(const DataCoverage& coverage);
+
+}  // namespace talkhead
