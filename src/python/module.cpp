@@ -266,10 +266,15 @@ PYBIND11_MODULE(_talkhead, m) {
 
   m.def(
       "train",
-      [](const std::filesystem::path& corpus, const std::filesystem::path& split,
-         const std::filesystem::path& validation, std::optional<std::string> cache, py::dict options, bool hold_out) {
+      [](std::optional<std::filesystem::path> corpus, const std::filesystem::path& split,
+         const std::filesystem::path& validation, std::optional<std::string> cache, py::dict options, bool hold_out,
+         std::vector<std::filesystem::path> files, std::vector<std::filesystem::path> transcripts) {
         TrainRequest request;
-        request.corpus = corpus;
+        if (corpus.has_value() == !files.empty())
+          throw std::invalid_argument("train: give a corpus directory or files=[...] (media files), not both");
+        request.corpus = corpus.value_or(std::filesystem::path());
+        request.files = std::move(files);
+        request.transcripts = std::move(transcripts);
         request.split = split;
         request.validation = validation;
         request.hold_out = hold_out;
@@ -277,10 +282,12 @@ PYBIND11_MODULE(_talkhead, m) {
         py::gil_scoped_release release;
         return std::make_shared<Animator>(train_from_corpus(request, cache_of(cache)));
       },
-      py::arg("corpus"), py::kw_only(), py::arg("split") = std::filesystem::path(),
-      py::arg("validation") = std::filesystem::path(), py::arg("cache") = py::none(), py::arg("options") = py::dict(),
-      py::arg("hold_out") = true,
-      "Trains a model on a corpus split as `talkhead train` does (without validation=, a share of the training "
+      py::arg("corpus") = py::none(), py::kw_only(), py::arg("split") = py::str(""),
+      py::arg("validation") = py::str(""), py::arg("cache") = py::none(), py::arg("options") = py::dict(),
+      py::arg("hold_out") = true, py::arg("files") = std::vector<std::filesystem::path>(),
+      py::arg("transcripts") = std::vector<std::filesystem::path>(),
+      "Trains a model on a corpus split, or on media files (takes, with one transcript file each or their labels "
+      "beside them), as `talkhead train` does (without validation=, a share of the training "
       "sentences held out unless hold_out=False; options, named as its flags: max_frames, "
       "train_iterations, texture_scale, seed, networks, dnn_hidden, dnn_depth, dnn_epochs, stream_hidden, "
       "stream_depth, sparse_sgpdm)");
@@ -298,7 +305,7 @@ PYBIND11_MODULE(_talkhead, m) {
         }
         return from_json(evaluation_json(e, recognize ? LabelOrigin::recognised : LabelOrigin::aligned));
       },
-      py::arg("model"), py::arg("corpus"), py::kw_only(), py::arg("split") = std::filesystem::path(),
+      py::arg("model"), py::arg("corpus"), py::kw_only(), py::arg("split") = py::str(""),
       py::arg("methods") = std::vector<std::string>{}, py::arg("recognize") = false, py::arg("cache") = py::none(),
       "AMSE and ACC (Table 1) of the model's methods on a corpus split, as a dict");
 
@@ -334,8 +341,8 @@ PYBIND11_MODULE(_talkhead, m) {
              t->graph = training_graph(t->request, t->cache);
              return t;
            }),
-           py::arg("corpus"), py::kw_only(), py::arg("split") = std::filesystem::path(),
-           py::arg("validation") = std::filesystem::path(), py::arg("cache") = py::none(),
+           py::arg("corpus"), py::kw_only(), py::arg("split") = py::str(""),
+           py::arg("validation") = py::str(""), py::arg("cache") = py::none(),
            py::arg("options") = py::dict(), py::arg("skip_bad") = false, py::arg("hold_out") = true)
       .def_property_readonly("tasks",
                              [](const TrainingTasks& t) {
@@ -388,7 +395,7 @@ PYBIND11_MODULE(_talkhead, m) {
         }
         return from_json(j);
       },
-      py::arg("model"), py::arg("corpus"), py::kw_only(), py::arg("split") = std::filesystem::path(),
+      py::arg("model"), py::arg("corpus"), py::kw_only(), py::arg("split") = py::str(""),
       py::arg("shard") = "", py::arg("methods") = std::vector<std::string>{}, py::arg("recognize") = false,
       py::arg("cache") = py::none(),
       "What `talkhead eval --json --shard I/N` prints: one shard's evaluation with per-sentence scores");

@@ -80,17 +80,17 @@ TEST(CliTakes, MediaFilesWithTranscriptFilesTrainAndReportTheirSpeech) {
   EXPECT_NEAR(c["minutes"].get<double>(), j["frames"].get<double>() / 25 / 60, 1e-9);
   // The speech the aligner found is the words' time of GRID's own alignments, within a frame
   // a word.
-  double words = 0;
+  double spoken = 0;
   std::size_t count = 0;
   for (const char* part : {"a", "b"}) {
     std::ifstream align(dir / part / "reference/take_000.align");
     double start, end;
     std::string word;
     while (align >> start >> end >> word)
-      if (word != "sil" && word != "sp") words += (end - start) / 25000, ++count;
+      if (word != "sil" && word != "sp") spoken += (end - start) / 25000, ++count;
   }
   ASSERT_GT(count, 10u);
-  EXPECT_NEAR(c["speech_minutes"].get<double>() * 60, words, 0.04 * count);
+  EXPECT_NEAR(c["speech_minutes"].get<double>() * 60, spoken, 0.04 * count);
   EXPECT_EQ(c["phones_missing"].size() + c["phones"].get<std::size_t>(), 39u);
   EXPECT_NE(c["warning"].get<std::string>().find("s of speech"), std::string::npos) << c.dump();
   EXPECT_NE(r.err.find("train: warning: "), std::string::npos) << r.err;

@@ -36,6 +36,15 @@ class Quick(unittest.TestCase):
         self.assertIn("/nonexistent/line.wav", str(e.exception))
         with self.assertRaises(ValueError):
             talkhead.label(VIDEO, transcript="x", recognize=True)
+        # Takes as files: each must be media, one transcript each; a corpus or files, not both.
+        with self.assertRaises(talkhead.Error) as e:
+            talkhead.train(files=[VIDEO], transcripts=["a.txt", "b.txt"])
+        self.assertIn("2 transcripts for 1 takes", str(e.exception))
+        with self.assertRaises(talkhead.Error) as e:
+            talkhead.train(files=["/nonexistent/take.mp4"])
+        self.assertIn("/nonexistent/take.mp4: no such file", str(e.exception))
+        with self.assertRaises(ValueError):
+            talkhead.train()
 
     def test_the_cli_and_python_give_training_the_same_options(self):
         python = talkhead.train_options({"dnn_hidden": 48, "dnn_depth": 3, "dnn_epochs": 7, "seed": 5,
