@@ -20,9 +20,11 @@ struct DataCoverage {
 
 DataCoverage data_coverage(const std::vector<SentenceData>& sentences);
 
-// Below this much speech a trained model's mouth follows the words markedly worse
-// (docs/recordings.md: validation ACC against minutes of training speech).
-inline constexpr double kMinSpeechMinutes = 4.0;
+// Below this much speech a trained model's mouth follows the words markedly worse: on the
+// measured curve of validation ACC against minutes of training speech (docs/recordings.md),
+// where the default method falls more than 0.03 under its ACC with GRID's 250 training
+// sentences (6.2 minutes of speech), interpolated between 1.9 and 3.9 minutes.
+inline constexpr double kMinSpeechMinutes = 3.5;
 
 // The warning training gives for `coverage` ("" when there is enough): too little speech, or
 // visemes never seen.
