@@ -13,7 +13,8 @@
 //   (a warning counts them); a jump of more than kMaxTimestampJumpSeconds is an InputError.
 //   Within that, frames are resampled to the target rate by nearest time.
 // - Media longer than MediaSource::max_seconds() (4 h unless set) is an InputError; frames
-//   larger than kMaxFramePixels, or more decoded video than kMaxDecodedVideoBytes, too.
+//   larger than kMaxFramePixels, or more decoded video than kMaxDecodedVideoBytes held at once
+//   (decode_video; reading frame by frame holds one), too.
 #pragma once
 #include <cstddef>
 #include <string>

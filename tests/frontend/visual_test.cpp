@@ -4,36 +4,12 @@
 
 #include "core/error.hpp"
 #include "frontend/visual.hpp"
+#include "frontend/mini_aam.hpp"
 #include "test_paths.hpp"
 
 using namespace talkhead;
+using test::mini_aam;
 
-namespace {
-
-// One AAM for the whole suite: built on 12 embedded training sentences, 2 frames per phone.
-struct MiniAam {
-  AppearanceModel aam;
-  std::vector<SentenceData> data;
-  AamBuildReport report;
-};
-
-const MiniAam& mini_aam() {
-  static const MiniAam m = [] {
-    MiniAam out;
-    Corpus c = scan_corpus(test::mini_corpus());
-    std::vector<SentenceFiles> train(c.sentences.begin(), c.sentences.begin() + 12);
-    out.data = prepare(train, {}, Cache(), false).sentences;
-    std::vector<std::filesystem::path> media;
-    for (const auto& s : train) media.push_back(s.media);
-    PrototypeOptions po;
-    po.per_phone = 2;
-    out.aam = build_appearance_model(media, select_prototypes(out.data, po), {}, &out.report);
-    return out;
-  }();
-  return m;
-}
-
-}  // namespace
 
 TEST(Prototypes, FourPerPhoneDeterministicForASeed) {
   Corpus c = scan_corpus(test::mini_corpus());
@@ -188,39 +164,4 @@ TEST(AppearanceModel, AFitReadFrameByFrameEqualsTheFitOfTheWholeDecode) {
   std::vector<RgbImage> frames;
   for (auto& f : decode_video(video).frames) frames.push_back(std::move(f.image));
   EXPECT_EQ(serialise_fit(fit_sentence(m.aam, video, a)), serialise_fit(fit_frames(m.aam, frames, b, "x")));
-}
-
-// Footage of another camera: the sentence at 720 lines and 60 frames a second, resampled to the
-// model's 25 Hz and fitted by the AAM of the corpus' 288 lines, follows the same mouth.
-TEST(AppearanceModel, A720pSixtyFpsTakeOfASentenceFitsAsTheSentenceDoes) {
-  const auto& m = mini_aam();
-  const auto video = test::mini_video("lrae3s");
-  const Video src = decode_video(video);
-  const double scale = 2.5;  // 360x288 -> 900x720
-  std::vector<RgbImage> sixty;
-  for (int j = 0; j < static_cast<int>(src.frames.size()) * 60 / 25; ++j) {
-    const auto k = std::min(src.frames.size() - 1, static_cast<std::size_t>(std::lround(j * 25.0 / 60)));
-    sixty.push_back(scale_image(src.frames[k].image, 900, 720));
-  }
-  const auto dir = test::temp_dir("hd");
-  write_mp4(dir / "hd.mp4", sixty, 60.0, nullptr);
-  LandmarkDetector detector;
-  const SentenceFit hd = fit_sentence(m.aam, dir / "hd.mp4", detector);
-  const SentenceFit sd = fit_sentence(m.aam, video, detector);
-  ASSERT_EQ(hd.params.rows(), sd.params.rows());
-  EXPECT_EQ(std::count(hd.failed.begin(), hd.failed.end(), true), 0);
-  // Inner-lip opening (points 62 and 66), scaled back to the corpus' size.
-  Eigen::VectorXd open_hd(sd.params.rows()), open_sd(sd.params.rows());
-  double points = 0;
-  for (Eigen::Index k = 0; k < sd.params.rows(); ++k) {
-    const auto& h = hd.landmarks68[k];
-    const auto& s = sd.landmarks68[k];
-    open_hd[k] = (h.row(66) - h.row(62)).norm() / scale;
-    open_sd[k] = (s.row(66) - s.row(62)).norm();
-    points += (h / scale - s).rowwise().norm().mean();
-  }
-  const auto centred = [](Eigen::VectorXd v) { return (v.array() - v.mean()).matrix(); };
-  const double r = centred(open_hd).dot(centred(open_sd)) / (centred(open_hd).norm() * centred(open_sd).norm());
-  EXPECT_GT(r, 0.9) << "opening correlation, 720p60 against the original";
-  EXPECT_LT(points / sd.params.rows(), 2.0) << "mean point distance, px at 288 lines";
 }
