@@ -156,7 +156,8 @@ std::filesystem::path labels_root(const std::filesystem::path& media) {
 }
 
 SentenceFiles take_files(const std::filesystem::path& media) {
-  if (!std::filesystem::is_regular_file(media)) throw InputError(media.string(), "no such file");
+  if (!std::filesystem::exists(media)) throw InputError(media.string(), "no such media file or corpus directory");
+  if (!std::filesystem::is_regular_file(media)) throw InputError(media.string(), "not a media file");
   if (!is_media_extension(media.extension().string()))
     throw InputError(media.string(), "not a media file (give a video or audio file, or a corpus directory)");
   const Corpus beside = scan_corpus(labels_root(media));

@@ -45,7 +45,7 @@ TEST(CliModel, TrainOnAMissingOrEmptyCorpus) {
                      "corpus");
   EXPECT_FALSE(std::filesystem::exists(dir / "m.thm"));
   expect_input_error(run_talkhead("train " + quote((dir / "nowhere").string()) + " -o " + quote((dir / "m.thm").string())),
-                     "nowhere");
+                     "nowhere: no such media file or corpus directory");
 }
 
 // Option values out of range are usage errors, found before any work starts (a train run

@@ -42,7 +42,7 @@ class Quick(unittest.TestCase):
         self.assertIn("2 transcripts for 1 takes", str(e.exception))
         with self.assertRaises(talkhead.Error) as e:
             talkhead.train(files=["/nonexistent/take.mp4"])
-        self.assertIn("/nonexistent/take.mp4: no such file", str(e.exception))
+        self.assertIn("/nonexistent/take.mp4: no such media file or corpus directory", str(e.exception))
         with self.assertRaises(ValueError):
             talkhead.train()
 
