@@ -239,6 +239,16 @@ VideoStreamInfo read_video_stream(const MediaSource& source, const VideoDecodeOp
   return info;
 }
 
+// The video's rates and size, without frames.
+Video described(const VideoStreamInfo& info, const VideoDecodeOptions& options) {
+  Video video;
+  video.source_fps = info.source_fps;
+  video.fps = options.target_fps;
+  video.width = info.width;
+  video.height = info.height;
+  return video;
+}
+
 // Thrown by a sink that wants no more frames; caught where the reading began.
 struct StopReading {};
 
@@ -252,12 +262,7 @@ Video decode_video(const MediaSource& source, const VideoDecodeOptions& options)
     if (options.pixels) check_frames_memory(name, decoded.size() + 1, f->width, f->height, options.max_decoded_bytes);
     decoded.push_back({t, options.pixels ? to_rgb(f) : RgbImage{}});
   });
-  Video video;
-  video.source_fps = info.source_fps;
-  video.fps = options.target_fps;
-  video.width = info.width;
-  video.height = info.height;
-
+  Video video = described(info, options);
   std::vector<double> times;
   for (auto& d : decoded) times.push_back(d.time);
   const auto keep = select_frames(times, video.source_fps, video.fps);
@@ -291,11 +296,7 @@ Video for_each_video_frame(const MediaSource& source, const std::function<bool(s
       read_video_stream(source, options, [&](std::size_t, double t, AVFrame*) { times.push_back(t); });
   const auto keep = select_frames(times, info.source_fps, options.target_fps);
   check_against_header(source, "video", times.back() - times.front() + 1.0 / info.source_fps, info.header_seconds);
-  Video video;
-  video.source_fps = info.source_fps;
-  video.fps = options.target_fps;
-  video.width = info.width;
-  video.height = info.height;
+  const Video video = described(info, options);
   // ...then the pixels of the chosen ones, each handed on as it is converted.
   RgbConverter to_rgb(source.name());
   std::size_t next = 0;  // the next output frame

@@ -155,13 +155,17 @@ std::filesystem::path labels_root(const std::filesystem::path& media) {
   return folder == "video" || folder == "audio" || folder == "wav" ? parent.parent_path() : parent;
 }
 
-SentenceFiles take_files(const std::filesystem::path& media) {
+// `media`'s files as the corpus folder of its labels lists them; `scans` keeps each folder's
+// scan, so that many takes in one folder read it once.
+SentenceFiles take_files(const std::filesystem::path& media, std::map<std::filesystem::path, Corpus>& scans) {
   if (!std::filesystem::exists(media)) throw InputError(media.string(), "no such media file or corpus directory");
   if (!std::filesystem::is_regular_file(media)) throw InputError(media.string(), "not a media file");
   if (!is_media_extension(media.extension().string()))
     throw InputError(media.string(), "not a media file (give a video or audio file, or a corpus directory)");
-  const Corpus beside = scan_corpus(labels_root(media));
-  for (const auto& s : beside.sentences)
+  const auto root = labels_root(media);
+  auto it = scans.find(root);
+  if (it == scans.end()) it = scans.emplace(root, scan_corpus(root)).first;
+  for (const auto& s : it->second.sentences)
     if (std::filesystem::equivalent(s.media, media)) return s;
   SentenceFiles s;  // a name the folder's scan gives to another file: the take alone
   s.name = media.stem().string();
@@ -175,8 +179,9 @@ std::vector<SentenceFiles> sentences_of_files(const TrainRequest& request) {
                                         std::to_string(request.files.size()) + " takes (give one per take, in order)");
   std::vector<SentenceFiles> out;
   std::set<std::string> names;
+  std::map<std::filesystem::path, Corpus> scans;
   for (std::size_t i = 0; i < request.files.size(); ++i) {
-    SentenceFiles s = take_files(request.files[i]);
+    SentenceFiles s = take_files(request.files[i], scans);
     if (!names.insert(s.name).second)
       throw InputError(request.files[i].string(), "a second take named " + s.name + " (takes are named by their stems)");
     if (!request.transcripts.empty()) {
