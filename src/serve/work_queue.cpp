@@ -2,7 +2,7 @@
 
 namespace talkhead::serve {
 
-WorkQueue::WorkQueue(std::size_t workers, std::size_t capacity) : capacity_(capacity) {
+WorkQueue::WorkQueue(std::size_t workers, std::size_t capacity) : workers_(workers), capacity_(capacity) {
   for (std::size_t i = 0; i < workers; ++i) threads_.emplace_back([this] { work(); });
 }
 
@@ -17,7 +17,7 @@ void WorkQueue::join() {
 bool WorkQueue::try_submit(std::function<void()> job) {
   {
     std::lock_guard lock(mutex_);
-    if (closed_ || jobs_.size() >= capacity_) return false;
+    if (closed_ || jobs_.size() + running_ >= workers_ + capacity_) return false;
     jobs_.push_back(std::move(job));
   }
   ready_.notify_one();

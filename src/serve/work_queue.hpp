@@ -2,8 +2,9 @@
 // work run here, so a burst of clients waits in line (up to the bound) instead of
 // oversubscribing the cores, and a request beyond the bound is refused at once (503).
 //
-// Contract: try_submit() never blocks: it returns false when `capacity` jobs are already
-// waiting or the queue is closed. Jobs run in submission order on `workers` threads; a job
+// Contract: try_submit() never blocks: it returns false when `workers + capacity` jobs are
+// already waiting or running, or the queue is closed. (Counting running and waiting together
+// makes the answer independent of whether an idle worker has taken the previous job yet.) Jobs run in submission order on `workers` threads; a job
 // must not throw (the server's catch everything). close() refuses new jobs; join() and the
 // destructor close, let the jobs already queued run, and join the threads.
 #pragma once
@@ -34,6 +35,7 @@ class WorkQueue {
  private:
   void work();
 
+  const std::size_t workers_;
   const std::size_t capacity_;
   mutable std::mutex mutex_;
   std::condition_variable ready_;

@@ -37,6 +37,29 @@ TEST(WorkQueue, RefusesBeyondItsCapacityAndRunsEveryJobItTook) {
   EXPECT_EQ(done, 3);
 }
 
+// Submitted back to back, before the idle worker can take the first: the second still has
+// its place (one running or about to, one waiting), the third has none.
+TEST(WorkQueue, CountsAJobNotYetTakenAsTheWorkersOwn) {
+  std::atomic<bool> release{false};
+  std::atomic<int> done{0};
+  {
+    serve::WorkQueue q(1, 1);
+    const auto job = [&] {
+      while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      ++done;
+    };
+    for (int round = 0; round < 50 && !HasFailure(); ++round) {
+      release = false;
+      EXPECT_TRUE(q.try_submit(job)) << "round " << round;
+      EXPECT_TRUE(q.try_submit(job)) << "round " << round;
+      EXPECT_FALSE(q.try_submit(job)) << "round " << round;
+      release = true;
+      while (q.pending() != 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+  EXPECT_EQ(done, 100);
+}
+
 TEST(WorkQueue, RunsJobsInOrderAndRefusesWhenClosed) {
   std::vector<int> order;
   std::mutex m;
