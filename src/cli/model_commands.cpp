@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <algorithm>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -407,6 +408,11 @@ void add_network_options(CLI::App* train, MethodOptions& b) {
   train->add_option("--dnn-depth", o.depth, "Hidden layers (1..4)")->capture_default_str();
   train->add_option("--dnn-dropout", o.dropout, "Dropout rate after each hidden layer")->capture_default_str();
   train->add_option("--dnn-learning-rate", o.learning_rate, "Adam's step size")->capture_default_str();
+  const std::map<std::string, nn::LearningRateSchedule> schedules{{"constant", nn::LearningRateSchedule::constant},
+                                                                  {"cosine", nn::LearningRateSchedule::cosine}};
+  train->add_option("--dnn-schedule", o.schedule, "Learning rate over the epochs: constant, or cosine (down to 0 at --dnn-epochs)")
+      ->transform(CLI::CheckedTransformer(schedules))
+      ->default_str(nn::schedule_name(o.schedule));
   train->add_option("--dnn-weight-decay", o.weight_decay, "Adam's weight decay")->capture_default_str();
   train->add_option("--dnn-batch", o.batch, "Mini-batch frames")->capture_default_str();
   train->add_option("--dnn-epochs", o.max_epochs, "Most epochs")->capture_default_str();

@@ -143,6 +143,7 @@ void MethodOptions::share_network_options(std::uint64_t seed) {
   const auto& shared = phone_network;
   stream_network.dropout = shared.dropout;
   stream_network.learning_rate = shared.learning_rate;
+  stream_network.schedule = shared.schedule;
   stream_network.weight_decay = shared.weight_decay;
   stream_network.batch = shared.batch;
   stream_network.max_epochs = shared.max_epochs;

@@ -65,7 +65,7 @@ struct MethodOptions {
   // The rule every client applies after setting options from its user: the two window
   // networks share one set of options (phone_network's) but each keeps its own input window;
   // the stream network keeps its own window and size and takes the shared training schedule
-  // (dropout, learning rate, weight decay, batch, epochs, patience); every network gets
+  // (dropout, learning rate and its schedule, weight decay, batch, epochs, patience); every network gets
   // `seed`.
   void share_network_options(std::uint64_t seed);
   // Every part's validate(); `only` names rows of the registry (InputError("--methods", ...)).

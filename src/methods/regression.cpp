@@ -95,41 +95,59 @@ MethodPtr train_regression(const std::string& name, const MethodTrainingData& tr
     return stack(rows);
   };
   const Eigen::MatrixXd Z = stack(train.visual);
-  int best_k = 3;
-  double best_lambda = 10, best = std::numeric_limits<double>::infinity();
-  if (!validation.audio.empty()) {
-    const Eigen::MatrixXd Zv = stack(validation.visual);
-    for (int k : {0, 1, 2, 3, 4, 6, 8, 10, 12}) {
-      const Eigen::MatrixXd X = design(train, k), Xv = design(validation, k);
-      for (double lambda : {0.01, 0.1, 1.0, 10.0, 100.0, 1000.0, 1e4, 1e5}) {
-        double e = mse(apply(ridge(X, Z, lambda), Xv), Zv);
-        if (e < best) {
-          best = e;
-          best_k = k;
-          best_lambda = lambda;
-        }
+  if (validation.audio.empty()) {
+    constexpr int k = 3;
+    constexpr double lambda = 10;
+    return std::make_shared<WindowRegression>(name, alphabet, k, lambda, ridge(design(train, k), Z, lambda));
+  }
+  // The refit on the training sentences is the grid's own solution: each k's products are
+  // formed once and solved for every lambda.
+  const Eigen::MatrixXd Zv = stack(validation.visual);
+  int best_k = 0;
+  double best_lambda = 0, best = std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd best_W;
+  for (int k : {0, 1, 2, 3, 4, 6, 8, 10, 12}) {
+    const RidgeProblem problem(design(train, k), Z);
+    const Eigen::MatrixXd Xv = design(validation, k);
+    for (double lambda : {0.01, 0.1, 1.0, 10.0, 100.0, 1000.0, 1e4, 1e5}) {
+      Eigen::MatrixXd W = problem.solve(lambda);
+      const double e = mse(apply(W, Xv), Zv);
+      if (e < best) {
+        best = e;
+        best_k = k;
+        best_lambda = lambda;
+        best_W = std::move(W);
       }
     }
   }
-  Eigen::MatrixXd W = ridge(design(train, best_k), Z, best_lambda);
-  return std::make_shared<WindowRegression>(name, alphabet, best_k, best_lambda, std::move(W));
+  return std::make_shared<WindowRegression>(name, alphabet, best_k, best_lambda, std::move(best_W));
 }
 
-Eigen::MatrixXd ridge(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double lambda) {
+RidgeProblem::RidgeProblem(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z) {
   if (X.rows() != Z.rows() || X.rows() == 0) throw std::invalid_argument("ridge: inputs and targets differ");
   // Centre to leave the intercept unpenalised; solve (Xc'Xc + lambda I) W = Xc'Zc. Serial
   // BLAS (the large products go through transpose_product): the result must not depend on
   // the BLAS thread count.
   SerialBlas serial;
-  const Eigen::RowVectorXd mx = X.colwise().mean(), mz = Z.colwise().mean();
-  const Eigen::MatrixXd Xc = X.rowwise() - mx, Zc = Z.rowwise() - mz;
-  Eigen::MatrixXd A = transpose_product(Xc, Xc);
+  mx_ = X.colwise().mean();
+  mz_ = Z.colwise().mean();
+  const Eigen::MatrixXd Xc = X.rowwise() - mx_, Zc = Z.rowwise() - mz_;
+  gram_ = transpose_product(Xc, Xc);
+  cross_ = transpose_product(Xc, Zc);
+}
+
+Eigen::MatrixXd RidgeProblem::solve(double lambda) const {
+  Eigen::MatrixXd A = gram_;
   A.diagonal().array() += lambda;
-  Eigen::MatrixXd Wx = A.ldlt().solve(transpose_product(Xc, Zc));
-  Eigen::MatrixXd W(X.cols() + 1, Z.cols());
-  W.row(0) = mz - mx * Wx;
-  W.bottomRows(X.cols()) = Wx;
+  const Eigen::MatrixXd Wx = A.ldlt().solve(cross_);
+  Eigen::MatrixXd W(gram_.cols() + 1, cross_.cols());
+  W.row(0) = mz_ - mx_ * Wx;
+  W.bottomRows(gram_.cols()) = Wx;
   return W;
+}
+
+Eigen::MatrixXd ridge(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double lambda) {
+  return RidgeProblem(X, Z).solve(lambda);
 }
 
 MethodPtr train_mean_face(const MethodTrainingData& train) {

@@ -21,6 +21,19 @@ MethodPtr train_regression(const std::string& name, const MethodTrainingData& tr
 MethodPtr read_regression(const std::string& name, BinaryReader& r);
 
 // Ridge regression with an unpenalised intercept: W minimising |[1 X] W - Z|^2 + lambda |W_x|^2.
+// Requires X.rows() == Z.rows() >= 1 (std::invalid_argument otherwise).
 Eigen::MatrixXd ridge(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z, double lambda);
+
+// The same regression for many penalties: the centred products are formed once, and
+// solve(lambda) equals ridge(X, Z, lambda) exactly.
+class RidgeProblem {
+ public:
+  RidgeProblem(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Z);
+  Eigen::MatrixXd solve(double lambda) const;
+
+ private:
+  Eigen::RowVectorXd mx_, mz_;
+  Eigen::MatrixXd gram_, cross_;
+};
 
 }  // namespace talkhead

@@ -114,6 +114,23 @@ void WindowNetworkOptions::validate() const {
   need(batch >= 1 && max_epochs >= 1 && patience >= 1, "the network's batch, epochs and patience must be >= 1");
 }
 
+double WindowNetworkOptions::learning_rate_at(int epoch) const {
+  if (schedule == LearningRateSchedule::constant) return learning_rate;
+  // Epoch e trains at the rate of the curve's point (e - 1) / max_epochs: never quite zero.
+  constexpr double kPi = 3.14159265358979323846;
+  return learning_rate * 0.5 * (1 + std::cos(kPi * (epoch - 1) / max_epochs));
+}
+
+std::string schedule_name(LearningRateSchedule s) {
+  return s == LearningRateSchedule::cosine ? "cosine" : "constant";
+}
+
+LearningRateSchedule parse_schedule(const std::string& name) {
+  if (name == "constant") return LearningRateSchedule::constant;
+  if (name == "cosine") return LearningRateSchedule::cosine;
+  throw InputError("options", "the learning-rate schedule must be constant or cosine, not '" + name + "'");
+}
+
 namespace {
 
 // Standardised predictions of a sentence by one network, a chunk of frames at a time: a long
@@ -216,6 +233,7 @@ void train_depth(WindowNetwork::Impl& impl, const std::vector<Sample>& X, const 
   double best = std::numeric_limits<double>::infinity();
   for (int epoch = 1; epoch <= o.max_epochs; ++epoch) {
     for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[rng() % (i + 1)]);
+    const double rate = o.learning_rate_at(epoch);
     for (std::size_t b = 0; b < order.size(); b += o.batch) {
       const std::size_t e = std::min(order.size(), b + o.batch);
       bx.clear();
@@ -226,7 +244,7 @@ void train_depth(WindowNetwork::Impl& impl, const std::vector<Sample>& X, const 
       }
       net.to_tensor(bx.begin(), bx.end(), x);
       net.compute_parameter_gradients(x, by.begin());
-      net.update_parameters(solvers, o.learning_rate);
+      net.update_parameters(solvers, rate);
     }
     InferNet<D> candidate(net);
     double sq = 0, n = 0;

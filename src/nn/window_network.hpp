@@ -23,6 +23,11 @@
 
 namespace talkhead::nn {
 
+// How the step size moves over the epochs: held (constant), or from the learning rate down to
+// zero at max_epochs along half a cosine (cosine), which reaches a lower held-out error in
+// fewer epochs than a held step.
+enum class LearningRateSchedule { constant, cosine };
+
 struct WindowNetworkOptions {
   int input_context = 12;   // K: input frames either side of the centre
   int output_context = 2;   // M: output frames either side; overlapping outputs are averaged
@@ -30,6 +35,7 @@ struct WindowNetworkOptions {
   int depth = 3;            // hidden layers (1..4)
   double dropout = 0.5;     // dropout rate after every hidden layer
   double learning_rate = 1e-3;
+  LearningRateSchedule schedule = LearningRateSchedule::constant;
   double weight_decay = 0;  // Adam's L2 weight decay
   int batch = 128;
   int max_epochs = 60;
@@ -37,7 +43,13 @@ struct WindowNetworkOptions {
   std::uint64_t seed = 1;
   // Throws InputError("options", ...) for a value outside its range.
   void validate() const;
+  // Adam's step size in epoch 1..max_epochs.
+  double learning_rate_at(int epoch) const;
 };
+
+// "constant" or "cosine"; parse throws InputError("options", ...) for another name.
+std::string schedule_name(LearningRateSchedule s);
+LearningRateSchedule parse_schedule(const std::string& name);
 
 struct WindowTrainReport {
   int epochs = 0, best_epoch = 0;

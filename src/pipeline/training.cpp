@@ -115,6 +115,7 @@ namespace {
 nlohmann::json network_json(const nn::WindowNetworkOptions& n) {
   return {{"input_context", n.input_context}, {"output_context", n.output_context}, {"hidden", n.hidden},
           {"depth", n.depth},                 {"dropout", n.dropout},               {"learning_rate", n.learning_rate},
+          {"schedule", nn::schedule_name(n.schedule)},
           {"weight_decay", n.weight_decay},   {"batch", n.batch},                   {"max_epochs", n.max_epochs},
           {"patience", n.patience},           {"seed", n.seed}};
 }
