@@ -1,4 +1,6 @@
 // talkhead corpus info
+#include <fmt/format.h>
+
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -7,20 +9,61 @@
 #include "cli/json_output.hpp"
 #include "corpus/corpus.hpp"
 #include "corpus/inspect.hpp"
+#include "cli/frontend_options.hpp"
+#include "cli/model_tables.hpp"
 
 namespace talkhead::cli {
 namespace {
 
 struct InfoOptions {
   std::string dir, split;
-  bool json = false, skip_bad = false;
+  bool json = false, skip_bad = false, speech = false;
+  CacheDirArg cache_dir;
+  std::string dictionary;
+  bool no_cache = false, triphones = false;
 };
+
+// The usable sentences labelled (through the cache, as training labels them): the speech
+// they hold and the utterances training cuts them into.
+// A sentence that cannot be labelled is added to `bad`.
+nlohmann::json speech_of(const InfoOptions& o, const std::vector<SentenceFiles>& usable, nlohmann::json& bad) {
+  FrontEndOptions options;
+  options.labeler.dictionary = o.dictionary;
+  options.labeler.recognizer.context_independent = !o.triphones;
+  const PrepareReport prepared = prepare(usable, options, o.no_cache ? Cache() : o.cache_dir.open(), /*skip_bad=*/true);
+  for (const auto& problem : prepared.skipped) {
+    nlohmann::json name = nullptr;  // the sentence whose file the problem names
+    for (const auto& s : usable)
+      if (problem.rfind(s.media.string(), 0) == 0) name = s.name;
+    bad.push_back({{"sentence", name}, {"problem", problem}});
+  }
+  return speech_json(prepared.sentences);
+}
+
+void print_speech(const nlohmann::json& speech) {
+  const auto& c = speech["coverage"];
+  DataCoverage coverage;
+  coverage.seconds = c["minutes"].get<double>() * 60;
+  coverage.speech_seconds = c["speech_minutes"].get<double>() * 60;
+  coverage.phones = c["phones"];
+  coverage.visemes = c["visemes"];
+  coverage.phones_missing = c["phones_missing"].get<std::vector<std::string>>();
+  std::cout << "speech     " << coverage_line(coverage) << "\n";
+  std::string cut;
+  for (const auto& f : speech["files"])
+    if (f["utterances"].size() > 1) cut += fmt::format(" {} ({})", f["name"].get<std::string>(), f["utterances"].size());
+  std::cout << "utterances " << speech["utterances"].get<std::size_t>();
+  if (!cut.empty()) std::cout << "; cut at pauses:" << cut;
+  std::cout << "\n";
+  if (const auto w = c["warning"].get<std::string>(); !w.empty()) std::cerr << "corpus: warning: " << w << "\n";
+}
 
 int corpus_info(const InfoOptions& o) {
   Corpus corpus = scan_corpus(o.dir);
   auto sentences = o.split.empty() ? corpus.sentences : read_split(o.split, corpus);
   auto reports = inspect_corpus(sentences);
   std::size_t frames = 0, usable = 0;
+  std::vector<SentenceFiles> readable;
   double duration = 0.0;
   std::map<std::string, int> kinds;
   std::map<double, int> rates;
@@ -31,6 +74,8 @@ int corpus_info(const InfoOptions& o) {
       continue;
     }
     ++usable;
+    for (const auto& sentence : sentences)
+      if (sentence.name == r.name) readable.push_back(sentence);
     frames += r.frames;
     duration += r.duration;
     if (r.has_video) rates[r.fps]++;
@@ -39,10 +84,12 @@ int corpus_info(const InfoOptions& o) {
   for (auto& p : corpus.orphan_labels)
     bad.push_back({{"sentence", p.stem().string()}, {"problem", p.string() + ": label file without media"}});
   double fps = rates.empty() ? 0.0 : rates.rbegin()->first;
+  const nlohmann::json speech = o.speech && !readable.empty() ? speech_of(o, readable, bad) : nlohmann::json(nullptr);
   if (o.json) {
     nlohmann::json j = {{"corpus", o.dir}, {"split", o.split.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.split)},
                         {"sentences", reports.size()}, {"usable", usable}, {"frames", frames},
                         {"duration_s", duration}, {"fps", fps}, {"labels", kinds}, {"unusable", bad}};
+    if (o.speech) j["speech"] = speech;
     print_json(j);
   } else {
     std::cout << "corpus     " << o.dir << "\n"
@@ -54,6 +101,7 @@ int corpus_info(const InfoOptions& o) {
     if (kinds.empty()) std::cout << " none";
     for (auto& [k, n] : kinds) std::cout << " " << k << " (" << n << ")";
     std::cout << "\n";
+    if (!speech.is_null()) print_speech(speech);
     for (auto& b : bad) std::cout << "unusable   " << b["problem"].get<std::string>() << "\n";
   }
   for (auto& b : bad) std::cerr << "talkhead: error: " << b["problem"].get<std::string>() << "\n";
@@ -66,11 +114,19 @@ void add_corpus_commands(CLI::App& app, Actions& actions) {
   auto* corpus = app.add_subcommand("corpus", "Inspect a corpus directory");
   corpus->require_subcommand(1);
   auto o = std::make_shared<InfoOptions>();
-  auto* info = corpus->add_subcommand("info", "Sentences, frames, duration, frame rate, label kinds, unusable items");
+  auto* info = corpus->add_subcommand(
+      "info", "Sentences, frames, duration, frame rate, label kinds, unusable items; with --speech, speech and cuts");
   info->add_option("DIR", o->dir, "Corpus directory")->required();
   info->add_option("--split", o->split, "Only the sentences listed in this file");
   info->add_flag("--json", o->json, "Print JSON");
   info->add_flag("--skip-bad", o->skip_bad, "Exit 0 even if some items are unusable");
+  info->add_flag("--speech", o->speech,
+                 "Also label every usable sentence (cached, as training does): minutes of speech, phones and visemes "
+                 "covered, and the utterances long takes are cut into");
+  o->cache_dir.add_to(info);
+  info->add_flag("--no-cache", o->no_cache, "Compute the labels afresh, store nothing");
+  info->add_option("--dict", o->dictionary, "CMUdict-format pronouncing dictionary (default: pocketsphinx-en-us's)");
+  info->add_flag("--triphones", o->triphones, "Recognise unlabelled sentences with triphones (40x slower)");
   actions.push_back({info, [o] { return corpus_info(*o); }});
 }
 

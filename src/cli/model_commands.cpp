@@ -65,14 +65,7 @@ void set_methods(const TrainCommand& c, TrainOptions& o) {
 
 // Minutes of speech and what it covers; a warning when it is too little.
 void print_coverage(const DataCoverage& c) {
-  std::cerr << std::fixed << std::setprecision(1) << "train: " << c.speech_seconds / 60 << " minutes of speech in "
-            << c.seconds / 60 << " minutes; " << c.phones << " of 39 phones, " << c.visemes << " of 12 visemes";
-  if (!c.phones_missing.empty()) {
-    std::cerr << " (never spoken:";
-    for (const auto& p : c.phones_missing) std::cerr << " " << p;
-    std::cerr << ")";
-  }
-  std::cerr << "\n";
+  std::cerr << "train: " << coverage_line(c) << "\n";
   if (const auto w = coverage_warning(c); !w.empty()) std::cerr << "train: warning: " << w << "\n";
 }
 
@@ -262,6 +255,17 @@ int run_synth(const SynthCommand& c) {
 }
 
 }  // namespace
+
+std::string coverage_line(const DataCoverage& c) {
+  std::string line = fmt::format("{:.1f} minutes of speech in {:.1f} minutes; {} of 39 phones, {} of 12 visemes",
+                                 c.speech_seconds / 60, c.seconds / 60, c.phones, c.visemes);
+  if (!c.phones_missing.empty()) {
+    line += " (never spoken:";
+    for (const auto& p : c.phones_missing) line += " " + p;
+    line += ")";
+  }
+  return line;
+}
 
 void print_method_scores(std::ostream& out, const TalkingHeadModel& model) {
   const auto& scores = model.method_scores();
@@ -495,6 +499,8 @@ void add_model_commands(CLI::App& app, Actions& actions) {
                     "AAM prototype frames drawn per phone (markup is automatic: hundreds are cheap)")
       ->capture_default_str();
   train->add_option("--prototypes-silence", t->request.options.prototypes.silence, "AAM prototype frames drawn from silence")
+      ->capture_default_str();
+  train->add_option("--prototype-seed", t->request.options.prototypes.seed, "Seed of the AAM prototype draw")
       ->capture_default_str();
   train->add_flag("!--no-pose-normalise", t->request.options.pose_normalise, "Keep per-sentence parameter means");
   train->add_option("--audio-context", t->request.options.audio_context,

@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/shard.hpp"
+#include "frontend/utterances.hpp"
 
 namespace talkhead {
 namespace {
@@ -92,13 +93,7 @@ nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& 
   }
   j["validation"] = validation_json(model);
   j["held_out"] = report.held_out;  // the training sentences held out to validate (no --validation)
-  const DataCoverage& c = report.coverage;
-  j["coverage"] = {{"minutes", c.seconds / 60},
-                   {"speech_minutes", c.speech_seconds / 60},
-                   {"phones", c.phones},
-                   {"phones_missing", c.phones_missing},
-                   {"visemes", c.visemes},
-                   {"warning", coverage_warning(c)}};
+  j["coverage"] = coverage_json(report.coverage);
   j["tasks"] = nlohmann::json::array();
   for (const auto& t : report.tasks)
     j["tasks"].push_back({{"id", t.id}, {"inputs", t.inputs}, {"start", t.start}, {"seconds", t.seconds}, {"bytes", t.bytes}});
@@ -321,6 +316,26 @@ nlohmann::json evaluate_split_json(const std::vector<const TalkingHeadModel*>& m
   j["split"] = split;
   if (!shard.whole()) j["shard"] = shard.text();
   return j;
+}
+
+nlohmann::json coverage_json(const DataCoverage& c) {
+  return {{"minutes", c.seconds / 60},         {"speech_minutes", c.speech_seconds / 60},
+          {"phones", c.phones},                {"phones_missing", c.phones_missing},
+          {"visemes", c.visemes},              {"warning", coverage_warning(c)}};
+}
+
+nlohmann::json speech_json(const std::vector<SentenceData>& sentences) {
+  nlohmann::json files = nlohmann::json::array();
+  std::size_t utterances = 0;
+  for (const auto& s : sentences) {
+    nlohmann::json spans = nlohmann::json::array();
+    for (const auto& u : utterance_spans(s.labels)) spans.push_back({{"first", u.first}, {"frames", u.frames}});
+    utterances += spans.size();
+    files.push_back({{"name", s.name}, {"frames", s.frames}, {"utterances", std::move(spans)}});
+  }
+  return {{"coverage", coverage_json(data_coverage(sentences))},
+          {"utterances", utterances},
+          {"files", std::move(files)}};
 }
 
 }  // namespace talkhead

@@ -9,6 +9,7 @@
 
 #include "core/shard.hpp"
 #include "eval/evaluate.hpp"
+#include "frontend/coverage.hpp"
 #include "frontend/frontend.hpp"
 #include "pipeline/directory_synthesis.hpp"
 #include "pipeline/stream.hpp"
@@ -68,6 +69,16 @@ nlohmann::json methods_json(const TalkingHeadModel& model);
 // "tasks": [{"id", "inputs", "start", "seconds", "bytes"}] (the training graph's, as they ran),
 // "critical_path": {"seconds", "tasks"}}.
 nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& model);
+
+// {"minutes", "speech_minutes", "phones", "phones_missing", "visemes", "warning"} ("" when
+// there is enough data: frontend/coverage.hpp), as `train --json` and `corpus info --speech`
+// give it.
+nlohmann::json coverage_json(const DataCoverage& coverage);
+
+// What prepared sentences hold to train on (`corpus info --speech --json`): {"coverage":
+// coverage_json, "utterances" (training's count), "files": [{"name", "frames", "utterances":
+// [{"first", "frames"}]}]} (the cuts of frontend/utterances.hpp, one span for a file kept whole).
+nlohmann::json speech_json(const std::vector<SentenceData>& sentences);
 
 // One live frame as `talkhead stream` prints it, on one line without its newline:
 // {"frame", "t", "latency_ms", "params": [...], "landmarks": [[x, y], ...], "cue"}, then

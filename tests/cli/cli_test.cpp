@@ -42,6 +42,35 @@ TEST(Cli, CorpusInfoOnEmbeddedCorpus) {
   EXPECT_EQ(nlohmann::json::parse(split.out)["sentences"], 10);
 }
 
+// --speech labels the sentences: GRID's 3 s sentences are one utterance each, about half
+// of their time is speech, and 50 of them are too little to train on.
+TEST(Cli, CorpusInfoSpeechCountsUtterancesAndSpeech) {
+  const auto cache = temp_dir("cli-speech") / "cache";
+  auto r = run_talkhead("corpus info " + quote(mini_corpus()) + " --speech --json --cache " + quote(cache));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& speech = j["speech"];
+  EXPECT_EQ(speech["utterances"], 50);
+  ASSERT_EQ(speech["files"].size(), 50u);
+  for (const auto& f : speech["files"]) {
+    ASSERT_EQ(f["utterances"].size(), 1u) << f.dump();
+    EXPECT_EQ(f["utterances"][0]["first"], 0);
+    EXPECT_EQ(f["utterances"][0]["frames"], f["frames"]);
+  }
+  const auto& c = speech["coverage"];
+  EXPECT_NEAR(c["minutes"].get<double>(), (50 * 75 - 1) / 25.0 / 60, 1e-9);
+  EXPECT_GT(c["speech_minutes"].get<double>(), 0.3 * c["minutes"].get<double>());
+  EXPECT_LT(c["speech_minutes"].get<double>(), 0.8 * c["minutes"].get<double>());
+  EXPECT_EQ(c["visemes"], 12);
+  EXPECT_NE(c["warning"].get<std::string>().find("minutes of speech"), std::string::npos) << c.dump();
+  // Text: one line each, the warning on stderr.
+  r = run_talkhead("corpus info " + quote(mini_corpus()) + " --speech --cache " + quote(cache));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("utterances 50\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("of 39 phones, 12 of 12 visemes"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("corpus: warning: "), std::string::npos) << r.err;
+}
+
 TEST(Cli, CorpusInfoOnSharedCorpus) {
   if (!std::filesystem::exists(shared_corpus() / "video")) GTEST_SKIP() << "no ../shared corpus";
   auto r = run_talkhead("corpus info " + quote(shared_corpus()) + " --json");

@@ -47,6 +47,21 @@ TEST(CliTakes, OneTakeWithItsTranscriptAndShortSoundTrains) {
   // Whole: 8 x 75 frames less the 0.8 s (20 frames) the sound lacks, give or take the frame
   // of padding AAC adds.
   EXPECT_NEAR(j["frames"].get<double>(), 8 * 75 - 20, 1.0);
+
+  // corpus info --speech shows the same cuts, consecutive over the take.
+  r = run_talkhead("corpus info " + quote(takes.string()) + " --speech --json --cache " +
+                   quote((dir / "cache").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto info = nlohmann::json::parse(r.out)["speech"];
+  EXPECT_EQ(info["utterances"], j["utterances"]) << info.dump();
+  ASSERT_EQ(info["files"].size(), 1u);
+  std::size_t next = 0;
+  for (const auto& u : info["files"][0]["utterances"]) {
+    EXPECT_EQ(u["first"].get<std::size_t>(), next);
+    next += u["frames"].get<std::size_t>();
+  }
+  EXPECT_EQ(next, info["files"][0]["frames"].get<std::size_t>());
+  EXPECT_NEAR(info["coverage"]["speech_minutes"].get<double>(), j["coverage"]["speech_minutes"].get<double>(), 1e-9);
 }
 
 // Media files on the command line, each with its transcript file: footage of another camera

@@ -186,3 +186,20 @@ TEST(WindowNetwork, SameNetworkForOneOrTwoBlasThreads) {
   openblas_set_num_threads(threads);
   EXPECT_TRUE(bytes[0] == bytes[1]);
 }
+
+TEST(WindowNetwork, TheCosineScheduleFallsFromTheRateTowardsZero) {
+  WindowNetworkOptions o;
+  o.learning_rate = 2e-3;
+  o.max_epochs = 20;
+  EXPECT_DOUBLE_EQ(o.learning_rate_at(1), 2e-3);
+  EXPECT_DOUBLE_EQ(o.learning_rate_at(20), 2e-3);  // constant: every epoch alike
+  o.schedule = LearningRateSchedule::cosine;
+  EXPECT_DOUBLE_EQ(o.learning_rate_at(1), 2e-3);
+  EXPECT_NEAR(o.learning_rate_at(11), 1e-3, 1e-12);  // halfway
+  for (int e = 2; e <= 20; ++e) EXPECT_LT(o.learning_rate_at(e), o.learning_rate_at(e - 1)) << e;
+  EXPECT_GT(o.learning_rate_at(20), 0);
+  EXPECT_LT(o.learning_rate_at(20), 2e-3 * 0.01);
+  EXPECT_EQ(parse_schedule(schedule_name(LearningRateSchedule::cosine)), LearningRateSchedule::cosine);
+  EXPECT_EQ(parse_schedule("constant"), LearningRateSchedule::constant);
+  EXPECT_THROW(parse_schedule("linear"), InputError);
+}
