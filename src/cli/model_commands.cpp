@@ -111,12 +111,16 @@ int run_train(TrainCommand& c) {
   TrainReport report;
   auto model = train_from_corpus(r, c.frontend.cache(), &report);
   model.save(c.output);
-  if (!report.held_out.empty())
+  if (!report.held_out.empty() && report.held_out_utterances)
+    std::cerr << "train: validation: " << report.held_out.size() << " of the " << report.held_out.size() + report.utterances
+              << " utterances of the takes held out (by name and --seed; --validation FILE chooses sentences, "
+                 "--no-validation none)\n";
+  else if (!report.held_out.empty())
     std::cerr << "train: validation: " << report.held_out.size() << " of the " << report.held_out.size() + report.sentences
               << " sentences held out (by name and --seed; --validation FILE chooses them, --no-validation none)\n";
   else if (r.validation.empty() && r.hold_out)
     std::cerr << "train: no validation: fewer than " << kMinSentencesToHoldOut
-              << " sentences to hold any out (give --validation FILE)\n";
+              << " sentences or utterances to hold any out (give --validation FILE)\n";
   if (!c.state_report.empty()) write_state_report(c.state_report, model, report);
   std::cerr << "train: " << report.sentences << " sentences"
             << (report.utterances != report.sentences ? " (" + std::to_string(report.utterances) + " utterances)" : "")

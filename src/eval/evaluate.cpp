@@ -1,5 +1,7 @@
 #include "eval/evaluate.hpp"
 
+#include "frontend/utterances.hpp"
+
 #include <chrono>
 #include <map>
 
@@ -18,6 +20,18 @@ bool has_mouth(const PointSet& points) {
 }
 
 // Frames inside words: labels other than silence (none without labels).
+// The frames of a media's fit a sentence covers: all (trimmed to its features), or an
+// utterance's stretch of its take.
+SentenceFit fit_of(SentenceFit fit, const SentenceData& sentence, const std::string& origin) {
+  if (sentence.first_frame == 0) {
+    trim_to_frames(fit, sentence.frames, origin);
+    return fit;
+  }
+  if (fit.failed.size() < sentence.first_frame + sentence.frames)
+    throw InputError(origin, "the video has fewer frames than the utterance " + sentence.name + " needs");
+  return piece_of(fit, {sentence.first_frame, sentence.frames});
+}
+
 std::vector<bool> speech_frames(const std::vector<FrameLabel>& labels) {
   std::vector<bool> speech(labels.size());
   for (std::size_t k = 0; k < labels.size(); ++k) speech[k] = labels[k].phone != "SIL";
@@ -124,7 +138,7 @@ Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const st
   std::vector<std::vector<SentenceFit>> fits;
   for (const auto* m : models) {
     fits.push_back(fit_sentences(m->aam(), media, cache));
-    for (std::size_t i = 0; i < test.size(); ++i) trim_to_frames(fits.back()[i], test[i].frames, media[i].string());
+    for (std::size_t i = 0; i < test.size(); ++i) fits.back()[i] = fit_of(fits.back()[i], test[i], media[i].string());
   }
   std::vector<std::vector<SentenceScore>> scores(chosen.size(), std::vector<SentenceScore>(test.size()));
   std::vector<std::vector<double>> seconds(chosen.size(), std::vector<double>(test.size()));

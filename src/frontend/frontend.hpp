@@ -24,6 +24,7 @@ struct SentenceData {
   std::vector<FrameLabel> labels;  // frames
   std::string label_source;      // "align", "lab", "textgrid", "transcript" or "recognize"
   double seconds = 0;            // the audio's duration (not cached: 0 for a cached sentence)
+  std::size_t first_frame = 0;   // where it starts in its media (an utterance cut from a take)
 };
 
 struct FrontEndOptions {

@@ -2,7 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+#include <map>
 #include <stdexcept>
+#include <string>
+
+#include "core/text.hpp"
 
 namespace talkhead {
 namespace {
@@ -21,10 +27,15 @@ SentenceData piece_of(const SentenceData& d, const UtteranceSpan& s) {
   out.labels = slice(d.labels, s);
   out.label_source = d.label_source;
   out.seconds = d.frames ? d.seconds * static_cast<double>(s.frames) / static_cast<double>(d.frames) : 0.0;
+  out.first_frame = d.first_frame + s.first;
   return out;
 }
 
+}  // namespace
+
 SentenceFit piece_of(const SentenceFit& f, const UtteranceSpan& s) {
+  if (s.first + s.frames > f.failed.size() || static_cast<std::size_t>(f.params.rows()) != f.failed.size())
+    throw std::invalid_argument("piece_of: the span is past the fit's frames");
   SentenceFit out = f;  // the sentence-level figures (fit error, PSNR, detections) stay
   out.params = f.params.middleRows(static_cast<Eigen::Index>(s.first), static_cast<Eigen::Index>(s.frames));
   out.poses = slice(f.poses, s);
@@ -32,6 +43,14 @@ SentenceFit piece_of(const SentenceFit& f, const UtteranceSpan& s) {
   out.detected68 = f.detected68.empty() ? f.detected68 : slice(f.detected68, s);
   out.failed = slice(f.failed, s);
   return out;
+}
+
+namespace {
+
+std::vector<std::string> names_of(const PreparedSplit& split) {
+  std::vector<std::string> names;
+  for (const auto& s : split.sentences) names.push_back(s.name);
+  return names;
 }
 
 }  // namespace
@@ -73,7 +92,10 @@ std::size_t utterance_count(const std::vector<SentenceData>& sentences) {
   return n;
 }
 
-void cut_into_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits) {
+void cut_into_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits, const PreparedSplit* spans_from) {
+  std::map<std::string, const SentenceData*> by_name;
+  if (spans_from)
+    for (const auto& d : spans_from->sentences) by_name[d.name] = &d;
   if (fits && fits->size() != split.sentences.size())
     throw std::invalid_argument("cut_into_utterances: one fit per sentence is needed");
   PreparedSplit out;
@@ -90,7 +112,12 @@ void cut_into_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits) {
           f.failed.size() != n || (!f.detected68.empty() && f.detected68.size() != n))
         throw std::invalid_argument("cut_into_utterances: a fit of another length than its labels");
     }
-    const auto spans = utterance_spans(d.labels);
+    std::vector<UtteranceSpan> spans;
+    if (!spans_from) {
+      spans = utterance_spans(d.labels);
+    } else if (const auto it = by_name.find(d.name); it != by_name.end() && it->second->frames == d.frames) {
+      spans = utterance_spans(it->second->labels);
+    }  // else: not in the other split, left out
     for (const auto& s : spans) {
       out.sentences.push_back(spans.size() == 1 ? d : piece_of(d, s));
       out.media.push_back(split.media[i]);
@@ -100,6 +127,40 @@ void cut_into_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits) {
   }
   split = std::move(out);
   if (fits) *fits = std::move(cut_fits);
+}
+
+std::vector<std::size_t> held_out_indices(const std::vector<std::string>& names, std::uint64_t seed) {
+  if (names.size() < kMinSentencesToHoldOut) return {};
+  const auto count = std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(kHeldOutShare * names.size())));
+  std::vector<std::pair<std::uint64_t, std::size_t>> order;
+  for (std::size_t i = 0; i < names.size(); ++i) order.emplace_back(fnv1a64(std::to_string(seed) + "|" + names[i]), i);
+  std::sort(order.begin(), order.end());
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < count; ++k) out.push_back(order[k].second);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+PreparedSplit hold_out_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits,
+                                  std::vector<SentenceFit>* held_fits, std::uint64_t seed) {
+  if (fits && fits->size() != split.sentences.size())
+    throw std::invalid_argument("hold_out_utterances: one fit per utterance is needed");
+  const std::vector<std::size_t> held = held_out_indices(names_of(split), seed);
+  PreparedSplit out, kept;
+  out.skipped = kept.skipped = split.skipped;
+  std::vector<SentenceFit> kept_fits;
+  for (std::size_t i = 0, h = 0; i < split.sentences.size(); ++i) {
+    const bool is_held = h < held.size() && held[h] == i;
+    h += is_held;
+    PreparedSplit& to = is_held ? out : kept;
+    to.sentences.push_back(std::move(split.sentences[i]));
+    to.media.push_back(split.media[i]);
+    if (i < split.positions.size()) to.positions.push_back(split.positions[i]);
+    if (fits) (is_held ? *held_fits : kept_fits).push_back(std::move((*fits)[i]));
+  }
+  split = std::move(kept);
+  if (fits) *fits = std::move(kept_fits);
+  return out;
 }
 
 }  // namespace talkhead

@@ -15,6 +15,8 @@
 // file cut in several, media and positions repeated.
 #pragma once
 #include <cstddef>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "frontend/frontend.hpp"
@@ -39,7 +41,28 @@ std::vector<UtteranceSpan> utterance_spans(const std::vector<FrameLabel>& labels
 std::size_t utterance_count(const std::vector<SentenceData>& sentences);
 
 // Requires one label and one feature row per frame and `fits`, when not null, one fit per
-// sentence of `split` with one entry per frame (std::invalid_argument otherwise).
-void cut_into_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits);
+// sentence of `split` with one entry per frame (std::invalid_argument otherwise). Each
+// utterance's first_frame is its place in its media. With `spans_from`, each sentence is cut
+// where the sentence of the same name and length in `spans_from` is (the recognised labels of
+// a take cut as its aligned ones), and one not there is left out.
+void cut_into_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits,
+                         const PreparedSplit* spans_from = nullptr);
+
+// Frames [s.first, s.first + s.frames) of a fit; std::invalid_argument past its end.
+SentenceFit piece_of(const SentenceFit& fit, const UtteranceSpan& s);
+
+// Validation held out of training data without a validation split: kHeldOutShare of the
+// names (rounded, at least 2) when there are at least kMinSentencesToHoldOut, those whose hash
+// of the seed and their name is smallest, so the choice is the same on every machine and
+// moves by at most one or two when names are added. Fewer: none.
+inline constexpr double kHeldOutShare = 0.1;
+inline constexpr std::size_t kMinSentencesToHoldOut = 20;
+// The positions in `names` held out, increasing.
+std::vector<std::size_t> held_out_indices(const std::vector<std::string>& names, std::uint64_t seed);
+
+// The utterances of `split` held_out_indices() chooses by their names, moved out of it (and
+// their fits from `fits` into `held_fits`, when `fits` is given: one per utterance).
+PreparedSplit hold_out_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits,
+                                  std::vector<SentenceFit>* held_fits, std::uint64_t seed);
 
 }  // namespace talkhead

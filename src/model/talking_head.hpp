@@ -40,6 +40,10 @@ struct TrainOptions {
   int min_frames_per_state = 12;
   std::uint64_t seed = 1;
   bool pose_normalise = true;
+  // With no validation sentences: validate on utterances held out of the training ones
+  // (frontend/utterances.hpp's hold_out_utterances with `seed`; none when there are fewer
+  // than kMinSentencesToHoldOut), as long takes are too few to hold whole files out.
+  bool hold_out_utterances = false;
   // Audio context of the state models: Y is the standardised MFCC of frames t-k..t+k (k = 0:
   // the paper's single frame). Chosen on validation (docs/methods.md).
   int audio_context = 0;
@@ -91,6 +95,7 @@ struct TrainReport {
   std::vector<TaskTiming> tasks;
   // The training sentences held out to validate when no validation split was given.
   std::vector<std::string> held_out;
+  bool held_out_utterances = false;  // held_out names utterances cut from the takes (NAME@FIRST)
 };
 
 // Where a sentence's phone labels came from: its transcript or alignment, or phone recognition.

@@ -231,6 +231,7 @@ class TrainingSteps {
     std::vector<std::size_t> todo;               // the states with enough data for a model
     std::uint64_t sentences = 0, utterances = 0, frames = 0, no_face = 0;
     DataCoverage coverage;
+    std::vector<std::string> held_out;  // utterances held out to validate (hold_out_utterances)
   };
 
   static TalkingHeadModel skeleton(const TrainOptions& options) {
@@ -277,10 +278,16 @@ class TrainingSteps {
     for (const auto& fit : fits) file_psnr.push_back(fit.psnr_db);
     cut_into_utterances(train, &fits);
     cut_into_utterances(validation, &vfits);
+    std::vector<std::string> held_out;
+    if (options.hold_out_utterances && validation.sentences.empty()) {
+      validation = hold_out_utterances(train, &fits, &vfits, options.seed);
+      for (const auto& u : validation.sentences) held_out.push_back(u.name);
+    }
     const auto& sentences = train.sentences;
     if (sentences.size() < 2) throw InputError("training data", kTooFewUtterances);
     const AppearanceModel aam = aam_of(aam_bytes);
     Features f{skeleton(options)};
+    f.held_out = std::move(held_out);
     f.coverage = data_coverage(sentences);
     TalkingHeadModel& m = f.base;
     SsgpdmVlmm& core = *m.ssgpdm_;
@@ -522,6 +529,10 @@ class TrainingSteps {
     report.sentences = f.sentences;
     report.utterances = f.utterances;
     report.coverage = f.coverage;
+    if (!f.held_out.empty()) {
+      report.held_out = f.held_out;
+      report.held_out_utterances = true;
+    }
     report.frames = f.frames;
     report.no_face_frames = f.no_face;
     report.states = S;
@@ -570,6 +581,8 @@ class TrainingSteps {
     for (std::uint64_t v : {c.phones, c.visemes}) w.put<std::uint64_t>(v);
     w.put<std::uint64_t>(c.phones_missing.size());
     for (const auto& p : c.phones_missing) w.put_string(p);
+    w.put<std::uint64_t>(f.held_out.size());
+    for (const auto& name : f.held_out) w.put_string(name);
     return w.bytes();
   }
 
@@ -616,6 +629,8 @@ class TrainingSteps {
     c.visemes = r.get<std::uint64_t>();
     c.phones_missing.resize(r.count(64));
     for (auto& p : c.phones_missing) p = r.string();
+    f.held_out.resize(r.count(1u << 24));
+    for (auto& name : f.held_out) name = r.string();
     return f;
   }
 };
@@ -682,7 +697,8 @@ TaskGraph training_graph(const TrainingSource& source, const TrainOptions& optio
   }
   // Needed by no task here (by the scores): last in the graph's order, so any other ready
   // task runs first; with no inputs they are ready from the start.
-  if (source.recognised) add_frontend(TrainingPart::recognised, source.validation);
+  if (source.recognised)
+    add_frontend(TrainingPart::recognised, source.recognised_of_train ? source.train : source.validation);
   g.add({"model", model_inputs, [options](const TaskInputs& in) {
            std::vector<const std::string*> methods, buckets;
            for (const auto& t : method_types())

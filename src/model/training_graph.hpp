@@ -40,6 +40,9 @@ const char* to_string(TrainingPart part);
 struct TrainingSource {
   std::size_t train = 0, validation = 0;  // sentences in each split, before any is left out
   bool recognised = false;                // the validation sentences also by phone recognition
+  // The recognised part labels the training sentences instead (the validation utterances are
+  // held out of them: TrainOptions::hold_out_utterances).
+  bool recognised_of_train = false;
   // Sentences [first, last) of a part, prepared (a bad one throws its InputError, or is left
   // out and listed in `skipped`, as the source chooses). Called from any thread.
   std::function<PreparedSplit(TrainingPart part, std::size_t first, std::size_t last)> prepare;

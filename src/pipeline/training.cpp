@@ -21,42 +21,74 @@ namespace talkhead {
 
 namespace {
 
+// The utterances held out of the training takes (as the features task holds them out), with
+// their aligned labels, or with their recognised ones (the takes' recognised labels cut where
+// the aligned ones are).
+PreparedSplit held_out_utterances_of(const TaskInputs& in, std::size_t chunks, std::uint64_t seed, bool recognised) {
+  const PreparedSplit whole = prepared_part(in, TrainingPart::train, chunks);
+  PreparedSplit aligned = whole;
+  cut_into_utterances(aligned, nullptr);
+  PreparedSplit held = hold_out_utterances(aligned, nullptr, nullptr, seed);
+  if (!recognised) return held;
+  PreparedSplit cut = prepared_part(in, TrainingPart::recognised, chunks);
+  cut_into_utterances(cut, nullptr, &whole);
+  std::set<std::string> names;
+  for (const auto& s : held.sentences) names.insert(s.name);
+  PreparedSplit out;
+  for (std::size_t i = 0; i < cut.sentences.size(); ++i)
+    if (names.count(cut.sentences[i].name)) {
+      out.sentences.push_back(std::move(cut.sentences[i]));
+      out.media.push_back(cut.media[i]);
+    }
+  return out;
+}
+
+// What scores a method: validation sentences, or utterances held out of the training takes.
+struct ScoringInputs {
+  std::size_t chunks = 0;
+  bool recognised = false;
+  bool utterances = false;  // held out of the training takes (chunks: the training part's)
+  std::uint64_t seed = 1;
+};
+
 // Scores of one method: with aligned labels, then (when given) recognised ones.
-std::string score_task(const TaskInputs& in, const std::string& method, std::size_t chunks, bool recognised,
-                       const Cache& cache) {
+std::string score_task(const TaskInputs& in, const std::string& method, const ScoringInputs& s, const Cache& cache) {
   const TalkingHeadModel model = TalkingHeadModel::read(in.at("model"), "trained model");
-  const PreparedSplit aligned = prepared_part(in, TrainingPart::validation, chunks);
+  const PreparedSplit aligned = s.utterances ? held_out_utterances_of(in, s.chunks, s.seed, false)
+                                             : prepared_part(in, TrainingPart::validation, s.chunks);
   BinaryWriter w;
   if (aligned.sentences.empty()) return w.bytes();  // every one left out: no scores, as without validation
   auto add = [&](const PreparedSplit& p, LabelOrigin origin) {
-    const MethodSummary s = evaluate({&model}, p.sentences, p.media, {method}, SynthesisOptions{}, cache).methods.at(0);
+    const MethodSummary m = evaluate({&model}, p.sentences, p.media, {method}, SynthesisOptions{}, cache).methods.at(0);
     w.put<std::uint8_t>(origin == LabelOrigin::aligned ? 0 : 1);
-    w.put<double>(s.acc);
-    w.put<double>(s.amse);
-    w.put<std::uint64_t>(s.sentences);
-    for (double v : {s.lips.opening_cc, s.lips.opening_cc_speech, s.lips.width_cc, s.lips.lmd_px}) w.put<double>(v);
+    w.put<double>(m.acc);
+    w.put<double>(m.amse);
+    w.put<std::uint64_t>(m.sentences);
+    for (double v : {m.lips.opening_cc, m.lips.opening_cc_speech, m.lips.width_cc, m.lips.lmd_px}) w.put<double>(v);
   };
   add(aligned, LabelOrigin::aligned);
-  if (recognised) {
-    const PreparedSplit p = prepared_part(in, TrainingPart::recognised, chunks);
-    if (p.media != aligned.media) throw InputError("validation split", "sentences differ between label kinds");
-    add(p, LabelOrigin::recognised);
+  if (s.recognised) {
+    const PreparedSplit p = s.utterances ? held_out_utterances_of(in, s.chunks, s.seed, true)
+                                         : prepared_part(in, TrainingPart::recognised, s.chunks);
+    if (!s.utterances && p.media != aligned.media)
+      throw InputError("validation split", "sentences differ between label kinds");
+    if (!p.sentences.empty()) add(p, LabelOrigin::recognised);
   }
   return w.bytes();
 }
 
 // One scores/METHOD task per method the model will hold.
-void add_scoring(TaskGraph& g, const TrainOptions& options, std::size_t chunks, bool recognised, const Cache& cache) {
-  if (chunks == 0) return;
+void add_scoring(TaskGraph& g, const TrainOptions& options, const ScoringInputs& s, const Cache& cache) {
+  if (s.chunks == 0) return;
+  const TrainingPart part = s.utterances ? TrainingPart::train : TrainingPart::validation;
   std::vector<std::string> inputs{"model"};
-  for (std::size_t k = 0; k < chunks; ++k) {
-    inputs.push_back(training::chunk_id("frontend", TrainingPart::validation, k));
-    if (recognised) inputs.push_back(training::chunk_id("frontend", TrainingPart::recognised, k));
+  for (std::size_t k = 0; k < s.chunks; ++k) {
+    inputs.push_back(training::chunk_id("frontend", part, k));
+    if (s.recognised) inputs.push_back(training::chunk_id("frontend", TrainingPart::recognised, k));
   }
   for (const auto& method : training::methods_of(options))
-    g.add({"scores/" + method, inputs, [method, chunks, recognised, cache](const TaskInputs& in) {
-             return score_task(in, method, chunks, recognised, cache);
-           }});
+    g.add({"scores/" + method, inputs,
+           [method, s, cache](const TaskInputs& in) { return score_task(in, method, s, cache); }});
 }
 
 // The held-out sentences of `train`, moved out of it.
@@ -98,7 +130,7 @@ TalkingHeadModel train_model(const PreparedSplit& train, const TrainOptions& opt
     throw std::invalid_argument("train_model: validation and recognised sentences differ");
   if (utterance_count(train.sentences) < 2) throw InputError("training data", kTooFewUtterances);
   TaskGraph graph = talkhead::training_graph(TrainingSource::of(train, validation, recognised), options, cache);
-  add_scoring(graph, options, training::chunks(validation.sentences.size()), !recognised.sentences.empty(), cache);
+  add_scoring(graph, options, {training::chunks(validation.sentences.size()), !recognised.sentences.empty()}, cache);
   return run_training(graph, report);
 }
 
@@ -208,20 +240,25 @@ std::vector<SentenceFiles> training_sentences(const TrainRequest& request) {
 }
 
 TaskGraph training_graph(const TrainRequest& request, const Cache& cache) {
-  const TrainOptions options = resolved_train_options(request);
+  TrainOptions options = resolved_train_options(request);
   auto parts = std::make_shared<std::array<std::vector<SentenceFiles>, 3>>();
   (*parts)[0] = training_sentences(request);
   if (!request.validation.empty()) {
     if (request.corpus.empty())
       throw InputError(request.validation.string(), "a validation split needs the corpus it names (train CORPUS)");
     (*parts)[1] = read_split(request.validation, scan_corpus(request.corpus));
-  } else if (request.hold_out) (*parts)[1] = hold_out((*parts)[0], options.seed);
-  (*parts)[2] = (*parts)[1];
+  } else if (request.hold_out) {
+    (*parts)[1] = hold_out((*parts)[0], options.seed);
+    // Too few files to hold any out (long takes): utterances cut from them instead.
+    options.hold_out_utterances = (*parts)[1].empty();
+  }
+  (*parts)[2] = options.hold_out_utterances ? (*parts)[0] : (*parts)[1];
   for (auto& s : (*parts)[2]) s.lab = s.textgrid = s.align = s.transcript = std::nullopt;  // recognised
   TrainingSource source;
   source.train = (*parts)[0].size();
   source.validation = (*parts)[1].size();
-  source.recognised = source.validation > 0;
+  source.recognised = source.validation > 0 || options.hold_out_utterances;
+  source.recognised_of_train = options.hold_out_utterances;
   source.prepare = [parts, frontend = request.frontend, cache, skip_bad = request.skip_bad](
                        TrainingPart part, std::size_t first, std::size_t last) {
     const auto& all = (*parts)[static_cast<std::size_t>(part)];
@@ -240,7 +277,9 @@ TaskGraph training_graph(const TrainRequest& request, const Cache& cache) {
     return p;
   };
   TaskGraph g = talkhead::training_graph(source, options, cache);
-  add_scoring(g, options, training::chunks(source.validation), source.recognised, cache);
+  ScoringInputs scoring{training::chunks(source.validation), source.recognised, false, options.seed};
+  if (options.hold_out_utterances) scoring = {training::chunks(source.train), true, true, options.seed};
+  add_scoring(g, options, scoring, cache);
   return g;
 }
 
@@ -277,16 +316,7 @@ std::vector<std::string> skipped_by(const std::string& task, const std::string& 
 }
 
 std::vector<std::size_t> held_out_validation(const std::vector<std::string>& names, std::uint64_t seed) {
-  if (names.size() < kMinSentencesToHoldOut) return {};
-  const auto count = std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(kHeldOutShare * names.size())));
-  std::vector<std::pair<std::uint64_t, std::size_t>> order;
-  for (std::size_t i = 0; i < names.size(); ++i)
-    order.emplace_back(fnv1a64(std::to_string(seed) + "|" + names[i]), i);
-  std::sort(order.begin(), order.end());
-  std::vector<std::size_t> out;
-  for (std::size_t k = 0; k < count; ++k) out.push_back(order[k].second);
-  std::sort(out.begin(), out.end());
-  return out;
+  return held_out_indices(names, seed);
 }
 
 std::vector<std::string> held_out_sentences(const TrainRequest& request) {
@@ -302,7 +332,7 @@ std::vector<std::string> held_out_sentences(const TrainRequest& request) {
 TalkingHeadModel train_from_corpus(const TrainRequest& request, const Cache& cache, TrainReport* report) {
   const std::vector<std::string> held_out = held_out_sentences(request);
   TalkingHeadModel m = run_training(training_graph(request, cache), report, request.skipped);
-  if (report) report->held_out = held_out;
+  if (report && !held_out.empty()) report->held_out = held_out;  // else: utterances, if any
   return m;
 }
 

@@ -17,6 +17,7 @@
 
 #include "core/task_graph.hpp"
 #include "model/talking_head.hpp"
+#include "frontend/utterances.hpp"
 #include "pipeline/prepared_split.hpp"
 
 namespace talkhead {
@@ -51,13 +52,11 @@ struct TrainRequest {
   std::function<void(const std::string&)> skipped;
 };
 
-// Without a validation split, training holds out kHeldOutShare of the training sentences
-// (rounded, at least 2) when it has at least kMinSentencesToHoldOut: those whose hash of the
-// seed and their name is smallest, so the choice is the same on every machine and moves by
-// at most a sentence or two when sentences are added. Fewer sentences: none held out.
-inline constexpr double kHeldOutShare = 0.1;
-inline constexpr std::size_t kMinSentencesToHoldOut = 20;
-// The positions in `names` held out, increasing.
+// Without a validation split, training holds out sentences by frontend/utterances.hpp's rule
+// (kHeldOutShare of them when there are at least kMinSentencesToHoldOut) when it has that
+// many files; with fewer files (long takes) it holds out utterances by the same rule, cut
+// from the training takes (TrainOptions::hold_out_utterances). The positions in `names` held
+// out, increasing.
 std::vector<std::size_t> held_out_validation(const std::vector<std::string>& names, std::uint64_t seed);
 // The names of the sentences `request` holds out (none with a validation split or without
 // hold_out). Reads the corpus's listing and the split file (InputError as prepare_split).

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -121,4 +122,53 @@ TEST(CliTakes, MediaFilesWithTranscriptFilesTrainAndReportTheirSpeech) {
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("a-words.txt: not a media file"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.thm"));
+}
+
+// One take of the 40 embedded training sentences (2 minutes) and no validation split: too
+// few files to hold one out, so utterances of the take are held out, scored with aligned and
+// recognised phones, and synth's default is chosen by their scores.
+TEST(CliTakes, WithoutValidationUtterancesOfTheTakeAreHeldOutAndScored) {
+  const auto dir = temp_dir("cli-takes-holdout");
+  const auto takes = dir / "takes";
+  auto r = make_takes(quote(mini_corpus().string()) + " " + quote((mini_corpus() / "splits/train.txt").string()) + " " +
+                      quote(takes.string()) + " --seconds 200");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string cache = " --cache " + quote((dir / "cache").string());
+  r = run_talkhead("-q train " + quote(takes.string()) + cache +
+                   " --max-frames 20 --texture-scale 0.25 --methods phone-regression,window-regression --json -o " +
+                   quote((dir / "m.thm").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["sentences"], 1);
+  const auto& held = j["held_out"];
+  ASSERT_GE(held.size(), 2u) << j.dump();
+  for (const auto& name : held) EXPECT_EQ(name.get<std::string>().rfind("take_000@", 0), 0u) << name;
+  EXPECT_NE(r.err.find("utterances of the takes held out"), std::string::npos) << r.err;
+  // Every utterance is trained on or held out, none both.
+  auto info = run_talkhead("corpus info " + quote(takes.string()) + " --speech --json" + cache);
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto speech = nlohmann::json::parse(info.out)["speech"];
+  EXPECT_EQ(speech["utterances"].get<std::size_t>(), j["utterances"].get<std::size_t>() + held.size());
+  // Scores of both methods with both label kinds, on the held-out utterances.
+  std::map<std::string, double> aligned;
+  int recognised = 0;
+  for (const auto& v : j["validation"]) {
+    EXPECT_EQ(v["sentences"].get<std::size_t>(), held.size()) << v.dump();
+    EXPECT_GT(v["acc"].get<double>(), 0.0) << v.dump();
+    if (v["labels"] == "aligned") aligned[v["method"]] = v["acc"];
+    recognised += v["labels"] == "recognised";
+  }
+  ASSERT_EQ(aligned.size(), 2u) << j.dump();
+  EXPECT_EQ(recognised, 2);
+  const std::string best = aligned["phone-regression"] > aligned["window-regression"] ? "phone-regression"
+                                                                                     : "window-regression";
+  EXPECT_EQ(j["default_aligned"], best);
+  // Without hold-out nothing is scored.
+  r = run_talkhead("-q train " + quote(takes.string()) + cache +
+                   " --max-frames 20 --texture-scale 0.25 --methods phone-regression --no-validation --json -o " +
+                   quote((dir / "n.thm").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto n = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(n["validation"].empty()) << n.dump();
+  EXPECT_TRUE(n["held_out"].empty());
 }

@@ -106,9 +106,85 @@ TEST(Utterances, SentencesAndFitsAreCutAlike) {
     EXPECT_EQ(s.audio(0, 0), fits[i].params(0, 1));
   }
   EXPECT_EQ(split.sentences[1].audio(0, 0), 155.0);
+  EXPECT_EQ(split.sentences[0].first_frame, 0u);
+  EXPECT_EQ(split.sentences[1].first_frame, 155u);  // its place in the take, for its fit
+  EXPECT_EQ(piece_of(fits[0], {5, 3}).params(0, 1), 5.0);
+  EXPECT_THROW(piece_of(fits[0], {154, 2}), std::invalid_argument);
   EXPECT_NEAR(split.sentences[0].seconds + split.sentences[1].seconds, d.seconds, 1e-12);
   fits.emplace_back();
   EXPECT_THROW(cut_into_utterances(split, &fits), std::invalid_argument);
+}
+
+// Recognised labels carry other silences: they are cut where the aligned labels of the same
+// take are, and a take the aligned split lacks is left out.
+TEST(Utterances, ASplitIsCutWhereAnotherOfTheSameTakesIs) {
+  PreparedSplit aligned, recognised;
+  SentenceData d;
+  d.name = "take";
+  d.labels = runs({{"AA", 150}, {"SIL", 10}, {"B", 150}});
+  d.frames = d.labels.size();
+  d.audio = FeatureMatrix::Zero(static_cast<Eigen::Index>(d.frames), 1);
+  aligned.sentences = {d};
+  aligned.media = {"take.mp4"};
+  SentenceData r = d;
+  r.labels = runs({{"AA", 40}, {"SIL", 20}, {"B", 250}});  // its pause elsewhere
+  SentenceData other = r;
+  other.name = "other";
+  recognised.sentences = {r, other};
+  recognised.media = {"take.mp4", "other.mp4"};
+  ASSERT_EQ(utterance_spans(r.labels).size(), 2u);
+  cut_into_utterances(recognised, nullptr, &aligned);
+  ASSERT_EQ(recognised.sentences.size(), 2u);
+  EXPECT_EQ(recognised.sentences[0].name, "take@000000");
+  EXPECT_EQ(recognised.sentences[1].name, "take@000155");
+  EXPECT_EQ(recognised.sentences[1].first_frame, 155u);
+  EXPECT_EQ(recognised.sentences[1].labels.front().phone, "B");  // the recognised labels, cut
+}
+
+// The hold-out rule: 10 % (at least 2) of 20 or more, by the hash of seed and name, so the
+// same names give the same choice in any order and another seed another one.
+TEST(Utterances, HeldOutUtterancesFollowTheRuleAndLeaveTheRest) {
+  std::vector<std::string> names;
+  for (int k = 0; k < 19; ++k) names.push_back("take@" + std::to_string(1000 + k * 80));
+  EXPECT_TRUE(held_out_indices(names, 1).empty());
+  names.push_back("take@999999");
+  const auto held = held_out_indices(names, 1);
+  ASSERT_EQ(held.size(), 2u);
+  EXPECT_LT(held[0], held[1]);
+  std::vector<std::string> reversed(names.rbegin(), names.rend());
+  const auto again = held_out_indices(reversed, 1);
+  ASSERT_EQ(again.size(), 2u);
+  EXPECT_EQ(reversed[again[1]], names[held[0]]);
+  EXPECT_EQ(reversed[again[0]], names[held[1]]);
+  std::vector<std::size_t> other_seed;
+  for (std::uint64_t seed = 2; seed < 6 && other_seed.empty(); ++seed)
+    if (held_out_indices(names, seed) != held) other_seed = held_out_indices(names, seed);
+  EXPECT_FALSE(other_seed.empty());
+  for (int k = 0; k < 20; ++k) names.push_back("more@" + std::to_string(k));
+  EXPECT_EQ(held_out_indices(names, 1).size(), 4u);  // 10 % of 40
+
+  PreparedSplit split;
+  std::vector<SentenceFit> fits;
+  for (const auto& n : names) {
+    SentenceData s;
+    s.name = n;
+    split.sentences.push_back(s);
+    split.media.push_back(n + ".mp4");
+    SentenceFit f;
+    f.psnr_db = static_cast<double>(split.sentences.size());
+    fits.push_back(f);
+  }
+  std::vector<SentenceFit> held_fits;
+  const PreparedSplit out = hold_out_utterances(split, &fits, &held_fits, 1);
+  ASSERT_EQ(out.sentences.size(), 4u);
+  ASSERT_EQ(held_fits.size(), 4u);
+  EXPECT_EQ(split.sentences.size(), names.size() - 4);
+  EXPECT_EQ(fits.size(), split.sentences.size());
+  const auto chosen = held_out_indices(names, 1);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(out.sentences[k].name, names[chosen[k]]);
+    EXPECT_EQ(held_fits[k].psnr_db, static_cast<double>(chosen[k] + 1));  // its own fit went with it
+  }
 }
 
 // Minutes of speech and what they cover: frames of SIL or without a label add time, not speech.
