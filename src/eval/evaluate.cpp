@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <map>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -108,6 +109,24 @@ SentenceScore score(const TalkingHeadModel& model, const SentenceFit& fit, const
 Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const std::vector<SentenceData>& test,
                     const std::vector<std::filesystem::path>& media, std::vector<std::string> methods,
                     const SynthesisOptions& base, const Cache& cache) {
+  // Ground truth per model (each has its own AAM), each media file fitted once.
+  std::vector<std::filesystem::path> unique;
+  std::map<std::filesystem::path, std::size_t> at;
+  for (const auto& m : media)
+    if (at.emplace(m, unique.size()).second) unique.push_back(m);
+  std::vector<std::vector<SentenceFit>> fits;
+  for (const auto* m : models) {
+    const std::vector<SentenceFit> whole = fit_sentences(m->aam(), unique, cache);
+    fits.emplace_back();
+    for (std::size_t i = 0; i < test.size(); ++i)
+      fits.back().push_back(fit_of(whole[at.at(media[i])], test[i], media[i].string()));
+  }
+  return evaluate(models, test, media, std::move(methods), base, fits);
+}
+
+Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const std::vector<SentenceData>& test,
+                    const std::vector<std::filesystem::path>& media, std::vector<std::string> methods,
+                    const SynthesisOptions& base, const std::vector<std::vector<SentenceFit>>& fits) {
   struct Chosen {
     std::string name;
     const TalkingHeadModel* model;
@@ -134,11 +153,11 @@ Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const st
     if (!dup) unique.push_back(m);
   }
   chosen = unique;
-  // Ground truth per model (each has its own AAM).
-  std::vector<std::vector<SentenceFit>> fits;
-  for (const auto* m : models) {
-    fits.push_back(fit_sentences(m->aam(), media, cache));
-    for (std::size_t i = 0; i < test.size(); ++i) fits.back()[i] = fit_of(fits.back()[i], test[i], media[i].string());
+  if (fits.size() != models.size()) throw std::invalid_argument("evaluate: one set of fits per model is needed");
+  for (const auto& f : fits) {
+    if (f.size() != test.size()) throw std::invalid_argument("evaluate: one fit per sentence is needed");
+    for (std::size_t i = 0; i < test.size(); ++i)
+      if (f[i].failed.size() != test[i].frames) throw std::invalid_argument("evaluate: a fit of other frames");
   }
   std::vector<std::vector<SentenceScore>> scores(chosen.size(), std::vector<SentenceScore>(test.size()));
   std::vector<std::vector<double>> seconds(chosen.size(), std::vector<double>(test.size()));

@@ -27,9 +27,18 @@ struct Evaluation {
 Evaluation summarise_evaluation(const std::vector<std::string>& names, std::vector<std::vector<SentenceScore>> scores,
                                 std::vector<std::vector<double>> seconds);
 
+// Each model's methods (all, when `methods` is empty) on the test sentences, against the fits
+// of their media by the model's own AAM (cached; a media file shared by several utterances is
+// fitted once). InputError naming the media for a sentence that fails.
 Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const std::vector<SentenceData>& test,
                     const std::vector<std::filesystem::path>& media, std::vector<std::string> methods,
                     const SynthesisOptions& base, const Cache& cache);
+
+// The same against fits given: fits[m][i], model m's fit of sentence i, of its frames exactly
+// (std::invalid_argument otherwise).
+Evaluation evaluate(const std::vector<const TalkingHeadModel*>& models, const std::vector<SentenceData>& test,
+                    const std::vector<std::filesystem::path>& media, std::vector<std::string> methods,
+                    const SynthesisOptions& base, const std::vector<std::vector<SentenceFit>>& fits);
 
 // Every method of `model` on validation sentences: with their aligned labels and, when
 // `recognised` is not empty (the same sentences labelled by phone recognition), with those.

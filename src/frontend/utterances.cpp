@@ -55,10 +55,11 @@ std::vector<std::string> names_of(const PreparedSplit& split) {
 
 }  // namespace
 
-std::vector<UtteranceSpan> utterance_spans(const std::vector<FrameLabel>& labels) {
+std::vector<UtteranceSpan> utterance_spans(const std::vector<FrameLabel>& labels, const std::vector<double>& jumps) {
   const std::size_t n = labels.size();
   if (n == 0) return {};
   if (n <= kWholeUtteranceFrames) return {{0, n}};
+  const bool jumps_known = jumps.size() == n;
   std::vector<std::size_t> cuts;  // frames where an utterance starts, after the first
   std::size_t start = 0;
   for (std::size_t k = 0; k < n;) {
@@ -68,11 +69,17 @@ std::vector<UtteranceSpan> utterance_spans(const std::vector<FrameLabel>& labels
     }
     std::size_t end = k;
     while (end < n && labels[end].phone == "SIL") ++end;
-    const std::size_t middle = k + (end - k) / 2;
-    if (end - k >= kMinPauseFrames && k > 0 && end < n && middle - start >= kMinUtteranceFrames &&
-        n - middle >= kMinUtteranceFrames) {
-      cuts.push_back(middle);
-      start = middle;
+    std::size_t cut = k + (end - k) / 2;
+    if (jumps_known) {  // a jump cut inside the pause, if there is one, keeping silence either side
+      std::size_t best = k + 1;
+      for (std::size_t j = k + 1; j < end; ++j)
+        if (jumps[j] > jumps[best]) best = j;
+      if (best < end && jumps[best] >= kJumpCutShare) cut = best;
+    }
+    if (end - k >= kMinPauseFrames && k > 0 && end < n && cut - start >= kMinUtteranceFrames &&
+        n - cut >= kMinUtteranceFrames) {
+      cuts.push_back(cut);
+      start = cut;
     }
     k = end;
   }
@@ -86,16 +93,40 @@ std::vector<UtteranceSpan> utterance_spans(const std::vector<FrameLabel>& labels
   return out;
 }
 
+std::vector<double> face_jumps(const SentenceFit& fit) {
+  const auto& points = fit.detected68.empty() ? fit.landmarks68 : fit.detected68;
+  std::vector<double> out(points.size(), 0.0);
+  for (std::size_t k = 1; k < points.size(); ++k) {
+    if (fit.failed.size() == points.size() && (fit.failed[k] || fit.failed[k - 1])) continue;
+    const Shape& p = points[k];
+    if (p.rows() == 0 || points[k - 1].rows() != p.rows()) continue;
+    const double size = std::sqrt((p.rowwise() - p.colwise().mean()).rowwise().squaredNorm().mean());
+    if (size <= 0) continue;
+    out[k] = (p - points[k - 1]).rowwise().norm().mean() / size;
+  }
+  return out;
+}
+
+UtteranceCuts utterance_cuts(const PreparedSplit& split, const std::vector<SentenceFit>* fits) {
+  if (fits && fits->size() != split.sentences.size())
+    throw std::invalid_argument("utterance_cuts: one fit per sentence is needed");
+  UtteranceCuts out;
+  for (std::size_t i = 0; i < split.sentences.size(); ++i) {
+    const SentenceData& d = split.sentences[i];
+    out[d.name] = utterance_spans(d.labels, fits ? face_jumps((*fits)[i]) : std::vector<double>{});
+  }
+  return out;
+}
+
 std::size_t utterance_count(const std::vector<SentenceData>& sentences) {
   std::size_t n = 0;
   for (const auto& s : sentences) n += utterance_spans(s.labels).size();
   return n;
 }
 
-void cut_into_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits, const PreparedSplit* spans_from) {
-  std::map<std::string, const SentenceData*> by_name;
-  if (spans_from)
-    for (const auto& d : spans_from->sentences) by_name[d.name] = &d;
+void cut_into_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits, const UtteranceCuts* cuts) {
+  const UtteranceCuts own = cuts ? UtteranceCuts{} : utterance_cuts(split, fits);
+  if (!cuts) cuts = &own;
   if (fits && fits->size() != split.sentences.size())
     throw std::invalid_argument("cut_into_utterances: one fit per sentence is needed");
   PreparedSplit out;
@@ -113,11 +144,10 @@ void cut_into_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits, c
         throw std::invalid_argument("cut_into_utterances: a fit of another length than its labels");
     }
     std::vector<UtteranceSpan> spans;
-    if (!spans_from) {
-      spans = utterance_spans(d.labels);
-    } else if (const auto it = by_name.find(d.name); it != by_name.end() && it->second->frames == d.frames) {
-      spans = utterance_spans(it->second->labels);
-    }  // else: not in the other split, left out
+    if (const auto it = cuts->find(d.name); it != cuts->end()) {
+      const auto& c = it->second;
+      if (!c.empty() && c.back().first + c.back().frames == n) spans = c;
+    }  // else: not among the cuts (or of another length), left out
     for (const auto& s : spans) {
       out.sentences.push_back(spans.size() == 1 ? d : piece_of(d, s));
       out.media.push_back(split.media[i]);

@@ -209,6 +209,10 @@ PreparedSplit prepared_part(const TaskInputs& inputs, TrainingPart part, std::si
   return joined(chunk_inputs(inputs, "frontend", part, chunks));
 }
 
+std::vector<SentenceFit> fitted_part(const TaskInputs& inputs, TrainingPart part, std::size_t chunks) {
+  return fits_of(chunk_inputs(inputs, "fits", part, chunks));
+}
+
 PreparedSplit prepared_part(const std::map<std::string, std::string>& results, TrainingPart part) {
   std::vector<const std::string*> chunks;
   for (std::size_t k = 0;; ++k) {

@@ -73,5 +73,7 @@ TalkingHeadModel trained_model(const std::map<std::string, std::string>& results
 // The sentences of a part's front-end chunks, in order (what a scoring task reads).
 PreparedSplit prepared_part(const std::map<std::string, std::string>& results, TrainingPart part);
 PreparedSplit prepared_part(const TaskInputs& inputs, TrainingPart part, std::size_t chunks);
+// The fits of a part's fit chunks, one per sentence of prepared_part(), trimmed to its frames.
+std::vector<SentenceFit> fitted_part(const TaskInputs& inputs, TrainingPart part, std::size_t chunks);
 
 }  // namespace talkhead

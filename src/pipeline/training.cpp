@@ -13,6 +13,7 @@
 #include "core/binary.hpp"
 #include "core/text.hpp"
 #include "corpus/corpus.hpp"
+#include "corpus/inspect.hpp"
 #include "eval/evaluate.hpp"
 #include "frontend/utterances.hpp"
 #include "model/training_graph.hpp"
@@ -21,24 +22,33 @@ namespace talkhead {
 
 namespace {
 
-// The utterances held out of the training takes (as the features task holds them out), with
-// their aligned labels, or with their recognised ones (the takes' recognised labels cut where
-// the aligned ones are).
-PreparedSplit held_out_utterances_of(const TaskInputs& in, std::size_t chunks, std::uint64_t seed, bool recognised) {
-  const PreparedSplit whole = prepared_part(in, TrainingPart::train, chunks);
-  PreparedSplit aligned = whole;
-  cut_into_utterances(aligned, nullptr);
-  PreparedSplit held = hold_out_utterances(aligned, nullptr, nullptr, seed);
+// Sentences to score a method on, with their fits by the model's AAM.
+struct ScoredPart {
+  PreparedSplit split;
+  std::vector<SentenceFit> fits;
+};
+
+// The utterances held out of the training takes, as the features task holds them out (cut by
+// the labels and the jumps of the takes' fits, the graph's), with their aligned labels, or
+// with their recognised ones cut at the same frames.
+ScoredPart held_out_utterances_of(const TaskInputs& in, std::size_t chunks, std::uint64_t seed, bool recognised) {
+  PreparedSplit aligned = prepared_part(in, TrainingPart::train, chunks);
+  std::vector<SentenceFit> fits = fitted_part(in, TrainingPart::train, chunks);
+  const UtteranceCuts cuts = utterance_cuts(aligned, &fits);
+  cut_into_utterances(aligned, &fits, &cuts);
+  ScoredPart held;
+  held.split = hold_out_utterances(aligned, &fits, &held.fits, seed);
   if (!recognised) return held;
   PreparedSplit cut = prepared_part(in, TrainingPart::recognised, chunks);
-  cut_into_utterances(cut, nullptr, &whole);
-  std::set<std::string> names;
-  for (const auto& s : held.sentences) names.insert(s.name);
-  PreparedSplit out;
+  cut_into_utterances(cut, nullptr, &cuts);
+  std::map<std::string, std::size_t> at;
+  for (std::size_t i = 0; i < held.split.sentences.size(); ++i) at[held.split.sentences[i].name] = i;
+  ScoredPart out;
   for (std::size_t i = 0; i < cut.sentences.size(); ++i)
-    if (names.count(cut.sentences[i].name)) {
-      out.sentences.push_back(std::move(cut.sentences[i]));
-      out.media.push_back(cut.media[i]);
+    if (const auto it = at.find(cut.sentences[i].name); it != at.end()) {
+      out.split.sentences.push_back(std::move(cut.sentences[i]));
+      out.split.media.push_back(cut.media[i]);
+      out.fits.push_back(held.fits[it->second]);
     }
   return out;
 }
@@ -54,25 +64,32 @@ struct ScoringInputs {
 // Scores of one method: with aligned labels, then (when given) recognised ones.
 std::string score_task(const TaskInputs& in, const std::string& method, const ScoringInputs& s, const Cache& cache) {
   const TalkingHeadModel model = TalkingHeadModel::read(in.at("model"), "trained model");
-  const PreparedSplit aligned = s.utterances ? held_out_utterances_of(in, s.chunks, s.seed, false)
-                                             : prepared_part(in, TrainingPart::validation, s.chunks);
   BinaryWriter w;
-  if (aligned.sentences.empty()) return w.bytes();  // every one left out: no scores, as without validation
-  auto add = [&](const PreparedSplit& p, LabelOrigin origin) {
-    const MethodSummary m = evaluate({&model}, p.sentences, p.media, {method}, SynthesisOptions{}, cache).methods.at(0);
+  auto add = [&](const PreparedSplit& p, const std::vector<SentenceFit>* fits, LabelOrigin origin) {
+    const MethodSummary m = (fits ? evaluate({&model}, p.sentences, p.media, {method}, SynthesisOptions{}, std::vector<std::vector<SentenceFit>>{*fits})
+                                  : evaluate({&model}, p.sentences, p.media, {method}, SynthesisOptions{}, cache))
+                                .methods.at(0);
     w.put<std::uint8_t>(origin == LabelOrigin::aligned ? 0 : 1);
     w.put<double>(m.acc);
     w.put<double>(m.amse);
     w.put<std::uint64_t>(m.sentences);
     for (double v : {m.lips.opening_cc, m.lips.opening_cc_speech, m.lips.width_cc, m.lips.lmd_px}) w.put<double>(v);
   };
-  add(aligned, LabelOrigin::aligned);
+  if (s.utterances) {
+    const ScoredPart aligned = held_out_utterances_of(in, s.chunks, s.seed, false);
+    if (aligned.split.sentences.empty()) return w.bytes();  // too few utterances: no scores
+    add(aligned.split, &aligned.fits, LabelOrigin::aligned);
+    const ScoredPart recognised = held_out_utterances_of(in, s.chunks, s.seed, true);
+    if (!recognised.split.sentences.empty()) add(recognised.split, &recognised.fits, LabelOrigin::recognised);
+    return w.bytes();
+  }
+  const PreparedSplit aligned = prepared_part(in, TrainingPart::validation, s.chunks);
+  if (aligned.sentences.empty()) return w.bytes();  // every one left out: no scores, as without validation
+  add(aligned, nullptr, LabelOrigin::aligned);
   if (s.recognised) {
-    const PreparedSplit p = s.utterances ? held_out_utterances_of(in, s.chunks, s.seed, true)
-                                         : prepared_part(in, TrainingPart::recognised, s.chunks);
-    if (!s.utterances && p.media != aligned.media)
-      throw InputError("validation split", "sentences differ between label kinds");
-    if (!p.sentences.empty()) add(p, LabelOrigin::recognised);
+    const PreparedSplit p = prepared_part(in, TrainingPart::recognised, s.chunks);
+    if (p.media != aligned.media) throw InputError("validation split", "sentences differ between label kinds");
+    add(p, nullptr, LabelOrigin::recognised);
   }
   return w.bytes();
 }
@@ -84,11 +101,20 @@ void add_scoring(TaskGraph& g, const TrainOptions& options, const ScoringInputs&
   std::vector<std::string> inputs{"model"};
   for (std::size_t k = 0; k < s.chunks; ++k) {
     inputs.push_back(training::chunk_id("frontend", part, k));
+    if (s.utterances) inputs.push_back(training::chunk_id("fits", part, k));
     if (s.recognised) inputs.push_back(training::chunk_id("frontend", TrainingPart::recognised, k));
   }
   for (const auto& method : training::methods_of(options))
     g.add({"scores/" + method, inputs,
            [method, s, cache](const TaskInputs& in) { return score_task(in, method, s, cache); }});
+}
+
+// Whether a file is longer than one utterance may be (frontend/utterances.hpp), so that it
+// may be cut into several. Unreadable files count as short: training reports them.
+bool has_long_file(const std::vector<SentenceFiles>& files) {
+  for (const auto& r : inspect_corpus(files))
+    if (r.problem.empty() && r.frames > kWholeUtteranceFrames) return true;
+  return false;
 }
 
 // The held-out sentences of `train`, moved out of it.
@@ -249,8 +275,9 @@ TaskGraph training_graph(const TrainRequest& request, const Cache& cache) {
     (*parts)[1] = read_split(request.validation, scan_corpus(request.corpus));
   } else if (request.hold_out) {
     (*parts)[1] = hold_out((*parts)[0], options.seed);
-    // Too few files to hold any out (long takes): utterances cut from them instead.
-    options.hold_out_utterances = (*parts)[1].empty();
+    // Too few files to hold any out: utterances cut from them instead, when some file is long
+    // enough to be cut (otherwise each is one utterance, and there are too few of those too).
+    options.hold_out_utterances = (*parts)[1].empty() && has_long_file((*parts)[0]);
   }
   (*parts)[2] = options.hold_out_utterances ? (*parts)[0] : (*parts)[1];
   for (auto& s : (*parts)[2]) s.lab = s.textgrid = s.align = s.transcript = std::nullopt;  // recognised

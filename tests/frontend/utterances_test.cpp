@@ -1,6 +1,8 @@
 // Long recordings cut into utterances at pauses: spans with known answers.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "frontend/coverage.hpp"
 #include "frontend/utterances.hpp"
 
@@ -133,12 +135,45 @@ TEST(Utterances, ASplitIsCutWhereAnotherOfTheSameTakesIs) {
   recognised.sentences = {r, other};
   recognised.media = {"take.mp4", "other.mp4"};
   ASSERT_EQ(utterance_spans(r.labels).size(), 2u);
-  cut_into_utterances(recognised, nullptr, &aligned);
+  const UtteranceCuts cuts = utterance_cuts(aligned, nullptr);
+  cut_into_utterances(recognised, nullptr, &cuts);
   ASSERT_EQ(recognised.sentences.size(), 2u);
   EXPECT_EQ(recognised.sentences[0].name, "take@000000");
   EXPECT_EQ(recognised.sentences[1].name, "take@000155");
   EXPECT_EQ(recognised.sentences[1].first_frame, 155u);
   EXPECT_EQ(recognised.sentences[1].labels.front().phone, "B");  // the recognised labels, cut
+}
+
+// A pause holding a jump of the face (two recordings joined) is cut at the jump, not in its
+// middle; a small movement is no jump.
+TEST(Utterances, APauseIsCutAtAJumpCutOfTheVideo) {
+  const auto labels = runs({{"AA", 150}, {"SIL", 20}, {"B", 150}});  // the pause: frames 150-169
+  std::vector<double> jumps(labels.size(), 0.005);
+  EXPECT_EQ(utterance_spans(labels, jumps)[1].first, 160u);  // no jump: the middle
+  jumps[153] = 0.02;                                         // under kJumpCutShare
+  EXPECT_EQ(utterance_spans(labels, jumps)[1].first, 160u);
+  jumps[153] = 0.2;
+  EXPECT_EQ(utterance_spans(labels, jumps)[1].first, 153u);
+  jumps[150] = 0.5;  // the pause's first frame: a cut there would leave no silence before it
+  EXPECT_EQ(utterance_spans(labels, jumps)[1].first, 153u);
+
+  // From a fit: the face's points moved by a tenth of its size between frames 2 and 3.
+  SentenceFit fit;
+  Shape face(4, 2);
+  face << 0, 0, 10, 0, 0, 10, 10, 10;
+  for (int k = 0; k < 5; ++k) {
+    Shape p = face;
+    if (k >= 3) p.col(0).array() += 0.1 * std::sqrt(50.0);  // the RMS spread is sqrt(50)
+    fit.detected68.push_back(p);
+    fit.failed.push_back(false);
+  }
+  const auto j = face_jumps(fit);
+  ASSERT_EQ(j.size(), 5u);
+  EXPECT_EQ(j[0], 0.0);
+  EXPECT_NEAR(j[2], 0.0, 1e-12);
+  EXPECT_NEAR(j[3], 0.1, 1e-12);
+  fit.failed[3] = true;  // no face: no jump known
+  EXPECT_EQ(face_jumps(fit)[3], 0.0);
 }
 
 // The hold-out rule: 10 % (at least 2) of 20 or more, by the hash of seed and name, so the
