@@ -64,8 +64,10 @@ void set_methods(const TrainCommand& c, TrainOptions& o) {
 }
 
 // Minutes of speech and what it covers; a warning when it is too little.
-void print_coverage(const DataCoverage& c) {
+void print_coverage(const DataCoverage& c, const std::vector<FileSpeech>& files) {
   std::cerr << "train: " << coverage_line(c) << "\n";
+  for (const auto& f : files)
+    if (const auto w = file_speech_warning(f); !w.empty()) std::cerr << "train: warning: " << w << "\n";
   if (const auto w = coverage_warning(c); !w.empty()) std::cerr << "train: warning: " << w << "\n";
 }
 
@@ -136,7 +138,7 @@ int run_train(TrainCommand& c) {
   for (const auto& [name, sec] : report.method_seconds) std::cerr << ", " << name << " " << sec << " s";
   if (report.scoring_seconds > 0) std::cerr << ", validation scores " << report.scoring_seconds << " s";
   std::cerr << ") -> " << c.output << "\n";
-  print_coverage(report.coverage);
+  print_coverage(report.coverage, report.files);
   print_method_scores(std::cerr, model);
   if (c.json) {
     nlohmann::json j = training_json(report, model);

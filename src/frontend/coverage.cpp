@@ -37,6 +37,22 @@ DataCoverage data_coverage(const std::vector<SentenceData>& sentences) {
   return c;
 }
 
+std::vector<FileSpeech> file_speech(const std::vector<SentenceData>& files) {
+  std::vector<FileSpeech> out;
+  for (const auto& f : files) {
+    const DataCoverage c = data_coverage({f});
+    out.push_back({f.name, c.seconds, c.speech_seconds});
+  }
+  return out;
+}
+
+std::string file_speech_warning(const FileSpeech& f) {
+  if (f.seconds <= 0 || f.speech_seconds >= kMinSpeechShare * f.seconds) return "";
+  return fmt::format("{}: {:.1f} s of speech found in its {:.1f} s (a take without speech, or a transcript that "
+                     "does not fit it); trained on as silence",
+                     f.name, f.speech_seconds, f.seconds);
+}
+
 std::string coverage_warning(const DataCoverage& c) {
   const std::size_t all_visemes = viseme_classes().size() - 1;  // silence is not spoken
   std::string out;

@@ -26,6 +26,21 @@ DataCoverage data_coverage(const std::vector<SentenceData>& sentences);
 // sentences (6.2 minutes of speech), interpolated between 1.9 and 3.9 minutes.
 inline constexpr double kMinSpeechMinutes = 3.5;
 
+// One training file's speech, as training reports it for each file (a take without speech,
+// or one its transcript fits only in part, shows there).
+struct FileSpeech {
+  std::string name;
+  double seconds = 0, speech_seconds = 0;
+};
+std::vector<FileSpeech> file_speech(const std::vector<SentenceData>& files);
+
+// Under this share of its time in speech a file is reported: a GRID sentence is about half
+// speech, a take of dialogue more.
+inline constexpr double kMinSpeechShare = 0.05;
+
+// "NAME: ..." for a file of less speech than kMinSpeechShare of its time, else "".
+std::string file_speech_warning(const FileSpeech& file);
+
 // The warning training gives for `coverage` ("" when there is enough): too little speech, or
 // visemes never seen.
 std::string coverage_warning(const DataCoverage& coverage);

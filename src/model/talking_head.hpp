@@ -84,6 +84,7 @@ struct TrainReport {
   // What training counted in: the sentences, a long take cut into several (frontend/utterances.hpp).
   std::size_t utterances = 0;
   DataCoverage coverage;          // of the training utterances (not the held-out ones)
+  std::vector<FileSpeech> files;  // each training file's speech, in training order
   double seconds = 0;             // everything
   double frontend_seconds = 0;    // AAM build and fits (cached fits are fast)
   double sgpdm_seconds = 0;       // the per-state SGPDMs

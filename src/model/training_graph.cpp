@@ -236,6 +236,7 @@ class TrainingSteps {
     std::uint64_t sentences = 0, utterances = 0, frames = 0, no_face = 0;
     DataCoverage coverage;
     std::vector<std::string> held_out;  // utterances held out to validate (hold_out_utterances)
+    std::vector<FileSpeech> files;      // each training file's speech
   };
 
   static TalkingHeadModel skeleton(const TrainOptions& options) {
@@ -280,6 +281,7 @@ class TrainingSteps {
     const std::size_t files = train.sentences.size();
     std::vector<double> file_psnr;  // one per file, not per utterance
     for (const auto& fit : fits) file_psnr.push_back(fit.psnr_db);
+    std::vector<FileSpeech> speech = file_speech(train.sentences);
     cut_into_utterances(train, &fits);
     cut_into_utterances(validation, &vfits);
     std::vector<std::string> held_out;
@@ -292,6 +294,7 @@ class TrainingSteps {
     const AppearanceModel aam = aam_of(aam_bytes);
     Features f{skeleton(options)};
     f.held_out = std::move(held_out);
+    f.files = std::move(speech);
     f.coverage = data_coverage(sentences);
     TalkingHeadModel& m = f.base;
     SsgpdmVlmm& core = *m.ssgpdm_;
@@ -533,6 +536,7 @@ class TrainingSteps {
     report.sentences = f.sentences;
     report.utterances = f.utterances;
     report.coverage = f.coverage;
+    report.files = f.files;
     if (!f.held_out.empty()) {
       report.held_out = f.held_out;
       report.held_out_utterances = true;
@@ -587,6 +591,12 @@ class TrainingSteps {
     for (const auto& p : c.phones_missing) w.put_string(p);
     w.put<std::uint64_t>(f.held_out.size());
     for (const auto& name : f.held_out) w.put_string(name);
+    w.put<std::uint64_t>(f.files.size());
+    for (const auto& file : f.files) {
+      w.put_string(file.name);
+      w.put<double>(file.seconds);
+      w.put<double>(file.speech_seconds);
+    }
     return w.bytes();
   }
 
@@ -635,6 +645,12 @@ class TrainingSteps {
     for (auto& p : c.phones_missing) p = r.string();
     f.held_out.resize(r.count(1u << 24));
     for (auto& name : f.held_out) name = r.string();
+    f.files.resize(r.count(1u << 24));
+    for (auto& file : f.files) {
+      file.name = r.string();
+      file.seconds = r.real();
+      file.speech_seconds = r.real();
+    }
     return f;
   }
 };

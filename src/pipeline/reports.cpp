@@ -94,6 +94,12 @@ nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& 
   j["validation"] = validation_json(model);
   j["held_out"] = report.held_out;  // the training sentences held out to validate (no --validation)
   j["coverage"] = coverage_json(report.coverage);
+  j["files"] = nlohmann::json::array();
+  for (const auto& f : report.files)
+    j["files"].push_back({{"name", f.name},
+                          {"seconds", f.seconds},
+                          {"speech_seconds", f.speech_seconds},
+                          {"warning", file_speech_warning(f)}});
   j["tasks"] = nlohmann::json::array();
   for (const auto& t : report.tasks)
     j["tasks"].push_back({{"id", t.id}, {"inputs", t.inputs}, {"start", t.start}, {"seconds", t.seconds}, {"bytes", t.bytes}});

@@ -66,6 +66,8 @@ nlohmann::json methods_json(const TalkingHeadModel& model);
 // (seconds), "methods": [{"name", "seconds"?, "settings"}] (every method the model holds; the
 // SSGPDM's share the state models' seconds, listed in stages), "default_aligned",
 // "default_recognised", "validation": [{"method", "labels", "acc", "amse", "sentences"}],
+// "coverage" (coverage_json), "files": [{"name", "seconds", "speech_seconds", "warning"}] (each
+// training file's speech; "warning" as frontend/coverage.hpp's file_speech_warning, "" if none),
 // "tasks": [{"id", "inputs", "start", "seconds", "bytes"}] (the training graph's, as they ran),
 // "critical_path": {"seconds", "tasks"}}.
 nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& model);

@@ -63,6 +63,11 @@ TEST(CliTakes, OneTakeWithItsTranscriptAndShortSoundTrains) {
   }
   EXPECT_EQ(next, info["files"][0]["frames"].get<std::size_t>());
   EXPECT_NEAR(info["coverage"]["speech_minutes"].get<double>(), j["coverage"]["speech_minutes"].get<double>(), 1e-9);
+  // The take's own speech: all of it, and no warning for it.
+  ASSERT_EQ(j["files"].size(), 1u);
+  EXPECT_EQ(j["files"][0]["name"], "take_000");
+  EXPECT_NEAR(j["files"][0]["speech_seconds"].get<double>(), j["coverage"]["speech_minutes"].get<double>() * 60, 1e-9);
+  EXPECT_EQ(j["files"][0]["warning"], "");
 }
 
 // Media files on the command line, each with its transcript file: footage of another camera

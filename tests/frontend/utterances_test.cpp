@@ -239,3 +239,28 @@ TEST(DataCoverage, CountsSpeechFramesPhonesAndVisemes) {
   EXPECT_NE(w.find("10 of the 12 visemes are never spoken"), std::string::npos) << w;
   EXPECT_EQ(data_coverage({b, a}).phones_missing, c.phones_missing);  // order does not matter
 }
+
+// Each file's speech: a file under 5 % speech is named, one of about half speech is not.
+TEST(DataCoverage, AFileWithoutSpeechIsNamed) {
+  SentenceData talk, quiet;
+  talk.name = "talk";
+  quiet.name = "quiet";
+  talk.frames = quiet.frames = 500;  // 20 s each
+  for (int k = 0; k < 500; ++k) {
+    talk.labels.push_back({k % 2 ? "AA" : "SIL", ""});
+    quiet.labels.push_back({k < 20 ? "M" : "SIL", ""});  // 0.8 s of speech: 4 %
+  }
+  const auto files = file_speech({talk, quiet});
+  ASSERT_EQ(files.size(), 2u);
+  EXPECT_EQ(files[0].name, "talk");
+  EXPECT_DOUBLE_EQ(files[0].seconds, 20.0);
+  EXPECT_DOUBLE_EQ(files[0].speech_seconds, 10.0);
+  EXPECT_EQ(file_speech_warning(files[0]), "");
+  EXPECT_DOUBLE_EQ(files[1].speech_seconds, 0.8);
+  const std::string w = file_speech_warning(files[1]);
+  EXPECT_EQ(w.rfind("quiet: 0.8 s of speech found in its 20.0 s", 0), 0u) << w;
+  quiet.labels.assign(500, {"SIL", ""});
+  EXPECT_NE(file_speech_warning(file_speech({quiet})[0]), "");
+  for (int k = 0; k < 25; ++k) quiet.labels[k] = {"M", ""};  // 5 %: enough
+  EXPECT_EQ(file_speech_warning(file_speech({quiet})[0]), "");
+}
