@@ -56,6 +56,8 @@ void print_speech(const nlohmann::json& speech) {
   if (!cut.empty()) std::cout << "; cut at pauses:" << cut;
   std::cout << "\n";
   if (const auto w = c["warning"].get<std::string>(); !w.empty()) std::cerr << "corpus: warning: " << w << "\n";
+  for (const auto& f : speech["files"])
+    if (const auto w = f["warning"].get<std::string>(); !w.empty()) std::cerr << "corpus: warning: " << w << "\n";
 }
 
 int corpus_info(const InfoOptions& o) {

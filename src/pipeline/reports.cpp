@@ -337,7 +337,12 @@ nlohmann::json speech_json(const std::vector<SentenceData>& sentences) {
     nlohmann::json spans = nlohmann::json::array();
     for (const auto& u : utterance_spans(s.labels)) spans.push_back({{"first", u.first}, {"frames", u.frames}});
     utterances += spans.size();
-    files.push_back({{"name", s.name}, {"frames", s.frames}, {"utterances", std::move(spans)}});
+    const FileSpeech speech = file_speech({s}).at(0);
+    files.push_back({{"name", s.name},
+                     {"frames", s.frames},
+                     {"speech_seconds", speech.speech_seconds},
+                     {"warning", file_speech_warning(speech)},
+                     {"utterances", std::move(spans)}});
   }
   return {{"coverage", coverage_json(data_coverage(sentences))},
           {"utterances", utterances},

@@ -78,8 +78,8 @@ nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& 
 nlohmann::json coverage_json(const DataCoverage& coverage);
 
 // What prepared sentences hold to train on (`corpus info --speech --json`): {"coverage":
-// coverage_json, "utterances" (training's count), "files": [{"name", "frames", "utterances":
-// [{"first", "frames"}]}]} (the cuts of frontend/utterances.hpp, one span for a file kept whole).
+// coverage_json, "utterances" (training's count), "files": [{"name", "frames", "speech_seconds",
+// "warning", "utterances": [{"first", "frames"}]}]} (the cuts of frontend/utterances.hpp, one span for a file kept whole).
 nlohmann::json speech_json(const std::vector<SentenceData>& sentences);
 
 // One live frame as `talkhead stream` prints it, on one line without its newline:

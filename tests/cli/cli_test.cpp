@@ -56,6 +56,8 @@ TEST(Cli, CorpusInfoSpeechCountsUtterancesAndSpeech) {
     ASSERT_EQ(f["utterances"].size(), 1u) << f.dump();
     EXPECT_EQ(f["utterances"][0]["first"], 0);
     EXPECT_EQ(f["utterances"][0]["frames"], f["frames"]);
+    EXPECT_GT(f["speech_seconds"].get<double>(), 0.0);
+    EXPECT_EQ(f["warning"], "");
   }
   const auto& c = speech["coverage"];
   EXPECT_NEAR(c["minutes"].get<double>(), (50 * 75 - 1) / 25.0 / 60, 1e-9);
