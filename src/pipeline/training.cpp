@@ -8,6 +8,7 @@
 #include <memory>
 #include <set>
 #include <stdexcept>
+#include <utility>
 
 #include "core/error.hpp"
 #include "core/binary.hpp"
@@ -29,16 +30,17 @@ struct ScoredPart {
 };
 
 // The utterances held out of the training takes, as the features task holds them out (cut by
-// the labels and the jumps of the takes' fits, the graph's), with their aligned labels, or
-// with their recognised ones cut at the same frames.
-ScoredPart held_out_utterances_of(const TaskInputs& in, std::size_t chunks, std::uint64_t seed, bool recognised) {
+// the labels and the jumps of the takes' fits, the graph's): with their aligned labels, and
+// (when `recognised`) with their recognised ones cut at the same frames.
+std::pair<ScoredPart, ScoredPart> held_out_utterances_of(const TaskInputs& in, std::size_t chunks, std::uint64_t seed,
+                                                         bool recognised) {
   PreparedSplit aligned = prepared_part(in, TrainingPart::train, chunks);
   std::vector<SentenceFit> fits = fitted_part(in, TrainingPart::train, chunks);
   const UtteranceCuts cuts = utterance_cuts(aligned, &fits);
   cut_into_utterances(aligned, &fits, &cuts);
   ScoredPart held;
   held.split = hold_out_utterances(aligned, &fits, &held.fits, seed);
-  if (!recognised) return held;
+  if (!recognised) return {std::move(held), {}};
   PreparedSplit cut = prepared_part(in, TrainingPart::recognised, chunks);
   cut_into_utterances(cut, nullptr, &cuts);
   std::map<std::string, std::size_t> at;
@@ -50,7 +52,7 @@ ScoredPart held_out_utterances_of(const TaskInputs& in, std::size_t chunks, std:
       out.split.media.push_back(cut.media[i]);
       out.fits.push_back(held.fits[it->second]);
     }
-  return out;
+  return {std::move(held), std::move(out)};
 }
 
 // What scores a method: validation sentences, or utterances held out of the training takes.
@@ -66,9 +68,10 @@ std::string score_task(const TaskInputs& in, const std::string& method, const Sc
   const TalkingHeadModel model = TalkingHeadModel::read(in.at("model"), "trained model");
   BinaryWriter w;
   auto add = [&](const PreparedSplit& p, const std::vector<SentenceFit>* fits, LabelOrigin origin) {
-    const MethodSummary m = (fits ? evaluate({&model}, p.sentences, p.media, {method}, SynthesisOptions{}, std::vector<std::vector<SentenceFit>>{*fits})
-                                  : evaluate({&model}, p.sentences, p.media, {method}, SynthesisOptions{}, cache))
-                                .methods.at(0);
+    const Evaluation e = fits ? evaluate({&model}, p.sentences, p.media, {method}, SynthesisOptions{},
+                                         std::vector<std::vector<SentenceFit>>{*fits})
+                              : evaluate({&model}, p.sentences, p.media, {method}, SynthesisOptions{}, cache);
+    const MethodSummary& m = e.methods.at(0);
     w.put<std::uint8_t>(origin == LabelOrigin::aligned ? 0 : 1);
     w.put<double>(m.acc);
     w.put<double>(m.amse);
@@ -76,10 +79,9 @@ std::string score_task(const TaskInputs& in, const std::string& method, const Sc
     for (double v : {m.lips.opening_cc, m.lips.opening_cc_speech, m.lips.width_cc, m.lips.lmd_px}) w.put<double>(v);
   };
   if (s.utterances) {
-    const ScoredPart aligned = held_out_utterances_of(in, s.chunks, s.seed, false);
+    const auto [aligned, recognised] = held_out_utterances_of(in, s.chunks, s.seed, s.recognised);
     if (aligned.split.sentences.empty()) return w.bytes();  // too few utterances: no scores
     add(aligned.split, &aligned.fits, LabelOrigin::aligned);
-    const ScoredPart recognised = held_out_utterances_of(in, s.chunks, s.seed, true);
     if (!recognised.split.sentences.empty()) add(recognised.split, &recognised.fits, LabelOrigin::recognised);
     return w.bytes();
   }
