@@ -18,44 +18,33 @@ namespace {
 struct InfoOptions {
   std::string dir, split;
   bool json = false, skip_bad = false, speech = false;
-  CacheDirArg cache_dir;
-  std::string dictionary;
-  bool no_cache = false, triphones = false;
+  FrontEndArgs frontend;  // its cache, dictionary and recogniser flags (info has its own --skip-bad)
 };
 
-// The usable sentences labelled (through the cache, as training labels them): the speech
-// they hold and the utterances training cuts them into.
-// A sentence that cannot be labelled is added to `bad`.
-nlohmann::json speech_of(const InfoOptions& o, const std::vector<SentenceFiles>& usable, nlohmann::json& bad) {
-  FrontEndOptions options;
-  options.labeler.dictionary = o.dictionary;
-  options.labeler.recognizer.context_independent = !o.triphones;
-  const PrepareReport prepared = prepare(usable, options, o.no_cache ? Cache() : o.cache_dir.open(), /*skip_bad=*/true);
+// The usable sentences labelled (through the cache, as training labels them). A sentence
+// that cannot be labelled is added to `bad`.
+std::vector<SentenceData> labelled(const InfoOptions& o, const std::vector<SentenceFiles>& usable, nlohmann::json& bad) {
+  PrepareReport prepared = prepare(usable, o.frontend.options(), o.frontend.cache(), /*skip_bad=*/true);
   for (const auto& problem : prepared.skipped) {
     nlohmann::json name = nullptr;  // the sentence whose file the problem names
     for (const auto& s : usable)
       if (problem.rfind(s.media.string(), 0) == 0) name = s.name;
     bad.push_back({{"sentence", name}, {"problem", problem}});
   }
-  return speech_json(prepared.sentences);
+  return std::move(prepared.sentences);
 }
 
-void print_speech(const nlohmann::json& speech) {
-  const auto& c = speech["coverage"];
-  DataCoverage coverage;
-  coverage.seconds = c["minutes"].get<double>() * 60;
-  coverage.speech_seconds = c["speech_minutes"].get<double>() * 60;
-  coverage.phones = c["phones"];
-  coverage.visemes = c["visemes"];
-  coverage.phones_missing = c["phones_missing"].get<std::vector<std::string>>();
-  std::cout << "speech     " << coverage_line(coverage) << "\n";
+// The speech lines of the text report; `speech` is speech_json(sentences).
+void print_speech(const std::vector<SentenceData>& sentences, const nlohmann::json& speech) {
+  std::cout << "speech     " << coverage_line(data_coverage(sentences)) << "\n";
   std::string cut;
   for (const auto& f : speech["files"])
     if (f["utterances"].size() > 1) cut += fmt::format(" {} ({})", f["name"].get<std::string>(), f["utterances"].size());
   std::cout << "utterances " << speech["utterances"].get<std::size_t>();
   if (!cut.empty()) std::cout << "; cut at pauses:" << cut;
   std::cout << "\n";
-  if (const auto w = c["warning"].get<std::string>(); !w.empty()) std::cerr << "corpus: warning: " << w << "\n";
+  if (const auto w = speech["coverage"]["warning"].get<std::string>(); !w.empty())
+    std::cerr << "corpus: warning: " << w << "\n";
   for (const auto& f : speech["files"])
     if (const auto w = f["warning"].get<std::string>(); !w.empty()) std::cerr << "corpus: warning: " << w << "\n";
 }
@@ -86,7 +75,9 @@ int corpus_info(const InfoOptions& o) {
   for (auto& p : corpus.orphan_labels)
     bad.push_back({{"sentence", p.stem().string()}, {"problem", p.string() + ": label file without media"}});
   double fps = rates.empty() ? 0.0 : rates.rbegin()->first;
-  const nlohmann::json speech = o.speech && !readable.empty() ? speech_of(o, readable, bad) : nlohmann::json(nullptr);
+  const std::vector<SentenceData> sentences_labelled =
+      o.speech && !readable.empty() ? labelled(o, readable, bad) : std::vector<SentenceData>{};
+  const nlohmann::json speech = o.speech && !readable.empty() ? speech_json(sentences_labelled) : nlohmann::json(nullptr);
   if (o.json) {
     nlohmann::json j = {{"corpus", o.dir}, {"split", o.split.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.split)},
                         {"sentences", reports.size()}, {"usable", usable}, {"frames", frames},
@@ -103,7 +94,7 @@ int corpus_info(const InfoOptions& o) {
     if (kinds.empty()) std::cout << " none";
     for (auto& [k, n] : kinds) std::cout << " " << k << " (" << n << ")";
     std::cout << "\n";
-    if (!speech.is_null()) print_speech(speech);
+    if (!speech.is_null()) print_speech(sentences_labelled, speech);
     for (auto& b : bad) std::cout << "unusable   " << b["problem"].get<std::string>() << "\n";
   }
   for (auto& b : bad) std::cerr << "talkhead: error: " << b["problem"].get<std::string>() << "\n";
@@ -125,10 +116,10 @@ void add_corpus_commands(CLI::App& app, Actions& actions) {
   info->add_flag("--speech", o->speech,
                  "Also label every usable sentence (cached, as training does): minutes of speech, phones and visemes "
                  "covered, and the utterances long takes are cut into");
-  o->cache_dir.add_to(info);
-  info->add_flag("--no-cache", o->no_cache, "Compute the labels afresh, store nothing");
-  info->add_option("--dict", o->dictionary, "CMUdict-format pronouncing dictionary (default: pocketsphinx-en-us's)");
-  info->add_flag("--triphones", o->triphones, "Recognise unlabelled sentences with triphones (40x slower)");
+  o->frontend.cache_dir.add_to(info);
+  info->add_flag("--no-cache", o->frontend.no_cache, "Compute the labels afresh, store nothing");
+  info->add_option("--dict", o->frontend.dictionary, "CMUdict-format pronouncing dictionary (default: pocketsphinx-en-us's)");
+  info->add_flag("--triphones", o->frontend.triphones, "Recognise unlabelled sentences with triphones (40x slower)");
   actions.push_back({info, [o] { return corpus_info(*o); }});
 }
 

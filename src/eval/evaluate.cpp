@@ -20,7 +20,6 @@ bool has_mouth(const PointSet& points) {
   return mouth == 20;
 }
 
-// Frames inside words: labels other than silence (none without labels).
 // The frames of a media's fit a sentence covers: all (trimmed to its features), or an
 // utterance's stretch of its take.
 SentenceFit fit_of(SentenceFit fit, const SentenceData& sentence, const std::string& origin) {
@@ -33,6 +32,7 @@ SentenceFit fit_of(SentenceFit fit, const SentenceData& sentence, const std::str
   return piece_of(fit, {sentence.first_frame, sentence.frames});
 }
 
+// Frames inside words: labels other than silence (none without labels).
 std::vector<bool> speech_frames(const std::vector<FrameLabel>& labels) {
   std::vector<bool> speech(labels.size());
   for (std::size_t k = 0; k < labels.size(); ++k) speech[k] = labels[k].phone != "SIL";

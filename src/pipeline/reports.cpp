@@ -333,15 +333,15 @@ nlohmann::json coverage_json(const DataCoverage& c) {
 nlohmann::json speech_json(const std::vector<SentenceData>& sentences) {
   nlohmann::json files = nlohmann::json::array();
   std::size_t utterances = 0;
-  for (const auto& s : sentences) {
+  const std::vector<FileSpeech> speech = file_speech(sentences);
+  for (std::size_t i = 0; i < sentences.size(); ++i) {
     nlohmann::json spans = nlohmann::json::array();
-    for (const auto& u : utterance_spans(s.labels)) spans.push_back({{"first", u.first}, {"frames", u.frames}});
+    for (const auto& u : utterance_spans(sentences[i].labels)) spans.push_back({{"first", u.first}, {"frames", u.frames}});
     utterances += spans.size();
-    const FileSpeech speech = file_speech({s}).at(0);
-    files.push_back({{"name", s.name},
-                     {"frames", s.frames},
-                     {"speech_seconds", speech.speech_seconds},
-                     {"warning", file_speech_warning(speech)},
+    files.push_back({{"name", speech[i].name},
+                     {"frames", sentences[i].frames},
+                     {"speech_seconds", speech[i].speech_seconds},
+                     {"warning", file_speech_warning(speech[i])},
                      {"utterances", std::move(spans)}});
   }
   return {{"coverage", coverage_json(data_coverage(sentences))},
