@@ -428,6 +428,19 @@ void add_network_options(CLI::App* train, MethodOptions& b) {
   train->add_option("--dnn-epochs", o.max_epochs, "Most epochs")->capture_default_str();
   train->add_option("--dnn-patience", o.patience, "Epochs without a better validation error before stopping")
       ->capture_default_str();
+  train->add_option_function<std::vector<std::string>>(
+          "--dnn-voices",
+          [&b](const std::vector<std::string>& v) {
+            b.voice_shifts.clear();
+            try {
+              for (const auto& s : v) b.voice_shifts.push_back(VoiceShift::parse(s));
+            } catch (const InputError& e) {
+              throw CLI::ValidationError("--dnn-voices", e.problem());  // a usage error: exit 2
+            }
+          },
+          "The networks also learn each utterance in one of these voices of the speaker: PITCH:FORMANTS "
+          "in semitones (e.g. 7:3,-3:-2)")
+      ->delimiter(',');
   train->add_flag("!--no-stream-network", b.stream_network_on, "Skip dnn-stream, the network for live audio");
   train->add_option("--stream-context", b.stream_network.input_context,
                     "dnn-stream: half-width K of its MFCC window (2K - look-ahead past frames)")

@@ -71,6 +71,7 @@ SentenceData FrontEnd::sentence(const SentenceFiles& s) {
     try {
       SentenceData d = deserialise(*bytes, s.media.string());
       ++hits_;
+      add_other_voices(d, s.media);
       return d;
     } catch (const InputError&) {
       // an entry of an older layout: recompute and overwrite
@@ -78,7 +79,36 @@ SentenceData FrontEnd::sentence(const SentenceFiles& s) {
   }
   SentenceData d = compute(s.media, *source, s.name);
   cache_.put(key, serialise(d));
+  add_other_voices(d, s.media);
   return d;
+}
+
+void FrontEnd::add_other_voices(SentenceData& d, const std::filesystem::path& media) {
+  if (options_.voice_shifts.empty()) return;
+  const Mfcc mfcc(options_.mfcc);
+  const std::string checksum = file_checksum(media);
+  std::optional<Audio> audio;  // decoded at the first voice the cache lacks
+  for (const VoiceShift& shift : options_.voice_shifts) {
+    const std::string key = "voice1|" + checksum + "|" + mfcc.settings_key() + "|" + shift.text() + "|" +
+                            std::to_string(d.frames);
+    if (auto bytes = cache_.get(key)) {
+      try {
+        BinaryReader r(*bytes, 0, bytes->size(), media.string(), "shifted voice cache entry");
+        FeatureMatrix m = r.matrix();
+        if (static_cast<std::size_t>(m.rows()) == d.frames && m.cols() == d.audio.cols() && r.at_end()) {
+          d.other_voices.push_back(std::move(m));
+          continue;
+        }
+      } catch (const InputError&) {
+        // damaged or of another layout: recompute and overwrite
+      }
+    }
+    if (!audio) audio = decode_audio(MediaSource(media), options_.mfcc.sample_rate);
+    d.other_voices.push_back(mfcc.compute(shift_voice(*audio, shift), d.frames, media.string()));
+    BinaryWriter w;
+    w.put_matrix(d.other_voices.back());
+    cache_.put(key, w.bytes());
+  }
 }
 
 SentenceData FrontEnd::media(const MediaSource& media, const LabelSource& source) {
@@ -167,7 +197,7 @@ PrepareReport prepare(const std::vector<SentenceFiles>& sentences, const FrontEn
 namespace talkhead {
 namespace {
 constexpr char kPreparedMagic[8] = {'T', 'H', 'P', 'R', 'E', 'P', '\0', '\0'};
-constexpr std::uint32_t kPreparedVersion = 1;
+constexpr std::uint32_t kPreparedVersion = 2;  // 2: other voices
 }  // namespace
 
 std::string serialise(const PreparedSplit& p) {
@@ -185,6 +215,8 @@ std::string serialise(const PreparedSplit& p) {
     }
     w.put_string(d.label_source);
     w.put<double>(d.seconds);
+    w.put<std::uint64_t>(d.other_voices.size());
+    for (const auto& m : d.other_voices) w.put_matrix(m);
     w.put_string(p.media.at(i).string());
     w.put<std::uint64_t>(p.positions.at(i));
   }
@@ -212,8 +244,11 @@ PreparedSplit deserialise_prepared(std::string_view bytes, const std::string& or
     }
     d.label_source = r.string();
     d.seconds = r.real();
+    for (auto k = r.count(64); k > 0; --k) d.other_voices.push_back(r.matrix());
     if (static_cast<std::size_t>(d.audio.rows()) != d.frames || d.labels.size() != d.frames)
       r.fail("has a sentence whose features and labels differ in length");
+    for (const auto& m : d.other_voices)
+      if (m.rows() != d.audio.rows() || m.cols() != d.audio.cols()) r.fail("has other voices' features of another size");
     p.sentences.push_back(std::move(d));
     p.media.emplace_back(r.string());
     p.positions.push_back(r.count(1u << 24));

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "audio/mfcc.hpp"
+#include "audio/voice_shift.hpp"
 #include "core/cache.hpp"
 #include "corpus/corpus.hpp"
 #include "phonetics/labeler.hpp"
@@ -25,12 +26,18 @@ struct SentenceData {
   std::string label_source;      // "align", "lab", "textgrid", "transcript" or "recognize"
   double seconds = 0;            // the audio's duration (not cached: 0 for a cached sentence)
   std::size_t first_frame = 0;   // where it starts in its media (an utterance cut from a take)
+  // One per FrontEndOptions::voice_shifts: `audio` again, as the MFCC of the shifted voice.
+  std::vector<FeatureMatrix> other_voices;
 };
 
 struct FrontEndOptions {
   MfccOptions mfcc;
   LabelerOptions labeler;
   bool recognize_unlabelled = true;  // sentences with no label file: phone recognition
+  // Other voices of the speaker, for training: FrontEnd::sentence() also gives the MFCC of
+  // each sentence's audio with each of these shifts (audio/voice_shift.hpp), cached apart from
+  // the labels, so asking for voices leaves the sentence's own entry as it was. Empty: none.
+  std::vector<VoiceShift> voice_shifts;
 };
 
 // The label source a sentence of a corpus has, best first: .lab, .TextGrid, .align,
@@ -40,7 +47,8 @@ std::optional<LabelSource> label_source_of(const SentenceFiles& s, bool recogniz
 class FrontEnd {
  public:
   FrontEnd(FrontEndOptions options, Cache cache);
-  // One sentence (uses this thread's Labeler; not thread-safe on one FrontEnd).
+  // One sentence (uses this thread's Labeler; not thread-safe on one FrontEnd), with its
+  // other_voices when the options ask for voice shifts.
   SentenceData sentence(const SentenceFiles& s);
   // From media plus an explicit label source (synthesis input); not cached.
   SentenceData media(const MediaSource& media, const LabelSource& source);
@@ -50,6 +58,7 @@ class FrontEnd {
  private:
   std::string key_of(const SentenceFiles& s, const LabelSource& source) const;
   SentenceData compute(const MediaSource& media, const LabelSource& source, const std::string& name);
+  void add_other_voices(SentenceData& d, const std::filesystem::path& media);
   FrontEndOptions options_;
   Cache cache_;
   Labeler labeler_;

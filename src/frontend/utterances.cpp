@@ -24,6 +24,8 @@ SentenceData piece_of(const SentenceData& d, const UtteranceSpan& s) {
   out.name = fmt::format("{}@{:06d}", d.name, s.first);
   out.frames = s.frames;
   out.audio = d.audio.middleRows(static_cast<Eigen::Index>(s.first), static_cast<Eigen::Index>(s.frames));
+  for (const auto& w : d.other_voices)
+    out.other_voices.push_back(w.middleRows(static_cast<Eigen::Index>(s.first), static_cast<Eigen::Index>(s.frames)));
   out.labels = slice(d.labels, s);
   out.label_source = d.label_source;
   out.seconds = d.frames ? d.seconds * static_cast<double>(s.frames) / static_cast<double>(d.frames) : 0.0;

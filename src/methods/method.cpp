@@ -19,6 +19,18 @@ std::vector<std::string> phone_alphabet(const MethodTrainingData& data) {
   return {seen.begin(), seen.end()};
 }
 
+MethodTrainingData with_other_voices(const MethodTrainingData& d, std::size_t first, std::size_t end) {
+  MethodTrainingData out;
+  const bool copies = !d.other_voices.empty();
+  for (int pass = 0; pass < (copies ? 2 : 1); ++pass)
+    for (std::size_t i = first; i < end; ++i) {
+      out.audio.push_back(pass ? d.other_voices.at(i) : d.audio.at(i));
+      out.visual.push_back(d.visual.at(i));
+      out.phones.push_back(d.phones.at(i));
+    }
+  return out;
+}
+
 void write_alphabet(BinaryWriter& w, const std::vector<std::string>& alphabet) {
   w.put<std::uint64_t>(alphabet.size());
   for (const auto& a : alphabet) w.put_string(a);

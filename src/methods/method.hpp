@@ -36,7 +36,17 @@ struct SynthesisOptions {
 struct MethodTrainingData {
   std::vector<Eigen::MatrixXd> audio, visual;
   std::vector<std::vector<std::string>> phones;
+  // Empty, or one per sentence: its audio as another voice of the speaker would give it
+  // (FrontEndOptions::voice_shifts), normalised as `audio`. The networks
+  // learn from each copy too, with its sentence's visual features and phones; the other
+  // methods ignore them.
+  std::vector<Eigen::MatrixXd> other_voices;
 };
+
+// Sentences [first, end) of `d`, then each of them in its other voice, when `d` has them:
+// what a network learns from (a sentence it holds out keeps its copy out too). Requires
+// first <= end <= d.audio.size().
+MethodTrainingData with_other_voices(const MethodTrainingData& d, std::size_t first, std::size_t end);
 
 class Method {
  public:

@@ -168,6 +168,8 @@ void MethodOptions::validate() const {
   sparse_sgpdm.validate();
   if (stream_network.output_context != 0 || stream_lookahead < 0 || stream_lookahead > stream_network.input_context)
     throw InputError("options", "the stream network needs no output context and a look-ahead within its input context");
+  if (voice_shifts.size() > 16) throw InputError("options", "at most 16 voice shifts");
+  for (const auto& v : voice_shifts) v.validate();
 }
 
 MethodPtr train_method(const MethodType& row, const MethodTrainingData& train, const MethodTrainingData& validation,

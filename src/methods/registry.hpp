@@ -22,6 +22,8 @@
 #include <utility>
 #include <vector>
 
+#include "audio/voice_shift.hpp"
+
 #include "methods/method.hpp"
 #include "methods/sparse_sgpdm.hpp"
 #include "nn/window_network.hpp"
@@ -51,6 +53,10 @@ struct MethodOptions {
     return o;
   }();
   int stream_lookahead = 3;                // frames (120 ms)
+  // Other voices of the speaker for the three networks: each training utterance is learnt a
+  // second time from its audio in one of these voices (audio/voice_shift.hpp; chosen by a
+  // hash of the seed and its name). Empty: none; at most 16.
+  std::vector<VoiceShift> voice_shifts;
   // sgpdm-sparse: off by default (it loses on validation, docs/methods.md "Why the SSGPDM
   // loses", and stores its training data: +37 MB on GRID's 250 sentences).
   bool sparse_sgpdm_on = false;

@@ -72,10 +72,12 @@ MethodPtr train_stream_network(const MethodTrainingData& train, const MethodTrai
   if (validation.audio.empty()) {
     if (n < 2) throw InputError("network training", "needs validation sentences or two training sentences");
     const std::size_t used = n - std::max<std::size_t>(1, n / 10);
-    pairs(train, 0, used, in, out);
+    const MethodTrainingData learn = with_other_voices(train, 0, used);
+    pairs(learn, 0, learn.audio.size(), in, out);
     pairs(train, used, n, held_in, held_out);
   } else {
-    pairs(train, 0, n, in, out);
+    const MethodTrainingData learn = with_other_voices(train, 0, n);
+    pairs(learn, 0, learn.audio.size(), in, out);
     pairs(validation, 0, validation.audio.size(), held_in, held_out);
   }
   return std::make_shared<StreamNetwork>(lookahead, nn::WindowNetwork::train(in, out, held_in, held_out, options));

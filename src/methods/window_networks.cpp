@@ -75,9 +75,10 @@ MethodPtr train_window_network(const std::string& name, const MethodTrainingData
     held_first = used;
   }
   const std::size_t held_end = heldout == &train ? n : validation.audio.size();
-  std::vector<Eigen::MatrixXd> targets(train.visual.begin(), train.visual.begin() + used);
+  const MethodTrainingData learn = with_other_voices(train, 0, used);
   std::vector<Eigen::MatrixXd> held_targets(heldout->visual.begin() + held_first, heldout->visual.begin() + held_end);
-  nn::WindowNetwork net = nn::WindowNetwork::train(inputs_of(train, alphabet, one_hot, with_audio, 0, used), targets,
+  nn::WindowNetwork net = nn::WindowNetwork::train(inputs_of(learn, alphabet, one_hot, with_audio, 0, learn.audio.size()),
+                                                   learn.visual,
                                                    inputs_of(*heldout, alphabet, one_hot, with_audio, held_first, held_end),
                                                    held_targets, options);
   return std::make_shared<WindowNetworkMethod>(name, alphabet, with_audio, std::move(net));

@@ -14,6 +14,7 @@
 #include "core/failpoint.hpp"
 #include "core/frame_rate.hpp"
 #include "core/log.hpp"
+#include "core/text.hpp"
 #include "face/landmarks.hpp"
 #include "frontend/utterances.hpp"
 #include "model/versions.hpp"
@@ -145,6 +146,7 @@ void put_method_data(BinaryWriter& w, const MethodTrainingData& d) {
     w.put<std::uint64_t>(p.size());
     for (const auto& x : p) w.put_string(x);
   }
+  put_matrices(w, d.other_voices);
 }
 
 MethodTrainingData method_data(BinaryReader& r) {
@@ -156,6 +158,8 @@ MethodTrainingData method_data(BinaryReader& r) {
     p.resize(r.count(1u << 28));
     for (auto& x : p) x = r.string();
   }
+  d.other_voices = matrices(r);
+  if (!d.other_voices.empty() && d.other_voices.size() != d.audio.size()) r.fail("has other voices of another count");
   return d;
 }
 
@@ -222,6 +226,24 @@ PreparedSplit prepared_part(const std::map<std::string, std::string>& results, T
   }
   return joined(chunks);
 }
+
+namespace {
+
+// Each utterance in another voice for the networks (MethodTrainingData::other_voices): one of
+// its voices, chosen by a hash of the seed and its name, so a training of N utterances learns
+// from N more, whatever the number of voices, the same on every machine. None without voices.
+std::vector<Eigen::MatrixXd> other_voice_copies(const std::vector<SentenceData>& sentences, const TalkingHeadModel& m,
+                                           std::uint64_t seed) {
+  std::vector<Eigen::MatrixXd> out;
+  for (const auto& s : sentences) {
+    if (s.other_voices.empty()) return {};
+    const std::size_t pick = fnv1a64("voice|" + std::to_string(seed) + "|" + s.name) % s.other_voices.size();
+    out.push_back(m.normalise_audio(s.other_voices[pick]));
+  }
+  return out;
+}
+
+}  // namespace
 
 // The steps, with the model's private parts in reach.
 class TrainingSteps {
@@ -336,6 +358,7 @@ class TrainingSteps {
       f.train.visual.push_back(visual[i]);
       f.train.phones.push_back(tokens_of({sentences[i]})[0]);
     }
+    f.train.other_voices = other_voice_copies(sentences, m, options.seed);
     m.aam_ = aam;  // for ground_truth; not written with the features
     for (std::size_t i = 0; i < validation.sentences.size(); ++i) {
       f.validation.audio.push_back(m.normalise_audio(validation.sentences[i].audio));

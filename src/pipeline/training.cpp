@@ -204,6 +204,11 @@ nlohmann::json train_options_json(const TrainOptions& o) {
           {"dnn_window_audio", network_json(m.audio_network)},
           {"dnn_stream", m.stream_network_on ? network_json(m.stream_network) : nlohmann::json()},
           {"stream_lookahead", m.stream_lookahead},
+          {"voice_shifts", [&] {
+             std::vector<std::string> v;
+             for (const auto& s : m.voice_shifts) v.push_back(s.text());
+             return v;
+           }()},
           {"sgpdm_sparse", m.sparse_sgpdm_on},
           {"methods", m.only}};
 }
@@ -288,11 +293,13 @@ TaskGraph training_graph(const TrainRequest& request, const Cache& cache) {
   source.validation = (*parts)[1].size();
   source.recognised = source.validation > 0 || options.hold_out_utterances;
   source.recognised_of_train = options.hold_out_utterances;
-  source.prepare = [parts, frontend = request.frontend, cache, skip_bad = request.skip_bad](
+  FrontEndOptions train_frontend = request.frontend;  // the training sentences' other voices too
+  train_frontend.voice_shifts = options.methods.voice_shifts;
+  source.prepare = [parts, frontend = request.frontend, train_frontend, cache, skip_bad = request.skip_bad](
                        TrainingPart part, std::size_t first, std::size_t last) {
     const auto& all = (*parts)[static_cast<std::size_t>(part)];
     const std::vector<SentenceFiles> chunk(all.begin() + first, all.begin() + last);
-    PrepareReport report = prepare(chunk, frontend, cache, skip_bad);
+    PrepareReport report = prepare(chunk, part == TrainingPart::train ? train_frontend : frontend, cache, skip_bad);
     std::map<std::string, std::size_t> at;
     for (std::size_t i = first; i < last; ++i) at[all[i].name] = i;
     PreparedSplit p;

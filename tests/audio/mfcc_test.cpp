@@ -6,6 +6,7 @@
 #include "audio/features.hpp"
 #include "audio/mfcc.hpp"
 #include "audio/mfcc_stream.hpp"
+#include "audio/voice_shift.hpp"
 #include "core/error.hpp"
 #include "test_paths.hpp"
 
@@ -120,4 +121,56 @@ TEST(MfccStream, EqualsTheWholeComputationForAnyPieceSize) {
   silent.push(zeros.data(), zeros.size());
   EXPECT_THROW(silent.finish(), InputError);
   EXPECT_THROW(MfccStream().finish(), InputError);
+}
+
+namespace {
+// A vowel-like sound: harmonics of f0 under one resonance at `formant` Hz.
+Audio vowel(double f0, double formant) {
+  Audio a;
+  a.sample_rate = 16000;
+  for (int i = 0; i < 16000; ++i) {
+    double s = 0;
+    for (double h = f0; h < 7000; h += f0) s += std::exp(-std::pow((h - formant) / 150.0, 2)) * std::sin(2 * M_PI * h * i / 16000.0);
+    a.samples.push_back(static_cast<float>(0.2 * s));
+  }
+  return a;
+}
+// The frequency of the strongest spectral component of samples [from, from + 4096).
+double peak_hz(const Audio& a, std::size_t from) {
+  double best = 0, best_hz = 0;
+  for (double hz = 100; hz < 4000; hz += 5) {
+    double re = 0, im = 0;
+    for (std::size_t i = from; i < from + 4096; ++i) {
+      re += a.samples[i] * std::cos(2 * M_PI * hz * i / 16000.0);
+      im += a.samples[i] * std::sin(2 * M_PI * hz * i / 16000.0);
+    }
+    if (re * re + im * im > best) best = re * re + im * im, best_hz = hz;
+  }
+  return best_hz;
+}
+}  // namespace
+
+TEST(VoiceShift, MovesTheResonanceByItsFormantShiftAndKeepsTheLength) {
+  // f0 = 125 Hz under a resonance at 1000 Hz: the strongest harmonic is 1000 Hz. Formants up
+  // 3 semitones (x1.189): it moves to the harmonic nearest 1189 Hz (1125 or 1250); the pitch
+  // kept, the harmonics stay multiples of 125 Hz.
+  const Audio a = vowel(125, 1000);
+  EXPECT_NEAR(peak_hz(a, 6000), 1000, 10);
+  const Audio up = shift_voice(a, VoiceShift::parse("0:3"));
+  ASSERT_EQ(up.samples.size(), a.samples.size());
+  EXPECT_EQ(up.sample_rate, a.sample_rate);
+  const double moved = peak_hz(up, 6000);
+  EXPECT_GT(moved, 1100);
+  EXPECT_LT(moved, 1275);
+  EXPECT_NEAR(std::fmod(moved + 20, 125.0), 20, 20) << moved;  // on a harmonic of 125 Hz
+  // The same samples every time; no shift is the input.
+  EXPECT_EQ(shift_voice(a, VoiceShift::parse("0:3")).samples, up.samples);
+  EXPECT_EQ(shift_voice(a, {}).samples, a.samples);
+}
+
+TEST(VoiceShift, TextRoundTripsAndBadShiftsAreOptionErrors) {
+  EXPECT_EQ(VoiceShift::parse("7:3").text(), "7:3");
+  EXPECT_EQ(VoiceShift::parse("-3:-2").pitch_semitones, -3);
+  for (const char* bad : {"7", "7:", "a:b", "7:3:1", "13:0", "0:-13", "7;3"})
+    EXPECT_THROW(VoiceShift::parse(bad), InputError) << bad;
 }

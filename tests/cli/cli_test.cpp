@@ -28,6 +28,17 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run_talkhead("mfcc x.mpg --ceps abc").exit_code, 2);
 }
 
+TEST(Cli, TrainVoicesArePrintedAndBadOnesAreUsageErrors) {
+  auto ok = run_talkhead("train " + quote(mini_corpus()) + " --print-options --dnn-voices=7:3,-3:-2");
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(nlohmann::json::parse(ok.out)["voice_shifts"], nlohmann::json({"7:3", "-3:-2"}));
+  for (const char* bad : {"7", "20:0", "x:y"}) {
+    auto r = run_talkhead("train " + quote(mini_corpus()) + " --print-options --dnn-voices=" + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--dnn-voices"), std::string::npos) << r.err;
+  }
+}
+
 TEST(Cli, CorpusInfoOnEmbeddedCorpus) {
   auto r = run_talkhead("corpus info " + quote(mini_corpus()) + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -118,6 +118,64 @@ TEST(Methods, TrainPredictAndPersist) {
   }
 }
 
+TEST(Methods, OtherVoicesFollowTheirSentencesAndStayOutWithThem) {
+  MethodTrainingData d;
+  for (int s = 0; s < 3; ++s) {
+    d.audio.push_back(Eigen::MatrixXd::Constant(4, 2, s));
+    d.visual.push_back(Eigen::MatrixXd::Constant(4, 1, 10 + s));
+    d.phones.push_back(std::vector<std::string>(4, "AA"));
+  }
+  EXPECT_EQ(with_other_voices(d, 0, 3).audio.size(), 3u);  // no copies: the sentences
+  for (int s = 0; s < 3; ++s) d.other_voices.push_back(Eigen::MatrixXd::Constant(4, 2, 100 + s));
+  const MethodTrainingData learn = with_other_voices(d, 0, 2);  // sentence 2 held out
+  ASSERT_EQ(learn.audio.size(), 4u);
+  EXPECT_EQ(learn.audio[2](0, 0), 100);
+  EXPECT_EQ(learn.audio[3](0, 0), 101);
+  EXPECT_EQ(learn.visual[3](0, 0), 11);
+  EXPECT_EQ(learn.phones.size(), 4u);
+  EXPECT_TRUE(learn.other_voices.empty());
+}
+
+TEST(Methods, NetworksLearnFromTheOtherVoices) {
+  // The face follows the audio's first column; the other voice shifts that column by 3 (far
+  // outside the speaker's range). A network that learnt from that voice's copies predicts it
+  // better than one that did not.
+  std::srand(5);
+  MethodTrainingData train, other_voice;
+  for (int s = 0; s < 8; ++s) {
+    Eigen::MatrixXd a = Eigen::MatrixXd::Random(60, 2);
+    Eigen::MatrixXd v = a.col(0);
+    MethodTrainingData& to = s < 6 ? train : other_voice;
+    Eigen::MatrixXd other = a;
+    other.col(0).array() += 3;
+    to.audio.push_back(s < 6 ? a : other);
+    to.visual.push_back(v);
+    to.phones.push_back(std::vector<std::string>(60, "AA"));
+    if (s < 6) to.other_voices.push_back(other);
+  }
+  MethodTrainingData plain = train;
+  plain.other_voices.clear();
+  MethodOptions options;
+  options.audio_network.hidden = 32;
+  options.audio_network.depth = 2;
+  options.audio_network.dropout = 0;
+  options.audio_network.input_context = 1;
+  options.audio_network.output_context = 0;
+  options.audio_network.batch = 16;
+  options.audio_network.max_epochs = 40;
+  options.only = {"dnn-window-audio"};
+  const MethodType& row = *find_method_type("dnn-window-audio");
+  auto error = [&](const MethodTrainingData& t) {
+    const MethodPtr m = train_method(row, t, other_voice, options);
+    double e = 0;
+    for (std::size_t i = 0; i < other_voice.audio.size(); ++i)
+      e += (m->predict(other_voice.audio[i], other_voice.phones[i], {}) - other_voice.visual[i]).squaredNorm();
+    return e;
+  };
+  const double with = error(train), without = error(plain);
+  EXPECT_LT(with, 0.5 * without) << with << " vs " << without;
+}
+
 // The registry: one row per name, aliases resolve to a row, the SSGPDM's rows are the state
 // models', every other row can be trained and read.
 TEST(MethodRegistry, NamesAreUniqueAliasesResolveAndTrainedRowsAreComplete) {
