@@ -11,6 +11,7 @@
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "core/text.hpp"
+#include "frontend/utterances.hpp"
 #include "corpus/label_files.hpp"
 #include "media/media.hpp"
 
@@ -83,12 +84,21 @@ SentenceData FrontEnd::sentence(const SentenceFiles& s) {
   return d;
 }
 
+std::size_t voice_of(const std::string& name, std::uint64_t seed, std::size_t voices) {
+  return voices ? fnv1a64("voice|" + std::to_string(seed) + "|" + name) % voices : 0;
+}
+
 void FrontEnd::add_other_voices(SentenceData& d, const std::filesystem::path& media) {
-  if (options_.voice_shifts.empty()) return;
+  const auto& shifts = options_.voice_shifts;
+  if (shifts.empty()) return;
+  // A file of one utterance learns in one voice: only that one is made (shifting is most of
+  // the cost); a longer one is cut later, each utterance choosing its own.
+  std::vector<VoiceShift> wanted = shifts;
+  if (d.frames <= kWholeUtteranceFrames) wanted = {shifts[voice_of(d.name, options_.voice_seed, shifts.size())]};
   const Mfcc mfcc(options_.mfcc);
   const std::string checksum = file_checksum(media);
   std::optional<Audio> audio;  // decoded at the first voice the cache lacks
-  for (const VoiceShift& shift : options_.voice_shifts) {
+  for (const VoiceShift& shift : wanted) {
     const std::string key = "voice1|" + checksum + "|" + mfcc.settings_key() + "|" + shift.text() + "|" +
                             std::to_string(d.frames);
     if (auto bytes = cache_.get(key)) {

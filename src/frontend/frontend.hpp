@@ -7,6 +7,7 @@
 // recomputed. prepare() runs sentences in parallel (one Labeler per thread); its results do
 // not depend on the thread count.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,9 @@ struct SentenceData {
   std::string label_source;      // "align", "lab", "textgrid", "transcript" or "recognize"
   double seconds = 0;            // the audio's duration (not cached: 0 for a cached sentence)
   std::size_t first_frame = 0;   // where it starts in its media (an utterance cut from a take)
-  // One per FrontEndOptions::voice_shifts: `audio` again, as the MFCC of the shifted voice.
+  // `audio` again as the MFCC of other voices (FrontEndOptions::voice_shifts): of every voice,
+  // in order, for a file longer than one utterance (its utterances learn in different ones);
+  // else of the one voice its utterance learns in (voice_of()).
   std::vector<FeatureMatrix> other_voices;
 };
 
@@ -38,7 +41,12 @@ struct FrontEndOptions {
   // each sentence's audio with each of these shifts (audio/voice_shift.hpp), cached apart from
   // the labels, so asking for voices leaves the sentence's own entry as it was. Empty: none.
   std::vector<VoiceShift> voice_shifts;
+  std::uint64_t voice_seed = 1;  // chooses each utterance's voice (voice_of())
 };
+
+// The voice, of `voices`, that the utterance named `name` learns in: by a hash of the seed and
+// its name, the same on every machine.
+std::size_t voice_of(const std::string& name, std::uint64_t seed, std::size_t voices);
 
 // The label source a sentence of a corpus has, best first: .lab, .TextGrid, .align,
 // transcript, else recognition (or nullopt when recognize_unlabelled is off).

@@ -229,15 +229,15 @@ PreparedSplit prepared_part(const std::map<std::string, std::string>& results, T
 
 namespace {
 
-// Each utterance in another voice for the networks (MethodTrainingData::other_voices): one of
-// its voices, chosen by a hash of the seed and its name, so a training of N utterances learns
-// from N more, whatever the number of voices, the same on every machine. None without voices.
+// Each utterance in another voice for the networks (MethodTrainingData::other_voices): the one
+// voice_of() chooses by its name (a one-utterance file brings only that one), so a training of
+// N utterances learns from N more, whatever the number of voices. None without voices.
 std::vector<Eigen::MatrixXd> other_voice_copies(const std::vector<SentenceData>& sentences, const TalkingHeadModel& m,
                                            std::uint64_t seed) {
   std::vector<Eigen::MatrixXd> out;
   for (const auto& s : sentences) {
     if (s.other_voices.empty()) return {};
-    const std::size_t pick = fnv1a64("voice|" + std::to_string(seed) + "|" + s.name) % s.other_voices.size();
+    const std::size_t pick = s.other_voices.size() == 1 ? 0 : voice_of(s.name, seed, s.other_voices.size());
     out.push_back(m.normalise_audio(s.other_voices[pick]));
   }
   return out;

@@ -295,6 +295,7 @@ TaskGraph training_graph(const TrainRequest& request, const Cache& cache) {
   source.recognised_of_train = options.hold_out_utterances;
   FrontEndOptions train_frontend = request.frontend;  // the training sentences' other voices too
   train_frontend.voice_shifts = options.methods.voice_shifts;
+  train_frontend.voice_seed = options.seed;
   source.prepare = [parts, frontend = request.frontend, train_frontend, cache, skip_bad = request.skip_bad](
                        TrainingPart part, std::size_t first, std::size_t last) {
     const auto& all = (*parts)[static_cast<std::size_t>(part)];

@@ -177,3 +177,31 @@ TEST(CliTakes, WithoutValidationUtterancesOfTheTakeAreHeldOutAndScored) {
   EXPECT_TRUE(n["validation"].empty()) << n.dump();
   EXPECT_TRUE(n["held_out"].empty());
 }
+
+// Other voices of the speaker on a take: its utterances, cut after the voices were made, each
+// learn in one; the model is the same bytes run after run, and another than without them.
+TEST(CliTakes, ATakeTrainsInOtherVoicesTheSameEveryRun) {
+  const auto dir = temp_dir("cli-take-voices");
+  std::ifstream in(mini_corpus() / "splits/train.txt");
+  std::string name, eight;
+  for (int k = 0; k < 8 && in >> name; ++k) eight += name + "\n";
+  put(dir / "eight.txt", eight);
+  const auto takes = dir / "takes";
+  auto r = make_takes(quote(mini_corpus().string()) + " " + quote((dir / "eight.txt").string()) + " " +
+                      quote(takes.string()) + " --seconds 100");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto train = [&](const std::string& voices, const std::string& out) {
+    return run_talkhead("-q train " + quote(takes.string()) + " --cache " + quote((dir / "cache").string()) +
+                        " --texture-scale 0.25 --methods dnn-stream --stream-hidden 16 --dnn-epochs 3 " + voices +
+                        " --json -o " + quote((dir / out).string()));
+  };
+  r = train("--dnn-voices=7:3,-3:-2", "a.thm");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GE(nlohmann::json::parse(r.out)["utterances"].get<int>(), 4);
+  r = train("--dnn-voices=7:3,-3:-2", "b.thm");  // the voices from the cache
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = train("", "plain.thm");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(slurp(dir / "a.thm"), slurp(dir / "b.thm"));
+  EXPECT_NE(slurp(dir / "a.thm"), slurp(dir / "plain.thm"));
+}

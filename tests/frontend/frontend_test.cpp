@@ -53,28 +53,38 @@ TEST(FrontEnd, OtherVoicesAreTheMfccOfTheShiftedAudioCachedApartFromTheLabels) {
   FrontEnd plain({}, cache);
   const SentenceData own = plain.sentence(mini("bbaf3s"));
   EXPECT_TRUE(own.other_voices.empty());
-  FrontEndOptions o;
-  o.voice_shifts = {VoiceShift::parse("7:3"), VoiceShift::parse("-3:-2")};
-  FrontEnd voicing(o, cache);
-  const SentenceData d = voicing.sentence(mini("bbaf3s"));
-  EXPECT_EQ(voicing.cache_hits(), 1u);  // the sentence's own entry serves the voices too
-  EXPECT_EQ(d.audio, own.audio);
-  ASSERT_EQ(d.other_voices.size(), 2u);
+  const std::vector<VoiceShift> shifts = {VoiceShift::parse("7:3"), VoiceShift::parse("-3:-2")};
   const Audio audio = decode_audio(mini("bbaf3s").media);
-  for (std::size_t k = 0; k < 2; ++k)
-    EXPECT_EQ(d.other_voices[k], Mfcc().compute(shift_voice(audio, o.voice_shifts[k]), d.frames, "x")) << k;
-  EXPECT_NE(d.other_voices[0], d.other_voices[1]);
-  EXPECT_NE(d.other_voices[0], d.audio);
-  // Again from the cache, bit for bit; and through a task's bytes.
-  FrontEnd again(o, cache);
-  EXPECT_EQ(again.sentence(mini("bbaf3s")).other_voices, d.other_voices);
-  PreparedSplit p;
-  p.sentences = {d};
-  p.media = {mini("bbaf3s").media};
-  p.positions = {0};
-  const PreparedSplit back = deserialise_prepared(serialise(p), "x");
-  ASSERT_EQ(back.sentences.size(), 1u);
-  EXPECT_EQ(back.sentences[0].other_voices, d.other_voices);
+  std::vector<FeatureMatrix> made(2);
+  // A one-utterance file is made in the one voice voice_of() chooses for it: each of the two,
+  // for seeds that choose it.
+  for (std::uint64_t seed = 1; made[0].size() == 0 || made[1].size() == 0; ++seed) {
+    ASSERT_LT(seed, 64u) << "no seed chose both voices";
+    const std::size_t v = voice_of("bbaf3s", seed, 2);
+    if (made[v].size()) continue;
+    FrontEndOptions o;
+    o.voice_shifts = shifts;
+    o.voice_seed = seed;
+    FrontEnd voicing(o, cache);
+    const SentenceData d = voicing.sentence(mini("bbaf3s"));
+    EXPECT_EQ(voicing.cache_hits(), 1u);  // the sentence's own entry serves the voices too
+    EXPECT_EQ(d.audio, own.audio);
+    ASSERT_EQ(d.other_voices.size(), 1u);
+    EXPECT_EQ(d.other_voices[0], Mfcc().compute(shift_voice(audio, shifts[v]), d.frames, "x")) << v;
+    made[v] = d.other_voices[0];
+    // Again from the cache, bit for bit; and through a task's bytes.
+    FrontEnd again(o, cache);
+    EXPECT_EQ(again.sentence(mini("bbaf3s")).other_voices, d.other_voices);
+    PreparedSplit p;
+    p.sentences = {d};
+    p.media = {mini("bbaf3s").media};
+    p.positions = {0};
+    const PreparedSplit back = deserialise_prepared(serialise(p), "x");
+    ASSERT_EQ(back.sentences.size(), 1u);
+    EXPECT_EQ(back.sentences[0].other_voices, d.other_voices);
+  }
+  EXPECT_NE(made[0], made[1]);
+  EXPECT_NE(made[0], own.audio);
 }
 
 TEST(FrontEnd, SerialisationRejectsDamage) {
