@@ -2,6 +2,7 @@
 #include <benchmark/benchmark.h>
 
 #include "audio/mfcc.hpp"
+#include "audio/voice_shift.hpp"
 #include "phonetics/labeler.hpp"
 #include "corpus/corpus.hpp"
 #include "corpus/label_files.hpp"
@@ -27,6 +28,16 @@ void BM_DecodeAudio(benchmark::State& state) {
   state.counters["x_realtime"] = benchmark::Counter(3.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_DecodeAudio)->Unit(benchmark::kMillisecond);
+
+// One 3 s GRID sentence in another voice (pitch +7, formants +3 semitones), what
+// `train --dnn-voices` adds per sentence: real-time factor = 3 s / time.
+void BM_ShiftVoice(benchmark::State& state) {
+  Audio audio = decode_audio(kCorpus + "/video/bbaf3s.mpg");
+  const VoiceShift shift = VoiceShift::parse("7:3");
+  for (auto _ : state) benchmark::DoNotOptimize(shift_voice(audio, shift));
+  state.counters["x_realtime"] = benchmark::Counter(3.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_ShiftVoice)->Unit(benchmark::kMillisecond);
 
 // VLMM training on 300 GRID-sized sentences (~22,500 tokens): the 50 embedded sentences'
 // per-frame labels repeated six times (so the count statistics match the full corpus' size).

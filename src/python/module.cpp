@@ -94,6 +94,15 @@ TrainOptions train_options_of(const py::dict& options) {
     else if (k == "stream_hidden") o.methods.stream_network.hidden = value.cast<int>();
     else if (k == "stream_depth") o.methods.stream_network.depth = value.cast<int>();
     else if (k == "sparse_sgpdm") o.methods.sparse_sgpdm_on = value.cast<bool>();
+    else if (k == "dnn_voices") {  // as `train --dnn-voices`: "PITCH:FORMANTS" strings
+      for (const auto& v : value.cast<std::vector<std::string>>()) {
+        try {
+          o.methods.voice_shifts.push_back(VoiceShift::parse(v));
+        } catch (const InputError& e) {
+          throw UsageError("train: dnn_voices: " + e.problem());
+        }
+      }
+    }
     else if (k == "methods") {  // as `train --methods`: names or aliases
       for (const auto& name : value.cast<std::vector<std::string>>()) {
         const MethodType* t = find_method_type(name);
@@ -289,8 +298,8 @@ PYBIND11_MODULE(_talkhead, m) {
       "Trains a model on a corpus split, or on media files (takes, with one transcript file each or their labels "
       "beside them), as `talkhead train` does (without validation=, a share of the training "
       "sentences held out unless hold_out=False; options, named as its flags: max_frames, "
-      "train_iterations, texture_scale, seed, networks, dnn_hidden, dnn_depth, dnn_epochs, stream_hidden, "
-      "stream_depth, sparse_sgpdm)");
+      "train_iterations, texture_scale, seed, networks, dnn_hidden, dnn_depth, dnn_epochs, dnn_voices "
+      "(a list of 'PITCH:FORMANTS' strings), stream_hidden, stream_depth, sparse_sgpdm)");
 
   m.def(
       "evaluate",

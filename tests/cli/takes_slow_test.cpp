@@ -18,17 +18,23 @@ RunResult make_takes(const std::string& args) {
   return run_program(std::filesystem::path(TALKHEAD_BIN).parent_path() / "make_takes", args);
 }
 
-}  // namespace
-
-TEST(CliTakes, OneTakeWithItsTranscriptAndShortSoundTrains) {
-  const auto dir = temp_dir("cli-takes");
+// The first 8 training sentences of the embedded corpus joined into one take under dir/takes
+// (`extra`: more make_takes options); the make_takes run.
+RunResult eight_sentence_take(const std::filesystem::path& dir, const std::string& extra = "") {
   std::ifstream in(mini_corpus() / "splits/train.txt");
   std::string name, eight;
   for (int k = 0; k < 8 && in >> name; ++k) eight += name + "\n";
   put(dir / "eight.txt", eight);
+  return make_takes(quote(mini_corpus().string()) + " " + quote((dir / "eight.txt").string()) + " " +
+                    quote((dir / "takes").string()) + " --seconds 100" + extra);
+}
+
+}  // namespace
+
+TEST(CliTakes, OneTakeWithItsTranscriptAndShortSoundTrains) {
+  const auto dir = temp_dir("cli-takes");
   const auto takes = dir / "takes";
-  auto r = make_takes(quote(mini_corpus().string()) + " " + quote((dir / "eight.txt").string()) + " " +
-                      quote(takes.string()) + " --seconds 100 --audio-shorter 0.8");
+  auto r = eight_sentence_take(dir, " --audio-shorter 0.8");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_TRUE(std::filesystem::exists(takes / "video/take_000.mp4"));
   EXPECT_NE(slurp(takes / "txt/take_000.txt").find("bin blue"), std::string::npos);
@@ -182,13 +188,8 @@ TEST(CliTakes, WithoutValidationUtterancesOfTheTakeAreHeldOutAndScored) {
 // learn in one; the model is the same bytes run after run, and another than without them.
 TEST(CliTakes, ATakeTrainsInOtherVoicesTheSameEveryRun) {
   const auto dir = temp_dir("cli-take-voices");
-  std::ifstream in(mini_corpus() / "splits/train.txt");
-  std::string name, eight;
-  for (int k = 0; k < 8 && in >> name; ++k) eight += name + "\n";
-  put(dir / "eight.txt", eight);
   const auto takes = dir / "takes";
-  auto r = make_takes(quote(mini_corpus().string()) + " " + quote((dir / "eight.txt").string()) + " " +
-                      quote(takes.string()) + " --seconds 100");
+  auto r = eight_sentence_take(dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto train = [&](const std::string& voices, const std::string& out) {
     return run_talkhead("-q train " + quote(takes.string()) + " --cache " + quote((dir / "cache").string()) +
