@@ -32,9 +32,11 @@ VoiceShift VoiceShift::parse(const std::string& text) {
 }
 
 void VoiceShift::validate() const {
-  if (!(std::abs(pitch_semitones) <= 12) || !(std::abs(formant_semitones) <= 12))
-    throw InputError("options", "a voice shift moves pitch and formants by at most 12 semitones");
+  if (!(std::abs(pitch_semitones) <= 16) || !(std::abs(formant_semitones) <= 16))
+    throw InputError("options", "a voice shift moves pitch and formants by at most 16 semitones");
 }
+
+std::string voice_shifter_version() { return std::string("rubberband-") + RUBBERBAND_VERSION; }
 
 Audio shift_voice(const Audio& audio, const VoiceShift& shift) {
   shift.validate();
@@ -45,7 +47,9 @@ Audio shift_voice(const Audio& audio, const VoiceShift& shift) {
   RB stretcher(static_cast<std::size_t>(audio.sample_rate), 1,
                RB::OptionProcessOffline | RB::OptionEngineFiner | RB::OptionThreadingNever | RB::OptionFormantPreserved,
                1.0, ratio(shift.pitch_semitones));
-  stretcher.setFormantScale(ratio(shift.formant_semitones));
+  // Rubber Band scales the formant envelope from the pitch-shifted one (its default, 1 / pitch,
+  // keeps them), so the formants' own shift from the original is F - P of its scale.
+  stretcher.setFormantScale(ratio(shift.formant_semitones - shift.pitch_semitones));
   const std::size_t n = audio.samples.size();
   stretcher.setExpectedInputDuration(n);
   constexpr std::size_t kBlock = 4096;

@@ -6,8 +6,9 @@
 //
 // Contract: shift_voice() returns audio of the same rate and sample count, a function of the
 // input and the shift alone (the same samples on every run and thread count). A shift of 0
-// semitones in both is the input itself. Requires |pitch|, |formants| <= 12 semitones
-// (InputError("options", ...) otherwise).
+// semitones in both is the input itself. Requires |pitch|, |formants| <= 16 semitones
+// (InputError("options", ...) otherwise). Both shifts are from the original voice: 7:0 raises
+// the pitch and keeps the formants where they were, 0:3 moves the formants alone.
 #pragma once
 #include <string>
 
@@ -25,5 +26,8 @@ struct VoiceShift {
 };
 
 Audio shift_voice(const Audio& audio, const VoiceShift& shift);
+
+// The shifter's name and version (for cache keys: another version may give other samples).
+std::string voice_shifter_version();
 
 }  // namespace talkhead

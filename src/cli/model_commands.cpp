@@ -439,7 +439,7 @@ void add_network_options(CLI::App* train, MethodOptions& b) {
             }
           },
           "The networks also learn each utterance in one of these voices of the speaker: PITCH:FORMANTS "
-          "in semitones (e.g. 7:3,-3:-2)")
+          "in semitones from the original voice (e.g. 7:3,-3:-2)")
       ->delimiter(',');
   train->add_flag("!--no-stream-network", b.stream_network_on, "Skip dnn-stream, the network for live audio");
   train->add_option("--stream-context", b.stream_network.input_context,

@@ -68,20 +68,21 @@ SentenceData FrontEnd::sentence(const SentenceFiles& s) {
   auto source = label_source_of(s, options_.recognize_unlabelled);
   if (!source) throw InputError(s.media.string(), "no label file, and recognition of unlabelled sentences is off");
   const std::string key = key_of(s, *source);
+  std::optional<SentenceData> d;
   if (auto bytes = cache_.get(key)) {
     try {
-      SentenceData d = deserialise(*bytes, s.media.string());
+      d = deserialise(*bytes, s.media.string());
       ++hits_;
-      add_other_voices(d, s.media);
-      return d;
     } catch (const InputError&) {
       // an entry of an older layout: recompute and overwrite
     }
   }
-  SentenceData d = compute(s.media, *source, s.name);
-  cache_.put(key, serialise(d));
-  add_other_voices(d, s.media);
-  return d;
+  if (!d) {
+    d = compute(s.media, *source, s.name);
+    cache_.put(key, serialise(*d));
+  }
+  add_other_voices(*d, s.media);  // outside the try: its errors are the media's, not the entry's
+  return std::move(*d);
 }
 
 std::size_t voice_of(const std::string& name, std::uint64_t seed, std::size_t voices) {
@@ -99,8 +100,8 @@ void FrontEnd::add_other_voices(SentenceData& d, const std::filesystem::path& me
   const std::string checksum = file_checksum(media);
   std::optional<Audio> audio;  // decoded at the first voice the cache lacks
   for (const VoiceShift& shift : wanted) {
-    const std::string key = "voice1|" + checksum + "|" + mfcc.settings_key() + "|" + shift.text() + "|" +
-                            std::to_string(d.frames);
+    const std::string key = "voice1|" + checksum + "|" + mfcc.settings_key() + "|" + voice_shifter_version() + "|" +
+                            shift.text() + "|" + std::to_string(d.frames);
     if (auto bytes = cache_.get(key)) {
       try {
         BinaryReader r(*bytes, 0, bytes->size(), media.string(), "shifted voice cache entry");

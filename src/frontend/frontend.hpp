@@ -38,8 +38,10 @@ struct FrontEndOptions {
   LabelerOptions labeler;
   bool recognize_unlabelled = true;  // sentences with no label file: phone recognition
   // Other voices of the speaker, for training: FrontEnd::sentence() also gives the MFCC of
-  // each sentence's audio with each of these shifts (audio/voice_shift.hpp), cached apart from
-  // the labels, so asking for voices leaves the sentence's own entry as it was. Empty: none.
+  // the sentence's audio shifted (audio/voice_shift.hpp) into the voice of these its utterance
+  // learns in, or into each of them for a file longer than one utterance (SentenceData::
+  // other_voices), cached apart from the labels, so asking for voices leaves the sentence's
+  // own entry as it was. Empty: none.
   std::vector<VoiceShift> voice_shifts;
   std::uint64_t voice_seed = 1;  // chooses each utterance's voice (voice_of())
 };

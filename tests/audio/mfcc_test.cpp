@@ -163,6 +163,19 @@ TEST(VoiceShift, MovesTheResonanceByItsFormantShiftAndKeepsTheLength) {
   EXPECT_GT(moved, 1100);
   EXPECT_LT(moved, 1275);
   EXPECT_NEAR(std::fmod(moved + 20, 125.0), 20, 20) << moved;  // on a harmonic of 125 Hz
+  // Pitch shifts keep the resonance near 1000 Hz: +7 semitones (f0 187.3 Hz) its strongest
+  // harmonic is the 5th or 6th (937 or 1124 Hz), -5 (f0 93.6 Hz) the 10th or 11th (936 or
+  // 1030 Hz); were the formants moved with the pitch, +7 would put it near 1498 Hz. Formants
+  // +3 from the original (1189 Hz) with the pitch +7: the 6th or 7th (1124 or 1311 Hz), not
+  // near 1782 Hz (+10).
+  for (const char* kept : {"7:0", "-5:0"}) {
+    const double hz = peak_hz(shift_voice(a, VoiceShift::parse(kept)), 6000);
+    EXPECT_GT(hz, 900) << kept;
+    EXPECT_LT(hz, 1150) << kept;
+  }
+  const double both = peak_hz(shift_voice(a, VoiceShift::parse("7:3")), 6000);
+  EXPECT_GT(both, 1100);
+  EXPECT_LT(both, 1330);
   // The same samples every time; no shift is the input.
   EXPECT_EQ(shift_voice(a, VoiceShift::parse("0:3")).samples, up.samples);
   EXPECT_EQ(shift_voice(a, {}).samples, a.samples);
@@ -171,6 +184,6 @@ TEST(VoiceShift, MovesTheResonanceByItsFormantShiftAndKeepsTheLength) {
 TEST(VoiceShift, TextRoundTripsAndBadShiftsAreOptionErrors) {
   EXPECT_EQ(VoiceShift::parse("7:3").text(), "7:3");
   EXPECT_EQ(VoiceShift::parse("-3:-2").pitch_semitones, -3);
-  for (const char* bad : {"7", "7:", "a:b", "7:3:1", "13:0", "0:-13", "7;3"})
+  for (const char* bad : {"7", "7:", "a:b", "7:3:1", "17:0", "0:-17", "7;3"})
     EXPECT_THROW(VoiceShift::parse(bad), InputError) << bad;
 }

@@ -32,7 +32,7 @@ TEST(Cli, TrainVoicesArePrintedAndBadOnesAreUsageErrors) {
   auto ok = run_talkhead("train " + quote(mini_corpus()) + " --print-options --dnn-voices=7:3,-3:-2");
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_EQ(nlohmann::json::parse(ok.out)["voice_shifts"], nlohmann::json({"7:3", "-3:-2"}));
-  for (const char* bad : {"7", "20:0", "x:y"}) {
+  for (const char* bad : {"7", "20:0", "x:y"}) {  // 20: beyond the 16-semitone limit
     auto r = run_talkhead("train " + quote(mini_corpus()) + " --print-options --dnn-voices=" + bad);
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
     EXPECT_NE(r.err.find("--dnn-voices"), std::string::npos) << r.err;
