@@ -79,6 +79,7 @@ std::vector<MethodType> make_table() {
   };
   dw.read = [](BinaryReader& in) { return read_window_network("dnn-window", in); };
   dw.own_core = true;
+  dw.learns_other_voices = true;
   rows.push_back(dw);
 
   MethodType da = trained_row("dnn-window-audio", "sliding-window network from the MFCC alone", true, false);
@@ -88,6 +89,7 @@ std::vector<MethodType> make_table() {
   };
   da.read = [](BinaryReader& in) { return read_window_network("dnn-window-audio", in); };
   da.own_core = true;
+  da.learns_other_voices = true;
   rows.push_back(da);
 
   MethodType ds = trained_row("dnn-stream", "causal network for live audio (120 ms of look-ahead)", true, false);
@@ -97,6 +99,7 @@ std::vector<MethodType> make_table() {
   };
   ds.read = read_stream_network;
   ds.own_core = true;
+  ds.learns_other_voices = true;
   rows.push_back(ds);
 
   MethodType sp = trained_row("sgpdm-sparse", "one whole-corpus SGPDM with inducing points", true, true);

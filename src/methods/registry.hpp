@@ -94,6 +94,9 @@ struct MethodType {
       train;
   std::function<MethodPtr(BinaryReader&)> read;
   bool own_core = false;
+  // It learns from MethodTrainingData::other_voices too (the networks); training makes the
+  // voices only when such a row is trained.
+  bool learns_other_voices = false;
 };
 
 // Every method, in the order a model holds them.

@@ -69,17 +69,16 @@ MethodPtr train_stream_network(const MethodTrainingData& train, const MethodTrai
   const std::size_t n = train.audio.size();
   if (n == 0) throw InputError("network training", "no training sentences");
   std::vector<Eigen::MatrixXd> in, out, held_in, held_out;
+  std::size_t used = n;  // the last tenth held out when there are no validation sentences
   if (validation.audio.empty()) {
     if (n < 2) throw InputError("network training", "needs validation sentences or two training sentences");
-    const std::size_t used = n - std::max<std::size_t>(1, n / 10);
-    const MethodTrainingData learn = with_other_voices(train, 0, used);
-    pairs(learn, 0, learn.audio.size(), in, out);
+    used = n - std::max<std::size_t>(1, n / 10);
     pairs(train, used, n, held_in, held_out);
   } else {
-    const MethodTrainingData learn = with_other_voices(train, 0, n);
-    pairs(learn, 0, learn.audio.size(), in, out);
     pairs(validation, 0, validation.audio.size(), held_in, held_out);
   }
+  const MethodTrainingData learn = with_other_voices(train, 0, used);
+  pairs(learn, 0, learn.audio.size(), in, out);
   return std::make_shared<StreamNetwork>(lookahead, nn::WindowNetwork::train(in, out, held_in, held_out, options));
 }
 

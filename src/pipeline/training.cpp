@@ -294,11 +294,11 @@ TaskGraph training_graph(const TrainRequest& request, const Cache& cache) {
   source.recognised = source.validation > 0 || options.hold_out_utterances;
   source.recognised_of_train = options.hold_out_utterances;
   FrontEndOptions train_frontend = request.frontend;  // the training sentences' other voices too
-  // Only the networks learn from other voices: without one, none are made.
-  bool networks = false;
-  for (const char* name : {"dnn-window", "dnn-window-audio", "dnn-stream"})
-    networks = networks || options.methods.trains(*find_method_type(name));
-  if (networks) train_frontend.voice_shifts = options.methods.voice_shifts;
+  // Only some methods learn from other voices: without one of them, none are made.
+  const auto& rows = method_types();
+  if (std::any_of(rows.begin(), rows.end(),
+                  [&](const MethodType& r) { return r.learns_other_voices && options.methods.trains(r); }))
+    train_frontend.voice_shifts = options.methods.voice_shifts;
   train_frontend.voice_seed = options.seed;
   source.prepare = [parts, frontend = request.frontend, train_frontend, cache, skip_bad = request.skip_bad](
                        TrainingPart part, std::size_t first, std::size_t last) {
