@@ -1,6 +1,7 @@
 // Mouth-cue report over a corpus split (the acceptance figures of docs/results.md).
 //
-//   build/bin/cue_report MODEL CORPUS SPLIT [--recognize] [--method NAME] [--open-c X --open-d X --round-e X --round-f X]
+//   build/bin/cue_report MODEL CORPUS SPLIT [--recognize] [--method NAME] [--audio-dir DIR]
+//                        [--open-c X --open-d X --round-e X --round-f X]
 //
 // For every sentence of SPLIT with a GRID .align: the phones by forced alignment of its word
 // timings (or by recognition with --recognize), the cues from the phones alone and from the
@@ -10,7 +11,9 @@
 //  - P B M frames that are A, F V frames that are G,
 //  - the correlation over speech frames (pooled over the split) of the shapes' openness
 //    (X, A = 0 < B < E, F, G, H < C < D) with the real inner-lip opening,
-// and the correlation of the synthesised lip opening itself with the real one.
+// and the correlation of the synthesised lip opening itself with the real one. With
+// --audio-dir, each sentence is heard from DIR/NAME.wav instead of its video's sound (another
+// voice of the same length, as bench/shifted-voices makes), against the same real mouth.
 // Sentences run in parallel (OpenMP); figures do not depend on the thread count.
 #include <omp.h>
 
@@ -55,20 +58,26 @@ double correlation(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 Frames sentence_frames(const Animator& animator, const MouthRange& range, const SentenceFiles& s, bool recognize,
-                       const CueOptions& cues, const std::string& method) {
+                       const CueOptions& cues, const std::string& method, const std::string& audio_dir) {
   const LabelSource source = recognize ? LabelSource{} : LabelSource::from_file(*s.align);
   AnimateOptions o;
   o.method = method;
   o.render = false;
-  const Animation a = animator.animate(s.media, source, o);
-  if (!a.truth) throw InputError(s.media.string(), "no fit of the video");
+  const std::filesystem::path heard =
+      audio_dir.empty() ? s.media : std::filesystem::path(audio_dir) / (s.media.stem().string() + ".wav");
+  const Animation a = animator.animate(heard, source, o);
+  // The real mouth is the video's, whatever voice is heard.
+  const std::optional<SentenceFit> truth = heard == s.media ? a.truth : animator.animate(s.media, source, o).truth;
+  if (!truth) throw InputError(s.media.string(), "no fit of the video");
+  if (truth->landmarks68.size() < a.input.labels.size())
+    throw InputError(heard.string(), "is longer than the video " + s.media.string());
   const LipSync model = lip_sync_of_animation(a, animator.model(), range, cues);
-  const LipSync phones = lip_sync_of_media(s.media, source, {}, cues);
+  const LipSync phones = lip_sync_of_media(heard, source, {}, cues);
   std::vector<int> ids(68);
   for (int i = 0; i < 68; ++i) ids[i] = i;
-  Eigen::MatrixXd real(a.truth->landmarks68.size(), 136);
-  for (std::size_t k = 0; k < a.truth->landmarks68.size(); ++k)
-    for (int i = 0; i < 68; ++i) real.block(static_cast<Eigen::Index>(k), 2 * i, 1, 2) = a.truth->landmarks68[k].row(i);
+  Eigen::MatrixXd real(truth->landmarks68.size(), 136);
+  for (std::size_t k = 0; k < truth->landmarks68.size(); ++k)
+    for (int i = 0; i < 68; ++i) real.block(static_cast<Eigen::Index>(k), 2 * i, 1, 2) = truth->landmarks68[k].row(i);
   const Eigen::MatrixXd real_m = measure_mouth(real, ids), synth_m = mouth_measures(animator.model(), a.synthesis.params);
   Frames f;
   for (std::size_t k = 0; k < a.input.labels.size(); ++k) {
@@ -116,11 +125,12 @@ void print(const char* name, const Tally& t) {
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::fprintf(stderr, "usage: cue_report MODEL CORPUS SPLIT [--recognize] [--method NAME] [--open-c X --open-d X --round-e X --round-f X]\n");
+    std::fprintf(stderr, "usage: cue_report MODEL CORPUS SPLIT [--recognize] [--method NAME] [--audio-dir DIR] "
+                         "[--open-c X --open-d X --round-e X --round-f X]\n");
     return 2;
   }
   bool recognize = false;
-  std::string method;
+  std::string method, audio_dir;
   CueOptions cues;
   for (int i = 4; i < argc; ++i) {
     const std::string a = argv[i];
@@ -131,6 +141,7 @@ int main(int argc, char** argv) {
     else if (a == "--round-e") cues.round_e = value();
     else if (a == "--round-f") cues.round_f = value();
     else if (a == "--method" && i + 1 < argc) method = argv[++i];
+    else if (a == "--audio-dir" && i + 1 < argc) audio_dir = argv[++i];
     else {
       std::fprintf(stderr, "cue_report: unknown option %s\n", a.c_str());
       return 2;
@@ -149,7 +160,7 @@ int main(int argc, char** argv) {
 #pragma omp parallel for schedule(dynamic)
     for (std::size_t i = 0; i < split.size(); ++i) {
       try {
-        frames[i] = sentence_frames(animator, range, split[i], recognize, cues, method);
+        frames[i] = sentence_frames(animator, range, split[i], recognize, cues, method, audio_dir);
       } catch (const std::exception& e) {
         errors[i] = e.what();
       }

@@ -63,7 +63,9 @@ std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::ve
   std::vector<std::exception_ptr> errors(media.size());
   Progress progress("AAM fit", media.size());
   SerialBlas serial;
-#pragma omp parallel
+  // One video (a take, or synth's input) has its blocks fitted on the cores instead.
+  const bool one = media.size() == 1;
+#pragma omp parallel if (!one)
   {
     std::unique_ptr<LandmarkDetector> detector;  // only when a fit is not cached
 #pragma omp for schedule(dynamic)
@@ -81,8 +83,12 @@ std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::ve
           }
         }
         if (!fit) {
-          if (!detector) detector = std::make_unique<LandmarkDetector>();
-          fit = fit_sentence(aam, media[i], *detector);
+          if (one) {
+            fit = fit_sentence_in_blocks(aam, media[i], 0);
+          } else {
+            if (!detector) detector = std::make_unique<LandmarkDetector>();
+            fit = fit_sentence(aam, media[i], *detector);
+          }
           cache.put(key, serialise_fit(*fit));
         }
         out[i] = std::move(*fit);

@@ -6,6 +6,8 @@
 #include <memory>
 #include <random>
 
+#include <omp.h>
+
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
@@ -121,6 +123,58 @@ SentenceFit fit_sentence(const AppearanceModel& aam, const std::filesystem::path
   return fitter.finish();
 }
 
+SentenceFit fit_sentence_in_blocks(const AppearanceModel& aam, const std::filesystem::path& media, int threads) {
+  if (threads <= 0) threads = omp_get_max_threads();
+  // Detectors for the threads, made on first use where their errors are caught.
+  std::vector<std::unique_ptr<LandmarkDetector>> detectors(static_cast<std::size_t>(threads));
+  auto detector = [&](std::size_t i) -> LandmarkDetector& {
+    if (!detectors[i]) detectors[i] = std::make_unique<LandmarkDetector>();
+    return *detectors[i];
+  };
+  LandmarkDetector& own = detector(0);
+  FrameFitter whole(aam, own, media.string());
+  std::vector<std::vector<RgbImage>> batch;
+  SerialBlas serial;  // as in fit_sentences: the threads own the cores
+  auto fit_batch = [&] {
+    const auto n = static_cast<int>(batch.size());
+    std::vector<std::unique_ptr<FrameFitter>> blocks(batch.size());
+    std::vector<std::exception_ptr> errors(batch.size());
+    for (int t = 1; t < std::min(n, threads); ++t) detector(static_cast<std::size_t>(t));  // made outside the loop
+    // Block b on thread b (batch.size() <= threads): each thread keeps to its own detector.
+#pragma omp parallel for num_threads(std::min(n, threads)) schedule(static, 1)
+    for (int b = 0; b < n; ++b) {
+      try {
+        blocks[b] = std::make_unique<FrameFitter>(aam, *detectors[static_cast<std::size_t>(omp_get_thread_num())], media.string());
+        for (const auto& frame : batch[b]) blocks[b]->add(frame);
+      } catch (...) {  // nothing may leave the parallel region
+        errors[b] = std::current_exception();
+      }
+    }
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    // In order: a block that found no face at its start is fitted again from the track before
+    // it, as one fitter going through every frame would have.
+    for (std::size_t b = 0; b < batch.size(); ++b) {
+      if (blocks[b]->first_detection_failed() && whole.track()) {
+        blocks[b] = std::make_unique<FrameFitter>(aam, own, media.string(), whole.track());
+        for (const auto& frame : batch[b]) blocks[b]->add(frame);
+      }
+      std::move(*blocks[b]).append_to(whole);
+    }
+    batch.clear();
+  };
+  for_each_video_frame(media, [&](std::size_t, VideoFrame& f) {
+    if (batch.empty() || batch.back().size() == kRedetectFrames) {
+      if (batch.size() == static_cast<std::size_t>(threads)) fit_batch();
+      batch.emplace_back();
+    }
+    batch.back().push_back(std::move(f.image));
+    return true;
+  });
+  if (!batch.empty()) fit_batch();
+  return whole.finish();
+}
+
 SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& frames, LandmarkDetector& detector,
                        const std::string& origin) {
   FrameFitter fitter(aam, detector, origin);
@@ -128,8 +182,9 @@ SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& 
   return fitter.finish();
 }
 
-FrameFitter::FrameFitter(const AppearanceModel& aam, LandmarkDetector& detector, std::string origin)
-    : aam_(aam), detector_(detector), origin_(std::move(origin)) {}
+FrameFitter::FrameFitter(const AppearanceModel& aam, LandmarkDetector& detector, std::string origin,
+                         std::optional<Shape> track)
+    : aam_(aam), detector_(detector), origin_(std::move(origin)), previous_(std::move(track)) {}
 
 void FrameFitter::add(const RgbImage& frame) {
   // The per-frame products are small, and a threaded BLAS sums them in another order: serial
@@ -147,6 +202,7 @@ void FrameFitter::add(const RgbImage& frame) {
     marks = detector_.detect(frame);
     ++out_.detections;
     fresh = marks.has_value();
+    if (k == 0 && !fresh) first_detection_failed_ = true;
     if (!marks && previous_) marks = detector_.track(frame, *previous_);
   } else {
     marks = detector_.track(frame, *previous_);
@@ -165,9 +221,8 @@ void FrameFitter::add(const RgbImage& frame) {
     fit = aam_.search(frame, aam_.project(frame, aam_.points().select(*marks)));
   }
   const Shape detected = aam_.points().select(*marks);
-  rmse_sum_ += std::sqrt((fit.shape - detected).rowwise().squaredNorm().mean());
-  psnr_sum_ += aam_.psnr(frame, fit);
-  ++fitted_;
+  rmse_.push_back(std::sqrt((fit.shape - detected).rowwise().squaredNorm().mean()));
+  psnr_.push_back(aam_.psnr(frame, fit));
   params_[k] = fit.c;
   out_.poses[k] = fit.pose;
   const auto& set = aam_.points().indices;
@@ -179,10 +234,26 @@ void FrameFitter::add(const RgbImage& frame) {
   previous_ = *marks;
 }
 
+void FrameFitter::append_to(FrameFitter& whole) && {
+  auto move_all = [](auto& from, auto& to) { to.insert(to.end(), std::make_move_iterator(from.begin()), std::make_move_iterator(from.end())); };
+  move_all(params_, whole.params_);
+  move_all(out_.poses, whole.out_.poses);
+  move_all(out_.landmarks68, whole.out_.landmarks68);
+  move_all(out_.detected68, whole.out_.detected68);
+  whole.out_.failed.insert(whole.out_.failed.end(), out_.failed.begin(), out_.failed.end());
+  whole.rmse_.insert(whole.rmse_.end(), rmse_.begin(), rmse_.end());
+  whole.psnr_.insert(whole.psnr_.end(), psnr_.begin(), psnr_.end());
+  whole.out_.detections += out_.detections;
+  whole.previous_ = std::move(previous_);
+}
+
 SentenceFit FrameFitter::finish() {
   const std::size_t n = params_.size();
   if (n == 0) throw InputError(origin_, "no video frames");
-  if (fitted_ == 0) throw NoFaceFound(origin_);
+  if (rmse_.empty()) throw NoFaceFound(origin_);
+  double rmse_sum = 0, psnr_sum = 0;
+  for (double v : rmse_) rmse_sum += v;
+  for (double v : psnr_) psnr_sum += v;
   SentenceFit out = std::move(out_);
   out.params.resize(static_cast<Eigen::Index>(n), aam_.params());
   for (std::size_t k = 0; k < n; ++k) out.params.row(static_cast<Eigen::Index>(k)) = params_[k].transpose();
@@ -202,8 +273,8 @@ SentenceFit FrameFitter::finish() {
       break;
     }
   }
-  out.landmark_rmse = rmse_sum_ / fitted_;
-  out.psnr_db = psnr_sum_ / fitted_;
+  out.landmark_rmse = rmse_sum / static_cast<double>(rmse_.size());
+  out.psnr_db = psnr_sum / static_cast<double>(psnr_.size());
   return out;
 }
 

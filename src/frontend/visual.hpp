@@ -80,11 +80,23 @@ inline constexpr std::size_t kRedetectFrames = 75;
 class FrameFitter {
  public:
   // `aam` and `detector` must outlive the fitter; `origin` names the media in errors.
-  FrameFitter(const AppearanceModel& aam, LandmarkDetector& detector, std::string origin);
+  // `track`: the points where the track of earlier frames ended (a block of a take fitted
+  // apart, FrameFitter::track()); none for a video's first frame.
+  FrameFitter(const AppearanceModel& aam, LandmarkDetector& detector, std::string origin,
+              std::optional<Shape> track = {});
   void add(const RgbImage& frame);
   // The fit of every frame added; InputError for none, NoFaceFound when none held a face.
   // The fitter is spent after it.
   SentenceFit finish();
+
+  // For fitting a take's blocks of kRedetectFrames frames apart: whether the first frame's
+  // fresh detection found no face (then the block's fit depends on the track it was given),
+  // and where the track ends.
+  bool first_detection_failed() const { return first_detection_failed_; }
+  const std::optional<Shape>& track() const { return previous_; }
+  // Appends this fitter's frames to `whole` (a fitter of the frames before them); the same as
+  // if `whole` had fitted them itself, given the track this one started from.
+  void append_to(FrameFitter& whole) &&;
 
  private:
   const AppearanceModel& aam_;
@@ -93,12 +105,20 @@ class FrameFitter {
   SentenceFit out_;                      // poses, points and flags so far (params below)
   std::vector<Eigen::VectorXd> params_;  // per frame
   std::optional<Shape> previous_;        // the last frame's points, where the track goes on
-  double rmse_sum_ = 0, psnr_sum_ = 0;
-  std::size_t fitted_ = 0;
+  // Per fitted frame, summed in frame order by finish(): the same bytes however the frames
+  // were split into blocks.
+  std::vector<double> rmse_, psnr_;
+  bool first_detection_failed_ = false;
 };
 
 // The video's frames decoded and fitted one at a time (media/media.hpp's for_each_video_frame).
 SentenceFit fit_sentence(const AppearanceModel& aam, const std::filesystem::path& media, LandmarkDetector& detector);
+// The same fit, byte for byte, with its blocks of kRedetectFrames frames fitted on `threads`
+// OpenMP threads (each with a detector of its own; 0: every core). Each block starts with a
+// fresh detection, so it does not depend on the one before; a block whose first detection
+// finds no face is fitted again from the track before it. Holds `threads` blocks of decoded
+// frames at a time (at 720p, 2.8 MB a frame: 0.4 GB for two).
+SentenceFit fit_sentence_in_blocks(const AppearanceModel& aam, const std::filesystem::path& media, int threads);
 SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& frames, LandmarkDetector& detector,
                        const std::string& origin);
 
@@ -116,7 +136,8 @@ Eigen::RowVectorXd normalise_pose(Eigen::MatrixXd& params);
 std::string serialise_fit(const SentenceFit& fit);
 SentenceFit deserialise_fit(const std::string& bytes, const std::string& origin);
 
-// Fits (cached by media and model bytes) of sentences, in parallel with a progress bar. A
+// Fits (cached by media and model bytes) of sentences, in parallel with a progress bar (one
+// sentence alone: its blocks in parallel, fit_sentence_in_blocks; the same bytes). A
 // sentence that cannot be fitted throws, or with `errors` leaves an empty fit (no rows) and
 // its "FILE: problem" in errors[i].
 std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::vector<std::filesystem::path>& media,

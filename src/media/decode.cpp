@@ -186,6 +186,13 @@ void check_frames_memory(const std::string& name, std::size_t frames, int width,
 bool has_audio_stream(const MediaSource& source) { return has_stream(source, AVMEDIA_TYPE_AUDIO); }
 bool has_video_stream(const MediaSource& source) { return has_stream(source, AVMEDIA_TYPE_VIDEO); }
 
+double stated_media_seconds(const MediaSource& source) {
+  FormatPtr fmt = open_input(source);
+  double seconds = 0;
+  for (unsigned i = 0; i < fmt->nb_streams; ++i) seconds = std::max(seconds, stated_seconds(fmt.get(), fmt->streams[i]));
+  return seconds;
+}
+
 std::size_t media_frame_count(const MediaSource& source, double audio_seconds, double fps) {
   if (!has_video_stream(source)) return static_cast<std::size_t>(std::ceil(audio_seconds * fps - 1e-9));
   const Video v = decode_video(source, {fps, false});

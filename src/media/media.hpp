@@ -133,6 +133,10 @@ void load_media_libraries();
 // True if the file has an audio stream (no decoding).
 bool has_audio_stream(const MediaSource& source);
 bool has_video_stream(const MediaSource& source);
+// The longest stream's length as the headers state it, in seconds, without decoding (0 when
+// no stream states one reliably). A hint for planning work, never a measure: the media
+// policy decides a file's frames from what decodes. InputError when the file cannot be opened.
+double stated_media_seconds(const MediaSource& source);
 
 // The number of frames at `fps` the media is made of: its video frames when it has a video
 // stream (InputError when that stream has no frames) reconciled with its `audio_seconds` by

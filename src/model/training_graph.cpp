@@ -30,6 +30,11 @@ const char* to_string(TrainingPart part) {
   return "?";
 }
 
+std::vector<std::pair<std::size_t, std::size_t>> TrainingSource::chunks(TrainingPart part) const {
+  const bool of_train = part == TrainingPart::train || (part == TrainingPart::recognised && recognised_of_train);
+  return training::chunk_plan(of_train ? train : validation, of_train ? train_seconds : validation_seconds);
+}
+
 TrainingSource TrainingSource::of(const PreparedSplit& train, const PreparedSplit& validation,
                                   const PreparedSplit& recognised) {
   auto parts = std::make_shared<const std::array<PreparedSplit, 3>>(std::array{train, validation, recognised});
@@ -37,6 +42,8 @@ TrainingSource TrainingSource::of(const PreparedSplit& train, const PreparedSpli
   s.train = train.sentences.size();
   s.validation = validation.sentences.size();
   s.recognised = !recognised.sentences.empty();
+  for (const auto& d : train.sentences) s.train_seconds.push_back(static_cast<double>(d.frames) / kFrameRate);
+  for (const auto& d : validation.sentences) s.validation_seconds.push_back(static_cast<double>(d.frames) / kFrameRate);
   s.prepare = [parts](TrainingPart part, std::size_t first, std::size_t last) {
     const PreparedSplit& all = (*parts)[static_cast<std::size_t>(part)];
     PreparedSplit p;
@@ -53,7 +60,22 @@ TrainingSource TrainingSource::of(const PreparedSplit& train, const PreparedSpli
 
 namespace training {
 
-std::size_t chunks(std::size_t sentences) { return (sentences + kChunk - 1) / kChunk; }
+std::vector<std::pair<std::size_t, std::size_t>> chunk_plan(std::size_t sentences, const std::vector<double>& seconds) {
+  if (!seconds.empty() && seconds.size() != sentences)
+    throw std::invalid_argument("chunk_plan: one duration per sentence, or none");
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  std::size_t first = 0;
+  double length = 0;
+  for (std::size_t i = 0; i < sentences; ++i) {
+    length += seconds.empty() ? 0.0 : seconds[i];
+    if (i + 1 - first == kChunk || length >= kChunkSeconds || i + 1 == sentences) {
+      out.emplace_back(first, i + 1);
+      first = i + 1;
+      length = 0;
+    }
+  }
+  return out;
+}
 
 std::string chunk_id(const std::string& stage, TrainingPart part, std::size_t k) {
   return stage + "/" + to_string(part) + "/" + std::to_string(k);
@@ -680,38 +702,45 @@ class TrainingSteps {
 
 TaskGraph training_graph(const TrainingSource& source, const TrainOptions& options, const Cache& cache) {
   options.validate();
-  using training::chunks;
   TaskGraph g;
-  const std::size_t nt = chunks(source.train), nv = chunks(source.validation);
+  const std::size_t nt = source.chunks(TrainingPart::train).size();
+  const std::size_t nv = source.chunks(TrainingPart::validation).size();
   auto ids = [](const std::string& stage, TrainingPart part, std::size_t n) {
     std::vector<std::string> out;
     for (std::size_t k = 0; k < n; ++k) out.push_back(chunk_id(stage, part, k));
     return out;
   };
-  auto add_frontend = [&](TrainingPart part, std::size_t sentences) {
-    for (std::size_t k = 0; k < chunks(sentences); ++k)
-      g.add({chunk_id("frontend", part, k), {}, [source, part, k, sentences](const TaskInputs&) {
-               const std::size_t first = k * training::kChunk;
-               return serialise(source.prepare(part, first, std::min(sentences, first + training::kChunk)));
+  auto add_frontend = [&](TrainingPart part) {
+    const auto plan = source.chunks(part);
+    for (std::size_t k = 0; k < plan.size(); ++k)
+      g.add({chunk_id("frontend", part, k), {}, [source, part, range = plan[k]](const TaskInputs&) {
+               return serialise(source.prepare(part, range.first, range.second));
              }});
   };
-  auto add_fits = [&](TrainingPart part, std::size_t n) {
-    for (std::size_t k = 0; k < n; ++k) {
+  auto add_fits = [&](TrainingPart part) {
+    const auto plan = source.chunks(part);
+    const auto& seconds = part == TrainingPart::train ? source.train_seconds : source.validation_seconds;
+    for (std::size_t k = 0; k < plan.size(); ++k) {
       const std::string front = chunk_id("frontend", part, k);
-      g.add({chunk_id("fits", part, k), {"aam", front}, [front, cache](const TaskInputs& in) {
+      // A chunk that is one long take fits its blocks on every core (fit_sentences).
+      const bool take = plan[k].second == plan[k].first + 1 && !seconds.empty() &&
+                        seconds[plan[k].first] >= training::kChunkSeconds;
+      g.add({chunk_id("fits", part, k), {"aam", front},
+             [front, cache](const TaskInputs& in) {
                return TrainingSteps::fits(in.at("aam"), deserialise_prepared(in.at(front), kOrigin), cache);
-             }});
+             },
+             /*wide=*/take});
     }
   };
-  add_frontend(TrainingPart::train, source.train);
+  add_frontend(TrainingPart::train);
   g.add({"aam", ids("frontend", TrainingPart::train, nt),
          [options, nt](const TaskInputs& in) {
            return TrainingSteps::aam(prepared_part(in, TrainingPart::train, nt), options);
          },
          /*wide=*/true});
-  add_frontend(TrainingPart::validation, source.validation);
-  add_fits(TrainingPart::train, nt);
-  add_fits(TrainingPart::validation, nv);
+  add_frontend(TrainingPart::validation);
+  add_fits(TrainingPart::train);
+  add_fits(TrainingPart::validation);
 
   std::vector<std::string> feature_inputs{"aam"};
   for (const auto& stage : {"frontend", "fits"})
@@ -741,7 +770,7 @@ TaskGraph training_graph(const TrainingSource& source, const TrainOptions& optio
   // Needed by no task here (by the scores): last in the graph's order, so any other ready
   // task runs first; with no inputs they are ready from the start.
   if (source.recognised)
-    add_frontend(TrainingPart::recognised, source.recognised_of_train ? source.train : source.validation);
+    add_frontend(TrainingPart::recognised);
   g.add({"model", model_inputs, [options](const TaskInputs& in) {
            std::vector<const std::string*> methods, buckets;
            for (const auto& t : method_types())

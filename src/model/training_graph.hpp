@@ -5,7 +5,7 @@
 //
 //   frontend/train/K, frontend/validation/K   labels and MFCC of sentence chunk K (cached)
 //   aam                                        prototypes, markup, the appearance model (wide)
-//   fits/train/K, fits/validation/K            AAM fits of chunk K (cached)
+//   fits/train/K, fits/validation/K            AAM fits of chunk K (cached; wide when it is one take)
 //   features                                   normalisations, background, the methods' data,
 //                                              the VLMM and each state's sub-sequences
 //   method/NAME                                each trained method of the registry
@@ -19,7 +19,7 @@
 // those of the serial training this replaced (run with serial BLAS). The tasks throw what the
 // training did (InputError for too few sentences, in `aam`; a start state that cannot be
 // modelled or no method, in `model`). trained_model() reads the `model` result, and for its
-// report `features` and every `states/J`. Chunks hold kChunk sentences.
+// report `features` and every `states/J`. Chunks are training::chunk_plan's.
 #pragma once
 #include <functional>
 #include <map>
@@ -39,6 +39,9 @@ const char* to_string(TrainingPart part);
 // Where the training sentences come from.
 struct TrainingSource {
   std::size_t train = 0, validation = 0;  // sentences in each split, before any is left out
+  // Each sentence's media seconds as its headers state (0 where unknown), so that a long take
+  // is a chunk of its own (training::chunk_plan); empty: each counts as a short sentence.
+  std::vector<double> train_seconds, validation_seconds;
   bool recognised = false;                // the validation sentences also by phone recognition
   // The recognised part labels the training sentences instead (the validation utterances are
   // held out of them: TrainOptions::hold_out_utterances).
@@ -47,17 +50,26 @@ struct TrainingSource {
   // out and listed in `skipped`, as the source chooses). Called from any thread.
   std::function<PreparedSplit(TrainingPart part, std::size_t first, std::size_t last)> prepare;
 
+  // The chunks of a part's front-end and fit tasks (training::chunk_plan of its seconds; the
+  // recognised part is chunked as the sentences it labels).
+  std::vector<std::pair<std::size_t, std::size_t>> chunks(TrainingPart part) const;
+
   // Sentences prepared already (copied).
   static TrainingSource of(const PreparedSplit& train, const PreparedSplit& validation = {},
                            const PreparedSplit& recognised = {});
 };
 
 namespace training {
-constexpr std::size_t kChunk = 10;        // sentences per front-end and fit task
+constexpr std::size_t kChunk = 10;         // sentences per front-end and fit task, at most
+constexpr double kChunkSeconds = 30;       // media seconds a chunk closes at (10 GRID sentences)
 constexpr std::size_t kStateBuckets = 16;  // state-model tasks
 // The id of chunk `k` of `stage` ("frontend" or "fits") for a part: "frontend/train/3".
 std::string chunk_id(const std::string& stage, TrainingPart part, std::size_t k);
-std::size_t chunks(std::size_t sentences);
+// Consecutive sentences [first, last) per chunk, in order, covering all `sentences`: a chunk
+// closes at kChunk sentences or once its media reach kChunkSeconds (`seconds`, one per
+// sentence, or empty: by count alone). Why: a fit task runs on one core, and ten one-minute
+// takes in one task were most of a training's critical path.
+std::vector<std::pair<std::size_t, std::size_t>> chunk_plan(std::size_t sentences, const std::vector<double>& seconds);
 // The methods a model trained with `options` holds, in its order (the SSGPDM's first).
 std::vector<std::string> methods_of(const TrainOptions& options);
 }  // namespace training

@@ -17,6 +17,7 @@
 #include "corpus/inspect.hpp"
 #include "eval/evaluate.hpp"
 #include "frontend/utterances.hpp"
+#include "media/media.hpp"
 #include "model/training_graph.hpp"
 
 namespace talkhead {
@@ -157,8 +158,9 @@ TalkingHeadModel train_model(const PreparedSplit& train, const TrainOptions& opt
   if (!recognised.sentences.empty() && recognised.media != validation.media)
     throw std::invalid_argument("train_model: validation and recognised sentences differ");
   if (utterance_count(train.sentences) < 2) throw InputError("training data", kTooFewUtterances);
-  TaskGraph graph = talkhead::training_graph(TrainingSource::of(train, validation, recognised), options, cache);
-  add_scoring(graph, options, {training::chunks(validation.sentences.size()), !recognised.sentences.empty()}, cache);
+  const TrainingSource source = TrainingSource::of(train, validation, recognised);
+  TaskGraph graph = talkhead::training_graph(source, options, cache);
+  add_scoring(graph, options, {source.chunks(TrainingPart::validation).size(), !recognised.sentences.empty()}, cache);
   return run_training(graph, report);
 }
 
@@ -262,6 +264,20 @@ std::vector<SentenceFiles> sentences_of_files(const TrainRequest& request) {
   return out;
 }
 
+// What the sentences' media headers state of their length: for cutting the work into tasks
+// only, so an unreadable file counts 0 here and is reported by the front end, as before.
+std::vector<double> stated_seconds_of(const std::vector<SentenceFiles>& sentences) {
+  std::vector<double> out;
+  for (const auto& s : sentences) {
+    try {
+      out.push_back(stated_media_seconds(s.media));
+    } catch (const std::exception&) {
+      out.push_back(0);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<SentenceFiles> training_sentences(const TrainRequest& request) {
@@ -293,6 +309,8 @@ TaskGraph training_graph(const TrainRequest& request, const Cache& cache) {
   source.validation = (*parts)[1].size();
   source.recognised = source.validation > 0 || options.hold_out_utterances;
   source.recognised_of_train = options.hold_out_utterances;
+  source.train_seconds = stated_seconds_of((*parts)[0]);
+  source.validation_seconds = stated_seconds_of((*parts)[1]);
   FrontEndOptions train_frontend = request.frontend;  // the training sentences' other voices too
   // Only some methods learn from other voices: without one of them, none are made.
   const auto& rows = method_types();
@@ -318,8 +336,8 @@ TaskGraph training_graph(const TrainRequest& request, const Cache& cache) {
     return p;
   };
   TaskGraph g = talkhead::training_graph(source, options, cache);
-  ScoringInputs scoring{training::chunks(source.validation), source.recognised, false, options.seed};
-  if (options.hold_out_utterances) scoring = {training::chunks(source.train), true, true, options.seed};
+  ScoringInputs scoring{source.chunks(TrainingPart::validation).size(), source.recognised, false, options.seed};
+  if (options.hold_out_utterances) scoring = {source.chunks(TrainingPart::train).size(), true, true, options.seed};
   add_scoring(g, options, scoring, cache);
   return g;
 }

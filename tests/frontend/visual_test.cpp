@@ -165,3 +165,32 @@ TEST(AppearanceModel, AFitReadFrameByFrameEqualsTheFitOfTheWholeDecode) {
   for (auto& f : decode_video(video).frames) frames.push_back(std::move(f.image));
   EXPECT_EQ(serialise_fit(fit_sentence(m.aam, video, a)), serialise_fit(fit_frames(m.aam, frames, b, "x")));
 }
+
+// A take fitted a block of kRedetectFrames frames per thread gives the serial fit's bytes, for
+// any thread count, with a block whose first frame's fresh detection finds no face, so that its
+// fit must go on from the track of the block before, as the serial one does.
+TEST(AppearanceModel, ATakeFittedInBlocksOnThreadsEqualsTheSerialFit) {
+  const auto& m = mini_aam();
+  std::vector<RgbImage> frames;
+  for (const char* name : {"lrae3s", "bbal8p", "bgia5a"})
+    for (auto& f : decode_video(test::mini_video(name)).frames) frames.push_back(std::move(f.image));
+  ASSERT_GT(frames.size(), 3 * kRedetectFrames - 5);
+  // Frame 150 starts the third block: a grey checkerboard over it hides the face from the
+  // detector (measured: a fitter started afresh there gives other bytes), not from the track.
+  RgbImage& hidden = frames[2 * kRedetectFrames];
+  for (int y = 0; y < hidden.height; ++y)
+    for (int x = 0; x < hidden.width; ++x)
+      if ((x / 4 + y / 4) % 2) std::fill_n(hidden.pixel(x, y), 3, std::uint8_t{128});
+  const auto dir = test::temp_dir("blocks");
+  write_mp4(dir / "take.mp4", frames, 25.0, nullptr);
+  LandmarkDetector detector;
+  const SentenceFit serial = fit_sentence(m.aam, dir / "take.mp4", detector);
+  ASSERT_EQ(serial.params.rows(), static_cast<Eigen::Index>(frames.size()));
+  EXPECT_FALSE(serial.failed[2 * kRedetectFrames]);  // fitted from the track
+  const std::string expected = serialise_fit(serial);
+  for (int threads : {1, 2, 3})
+    EXPECT_TRUE(serialise_fit(fit_sentence_in_blocks(m.aam, dir / "take.mp4", threads)) == expected)
+        << threads << " threads";
+  // A cached fit of one video comes from the blocks: the same bytes.
+  EXPECT_TRUE(serialise_fit(fit_sentences(m.aam, {dir / "take.mp4"}, Cache())[0]) == expected);
+}

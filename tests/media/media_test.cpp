@@ -201,3 +201,16 @@ TEST_F(BadMedia, AudioReaderErrorsNameTheFile) {
     }
   }
 }
+
+TEST(StatedMediaSeconds, ReadsTheHeadersLengthWithoutDecoding) {
+  const Video src = decode_video(test::mini_video("bbaf3s"));
+  const auto dir = test::temp_dir("media-stated");
+  std::vector<RgbImage> frames;
+  for (int i = 0; i < 50; ++i) frames.push_back(src.frames[i].image);
+  write_mp4(dir / "two-seconds.mp4", frames, 25.0, nullptr);
+  EXPECT_NEAR(stated_media_seconds(dir / "two-seconds.mp4"), 2.0, 0.05);
+  // GRID's MPEG files state either their 3 s or nothing reliable (0), never another length.
+  const double grid = stated_media_seconds(test::mini_video("bbaf3s"));
+  EXPECT_TRUE(grid == 0 || std::abs(grid - 3.0) < 0.05) << grid;
+  EXPECT_THROW(stated_media_seconds(dir / "missing.mp4"), InputError);
+}
