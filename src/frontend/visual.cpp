@@ -123,55 +123,71 @@ SentenceFit fit_sentence(const AppearanceModel& aam, const std::filesystem::path
   return fitter.finish();
 }
 
+namespace {
+
+// Decoded frames a block-parallel fit holds at most: a batch is this many bytes of blocks.
+constexpr std::size_t kBlockBatchBytes = std::size_t{1} << 30;
+
+// Fits a batch of consecutive blocks (block b on thread b) and appends them to `whole` in
+// order; a block whose first detection found no face is fitted again from the track before
+// it, as one fitter going through every frame would have been.
+void fit_block_batch(const AppearanceModel& aam, const std::vector<std::vector<RgbImage>>& batch,
+                     std::vector<std::unique_ptr<LandmarkDetector>>& detectors, FrameFitter& whole,
+                     const std::string& origin) {
+  const int n = static_cast<int>(batch.size());
+  for (int t = 0; t < n; ++t)  // made here, outside the parallel loop
+    if (!detectors[static_cast<std::size_t>(t)]) detectors[static_cast<std::size_t>(t)] = std::make_unique<LandmarkDetector>();
+  std::vector<std::unique_ptr<FrameFitter>> blocks(batch.size());
+  std::vector<std::exception_ptr> errors(batch.size());
+#pragma omp parallel for num_threads(n) schedule(static, 1)
+  for (int b = 0; b < n; ++b) {
+    try {  // a thread keeps to its own detector
+      blocks[b] = std::make_unique<FrameFitter>(aam, *detectors[static_cast<std::size_t>(omp_get_thread_num())], origin);
+      for (const auto& frame : batch[b]) blocks[b]->add(frame);
+    } catch (...) {  // nothing may leave the parallel region
+      errors[b] = std::current_exception();
+    }
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  for (std::size_t b = 0; b < batch.size(); ++b) {
+    if (blocks[b]->first_detection_failed() && whole.track()) {
+      blocks[b] = std::make_unique<FrameFitter>(aam, *detectors[0], origin, whole.track());
+      for (const auto& frame : batch[b]) blocks[b]->add(frame);
+    }
+    std::move(*blocks[b]).append_to(whole);
+  }
+}
+
+}  // namespace
+
 SentenceFit fit_sentence_in_blocks(const AppearanceModel& aam, const std::filesystem::path& media, int threads) {
   if (threads <= 0) threads = omp_get_max_threads();
-  // Detectors for the threads, made on first use where their errors are caught.
-  std::vector<std::unique_ptr<LandmarkDetector>> detectors(static_cast<std::size_t>(threads));
-  auto detector = [&](std::size_t i) -> LandmarkDetector& {
-    if (!detectors[i]) detectors[i] = std::make_unique<LandmarkDetector>();
-    return *detectors[i];
-  };
-  LandmarkDetector& own = detector(0);
-  FrameFitter whole(aam, own, media.string());
-  std::vector<std::vector<RgbImage>> batch;
   SerialBlas serial;  // as in fit_sentences: the threads own the cores
-  auto fit_batch = [&] {
-    const auto n = static_cast<int>(batch.size());
-    std::vector<std::unique_ptr<FrameFitter>> blocks(batch.size());
-    std::vector<std::exception_ptr> errors(batch.size());
-    for (int t = 1; t < std::min(n, threads); ++t) detector(static_cast<std::size_t>(t));  // made outside the loop
-    // Block b on thread b (batch.size() <= threads): each thread keeps to its own detector.
-#pragma omp parallel for num_threads(std::min(n, threads)) schedule(static, 1)
-    for (int b = 0; b < n; ++b) {
-      try {
-        blocks[b] = std::make_unique<FrameFitter>(aam, *detectors[static_cast<std::size_t>(omp_get_thread_num())], media.string());
-        for (const auto& frame : batch[b]) blocks[b]->add(frame);
-      } catch (...) {  // nothing may leave the parallel region
-        errors[b] = std::current_exception();
-      }
-    }
-    for (const auto& e : errors)
-      if (e) std::rethrow_exception(e);
-    // In order: a block that found no face at its start is fitted again from the track before
-    // it, as one fitter going through every frame would have.
-    for (std::size_t b = 0; b < batch.size(); ++b) {
-      if (blocks[b]->first_detection_failed() && whole.track()) {
-        blocks[b] = std::make_unique<FrameFitter>(aam, own, media.string(), whole.track());
-        for (const auto& frame : batch[b]) blocks[b]->add(frame);
-      }
-      std::move(*blocks[b]).append_to(whole);
-    }
-    batch.clear();
-  };
+  std::vector<std::unique_ptr<LandmarkDetector>> detectors(static_cast<std::size_t>(std::max(threads, 1)));
+  detectors[0] = std::make_unique<LandmarkDetector>();
+  FrameFitter whole(aam, *detectors[0], media.string());
+  std::size_t per_batch = 0;  // blocks fitted at once, set at the first frame by its size
+  std::vector<std::vector<RgbImage>> batch;
   for_each_video_frame(media, [&](std::size_t, VideoFrame& f) {
+    if (per_batch == 0)
+      per_batch = std::clamp<std::size_t>(kBlockBatchBytes / (kRedetectFrames * std::max<std::size_t>(f.image.data.size(), 1)),
+                                          1, static_cast<std::size_t>(std::max(threads, 1)));
+    if (per_batch == 1) {  // one core, or frames too large to hold a block per core: as fit_sentence
+      whole.add(f.image);
+      return true;
+    }
     if (batch.empty() || batch.back().size() == kRedetectFrames) {
-      if (batch.size() == static_cast<std::size_t>(threads)) fit_batch();
+      if (batch.size() == per_batch) {
+        fit_block_batch(aam, batch, detectors, whole, media.string());
+        batch.clear();
+      }
       batch.emplace_back();
     }
     batch.back().push_back(std::move(f.image));
     return true;
   });
-  if (!batch.empty()) fit_batch();
+  if (!batch.empty()) fit_block_batch(aam, batch, detectors, whole, media.string());
   return whole.finish();
 }
 

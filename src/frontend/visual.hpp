@@ -116,8 +116,9 @@ SentenceFit fit_sentence(const AppearanceModel& aam, const std::filesystem::path
 // The same fit, byte for byte, with its blocks of kRedetectFrames frames fitted on `threads`
 // OpenMP threads (each with a detector of its own; 0: every core). Each block starts with a
 // fresh detection, so it does not depend on the one before; a block whose first detection
-// finds no face is fitted again from the track before it. Holds `threads` blocks of decoded
-// frames at a time (at 720p, 2.8 MB a frame: 0.4 GB for two).
+// finds no face is fitted again from the track before it. Holds up to `threads` blocks of
+// decoded frames at a time, at most 1 GiB of them (at 720p, 2.8 MB a frame: 0.4 GB for two
+// blocks); when not even two blocks fit in that, or with one thread, it fits as fit_sentence.
 SentenceFit fit_sentence_in_blocks(const AppearanceModel& aam, const std::filesystem::path& media, int threads);
 SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& frames, LandmarkDetector& detector,
                        const std::string& origin);
