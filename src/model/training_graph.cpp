@@ -67,7 +67,13 @@ std::vector<std::pair<std::size_t, std::size_t>> chunk_plan(std::size_t sentence
   std::size_t first = 0;
   double length = 0;
   for (std::size_t i = 0; i < sentences; ++i) {
-    length += seconds.empty() ? 0.0 : seconds[i];
+    const double here = seconds.empty() ? 0.0 : seconds[i];
+    if (here >= kChunkSeconds && i > first) {  // a long take is a chunk of its own
+      out.emplace_back(first, i);
+      first = i;
+      length = 0;
+    }
+    length += here;
     if (i + 1 - first == kChunk || length >= kChunkSeconds || i + 1 == sentences) {
       out.emplace_back(first, i + 1);
       first = i + 1;

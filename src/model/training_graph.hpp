@@ -67,7 +67,8 @@ constexpr std::size_t kStateBuckets = 16;  // state-model tasks
 std::string chunk_id(const std::string& stage, TrainingPart part, std::size_t k);
 // Consecutive sentences [first, last) per chunk, in order, covering all `sentences`: a chunk
 // closes at kChunk sentences or once its media reach kChunkSeconds (`seconds`, one per
-// sentence, or empty: by count alone). Why: a fit task runs on one core, and ten one-minute
+// sentence, or empty: by count alone), and a sentence of kChunkSeconds or more is a chunk of
+// its own. Why: a fit task runs on one core, and ten one-minute
 // takes in one task were most of a training's critical path.
 std::vector<std::pair<std::size_t, std::size_t>> chunk_plan(std::size_t sentences, const std::vector<double>& seconds);
 // The methods a model trained with `options` holds, in its order (the SSGPDM's first).

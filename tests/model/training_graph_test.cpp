@@ -15,9 +15,12 @@ TEST(ChunkPlan, ShortSentencesGoTenToATask) {
 
 TEST(ChunkPlan, ALongTakeIsATaskOfItsOwn) {
   EXPECT_EQ(training::chunk_plan(3, std::vector<double>(3, 60.0)), (Plan{{0, 1}, {1, 2}, {2, 3}}));
-  // Sentences then a take: the chunk closes once its media reach 30 s.
-  EXPECT_EQ(training::chunk_plan(5, {3, 3, 60, 3, 3}), (Plan{{0, 3}, {3, 5}}));
+  // A take among sentences is a chunk of its own; sentences close a chunk once their media
+  // reach 30 s.
+  EXPECT_EQ(training::chunk_plan(5, {3, 3, 60, 3, 3}), (Plan{{0, 2}, {2, 3}, {3, 5}}));
+  EXPECT_EQ(training::chunk_plan(2, {1, 60}), (Plan{{0, 1}, {1, 2}}));
   EXPECT_EQ(training::chunk_plan(4, {20, 9, 1, 40}), (Plan{{0, 3}, {3, 4}}));
+  EXPECT_EQ(training::chunk_plan(4, {20, 15, 1, 2}), (Plan{{0, 2}, {2, 4}}));
   // Unknown lengths (0) count by number alone.
   EXPECT_EQ(training::chunk_plan(12, std::vector<double>(12, 0.0)), (Plan{{0, 10}, {10, 12}}));
   EXPECT_THROW(training::chunk_plan(3, {1, 2}), std::invalid_argument);
