@@ -25,6 +25,7 @@
 #include "core/error.hpp"
 #include "core/frame_rate.hpp"
 #include "corpus/corpus.hpp"
+#include "frontend/visual.hpp"
 #include "pipeline/animator.hpp"
 #include "pipeline/lip_sync.hpp"
 
@@ -66,8 +67,12 @@ Frames sentence_frames(const Animator& animator, const MouthRange& range, const 
   const std::filesystem::path heard =
       audio_dir.empty() ? s.media : std::filesystem::path(audio_dir) / (s.media.stem().string() + ".wav");
   const Animation a = animator.animate(heard, source, o);
-  // The real mouth is the video's, whatever voice is heard.
-  const std::optional<SentenceFit> truth = heard == s.media ? a.truth : animator.animate(s.media, source, o).truth;
+  // The real mouth is the video's, whatever voice is heard (the animator's fit of it).
+  std::optional<SentenceFit> truth = a.truth;
+  if (heard != s.media) {
+    LandmarkDetector detector;
+    truth = fit_sentence(animator.model().aam(), s.media, detector);
+  }
   if (!truth) throw InputError(s.media.string(), "no fit of the video");
   if (truth->landmarks68.size() < a.input.labels.size())
     throw InputError(heard.string(), "is longer than the video " + s.media.string());

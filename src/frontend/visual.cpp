@@ -163,17 +163,21 @@ void fit_block_batch(const AppearanceModel& aam, const std::vector<std::vector<R
 
 SentenceFit fit_sentence_in_blocks(const AppearanceModel& aam, const std::filesystem::path& media, int threads) {
   if (threads <= 0) threads = omp_get_max_threads();
-  SerialBlas serial;  // as in fit_sentences: the threads own the cores
-  std::vector<std::unique_ptr<LandmarkDetector>> detectors(static_cast<std::size_t>(std::max(threads, 1)));
+  if (threads <= 1) {
+    LandmarkDetector detector;
+    return fit_sentence(aam, media, detector);
+  }
+  std::vector<std::unique_ptr<LandmarkDetector>> detectors(static_cast<std::size_t>(threads));
   detectors[0] = std::make_unique<LandmarkDetector>();
+  SerialBlas serial;  // as in fit_sentences: the threads own the cores
   FrameFitter whole(aam, *detectors[0], media.string());
   std::size_t per_batch = 0;  // blocks fitted at once, set at the first frame by its size
   std::vector<std::vector<RgbImage>> batch;
   for_each_video_frame(media, [&](std::size_t, VideoFrame& f) {
     if (per_batch == 0)
       per_batch = std::clamp<std::size_t>(kBlockBatchBytes / (kRedetectFrames * std::max<std::size_t>(f.image.data.size(), 1)),
-                                          1, static_cast<std::size_t>(std::max(threads, 1)));
-    if (per_batch == 1) {  // one core, or frames too large to hold a block per core: as fit_sentence
+                                          1, static_cast<std::size_t>(threads));
+    if (per_batch == 1) {  // frames too large to hold a block per core: as fit_sentence
       whole.add(f.image);
       return true;
     }

@@ -30,9 +30,18 @@ const char* to_string(TrainingPart part) {
   return "?";
 }
 
+namespace {
+bool of_train(const TrainingSource& s, TrainingPart part) {
+  return part == TrainingPart::train || (part == TrainingPart::recognised && s.recognised_of_train);
+}
+}  // namespace
+
+const std::vector<double>& TrainingSource::seconds(TrainingPart part) const {
+  return of_train(*this, part) ? train_seconds : validation_seconds;
+}
+
 std::vector<std::pair<std::size_t, std::size_t>> TrainingSource::chunks(TrainingPart part) const {
-  const bool of_train = part == TrainingPart::train || (part == TrainingPart::recognised && recognised_of_train);
-  return training::chunk_plan(of_train ? train : validation, of_train ? train_seconds : validation_seconds);
+  return training::chunk_plan(of_train(*this, part) ? train : validation, seconds(part));
 }
 
 TrainingSource TrainingSource::of(const PreparedSplit& train, const PreparedSplit& validation,
@@ -725,7 +734,7 @@ TaskGraph training_graph(const TrainingSource& source, const TrainOptions& optio
   };
   auto add_fits = [&](TrainingPart part) {
     const auto plan = source.chunks(part);
-    const auto& seconds = part == TrainingPart::train ? source.train_seconds : source.validation_seconds;
+    const auto& seconds = source.seconds(part);
     for (std::size_t k = 0; k < plan.size(); ++k) {
       const std::string front = chunk_id("frontend", part, k);
       // A chunk that is one long take fits its blocks on every core (fit_sentences).

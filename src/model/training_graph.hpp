@@ -53,6 +53,8 @@ struct TrainingSource {
   // The chunks of a part's front-end and fit tasks (training::chunk_plan of its seconds; the
   // recognised part is chunked as the sentences it labels).
   std::vector<std::pair<std::size_t, std::size_t>> chunks(TrainingPart part) const;
+  // The sentences' seconds of the part (the recognised part's are those of the sentences it labels).
+  const std::vector<double>& seconds(TrainingPart part) const;
 
   // Sentences prepared already (copied).
   static TrainingSource of(const PreparedSplit& train, const PreparedSplit& validation = {},

@@ -187,6 +187,11 @@ TEST(AppearanceModel, ATakeFittedInBlocksOnThreadsEqualsTheSerialFit) {
   const SentenceFit serial = fit_sentence(m.aam, dir / "take.mp4", detector);
   ASSERT_EQ(serial.params.rows(), static_cast<Eigen::Index>(frames.size()));
   EXPECT_FALSE(serial.failed[2 * kRedetectFrames]);  // fitted from the track
+  {  // ... where a fitter started afresh at the block finds no face: the case the refit covers
+    FrameFitter fresh(m.aam, detector, "block 3");
+    fresh.add(decode_video(dir / "take.mp4").frames[2 * kRedetectFrames].image);
+    EXPECT_TRUE(fresh.first_detection_failed());
+  }
   const std::string expected = serialise_fit(serial);
   for (int threads : {1, 2, 3})
     EXPECT_TRUE(serialise_fit(fit_sentence_in_blocks(m.aam, dir / "take.mp4", threads)) == expected)
