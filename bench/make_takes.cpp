@@ -1,7 +1,7 @@
 // Corpus sentences joined into long takes, as a user's own recordings come (docs/results.md).
 //
 //   build/bin/make_takes CORPUS SPLIT OUTDIR [--seconds S] [--audio-shorter S] [--also SPLIT2]
-//                        [--size WxH] [--fps F]
+//                        [--size WxH] [--fps F] [--crf N]
 //
 // The sentences of SPLIT, in its order, are joined into takes of at least S seconds (default
 // 60; the last take holds what is left): OUTDIR/video/take_NNN.mp4 (their frames one after
@@ -15,7 +15,10 @@
 // (OUTDIR/splits/also.txt). --size WxH makes the takes' frames W x H, each sentence frame
 // scaled to fill the height (or the width, if narrower) and centred on black, as footage of
 // another camera; --fps F writes F frames a second, frame j showing the sentence frame nearest
-// its time j / F. Deterministic: the same input gives the same files.
+// its time j / F. --crf N encodes the video at x264's constant rate factor N (default 20; 0 is
+// lossless: the takes differ from the decoded corpus only by a colour conversion; re-encoding
+// a minute at 20 measurably costs a model trained on the takes, docs/recordings.md). The
+// same input gives the same files.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -39,10 +42,11 @@ struct Options {
   double seconds = 60, audio_shorter = 0;
   int width = 0, height = 0;  // 0: the corpus' own size
   double fps = kFrameRate;
+  int crf = kDefaultCrf;
 };
 
 const char* const kUsage =
-    "make_takes CORPUS SPLIT OUTDIR [--seconds S] [--audio-shorter S] [--also SPLIT2] [--size WxH] [--fps F]";
+    "make_takes CORPUS SPLIT OUTDIR [--seconds S] [--audio-shorter S] [--also SPLIT2] [--size WxH] [--fps F] [--crf N]";
 
 void parse_size(const std::string& text, Options& o) {
   const auto x = text.find('x');
@@ -67,9 +71,11 @@ Options parse(int argc, char** argv) {
     else if (a == "--also") o.also = value();
     else if (a == "--size") parse_size(value(), o);
     else if (a == "--fps") o.fps = std::stod(value());
+    else if (a == "--crf") o.crf = std::stoi(value());
     else positional.push_back(a);
   }
-  if (positional.size() != 3 || !(o.seconds > 0) || !(o.audio_shorter >= 0) || !(o.fps >= 1 && o.fps <= 120))
+  if (positional.size() != 3 || !(o.seconds > 0) || !(o.audio_shorter >= 0) || !(o.fps >= 1 && o.fps <= 120) ||
+      o.crf < 0 || o.crf > 51)
     throw UsageError(kUsage);
   o.corpus = positional[0];
   o.split = positional[1];
@@ -112,8 +118,11 @@ void write_take(const std::vector<SentenceFiles>& sentences, const Options& o, c
     const std::size_t n = media_frame_count(s.media, a.duration());
     firsts.push_back(frames);
     const double offset = static_cast<double>(frames) / kFrameRate;
+    const double seconds = static_cast<double>(n) / kFrameRate;  // a label may run past the frames
     for (const auto& seg : read_grid_align(*s.align)) {
-      timings += fmt::format("{} {} {}\n", std::lround((seg.start + offset) * 25000), std::lround((seg.end + offset) * 25000),
+      const double start = std::min(seg.start, seconds), end = std::min(seg.end, seconds);
+      if (end <= start) continue;
+      timings += fmt::format("{} {} {}\n", std::lround((start + offset) * 25000), std::lround((end + offset) * 25000),
                              seg.label);
       if (seg.label != "sil" && seg.label != "sp") words += (words.empty() ? "" : " ") + seg.label;
     }
@@ -142,7 +151,7 @@ void write_take(const std::vector<SentenceFiles>& sentences, const Options& o, c
   };
   std::filesystem::create_directories(o.out / "video");
   const auto count = static_cast<std::size_t>(std::llround(frames * o.fps / kFrameRate));
-  write_mp4(o.out / "video" / (name + ".mp4"), count, frame, o.fps, &sound);
+  write_mp4(o.out / "video" / (name + ".mp4"), count, frame, o.fps, &sound, o.crf);
   write_text(o.out / "txt" / (name + ".txt"), words + "\n");
   write_text(o.out / "reference" / (name + ".align"), timings);
   for (std::size_t i = 0; i < sentences.size(); ++i) listing += fmt::format("{}\t{}\t{}\n", name, sentences[i].name, firsts[i]);

@@ -73,8 +73,8 @@ std::vector<SentenceFit> fit_sentences(const AppearanceModel& aam, const std::ve
       try {
         failpoint("fit");
         // 2: frames decoded under the media policy; 3: with dlib's own points; 4: the face
-        // detected afresh every kRedetectFrames.
-        const std::string key = "fit4|" + file_checksum(media[i]) + "|" + model_sum;
+        // detected afresh every kRedetectFrames; 5: a lost track told by its error's rise.
+        const std::string key = "fit5|" + file_checksum(media[i]) + "|" + model_sum;
         std::optional<SentenceFit> fit;
         if (auto bytes = cache.get(key)) {
           try {

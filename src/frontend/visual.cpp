@@ -203,7 +203,7 @@ SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& 
 }
 
 FrameFitter::FrameFitter(const AppearanceModel& aam, LandmarkDetector& detector, std::string origin,
-                         std::optional<Shape> track)
+                         std::optional<FaceTrack> track)
     : aam_(aam), detector_(detector), origin_(std::move(origin)), previous_(std::move(track)) {}
 
 void FrameFitter::add(const RgbImage& frame) {
@@ -223,15 +223,15 @@ void FrameFitter::add(const RgbImage& frame) {
     ++out_.detections;
     fresh = marks.has_value();
     if (k == 0 && !fresh) first_detection_failed_ = true;
-    if (!marks && previous_) marks = detector_.track(frame, *previous_);
+    if (!marks && previous_) marks = detector_.track(frame, previous_->points);
   } else {
-    marks = detector_.track(frame, *previous_);
+    marks = detector_.track(frame, previous_->points);
   }
   if (!marks) return;
   AamFit fit = aam_.search(frame, aam_.project(frame, aam_.points().select(*marks)));
-  // A tracked box can slide off the face; a texture error far above the model's usual one
-  // means it has: detect afresh.
-  if (previous_ && !fresh && fit.texture_rms > 40) {
+  // A tracked box can slide off the face; a texture error far above the last frame's means it
+  // has: detect afresh, and without a face the track ends (the next frame detects again).
+  if (previous_ && !fresh && fit.texture_rms > std::max(kLostTrackFloor, kLostTrackRatio * previous_->texture_rms)) {
     ++out_.detections;
     marks = detector_.detect(frame);
     if (!marks) {
@@ -251,7 +251,7 @@ void FrameFitter::add(const RgbImage& frame) {
   out_.landmarks68[k] = full;
   out_.detected68[k] = *marks;
   out_.failed[k] = false;
-  previous_ = *marks;
+  previous_ = FaceTrack{*marks, fit.texture_rms};
 }
 
 void FrameFitter::append_to(FrameFitter& whole) && {

@@ -74,6 +74,20 @@ class NoFaceFound : public InputError {
 // afresh, as it was at the start of every GRID sentence (75 frames).
 inline constexpr std::size_t kRedetectFrames = 75;
 
+// A tracked face is taken as lost, and detected afresh, when its fit's texture error exceeds
+// kLostTrackRatio times the frame before's and kLostTrackFloor grey levels: a box tracked
+// across a jump cut, after the scheduled detection found no face, slid off the face a frame
+// at a time while its error stayed near 24 (the model's usual one is about 3, and rose at most
+// 2.5-fold from one tracked frame to the next in 6000 frames of GRID takes).
+inline constexpr double kLostTrackRatio = 3.0;
+inline constexpr double kLostTrackFloor = 8.0;
+
+// Where a track of frames ends: the last frame's detector points and its fit's texture error.
+struct FaceTrack {
+  Shape points;
+  double texture_rms = 0;
+};
+
 // Fits frames one at a time, in order: what fit_frames gives for the same frames, holding
 // none of them after add() returns (a long take's fit needs memory for its parameters and
 // points, not its pixels).
@@ -83,7 +97,7 @@ class FrameFitter {
   // `track`: the points where the track of earlier frames ended (a block of a take fitted
   // apart, FrameFitter::track()); none for a video's first frame.
   FrameFitter(const AppearanceModel& aam, LandmarkDetector& detector, std::string origin,
-              std::optional<Shape> track = {});
+              std::optional<FaceTrack> track = {});
   void add(const RgbImage& frame);
   // The fit of every frame added; InputError for none, NoFaceFound when none held a face.
   // The fitter is spent after it.
@@ -93,7 +107,7 @@ class FrameFitter {
   // fresh detection found no face (then the block's fit depends on the track it was given),
   // and where the track ends.
   bool first_detection_failed() const { return first_detection_failed_; }
-  const std::optional<Shape>& track() const { return previous_; }
+  const std::optional<FaceTrack>& track() const { return previous_; }
   // Appends this fitter's frames to `whole` (a fitter of the frames before them); the same as
   // if `whole` had fitted them itself, given the track this one started from.
   void append_to(FrameFitter& whole) &&;
@@ -104,7 +118,7 @@ class FrameFitter {
   std::string origin_;
   SentenceFit out_;                      // poses, points and flags so far (params below)
   std::vector<Eigen::VectorXd> params_;  // per frame
-  std::optional<Shape> previous_;        // the last frame's points, where the track goes on
+  std::optional<FaceTrack> previous_;    // the last frame's, where the track goes on
   // Per fitted frame, summed in frame order by finish(): the same bytes however the frames
   // were split into blocks.
   std::vector<double> rmse_, psnr_;

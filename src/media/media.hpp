@@ -106,18 +106,22 @@ RgbImage first_video_frame(const MediaSource& source);
 // image's data does not match its size or the new size is not positive.
 RgbImage scale_image(const RgbImage& image, int width, int height);
 
-// Writes an MP4 (H.264 video, yuv420p; AAC audio when `audio` is non-null) atomically.
-// All frames must have one size; an odd width or height is stretched by one pixel (yuv420p).
+// x264's constant rate factor: 20 is visually clean; 0 is lossless (about 15 times the bytes).
+inline constexpr int kDefaultCrf = 20;
+
+// Writes an MP4 (H.264 video, yuv420p, at `crf` in [0, 51]; AAC audio when `audio` is
+// non-null) atomically. All frames must have one size; an odd width or height is stretched by
+// one pixel (yuv420p).
 void write_mp4(const std::filesystem::path& path, const std::vector<RgbImage>& frames, double fps,
-               const Audio* audio);
+               const Audio* audio, int crf = kDefaultCrf);
 // The same with frames made on demand: frame(k) is called once for k = 0, 1, ..., count - 1,
 // in order, as the encoder needs it, so a long video needs no more memory than one frame.
 void write_mp4(const std::filesystem::path& path, std::size_t count, const std::function<RgbImage(std::size_t)>& frame,
-               double fps, const Audio* audio);
+               double fps, const Audio* audio, int crf = kDefaultCrf);
 // The same with the audio track read as it is encoded (nullptr: no audio): a long video and
 // its sound need memory for a frame and a packet.
 void write_mp4(const std::filesystem::path& path, std::size_t count, const std::function<RgbImage(std::size_t)>& frame,
-               double fps, AudioReader* audio);
+               double fps, AudioReader* audio, int crf = kDefaultCrf);
 
 // The PNG file of an image (8-bit RGB, FFmpeg's encoder); std::invalid_argument when the
 // image's data does not match its size.

@@ -1,6 +1,8 @@
 // MP4 writing: H.264 (libx264 through libavcodec) + AAC, interleaved by time.
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -48,7 +50,7 @@ CodecPtr make_encoder(AVCodecID id, const std::string& path) {
 }  // namespace
 
 void write_mp4(const std::filesystem::path& target, const std::vector<RgbImage>& frames, double fps,
-               const Audio* audio) {
+               const Audio* audio, int crf) {
   const std::string tpath = target.string();
   if (frames.empty()) throw InputError(tpath, "no frames to write");
   const int w = frames[0].width, h = frames[0].height;
@@ -56,21 +58,22 @@ void write_mp4(const std::filesystem::path& target, const std::vector<RgbImage>&
     if (f.width != w || f.height != h || f.data.size() != static_cast<std::size_t>(w) * h * 3)
       throw InputError(tpath, "frames differ in size");
   // One frame is copied at a time, as the encoder needs it.
-  write_mp4(target, frames.size(), [&](std::size_t k) { return frames[k]; }, fps, audio);
+  write_mp4(target, frames.size(), [&](std::size_t k) { return frames[k]; }, fps, audio, crf);
 }
 
 void write_mp4(const std::filesystem::path& target, std::size_t count, const std::function<RgbImage(std::size_t)>& make,
-               double fps, const Audio* audio) {
-  if (!audio) return write_mp4(target, count, make, fps, static_cast<AudioReader*>(nullptr));
+               double fps, const Audio* audio, int crf) {
+  if (!audio) return write_mp4(target, count, make, fps, static_cast<AudioReader*>(nullptr), crf);
   if (audio->samples.empty()) throw InputError(target.string(), "audio track is empty");
   AudioReader reader(*audio, target.string());
-  write_mp4(target, count, make, fps, &reader);
+  write_mp4(target, count, make, fps, &reader, crf);
 }
 
 void write_mp4(const std::filesystem::path& target, std::size_t count, const std::function<RgbImage(std::size_t)>& make,
-               double fps, AudioReader* audio) {
+               double fps, AudioReader* audio, int crf) {
   const std::string tpath = target.string();
   if (count == 0) throw InputError(tpath, "no frames to write");
+  if (crf < 0 || crf > 51) throw std::invalid_argument("write_mp4: crf must be in [0, 51]");
   if (!(fps > 0)) throw InputError(tpath, "frame rate must be positive");
   RgbImage current = make(0);
   const int w = current.width, h = current.height;
@@ -96,7 +99,7 @@ void write_mp4(const std::filesystem::path& target, std::size_t count, const std
   venc->thread_count = 2;
   if (out.fmt->oformat->flags & AVFMT_GLOBALHEADER) venc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   ffmpeg::lib().av_opt_set(venc->priv_data, "preset", "veryfast", 0);
-  ffmpeg::lib().av_opt_set(venc->priv_data, "crf", "20", 0);
+  ffmpeg::lib().av_opt_set(venc->priv_data, "crf", std::to_string(crf).c_str(), 0);
   check(ffmpeg::lib().avcodec_open2(venc.get(), venc->codec, nullptr), tpath, "cannot open H.264 encoder");
   AVStream* vst = ffmpeg::lib().avformat_new_stream(out.fmt, nullptr);
   vst->time_base = vtb;

@@ -166,17 +166,29 @@ TEST(AppearanceModel, AFitReadFrameByFrameEqualsTheFitOfTheWholeDecode) {
   EXPECT_EQ(serialise_fit(fit_sentence(m.aam, video, a)), serialise_fit(fit_frames(m.aam, frames, b, "x")));
 }
 
+std::vector<RgbImage> frames_of(const char* name) {
+  std::vector<RgbImage> out;
+  for (auto& f : decode_video(test::mini_video(name)).frames) out.push_back(std::move(f.image));
+  return out;
+}
+
+// prii9a's first 12 frames hold no face the detector finds (their picture is not yet the
+// speaker's: a fit tracked into them has 10 times the usual error).
+constexpr std::size_t kUndetectedFrames = 12;
+
 // A take fitted a block of kRedetectFrames frames per thread gives the serial fit's bytes, for
 // any thread count, with a block whose first frame's fresh detection finds no face, so that its
-// fit must go on from the track of the block before, as the serial one does.
+// fit depends on the track of the block before, as the serial one does: here the serial fitter
+// tracks into the frame, takes the track as lost by its error and detects again, where a fitter
+// started afresh would not.
 TEST(AppearanceModel, ATakeFittedInBlocksOnThreadsEqualsTheSerialFit) {
   const auto& m = mini_aam();
   std::vector<RgbImage> frames;
   for (const char* name : {"lrae3s", "bbal8p", "bgia5a"})
-    for (auto& f : decode_video(test::mini_video(name)).frames) frames.push_back(std::move(f.image));
+    for (auto& f : frames_of(name)) frames.push_back(std::move(f));
   ASSERT_GT(frames.size(), 3 * kRedetectFrames - 5);
   // Frame 150 starts the third block: a grey checkerboard over it hides the face from the
-  // detector (measured: a fitter started afresh there gives other bytes), not from the track.
+  // detector (measured: a fitter started afresh there gives other bytes) and from the track.
   RgbImage& hidden = frames[2 * kRedetectFrames];
   for (int y = 0; y < hidden.height; ++y)
     for (int x = 0; x < hidden.width; ++x)
@@ -186,11 +198,12 @@ TEST(AppearanceModel, ATakeFittedInBlocksOnThreadsEqualsTheSerialFit) {
   LandmarkDetector detector;
   const SentenceFit serial = fit_sentence(m.aam, dir / "take.mp4", detector);
   ASSERT_EQ(serial.params.rows(), static_cast<Eigen::Index>(frames.size()));
-  EXPECT_FALSE(serial.failed[2 * kRedetectFrames]);  // fitted from the track
+  EXPECT_TRUE(serial.failed[2 * kRedetectFrames]);  // tracked, taken as lost, not found again
+  EXPECT_FALSE(serial.failed[2 * kRedetectFrames + 1]);
   {  // ... where a fitter started afresh at the block finds no face: the case the refit covers
     FrameFitter fresh(m.aam, detector, "block 3");
     fresh.add(decode_video(dir / "take.mp4").frames[2 * kRedetectFrames].image);
-    EXPECT_TRUE(fresh.first_detection_failed());
+    ASSERT_TRUE(fresh.first_detection_failed());
   }
   const std::string expected = serialise_fit(serial);
   for (int threads : {1, 2, 3})
@@ -198,4 +211,27 @@ TEST(AppearanceModel, ATakeFittedInBlocksOnThreadsEqualsTheSerialFit) {
         << threads << " threads";
   // A cached fit of one video comes from the blocks: the same bytes.
   EXPECT_TRUE(serialise_fit(fit_sentences(m.aam, {dir / "take.mp4"}, Cache())[0]) == expected);
+}
+
+// A jump cut onto a face the scheduled detection misses: tracked from the face before the
+// cut, the box slid down the picture a frame at a time (measured: up to 90 px off in a GRID
+// take, the fit's error 8 times the frame before's). The track is taken as lost, and the face
+// is found as in the sentence fitted alone: the same frames without a face, the same points.
+TEST(AppearanceModel, ATrackAcrossAJumpCutIsDroppedAndTheFaceFoundAsAlone) {
+  const auto& m = mini_aam();
+  const std::vector<RgbImage> before = frames_of("lrae3s"), face = frames_of("prii9a");
+  std::vector<RgbImage> take = before;
+  take.resize(kRedetectFrames, before.back());  // so that prii9a's frame 0 is a scheduled detection
+  take.insert(take.end(), face.begin(), face.end());
+  LandmarkDetector a, b;
+  const SentenceFit alone = fit_frames(m.aam, face, a, "prii9a");
+  const SentenceFit joined = fit_frames(m.aam, take, b, "take");
+  for (std::size_t k = 0; k < kUndetectedFrames; ++k) ASSERT_TRUE(alone.failed[k]) << k;
+  double worst = 0;
+  for (std::size_t k = 0; k < face.size(); ++k) {
+    ASSERT_EQ(joined.failed[kRedetectFrames + k], alone.failed[k]) << "frame " << k;
+    if (!alone.failed[k])
+      worst = std::max(worst, (joined.landmarks68[kRedetectFrames + k] - alone.landmarks68[k]).rowwise().norm().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-9);
 }

@@ -82,6 +82,35 @@ TEST(WriteMp4, RoundTripKeepsFramesDurationAndAudio) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);  // no temporaries left
 }
 
+// Mean absolute difference of frame k's RGB bytes.
+double mean_abs_difference(const RgbImage& a, const RgbImage& b) {
+  double err = 0;
+  for (std::size_t i = 0; i < a.data.size(); ++i) err += std::abs(int(a.data[i]) - int(b.data[i]));
+  return err / static_cast<double>(a.data.size());
+}
+
+// At crf 0 the video is lossless H.264: what comes back differs from what went in only by the
+// conversion to yuv420p and back (GRID's frames were yuv420p already); at the default, by the
+// coding too. A crf outside x264's range is refused.
+TEST(WriteMp4, CrfZeroIsLosslessUpToTheColourConversion) {
+  Video src = decode_video(test::mini_video("bbaf3s"));
+  std::vector<RgbImage> frames;
+  for (std::size_t k = 20; k < 30; ++k) frames.push_back(src.frames[k].image);
+  auto dir = test::temp_dir("media");
+  write_mp4(dir / "lossless.mp4", frames, 25.0, nullptr, 0);
+  write_mp4(dir / "default.mp4", frames, 25.0, nullptr);
+  const Video lossless = decode_video(dir / "lossless.mp4"), lossy = decode_video(dir / "default.mp4");
+  ASSERT_EQ(lossless.frames.size(), frames.size());
+  const double lossless_error = mean_abs_difference(frames[5], lossless.frames[5].image);
+  const double lossy_error = mean_abs_difference(frames[5], lossy.frames[5].image);
+  EXPECT_LT(lossless_error, 1.5);
+  EXPECT_GT(lossy_error, 1.5 * lossless_error);
+  EXPECT_GT(std::filesystem::file_size(dir / "lossless.mp4"), 3 * std::filesystem::file_size(dir / "default.mp4"));
+  EXPECT_THROW(write_mp4(dir / "bad.mp4", frames, 25.0, nullptr, 52), std::invalid_argument);
+  EXPECT_THROW(write_mp4(dir / "bad.mp4", frames, 25.0, nullptr, -1), std::invalid_argument);
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.mp4"));
+}
+
 TEST(WriteMp4, OddSizesArePadded) {
   RgbImage img{35, 21, std::vector<std::uint8_t>(35 * 21 * 3, 128)};
   auto dir = test::temp_dir("media");
