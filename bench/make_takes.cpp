@@ -17,8 +17,9 @@
 // another camera; --fps F writes F frames a second, frame j showing the sentence frame nearest
 // its time j / F. --crf N encodes the video at x264's constant rate factor N (default 20; 0 is
 // lossless: the takes differ from the decoded corpus only by a colour conversion; re-encoding
-// a minute at 20 measurably costs a model trained on the takes, docs/recordings.md). The
-// same input gives the same files.
+// a minute at 20 measurably costs a model trained on the takes, docs/recordings.md). A
+// sentence's word timings are cut to its frames, as its sound is, so a word wholly past them
+// is in neither the transcript nor the timings. The same input gives the same files.
 #include <algorithm>
 #include <cmath>
 #include <fstream>

@@ -202,6 +202,15 @@ SentenceFit fit_frames(const AppearanceModel& aam, const std::vector<RgbImage>& 
   return fitter.finish();
 }
 
+namespace {
+
+bool track_lost(double texture_rms, double previous_texture_rms) {
+  return texture_rms > kLostTrackCeiling ||
+         texture_rms > std::max(kLostTrackFloor, kLostTrackRatio * previous_texture_rms);
+}
+
+}  // namespace
+
 FrameFitter::FrameFitter(const AppearanceModel& aam, LandmarkDetector& detector, std::string origin,
                          std::optional<FaceTrack> track)
     : aam_(aam), detector_(detector), origin_(std::move(origin)), previous_(std::move(track)) {}
@@ -217,10 +226,12 @@ void FrameFitter::add(const RgbImage& frame) {
   out_.detected68.emplace_back();
   out_.failed.push_back(true);
   std::optional<Shape> marks;
-  bool fresh = false;  // marks from a fresh detection, not the track
+  bool fresh = false;     // marks from a fresh detection, not the track
+  bool detector_ran = false;  // on this frame
   if (!previous_ || k % kRedetectFrames == 0) {
     marks = detector_.detect(frame);
     ++out_.detections;
+    detector_ran = true;
     fresh = marks.has_value();
     if (k == 0 && !fresh) first_detection_failed_ = true;
     if (!marks && previous_) marks = detector_.track(frame, previous_->points);
@@ -229,11 +240,15 @@ void FrameFitter::add(const RgbImage& frame) {
   }
   if (!marks) return;
   AamFit fit = aam_.search(frame, aam_.project(frame, aam_.points().select(*marks)));
-  // A tracked box can slide off the face; a texture error far above the last frame's means it
-  // has: detect afresh, and without a face the track ends (the next frame detects again).
-  if (previous_ && !fresh && fit.texture_rms > std::max(kLostTrackFloor, kLostTrackRatio * previous_->texture_rms)) {
-    ++out_.detections;
-    marks = detector_.detect(frame);
+  // A tracked box can slide off the face: an error far above the last frame's, or above any
+  // good fit's, means it has. Detect afresh (unless that has just failed on this frame); without
+  // a face the track ends, and the next frame detects again.
+  if (previous_ && !fresh && track_lost(fit.texture_rms, previous_->texture_rms)) {
+    marks.reset();
+    if (!detector_ran) {
+      ++out_.detections;
+      marks = detector_.detect(frame);
+    }
     if (!marks) {
       previous_.reset();
       return;

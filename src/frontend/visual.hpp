@@ -75,10 +75,12 @@ class NoFaceFound : public InputError {
 inline constexpr std::size_t kRedetectFrames = 75;
 
 // A tracked face is taken as lost, and detected afresh, when its fit's texture error exceeds
-// kLostTrackRatio times the frame before's and kLostTrackFloor grey levels: a box tracked
-// across a jump cut, after the scheduled detection found no face, slid off the face a frame
-// at a time while its error stayed near 24 (the model's usual one is about 3, and rose at most
-// 2.5-fold from one tracked frame to the next in 6000 frames of GRID takes).
+// kLostTrackCeiling grey levels, or kLostTrackRatio times the frame before's and
+// kLostTrackFloor. A good fit's error is about 3; a box tracked across a jump cut onto frames
+// the scheduled detection missed slid off the face a frame at a time with an error near 24,
+// while in 6000 tracked frames of GRID takes the error rose at most 2.5-fold from one frame to
+// the next (from under 1.3 to under 3.1).
+inline constexpr double kLostTrackCeiling = 40.0;
 inline constexpr double kLostTrackRatio = 3.0;
 inline constexpr double kLostTrackFloor = 8.0;
 
@@ -94,8 +96,8 @@ struct FaceTrack {
 class FrameFitter {
  public:
   // `aam` and `detector` must outlive the fitter; `origin` names the media in errors.
-  // `track`: the points where the track of earlier frames ended (a block of a take fitted
-  // apart, FrameFitter::track()); none for a video's first frame.
+  // `track`: where the track of earlier frames ended, its points and its fit's error (a block
+  // of a take fitted apart, FrameFitter::track()); none for a video's first frame.
   FrameFitter(const AppearanceModel& aam, LandmarkDetector& detector, std::string origin,
               std::optional<FaceTrack> track = {});
   void add(const RgbImage& frame);

@@ -106,12 +106,14 @@ RgbImage first_video_frame(const MediaSource& source);
 // image's data does not match its size or the new size is not positive.
 RgbImage scale_image(const RgbImage& image, int width, int height);
 
-// x264's constant rate factor: 20 is visually clean; 0 is lossless (about 15 times the bytes).
+// x264's constant rate factor: 20 is visually clean; 0 is lossless (about 17 times the bytes
+// for GRID's frames).
 inline constexpr int kDefaultCrf = 20;
 
-// Writes an MP4 (H.264 video, yuv420p, at `crf` in [0, 51]; AAC audio when `audio` is
-// non-null) atomically. All frames must have one size; an odd width or height is stretched by
-// one pixel (yuv420p).
+// Writes an MP4 (H.264 video, yuv420p, at `crf`; AAC audio when `audio` is non-null)
+// atomically. All frames must have one size; an odd width or height is stretched by one pixel
+// (yuv420p). A crf outside [0, 51] is std::invalid_argument (a caller's error), and nothing is
+// written.
 void write_mp4(const std::filesystem::path& path, const std::vector<RgbImage>& frames, double fps,
                const Audio* audio, int crf = kDefaultCrf);
 // The same with frames made on demand: frame(k) is called once for k = 0, 1, ..., count - 1,

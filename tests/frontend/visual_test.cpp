@@ -178,28 +178,32 @@ constexpr std::size_t kUndetectedFrames = 12;
 
 // A take fitted a block of kRedetectFrames frames per thread gives the serial fit's bytes, for
 // any thread count, with a block whose first frame's fresh detection finds no face, so that its
-// fit depends on the track of the block before, as the serial one does: here the serial fitter
-// tracks into the frame, takes the track as lost by its error and detects again, where a fitter
-// started afresh would not.
+// fit must go on from the track of the block before, as the serial one does.
 TEST(AppearanceModel, ATakeFittedInBlocksOnThreadsEqualsTheSerialFit) {
   const auto& m = mini_aam();
+  const std::vector<RgbImage> block = frames_of("bbal8p"), last = frames_of("bgia5a");
+  ASSERT_EQ(block.size(), kRedetectFrames);
   std::vector<RgbImage> frames;
-  for (const char* name : {"lrae3s", "bbal8p", "bgia5a"})
-    for (auto& f : frames_of(name)) frames.push_back(std::move(f));
-  ASSERT_GT(frames.size(), 3 * kRedetectFrames - 5);
-  // Frame 150 starts the third block: a grey checkerboard over it hides the face from the
-  // detector (measured: a fitter started afresh there gives other bytes) and from the track.
-  RgbImage& hidden = frames[2 * kRedetectFrames];
-  for (int y = 0; y < hidden.height; ++y)
-    for (int x = 0; x < hidden.width; ++x)
-      if ((x / 4 + y / 4) % 2) std::fill_n(hidden.pixel(x, y), 3, std::uint8_t{128});
+  for (int b = 0; b < 3; ++b) frames.insert(frames.end(), block.begin(), block.end());
+  frames.insert(frames.end(), last.begin(), last.end());
+  // A checkerboard of +-2 grey levels more each frame from frame 140 to 150, the third block's
+  // first, then less again: at 150 it hides the face from the detector, not from the track,
+  // whose error rose with it a little at a time.
+  for (std::size_t k = 2 * kRedetectFrames - 10; k < 2 * kRedetectFrames + 10; ++k) {
+    const int amplitude = 2 * (10 - std::abs(static_cast<int>(k) - static_cast<int>(2 * kRedetectFrames)));
+    for (int y = 0; y < frames[k].height; ++y)
+      for (int x = 0; x < frames[k].width; ++x)
+        for (int c = 0; c < 3; ++c) {
+          std::uint8_t& v = frames[k].pixel(x, y)[c];
+          v = static_cast<std::uint8_t>(std::clamp(v + ((x / 4 + y / 4) % 2 ? amplitude : -amplitude), 0, 255));
+        }
+  }
   const auto dir = test::temp_dir("blocks");
-  write_mp4(dir / "take.mp4", frames, 25.0, nullptr);
+  write_mp4(dir / "take.mp4", frames, 25.0, nullptr, 0);  // lossless: the checkerboard as drawn
   LandmarkDetector detector;
   const SentenceFit serial = fit_sentence(m.aam, dir / "take.mp4", detector);
   ASSERT_EQ(serial.params.rows(), static_cast<Eigen::Index>(frames.size()));
-  EXPECT_TRUE(serial.failed[2 * kRedetectFrames]);  // tracked, taken as lost, not found again
-  EXPECT_FALSE(serial.failed[2 * kRedetectFrames + 1]);
+  EXPECT_FALSE(serial.failed[2 * kRedetectFrames]);  // fitted from the track
   {  // ... where a fitter started afresh at the block finds no face: the case the refit covers
     FrameFitter fresh(m.aam, detector, "block 3");
     fresh.add(decode_video(dir / "take.mp4").frames[2 * kRedetectFrames].image);
@@ -224,6 +228,16 @@ TEST(AppearanceModel, ATrackAcrossAJumpCutIsDroppedAndTheFaceFoundAsAlone) {
   take.resize(kRedetectFrames, before.back());  // so that prii9a's frame 0 is a scheduled detection
   take.insert(take.end(), face.begin(), face.end());
   LandmarkDetector a, b;
+  {  // only the rise of the error tells this track is lost: it stays under the ceiling
+    FrameFitter before_cut(m.aam, b, "take");
+    for (std::size_t k = 0; k < kRedetectFrames; ++k) before_cut.add(take[k]);
+    ASSERT_TRUE(before_cut.track().has_value());
+    const RgbImage& cut = take[kRedetectFrames];
+    const Shape tracked = b.track(cut, before_cut.track()->points);
+    const double error = m.aam.search(cut, m.aam.project(cut, m.aam.points().select(tracked))).texture_rms;
+    EXPECT_LT(error, kLostTrackCeiling);
+    EXPECT_GT(error, std::max(kLostTrackFloor, kLostTrackRatio * before_cut.track()->texture_rms));
+  }
   const SentenceFit alone = fit_frames(m.aam, face, a, "prii9a");
   const SentenceFit joined = fit_frames(m.aam, take, b, "take");
   for (std::size_t k = 0; k < kUndetectedFrames; ++k) ASSERT_TRUE(alone.failed[k]) << k;

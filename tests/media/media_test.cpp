@@ -82,7 +82,7 @@ TEST(WriteMp4, RoundTripKeepsFramesDurationAndAudio) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);  // no temporaries left
 }
 
-// Mean absolute difference of frame k's RGB bytes.
+// Mean absolute difference of two images' RGB bytes (of one size).
 double mean_abs_difference(const RgbImage& a, const RgbImage& b) {
   double err = 0;
   for (std::size_t i = 0; i < a.data.size(); ++i) err += std::abs(int(a.data[i]) - int(b.data[i]));
@@ -101,8 +101,14 @@ TEST(WriteMp4, CrfZeroIsLosslessUpToTheColourConversion) {
   write_mp4(dir / "default.mp4", frames, 25.0, nullptr);
   const Video lossless = decode_video(dir / "lossless.mp4"), lossy = decode_video(dir / "default.mp4");
   ASSERT_EQ(lossless.frames.size(), frames.size());
-  const double lossless_error = mean_abs_difference(frames[5], lossless.frames[5].image);
-  const double lossy_error = mean_abs_difference(frames[5], lossy.frames[5].image);
+  ASSERT_EQ(lossy.frames.size(), frames.size());
+  double lossless_error = 0, lossy_error = 0;  // over every frame
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    ASSERT_EQ(lossless.frames[k].image.data.size(), frames[k].data.size());
+    ASSERT_EQ(lossy.frames[k].image.data.size(), frames[k].data.size());
+    lossless_error = std::max(lossless_error, mean_abs_difference(frames[k], lossless.frames[k].image));
+    lossy_error = std::max(lossy_error, mean_abs_difference(frames[k], lossy.frames[k].image));
+  }
   EXPECT_LT(lossless_error, 1.5);
   EXPECT_GT(lossy_error, 1.5 * lossless_error);
   EXPECT_GT(std::filesystem::file_size(dir / "lossless.mp4"), 3 * std::filesystem::file_size(dir / "default.mp4"));
