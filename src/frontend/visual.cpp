@@ -226,7 +226,7 @@ void FrameFitter::add(const RgbImage& frame) {
   out_.detected68.emplace_back();
   out_.failed.push_back(true);
   std::optional<Shape> marks;
-  bool fresh = false;     // marks from a fresh detection, not the track
+  bool fresh = false;         // marks from a fresh detection, not the track
   bool detector_ran = false;  // on this frame
   if (!previous_ || k % kRedetectFrames == 0) {
     marks = detector_.detect(frame);
