@@ -77,7 +77,7 @@ std::vector<std::pair<std::size_t, std::size_t>> chunk_plan(std::size_t sentence
   double length = 0;
   for (std::size_t i = 0; i < sentences; ++i) {
     const double here = seconds.empty() ? 0.0 : seconds[i];
-    if (here >= kChunkSeconds && i > first) {  // a long take is a chunk of its own
+    if (is_long_take(here) && i > first) {
       out.emplace_back(first, i);
       first = i;
       length = 0;
@@ -738,8 +738,8 @@ TaskGraph training_graph(const TrainingSource& source, const TrainOptions& optio
     for (std::size_t k = 0; k < plan.size(); ++k) {
       const std::string front = chunk_id("frontend", part, k);
       // A chunk that is one long take fits its blocks on every core (fit_sentences).
-      const bool take = plan[k].second == plan[k].first + 1 && !seconds.empty() &&
-                        seconds[plan[k].first] >= training::kChunkSeconds;
+      const bool take =
+          plan[k].second == plan[k].first + 1 && !seconds.empty() && training::is_long_take(seconds[plan[k].first]);
       g.add({chunk_id("fits", part, k), {"aam", front},
              [front, cache](const TaskInputs& in) {
                return TrainingSteps::fits(in.at("aam"), deserialise_prepared(in.at(front), kOrigin), cache);

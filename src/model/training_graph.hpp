@@ -64,6 +64,9 @@ struct TrainingSource {
 namespace training {
 constexpr std::size_t kChunk = 10;         // sentences per front-end and fit task, at most
 constexpr double kChunkSeconds = 30;       // media seconds a chunk closes at (10 GRID sentences)
+// A file this long is a chunk of its own, whose fit is a wide task (one take's blocks on
+// every core).
+inline bool is_long_take(double seconds) { return seconds >= kChunkSeconds; }
 constexpr std::size_t kStateBuckets = 16;  // state-model tasks
 // The id of chunk `k` of `stage` ("frontend" or "fits") for a part: "frontend/train/3".
 std::string chunk_id(const std::string& stage, TrainingPart part, std::size_t k);

@@ -271,7 +271,7 @@ std::vector<double> stated_seconds_of(const std::vector<SentenceFiles>& sentence
   for (const auto& s : sentences) {
     try {
       out.push_back(stated_media_seconds(s.media));
-    } catch (const std::exception&) {
+    } catch (const InputError&) {
       out.push_back(0);
     }
   }

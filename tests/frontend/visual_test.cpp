@@ -157,19 +157,17 @@ TEST(AppearanceModel, FitDependsOnTheSentenceAloneAndSurvivesTheCache) {
 }
 
 // The fit reads its video a frame at a time; the frames all in memory give the same bytes.
-TEST(AppearanceModel, AFitReadFrameByFrameEqualsTheFitOfTheWholeDecode) {
-  const auto& m = mini_aam();
-  const auto video = test::mini_video("lrae3s");
-  LandmarkDetector a, b;
-  std::vector<RgbImage> frames;
-  for (auto& f : decode_video(video).frames) frames.push_back(std::move(f.image));
-  EXPECT_EQ(serialise_fit(fit_sentence(m.aam, video, a)), serialise_fit(fit_frames(m.aam, frames, b, "x")));
-}
-
 std::vector<RgbImage> frames_of(const char* name) {
   std::vector<RgbImage> out;
   for (auto& f : decode_video(test::mini_video(name)).frames) out.push_back(std::move(f.image));
   return out;
+}
+
+TEST(AppearanceModel, AFitReadFrameByFrameEqualsTheFitOfTheWholeDecode) {
+  const auto& m = mini_aam();
+  LandmarkDetector a, b;
+  EXPECT_EQ(serialise_fit(fit_sentence(m.aam, test::mini_video("lrae3s"), a)),
+            serialise_fit(fit_frames(m.aam, frames_of("lrae3s"), b, "x")));
 }
 
 // prii9a's first 12 frames hold no face the detector finds (their picture is not yet the
