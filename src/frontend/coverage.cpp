@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <set>
 
 #include "core/frame_rate.hpp"
@@ -41,16 +42,24 @@ std::vector<FileSpeech> file_speech(const std::vector<SentenceData>& files) {
   std::vector<FileSpeech> out;
   for (const auto& f : files) {
     const DataCoverage c = data_coverage({f});
-    out.push_back({f.name, c.seconds, c.speech_seconds});
+    const auto unmatched = std::count_if(f.labels.begin(), f.labels.end(),
+                                         [](const FrameLabel& l) { return l.word == kUnmatchedWord; });
+    out.push_back({f.name, c.seconds, c.speech_seconds, static_cast<double>(unmatched) / kFrameRate});
   }
   return out;
 }
 
 std::string file_speech_warning(const FileSpeech& f) {
-  if (f.seconds <= 0 || f.speech_seconds >= kMinSpeechShare * f.seconds) return "";
-  return fmt::format("{}: {:.1f} s of speech found in its {:.1f} s (a take without speech, or a transcript that "
-                     "does not fit it); trained on as silence",
-                     f.name, f.speech_seconds, f.seconds);
+  std::string out;
+  if (f.seconds > 0 && f.speech_seconds < kMinSpeechShare * f.seconds)
+    out = fmt::format("{}: {:.1f} s of speech found in its {:.1f} s (a take without speech, or a transcript that "
+                      "does not fit it); trained on as silence",
+                      f.name, f.speech_seconds, f.seconds);
+  if (f.unmatched_seconds > 0)
+    out += fmt::format("{}{}: {:.1f} s of its {:.1f} s do not fit its transcript (the words there were not found in "
+                       "the audio: a transcript that differs from what was said); its utterances there are left out",
+                       out.empty() ? "" : "; ", f.name, f.unmatched_seconds, f.seconds);
+  return out;
 }
 
 std::string coverage_warning(const DataCoverage& c) {

@@ -31,6 +31,7 @@ inline constexpr double kMinSpeechMinutes = 3.5;
 struct FileSpeech {
   std::string name;
   double seconds = 0, speech_seconds = 0;
+  double unmatched_seconds = 0;  // labelled kUnmatchedWord: speech its transcript does not describe
 };
 std::vector<FileSpeech> file_speech(const std::vector<SentenceData>& files);
 
@@ -38,7 +39,8 @@ std::vector<FileSpeech> file_speech(const std::vector<SentenceData>& files);
 // speech, a take of dialogue more.
 inline constexpr double kMinSpeechShare = 0.05;
 
-// "NAME: ..." for a file of less speech than kMinSpeechShare of its time, else "".
+// "NAME: ..." for a file of less speech than kMinSpeechShare of its time, or with speech its
+// transcript does not describe (whose utterances training leaves out), else "".
 std::string file_speech_warning(const FileSpeech& file);
 
 // The warning training gives for `coverage` ("" when there is enough): too little speech, or

@@ -45,7 +45,7 @@ std::string FrontEnd::key_of(const SentenceFiles& s, const LabelSource& source) 
          "|" + std::to_string(l.aligner.retry_margin_frames) + "|" + l.recognizer.phone_lm.string() +
          (l.recognizer.context_independent ? "|ci" : "|cd") +
          // A transcript longer than this is aligned in windows.
-         (source.kind == LabelSource::Kind::transcript ? "|w" + std::to_string(l.aligner.single_pass_seconds) : "") +
+         (source.kind == LabelSource::Kind::transcript ? "|" + transcript_alignment_key(l.aligner) : "") +
          // Longer speech is recognised in windows.
          (source.kind == LabelSource::Kind::recognize ? "|r" + std::to_string(l.recognizer.single_pass_seconds) : "");
 }

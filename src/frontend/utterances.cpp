@@ -122,8 +122,15 @@ UtteranceCuts utterance_cuts(const PreparedSplit& split, const std::vector<Sente
 
 std::size_t utterance_count(const std::vector<SentenceData>& sentences) {
   std::size_t n = 0;
-  for (const auto& s : sentences) n += utterance_spans(s.labels).size();
+  for (const auto& s : sentences)
+    for (const auto& span : utterance_spans(s.labels)) n += !has_unmatched_speech(s.labels, span);
   return n;
+}
+
+bool has_unmatched_speech(const std::vector<FrameLabel>& labels, const UtteranceSpan& s) {
+  const auto first = labels.begin() + static_cast<std::ptrdiff_t>(std::min(s.first, labels.size()));
+  const auto last = labels.begin() + static_cast<std::ptrdiff_t>(std::min(s.first + s.frames, labels.size()));
+  return std::any_of(first, last, [](const FrameLabel& l) { return l.word == kUnmatchedWord; });
 }
 
 void cut_into_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits, const UtteranceCuts* cuts) {
@@ -151,6 +158,7 @@ void cut_into_utterances(PreparedSplit& split, std::vector<SentenceFit>* fits, c
       if (!c.empty() && c.back().first + c.back().frames == n) spans = c;
     }  // else: not among the cuts (or of another length), left out
     for (const auto& s : spans) {
+      if (has_unmatched_speech(d.labels, s)) continue;
       out.sentences.push_back(spans.size() == 1 ? d : piece_of(d, s));
       out.media.push_back(split.media[i]);
       if (i < split.positions.size()) out.positions.push_back(split.positions[i]);

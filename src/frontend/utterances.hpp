@@ -15,7 +15,8 @@
 // order; it depends on the labels and the jumps alone (deterministic, no cache of its own
 // needed: it is recomputed from cached labels and fits). cut_into_utterances() replaces each
 // sentence (and its fit, when given) by its utterances, names "NAME@FIRST" (FIRST: the first
-// frame, 6 digits) for a file cut in several, media and positions repeated.
+// frame, 6 digits) for a file cut in several, media and positions repeated, and leaves out
+// those with unmatched speech (has_unmatched_speech()).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -53,8 +54,14 @@ std::vector<double> face_jumps(const SentenceFit& fit);
 using UtteranceCuts = std::map<std::string, std::vector<UtteranceSpan>>;
 UtteranceCuts utterance_cuts(const PreparedSplit& split, const std::vector<SentenceFit>* fits);
 
-// The number of utterances of the sentences (what the 2-sentence minimum of training counts).
+// The number of utterances of the sentences training keeps (what its 2-sentence minimum
+// counts): all but those with unmatched speech.
 std::size_t utterance_count(const std::vector<SentenceData>& sentences);
+
+// Whether frames [s.first, s.first + s.frames) hold a frame labelled kUnmatchedWord: speech
+// the transcript it was aligned to does not describe (phonetics/aligner.hpp). Such an
+// utterance's labels are not the words spoken, so training leaves it out.
+bool has_unmatched_speech(const std::vector<FrameLabel>& labels, const UtteranceSpan& s);
 
 // Requires one label and one feature row per frame and `fits`, when not null, one fit per
 // sentence of `split` with one entry per frame (std::invalid_argument otherwise). Each

@@ -656,6 +656,7 @@ class TrainingSteps {
       w.put_string(file.name);
       w.put<double>(file.seconds);
       w.put<double>(file.speech_seconds);
+      w.put<double>(file.unmatched_seconds);
     }
     return w.bytes();
   }
@@ -710,6 +711,7 @@ class TrainingSteps {
       file.name = r.string();
       file.seconds = r.real();
       file.speech_seconds = r.real();
+      file.unmatched_seconds = r.real();
     }
     return f;
   }

@@ -4,7 +4,10 @@
 #include <cctype>
 #include <cmath>
 #include <functional>
+#include <stdexcept>
 #include <cstdlib>
+
+#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -49,6 +52,13 @@ std::string jsgf_alternatives(const std::vector<Pronunciation>& variants) {
 
 std::string jsgf(const std::string& body) { return "#JSGF V1.0;\ngrammar align;\npublic <s> = " + body + ";\n"; }
 
+// A word spoken as one of its variants or, at the cost of `stand_in_weight` (against 1),
+// replaced by the decoder's stand-in word (sphinx_decoder.hpp): speech the transcript does
+// not describe. JSGF weights are plain decimals.
+std::string word_or_stand_in(const std::vector<Pronunciation>& variants, double stand_in_weight) {
+  return fmt::format("( /1/ {} | /{:.32f}/ {} )", jsgf_alternatives(variants), stand_in_weight, detail::kStandInWord);
+}
+
 std::vector<std::vector<Pronunciation>> lookup(const PronouncingDictionary& dict, const std::vector<std::string>& words,
                                                const std::string& origin) {
   std::vector<std::vector<Pronunciation>> out;
@@ -72,9 +82,9 @@ PhoneSegment to_phone(const detail::DecodedSegment& d, const std::string& word) 
   PhoneSegment p;
   p.start = d.first_frame / kDecoderRate;
   p.end = (d.last_frame + 1) / kDecoderRate;
-  bool sil = is_silence_word(d.word);
-  p.phone = sil ? "SIL" : to_upper(d.word);
-  p.word = sil ? "sil" : word;
+  const bool sil = is_silence_word(d.word), stand_in = detail::is_stand_in_word(d.word);  // stand-in: SIL
+  p.phone = sil || stand_in ? "SIL" : to_upper(d.word);
+  p.word = sil ? "sil" : word;  // a stand-in's is relabelled by label_unmatched
   return p;
 }
 
@@ -85,7 +95,7 @@ PhoneAlignment tidy(PhoneAlignment in) {
     if (p.end <= p.start) continue;
     if (!out.empty() && p.start < out.back().end) p.start = out.back().end;
     if (p.end <= p.start) continue;
-    if (!out.empty() && out.back().phone == "SIL" && p.phone == "SIL") {
+    if (!out.empty() && out.back().phone == "SIL" && p.phone == "SIL" && out.back().word == p.word) {
       out.back().end = p.end;
       continue;
     }
@@ -98,8 +108,10 @@ PhoneAlignment tidy(PhoneAlignment in) {
 
 PhoneAligner::PhoneAligner(std::shared_ptr<const PronouncingDictionary> dictionary, AlignerOptions options)
     : dictionary_(std::move(dictionary)), options_(std::move(options)) {
-  auto model = options_.acoustic_model.empty() ? detail::default_acoustic_model() : options_.acoustic_model;
-  decoder_ = std::make_unique<detail::SphinxDecoder>(model, detail::SphinxDecoder::PhoneSearch{});
+  if (!(options_.stand_in_weight >= 1e-30 && options_.stand_in_weight <= 1))
+    throw std::invalid_argument("AlignerOptions::stand_in_weight must be in [1e-30, 1]");
+  model_dir_ = options_.acoustic_model.empty() ? detail::default_acoustic_model() : options_.acoustic_model;
+  decoder_ = std::make_unique<detail::SphinxDecoder>(model_dir_, detail::SphinxDecoder::PhoneSearch{});
 }
 
 PhoneAligner::~PhoneAligner() = default;
@@ -201,14 +213,15 @@ struct WordRun {
 // when `prefix`, any leading part of them (none at all included), so a window can end
 // wherever its audio does.
 std::string transcript_grammar(const std::vector<std::vector<Pronunciation>>& variants, std::size_t first,
-                               std::size_t last, bool prefix) {
+                               std::size_t last, bool prefix, double stand_in_weight) {
   if (!prefix) {
     std::string body = "[ sil ]";
-    for (std::size_t w = first; w < last; ++w) body += ' ' + jsgf_alternatives(variants[w]) + " [ sil ]";
+    for (std::size_t w = first; w < last; ++w) body += ' ' + word_or_stand_in(variants[w], stand_in_weight) + " [ sil ]";
     return jsgf(body);
   }
   std::string tail;
-  for (std::size_t w = last; w-- > first;) tail = "[ " + jsgf_alternatives(variants[w]) + " [ sil ] " + tail + "]";
+  for (std::size_t w = last; w-- > first;)
+    tail = "[ " + word_or_stand_in(variants[w], stand_in_weight) + " [ sil ] " + tail + "]";
   return jsgf("[ sil ] " + tail);
 }
 
@@ -220,9 +233,14 @@ WordRun name_words(std::vector<detail::DecodedSegment> segs, const std::vector<s
   for (std::size_t i = 0; i < segs.size(); ++i)
     if (!is_silence_word(segs[i].word)) speech.push_back(i);
   std::vector<long> word_of_speech(speech.size());
+  auto stand_in = [&](std::size_t pos) { return detail::is_stand_in_word(segs[speech[pos]].word); };
   std::function<bool(std::size_t, std::size_t)> parse = [&](std::size_t pos, std::size_t w) -> bool {
     if (pos == speech.size() && (prefix || w == last)) return true;
     if (w == last) return false;
+    if (pos < speech.size() && stand_in(pos)) {  // the word replaced by its stand-in
+      word_of_speech[pos] = static_cast<long>(w);
+      return parse(pos + 1, w + 1);
+    }
     for (const auto& v : variants[w]) {
       if (pos + v.size() > speech.size()) continue;
       bool match = true;
@@ -259,6 +277,144 @@ std::size_t commit_point(const WordRun& run, int commit_frame) {
   return cut;
 }
 
+// A transcript word as aligned: its segments [first, end) of the alignment, their frames.
+struct AlignedWord {
+  std::size_t word = 0;  // in the transcript
+  std::size_t first = 0, end = 0;
+  int first_frame = 0, end_frame = 0;  // 100 Hz, [first_frame, end_frame)
+  bool stand_in = false;               // a stand-in took the word's place
+  bool unmatched = false;
+};
+
+// "( aa | ae | ... | sil )" repeated: what any speech decodes as, the reference a word's
+// forced score is measured against.
+std::string phone_loop_grammar() {
+  std::string phones;
+  for (const auto phone : phone_set()) phones += (phones.empty() ? "" : " | ") + to_lower(phone);
+  return "#JSGF V1.0;\ngrammar loop;\npublic <s> = <p>;\n<p> = ( " + phones + " ) [ <p> ];\n";
+}
+
+// Marks the words that do not fit their audio: a stand-in, or a word whose neighbourhood (it
+// and kScoredNeighbours scored words either side) scores on average more than `threshold`
+// a frame worse forced to its words than as any phones. One word alone says little (a short
+// or mumbled one scores badly); a wrong or missing stretch of transcript throws the forced
+// alignment off for several.
+void mark_unmatched(std::vector<AlignedWord>& aligned, const detail::Cepstra& ceps,
+                    const std::vector<std::vector<Pronunciation>>& variants, double threshold,
+                    detail::SphinxDecoder& scorer) {
+  constexpr std::size_t kScoredNeighbours = 4;
+  scorer.reset();
+  const std::string loop = phone_loop_grammar();
+  std::vector<std::size_t> scored;    // indices into `aligned`
+  std::vector<double> gap, frames;    // free minus forced path score, and frames, per scored word
+  for (std::size_t i = 0; i < aligned.size(); ++i) {
+    AlignedWord& a = aligned[i];
+    if (a.stand_in) {
+      a.unmatched = true;
+      continue;
+    }
+    if (scorer.decode_grammar(ceps, a.first_frame, a.end_frame, jsgf(jsgf_alternatives(variants[a.word]))).empty()) {
+      a.unmatched = true;  // its own pronunciation has no path through its frames on its own
+      continue;
+    }
+    const double forced = scorer.last_path_score();
+    if (scorer.decode_grammar(ceps, a.first_frame, a.end_frame, loop).empty()) continue;  // too short to score
+    const double free = scorer.last_path_score();
+    scored.push_back(i);
+    gap.push_back(free - forced);
+    frames.push_back(a.end_frame - a.first_frame);
+  }
+  for (std::size_t k = 0; k < scored.size(); ++k) {
+    const std::size_t from = k >= kScoredNeighbours ? k - kScoredNeighbours : 0;
+    const std::size_t to = std::min(scored.size(), k + kScoredNeighbours + 1);
+    double sum = 0, n = 0;
+    for (std::size_t m = from; m < to; ++m) {
+      sum += gap[m];
+      n += frames[m];
+    }
+    if (sum > threshold * n) aligned[scored[k]].unmatched = true;
+  }
+}
+
+// Labels the unmatched words' phones kUnmatchedWord (a stand-in's phone is SIL: none is
+// known), warns of each stretch of them naming its words, and returns their number.
+std::size_t label_unmatched(PhoneAlignment& out, const std::vector<AlignedWord>& aligned,
+                            const std::vector<std::string>& words, const std::string& origin) {
+  constexpr std::size_t kWordsNamed = 12;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < aligned.size();) {
+    if (!aligned[i].unmatched) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j + 1 < aligned.size() && aligned[j + 1].unmatched) ++j;
+    std::string text;
+    for (std::size_t k = i; k <= j && k < i + kWordsNamed; ++k) text += (text.empty() ? "" : " ") + words[aligned[k].word];
+    if (j + 1 - i > kWordsNamed) text += " ...";
+    for (std::size_t k = i; k <= j; ++k)
+      for (std::size_t seg = aligned[k].first; seg < aligned[k].end; ++seg) {
+        out[seg].word = kUnmatchedWord;
+      }
+    logger().warn("{}: the transcript does not fit the audio from {:.2f} s to {:.2f} s ({} word(s): '{}'): that "
+                  "speech is labelled {}",
+                  origin, out[aligned[i].first].start, out[aligned[j].end - 1].end, j + 1 - i, text, kUnmatchedWord);
+    count += j + 1 - i;
+    i = j + 1;
+  }
+  return count;
+}
+
+// Warns of the transcript's last `count` words, not found before the audio's end (at
+// `seconds`). With the audio after the last word that fits unmatched (`unmatched_tail` >= 0),
+// or after a stretch that does not fit, that is the alignment lost rather than audio cut
+// short, so the words from the last such stretch on are unmatched too.
+void report_left_out(std::vector<AlignedWord>& aligned, const std::vector<std::string>& words, std::size_t count,
+                     double unmatched_tail, double seconds, const std::string& origin) {
+  constexpr std::size_t kWordsNamed = 12;
+  std::string text;
+  for (std::size_t w = words.size() - count; w < words.size() && w < words.size() - count + kWordsNamed; ++w)
+    text += (text.empty() ? "" : " ") + words[w];
+  if (count > kWordsNamed) text += " ...";
+  const auto last_unmatched = std::find_if(aligned.rbegin(), aligned.rend(), [](const AlignedWord& a) { return a.unmatched; });
+  if (last_unmatched == aligned.rend() && unmatched_tail < 0) {
+    logger().warn("{}: the audio ends before the transcript does: its last {} word(s) ('{}') left out", origin, count,
+                  text);
+    return;
+  }
+  for (auto it = aligned.rbegin(); it != last_unmatched; ++it) it->unmatched = true;
+  if (unmatched_tail >= 0)
+    logger().warn("{}: the audio from {:.2f} s to its end ({:.2f} s) fits none of the transcript's last {} word(s) "
+                  "('{}'): they are left out, and that speech is labelled {}",
+                  origin, unmatched_tail, seconds, count, text, kUnmatchedWord);
+  else
+    logger().warn("{}: the transcript's last {} word(s) ('{}') were not found before the audio's end, after a stretch "
+                  "that does not fit it: left out",
+                  origin, count, text);
+}
+
+// Whether the run's last phone is a stand-in (the transcript's last words unmatched).
+bool ends_in_stand_ins(const WordRun& run) {
+  for (std::size_t i = run.segs.size(); i-- > 0;)
+    if (run.word_of[i] >= 0) return detail::is_stand_in_word(run.segs[i].word);
+  return false;
+}
+
+// The last word a run matched by its pronunciation: the word (-1 if none), its last segment
+// and that segment's last frame.
+struct LastMatch {
+  long word = -1;
+  std::size_t seg = 0;
+  int last_frame = -1;
+};
+LastMatch last_matched_word(const WordRun& run) {
+  LastMatch last;
+  for (std::size_t i = 0; i < run.segs.size(); ++i)
+    if (run.word_of[i] >= 0 && !detail::is_stand_in_word(run.segs[i].word) && run.word_of[i] >= last.word)
+      last = {run.word_of[i], i, run.segs[i].last_frame};
+  return last;
+}
+
 }  // namespace
 
 PhoneAlignment PhoneAligner::align_transcript(const Audio& audio, const std::vector<std::string>& words,
@@ -280,13 +436,23 @@ PhoneAlignment PhoneAligner::align_transcript(AudioReader& audio, const std::vec
       static_cast<std::size_t>(2.0 * words.size() * kWindowFrames / std::max(frames, 1)) + 10;
 
   PhoneAlignment out;
+  std::vector<AlignedWord> aligned;
   auto append = [&](const WordRun& run, std::size_t count) {
-    for (std::size_t i = 0; i < count; ++i)
-      out.push_back(to_phone(run.segs[i], run.word_of[i] < 0 ? "sil" : words[run.word_of[i]]));
+    for (std::size_t i = 0; i < count; ++i) {
+      const long w = run.word_of[i];
+      const bool stand_in = detail::is_stand_in_word(run.segs[i].word);
+      out.push_back(to_phone(run.segs[i], w < 0 ? "sil" : words[w]));
+      if (w < 0) continue;
+      if (aligned.empty() || aligned.back().word != static_cast<std::size_t>(w) || aligned.back().end != out.size() - 1)
+        aligned.push_back({static_cast<std::size_t>(w), out.size() - 1, out.size() - 1, run.segs[i].first_frame, 0,
+                           stand_in});
+      aligned.back().end = out.size();
+      aligned.back().end_frame = run.segs[i].last_frame + 1;
+    }
   };
   auto decode = [&](int begin, int end, std::size_t first, std::size_t last, bool prefix) {
-    return name_words(decoder_->decode_grammar(ceps, begin, end, transcript_grammar(variants, first, last, prefix)),
-                      variants, first, last, prefix);
+    const std::string grammar = transcript_grammar(variants, first, last, prefix, options_.stand_in_weight);
+    return name_words(decoder_->decode_grammar(ceps, begin, end, grammar), variants, first, last, prefix);
   };
   const int single_pass = static_cast<int>(std::lround(options_.single_pass_seconds * kDecoderRate));
   int begin = 0;
@@ -314,33 +480,46 @@ PhoneAlignment PhoneAligner::align_transcript(AudioReader& audio, const std::vec
       break;  // no window decodes from here: the rest in one pass
     }
   }
+  std::size_t left_out = 0;     // the transcript's last words, not found before the audio's end
+  double unmatched_tail = -1;   // when >= 0: from here to the end the audio fits none of them
   if (next_word == words.size()) {  // the words ended before the audio
     out.push_back({begin / kDecoderRate, frames / kDecoderRate, "SIL", "sil"});
   } else {
     WordRun rest = decode(begin, frames, next_word, words.size(), false);
-    if (rest.segs.empty()) {
-      // Audio cut short (an edited take) ends inside the transcript: align the words that fit
-      // and say which were left out, rather than nothing at all.
-      // Only when some words fit and the last of them runs to within kCutShortSeconds of the
-      // end: a transcript that does not match the audio stays an error.
-      rest = decode(begin, frames, next_word, words.size(), true);
-      std::size_t aligned = next_word;
-      int last_word_end = -1;
-      for (std::size_t i = 0; i < rest.segs.size(); ++i)
-        if (rest.word_of[i] >= 0) {
-          aligned = std::max<std::size_t>(aligned, static_cast<std::size_t>(rest.word_of[i]) + 1);
-          last_word_end = rest.segs[i].last_frame;
-        }
-      if (aligned == next_word || last_word_end + kCutShortSeconds * kDecoderRate < frames)
-        throw InputError(origin, "the transcript could not be aligned to the audio");
-      std::string left;
-      for (std::size_t w = aligned; w < words.size(); ++w) left += (left.empty() ? "" : " ") + words[w];
-      stats_.left_out += words.size() - aligned;
-      logger().warn("{}: the audio ends before the transcript does: its last {} word(s) ('{}') left out", origin,
-                    words.size() - aligned, left);
+    if (rest.segs.empty() || ends_in_stand_ins(rest)) {
+      // The words do not all fit the audio left: either it was cut short (an edited take ends
+      // inside the transcript), when the last word that fits ends within kCutShortSeconds of
+      // the end, or from the last word that fits on the audio says something else. Either
+      // way the words that fit are kept and the others left out, rather than nothing at all
+      // (or the last words squeezed into the end as stand-ins).
+      WordRun cut = decode(begin, frames, next_word, words.size(), true);
+      const LastMatch last = last_matched_word(cut);
+      const bool found = last.word >= static_cast<long>(next_word) && !ends_in_stand_ins(cut);
+      if (found && last.last_frame + kCutShortSeconds * kDecoderRate >= frames) {
+        left_out = words.size() - (static_cast<std::size_t>(last.word) + 1);
+        rest = std::move(cut);
+      } else if (rest.segs.empty()) {
+        const std::size_t keep = found ? last.seg + 1 : 0;
+        append(cut, keep);
+        left_out = words.size() - (found ? static_cast<std::size_t>(last.word) + 1 : next_word);
+        unmatched_tail = found ? (last.last_frame + 1) / kDecoderRate : begin / kDecoderRate;
+        rest = {};
+        out.push_back({unmatched_tail, frames / kDecoderRate, "SIL", kUnmatchedWord});
+      }
     }
     append(rest, rest.segs.size());
   }
+  if (!scorer_) {
+    detail::SphinxDecoder::PhoneSearch scoring;
+    scoring.all_senones = true;
+    scorer_ = std::make_unique<detail::SphinxDecoder>(model_dir_, scoring);
+  }
+  mark_unmatched(aligned, ceps, variants, options_.unmatched_score, *scorer_);
+  if (std::all_of(aligned.begin(), aligned.end(), [](const AlignedWord& a) { return a.unmatched; }))
+    throw InputError(origin, "the transcript could not be aligned to the audio (none of its words fits it)");
+  if (left_out > 0) report_left_out(aligned, words, left_out, unmatched_tail, frames / kDecoderRate, origin);
+  stats_.left_out += left_out;
+  stats_.unmatched += label_unmatched(out, aligned, words, origin);
   return tidy(std::move(out));
 }
 
@@ -383,6 +562,11 @@ PhoneAlignment PhoneRecognizer::recognize(AudioReader& audio, const std::string&
   recognise(begin, frames);
   if (out.empty()) throw InputError(origin, "phone recognition produced no result");
   return tidy(std::move(out));
+}
+
+std::string transcript_alignment_key(const AlignerOptions& o) {
+  // 1: stand-ins and unmatched words.
+  return fmt::format("transcript1|w{}|s{}|u{}", o.single_pass_seconds, o.stand_in_weight, o.unmatched_score);
 }
 
 std::vector<std::pair<std::string, Pronunciation>> words_and_phones(const PhoneAlignment& alignment) {

@@ -3,7 +3,8 @@
 //
 // Contract: every function returns phone segments in seconds that are sorted, contiguous
 // where the speech is, and labelled with normalised phones (phones.hpp); silence is "SIL" with
-// word "sil". A PhoneAligner or PhoneRecognizer holds one decoder and is not thread-safe: use
+// word "sil"; speech a transcript does not describe has the word kUnmatchedWord
+// (align_transcript). A PhoneAligner or PhoneRecognizer holds one decoder and is not thread-safe: use
 // one per thread (construction loads the acoustic model, ~0.2 s).
 #pragma once
 #include <filesystem>
@@ -27,6 +28,15 @@ struct AlignerOptions {
   // A transcript of a longer utterance is aligned in overlapping 10 s windows, each keeping
   // what ends in its first 6 s (time linear in the duration; one pass grows with its square).
   double single_pass_seconds = 20.0;
+  // A transcript's word may instead be decoded as the stand-in (the model's spoken noise,
+  // sphinx_decoder.hpp) at this cost, against 1 for its own pronunciations, so that a
+  // window's grammar has a path wherever its audio has time for its words; a stand-in is
+  // unmatched (below), its phone SIL. In [1e-30, 1] (std::invalid_argument otherwise).
+  double stand_in_weight = 1e-30;
+  // A transcript's word is taken as not describing its audio (kUnmatchedWord, reported) when
+  // it and its 4 scored neighbours either side score on average more than this a frame worse
+  // forced to their words than decoded as any phones (PocketSphinx's scaled log units).
+  double unmatched_score = 30.0;
 };
 
 // What happened while aligning, summed over calls.
@@ -35,6 +45,7 @@ struct AlignStats {
   std::size_t retried = 0;   // decoded only with a widened span
   std::size_t uniform = 0;   // no decoding fitted: phones spread evenly over the span
   std::size_t left_out = 0;  // transcript words after the end of the audio (align_transcript)
+  std::size_t unmatched = 0;  // transcript words labelled kUnmatchedWord (align_transcript)
 };
 
 class PhoneAligner {
@@ -51,12 +62,16 @@ class PhoneAligner {
   // The same, the audio read a piece at a time (16 kHz): memory for the utterance's cepstra,
   // 5 KB a second, not for its samples.
   PhoneAlignment align_words(AudioReader& audio, const Segments& words, const std::string& origin);
-  // Aligns a transcript over the whole utterance: the words in order, each as its variants,
-  // optional silence between them (in windows past options.single_pass_seconds). Audio that
-  // ends inside the transcript (cut short) keeps the words that fit when the last of them
-  // ends within 0.5 s of the audio's end: the others are left out with a warning naming
-  // `origin` (stats().left_out counts them). Otherwise a transcript that does not fit is an
-  // InputError.
+  // Aligns a transcript over the whole utterance: the words in order, each as its variants
+  // or a stand-in, optional silence between them (in windows past
+  // options.single_pass_seconds). Words that do not fit their audio (unmatched_score, or a
+  // stand-in) keep their times and get the word kUnmatchedWord, each stretch warned of
+  // naming `origin`, its times and words (stats().unmatched counts them). Audio that ends
+  // inside the transcript (cut short) keeps the words that fit when the last of them ends
+  // within 0.5 s of the audio's end: the others are left out with a warning (stats().left_out
+  // counts them), and when an unmatched stretch comes before them (the alignment lost, not
+  // the audio short) the words from that stretch on are unmatched too. A transcript none of
+  // whose words fits, or with no path at all, is an InputError.
   PhoneAlignment align_transcript(const Audio& audio, const std::vector<std::string>& words,
                                   const std::string& origin);
   PhoneAlignment align_transcript(AudioReader& audio, const std::vector<std::string>& words,
@@ -67,7 +82,9 @@ class PhoneAligner {
  private:
   std::shared_ptr<const PronouncingDictionary> dictionary_;
   AlignerOptions options_;
+  std::filesystem::path model_dir_;
   std::unique_ptr<detail::SphinxDecoder> decoder_;
+  std::unique_ptr<detail::SphinxDecoder> scorer_;  // all senones: comparable path scores
   AlignStats stats_;
 };
 
@@ -95,6 +112,10 @@ class PhoneRecognizer {
   RecognizerOptions options_;
   std::unique_ptr<detail::SphinxDecoder> decoder_;
 };
+
+// What decides a transcript's alignment beyond the dictionary and acoustic model, with the
+// version of the rules, for cache keys.
+std::string transcript_alignment_key(const AlignerOptions& options);
 
 // The pronunciation the phones of each word form, word by word (silence excluded).
 std::vector<std::pair<std::string, Pronunciation>> words_and_phones(const PhoneAlignment& alignment);

@@ -15,8 +15,14 @@ struct PhoneSegment {
   double start = 0.0;  // seconds
   double end = 0.0;    // seconds, exclusive
   std::string phone;   // ARPAbet or SIL
-  std::string word;    // the word the phone belongs to; "sil" for silence; "-" if unknown
+  std::string word;    // the word the phone belongs to; "sil" for silence; "-" if unknown;
+                       // kUnmatchedWord for speech its transcript does not describe
 };
+
+// The word of phones a transcript was aligned to but does not describe (aligner.hpp): the
+// phones are the transcript's forced onto speech they do not fit (SIL where a stand-in took a
+// word), so they are not what was said.
+inline constexpr const char* kUnmatchedWord = "<unmatched>";
 using PhoneAlignment = std::vector<PhoneSegment>;
 
 // One (phone, word) per frame at `fps` for `frame_count` frames, by majority overlap

@@ -64,7 +64,7 @@ void SphinxDecoder::init() {
   cmd_ln_t* config = nullptr;
   if (phone_lm.empty()) {
     config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", "/dev/null", "-fsgusefiller", "no",
-                         "-bestpath", "no", "-remove_silence", "no", "-dither", "no", nullptr);
+                         "-compallsen", search.all_senones ? "yes" : "no", "-bestpath", "no", "-remove_silence", "no", "-dither", "no", nullptr);
   } else {
     if (!std::filesystem::exists(phone_lm))
       throw InputError(phone_lm.string(), "PocketSphinx phone language model not found");
@@ -84,12 +84,12 @@ void SphinxDecoder::init() {
   ps_get_feat(ps_)->cmn = CMN_NONE;
   ncep_ = fe_get_output_size(ps_get_fe(ps_));
   if (phone_lm.empty()) {
-    auto phones = phone_set();
-    for (std::size_t i = 0; i < phones.size(); ++i) {
-      std::string word = to_lower(phones[i]);
-      if (ps_add_word(ps_, word.c_str(), std::string(phones[i]).c_str(), i + 1 == phones.size()) < 0)
-        throw InputError(hmm, "the acoustic model lacks the phone " + std::string(phones[i]));
-    }
+    std::vector<std::pair<std::string, std::string>> words;  // word, its phone
+    for (const auto phone : phone_set()) words.emplace_back(to_lower(phone), phone);
+    words.emplace_back(kStandInWord, "+SPN+");  // the model's spoken noise
+    for (std::size_t i = 0; i < words.size(); ++i)  // the search is rebuilt after the last
+      if (ps_add_word(ps_, words[i].first.c_str(), words[i].second.c_str(), i + 1 == words.size()) < 0)
+        throw InputError(hmm, "the acoustic model lacks the phone " + words[i].second);
   }
 }
 
@@ -180,6 +180,7 @@ std::vector<DecodedSegment> SphinxDecoder::run(const Cepstra& ceps, int begin, i
   std::vector<DecodedSegment> out;
   int32 score = 0;
   if (!ps_get_hyp(ps_, &score)) return out;
+  last_score_ = score;
   for (ps_seg_t* seg = ps_seg_iter(ps_); seg; seg = ps_seg_next(seg)) {
     const char* word = ps_seg_word(seg);
     if (!word || word[0] == '(') continue;  // "(NULL)": a grammar's null transition, no frames

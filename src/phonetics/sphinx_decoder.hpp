@@ -44,6 +44,11 @@ class SphinxDecoder {
     std::filesystem::path lm;  // empty: grammar decoding only
     bool ci_phones = true;
     double language_weight = 5.0, insertion_penalty = 1.0;
+    // Every senone scored in every frame, not only the active ones': path scores of
+    // different grammars over the same frames are then comparable (PocketSphinx scores a
+    // frame against its best scored senone). Slower; off for alignment itself, whose labels it
+    // changes at near-ties.
+    bool all_senones = false;
   };
   SphinxDecoder(const std::filesystem::path& model_dir, const PhoneSearch& phones);
   ~SphinxDecoder();
@@ -60,9 +65,16 @@ class SphinxDecoder {
   // The audio is read a piece at a time (memory for a piece and the cepstra, not the track);
   // `summary` receives its sample count, rate and peak. The reader's InputErrors pass through.
   Cepstra cepstra(AudioReader& audio, AudioSummary* summary);
+  // Rebuilds a decoder that has decoded before (what cepstra() does first), for one that
+  // decodes cepstra another decoder computed: an utterance's scores then do not depend on
+  // what the decoder decoded before.
+  void reset() { rebuild_if_used(); }
   // Decodes frames [begin, end) against the JSGF grammar (phone-words "aa".."zh", "sil").
   // Returns an empty vector when no path reaches the grammar's end.
   std::vector<DecodedSegment> decode_grammar(const Cepstra& ceps, int begin, int end, const std::string& jsgf);
+  // The path score of the last decoding that found one (acoustic and grammar, PocketSphinx's
+  // scaled log units): comparable between grammars over the same frames with all_senones.
+  int last_path_score() const { return last_score_; }
   // Allphone decoding of frames [begin, end).
   std::vector<DecodedSegment> decode_phones(const Cepstra& ceps, int begin, int end);
 
@@ -75,7 +87,13 @@ class SphinxDecoder {
   bool used_ = false;
   ps_decoder_s* ps_ = nullptr;
   int ncep_ = 13;
+  int last_score_ = 0;
 };
+
+// Grammar decoders also know the word "_spn", the acoustic model's spoken noise (+SPN+): a
+// grammar's stand-in for speech its words do not describe.
+inline constexpr const char* kStandInWord = "_spn";
+inline bool is_stand_in_word(const std::string& word) { return word == kStandInWord; }
 
 // The PocketSphinx en-us acoustic model directory ($TALKHEAD_SPHINX_MODEL overrides);
 // throws InputError if it is not installed.

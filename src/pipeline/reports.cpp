@@ -99,6 +99,7 @@ nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& 
     j["files"].push_back({{"name", f.name},
                           {"seconds", f.seconds},
                           {"speech_seconds", f.speech_seconds},
+                          {"unmatched_seconds", f.unmatched_seconds},
                           {"warning", file_speech_warning(f)}});
   j["tasks"] = nlohmann::json::array();
   for (const auto& t : report.tasks)
@@ -336,11 +337,15 @@ nlohmann::json speech_json(const std::vector<SentenceData>& sentences) {
   const std::vector<FileSpeech> speech = file_speech(sentences);
   for (std::size_t i = 0; i < sentences.size(); ++i) {
     nlohmann::json spans = nlohmann::json::array();
-    for (const auto& u : utterance_spans(sentences[i].labels)) spans.push_back({{"first", u.first}, {"frames", u.frames}});
-    utterances += spans.size();
+    for (const auto& u : utterance_spans(sentences[i].labels)) {
+      const bool unmatched = has_unmatched_speech(sentences[i].labels, u);  // left out of training
+      spans.push_back({{"first", u.first}, {"frames", u.frames}, {"unmatched", unmatched}});
+      utterances += !unmatched;
+    }
     files.push_back({{"name", speech[i].name},
                      {"frames", sentences[i].frames},
                      {"speech_seconds", speech[i].speech_seconds},
+                     {"unmatched_seconds", speech[i].unmatched_seconds},
                      {"warning", file_speech_warning(speech[i])},
                      {"utterances", std::move(spans)}});
   }

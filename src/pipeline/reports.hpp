@@ -66,7 +66,8 @@ nlohmann::json methods_json(const TalkingHeadModel& model);
 // (seconds), "methods": [{"name", "seconds"?, "settings"}] (every method the model holds; the
 // SSGPDM's share the state models' seconds, listed in stages), "default_aligned",
 // "default_recognised", "validation": [{"method", "labels", "acc", "amse", "sentences"}],
-// "coverage" (coverage_json), "files": [{"name", "seconds", "speech_seconds", "warning"}] (each
+// "coverage" (coverage_json), "files": [{"name", "seconds", "speech_seconds", "unmatched_seconds",
+// "warning"}] (each
 // training file's speech; "warning" as frontend/coverage.hpp's file_speech_warning, "" if none),
 // "tasks": [{"id", "inputs", "start", "seconds", "bytes"}] (the training graph's, as they ran),
 // "critical_path": {"seconds", "tasks"}}.
@@ -79,7 +80,9 @@ nlohmann::json coverage_json(const DataCoverage& coverage);
 
 // What prepared sentences hold to train on (`corpus info --speech --json`): {"coverage":
 // coverage_json, "utterances" (training's count), "files": [{"name", "frames", "speech_seconds",
-// "warning", "utterances": [{"first", "frames"}]}]} (the cuts of frontend/utterances.hpp, one span for a file kept whole).
+// "unmatched_seconds", "warning", "utterances": [{"first", "frames", "unmatched"}]}]} (the cuts
+// of frontend/utterances.hpp, one span for a file kept whole; "unmatched": left out of
+// training for its unmatched speech, and not counted).
 nlohmann::json speech_json(const std::vector<SentenceData>& sentences);
 
 // One live frame as `talkhead stream` prints it, on one line without its newline:

@@ -240,6 +240,62 @@ TEST(DataCoverage, CountsSpeechFramesPhonesAndVisemes) {
   EXPECT_EQ(data_coverage({b, a}).phones_missing, c.phones_missing);  // order does not matter
 }
 
+// An utterance holding speech its transcript does not describe is left out with its fit,
+// the others of its take kept; the count training checks its minimum against agrees, and the
+// take is named with the seconds that did not fit.
+TEST(Utterances, AnUtteranceWithUnmatchedSpeechIsLeftOut) {
+  PreparedSplit split;
+  SentenceData d;
+  d.name = "take";
+  d.labels = runs({{"AA", 150}, {"SIL", 10}, {"B", 150}, {"SIL", 10}, {"C", 150}});  // cut at 155 and 315
+  for (std::size_t k = 200; k < 225; ++k) d.labels[k].word = kUnmatchedWord;  // 1 s inside the second
+  d.frames = d.labels.size();
+  d.audio = FeatureMatrix::Zero(static_cast<Eigen::Index>(d.frames), 1);
+  for (Eigen::Index k = 0; k < d.audio.rows(); ++k) d.audio(k, 0) = static_cast<double>(k);
+  split.sentences = {d};
+  split.media = {"take.mp4"};
+  std::vector<SentenceFit> fits(1);
+  fits[0].params = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(d.frames), 1);
+  for (std::size_t k = 0; k < d.frames; ++k) fits[0].params(static_cast<Eigen::Index>(k), 0) = static_cast<double>(k);
+  fits[0].poses.resize(d.frames);
+  fits[0].landmarks68.assign(d.frames, Shape::Zero(68, 2));
+  fits[0].failed.assign(d.frames, false);
+
+  EXPECT_EQ(utterance_spans(d.labels).size(), 3u);
+  EXPECT_FALSE(has_unmatched_speech(d.labels, {0, 155}));
+  EXPECT_TRUE(has_unmatched_speech(d.labels, {155, 160}));
+  EXPECT_TRUE(has_unmatched_speech(d.labels, {224, 1}));
+  EXPECT_FALSE(has_unmatched_speech(d.labels, {225, 100}));
+  EXPECT_EQ(utterance_count({d}), 2u);
+
+  const FileSpeech speech = file_speech({d})[0];
+  EXPECT_DOUBLE_EQ(speech.unmatched_seconds, 1.0);
+  const std::string w = file_speech_warning(speech);
+  EXPECT_EQ(w.rfind("take: 1.0 s of its 18.8 s do not fit its transcript", 0), 0u) << w;
+
+  cut_into_utterances(split, &fits);
+  ASSERT_EQ(split.sentences.size(), 2u);
+  ASSERT_EQ(fits.size(), 2u);
+  EXPECT_EQ(split.sentences[0].name, "take@000000");
+  EXPECT_EQ(split.sentences[1].name, "take@000315");
+  EXPECT_EQ(split.sentences[1].audio(0, 0), 315.0);
+  EXPECT_EQ(fits[1].params(0, 0), 315.0);  // its own fit went with it
+
+  // A file of one utterance with unmatched speech is left out whole.
+  SentenceData line = d;
+  line.name = "line";
+  line.labels.resize(200);
+  line.frames = 200;
+  line.audio.conservativeResize(200, Eigen::NoChange);
+  line.labels[100].word = kUnmatchedWord;
+  PreparedSplit lines;
+  lines.sentences = {line};
+  lines.media = {"line.mp4"};
+  cut_into_utterances(lines, nullptr);
+  EXPECT_TRUE(lines.sentences.empty());
+  EXPECT_EQ(utterance_count({line}), 0u);
+}
+
 // Each file's speech: a file under 5 % speech is named, one of about half speech is not.
 TEST(DataCoverage, AFileWithoutSpeechIsNamed) {
   SentenceData talk, quiet;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 
@@ -33,9 +34,10 @@ void expect_tidy(const PhoneAlignment& a) {
     if (i) {
       EXPECT_GE(a[i].start, a[i - 1].end - 1e-9);
     }
-    if (a[i].phone == "SIL") {
+    if (a[i].phone == "SIL" && a[i].word != kUnmatchedWord) {  // unmatched speech may have no phone
       EXPECT_EQ(a[i].word, "sil");
     }
+    if (i && a[i].phone == "SIL" && a[i - 1].phone == "SIL") EXPECT_NE(a[i].word, a[i - 1].word);  // merged
   }
 }
 
@@ -350,4 +352,64 @@ TEST(PhoneAligner, AudioCutShortKeepsTheWordsThatFit) {
         }
       },
       InputError);
+}
+
+// A stretch of transcript that is not what was said (words of another text in place of six
+// spoken ones) is labelled as unmatched speech where it lies; the right transcript has none.
+// The alignment may not find its way back after it (the words after it are then unmatched or
+// left out at the end), but what it labels as words is right: before the stretch the phones
+// are those of the right transcript, and after it nearly every frame whose phone differs is
+// labelled unmatched or left out. Before, such a take failed whole or was aligned silently.
+TEST(PhoneAligner, AStretchOfWrongTranscriptIsLabelledUnmatched) {
+  const LongSpeech speech = long_speech(45);
+  const std::size_t first = speech.words.size() / 2, count = 6;
+  std::vector<std::string> wrong = speech.words;
+  const std::vector<std::string> other{"however", "the", "committee", "finally", "decided", "against"};
+  std::copy(other.begin(), other.end(), wrong.begin() + static_cast<std::ptrdiff_t>(first));
+
+  PhoneAligner right_aligner(shared_dictionary(), AlignerOptions{{}, 5, 0.0});
+  const auto right = right_aligner.align_transcript(speech.audio, speech.words, "right.wav");
+  EXPECT_EQ(right_aligner.stats().unmatched, 0u);
+  for (const auto& p : right) EXPECT_NE(p.word, kUnmatchedWord) << p.start;
+
+  PhoneAligner aligner(shared_dictionary(), AlignerOptions{{}, 5, 0.0});
+  const auto a = aligner.align_transcript(speech.audio, wrong, "wrong.wav");
+  expect_tidy(a);
+  EXPECT_GT(aligner.stats().unmatched, 0u);
+  const double from = speech.spans[first].start, to = speech.spans[first + count - 1].end;
+  double unmatched_inside = 0, first_unmatched = 1e9;
+  for (const auto& p : a)
+    if (p.word == kUnmatchedWord) {
+      unmatched_inside += std::max(0.0, std::min(p.end, to) - std::max(p.start, from));
+      first_unmatched = std::min(first_unmatched, p.start);
+    }
+  EXPECT_GT(unmatched_inside, 0.5 * (to - from)) << "of " << to - from << " s";
+  EXPECT_GT(first_unmatched, from - 3.0);  // it starts near the wrong words
+  // Frame by frame against the right transcript's alignment.
+  const double seconds = speech.audio.duration();
+  const auto r = phone_per_frame(right, seconds);
+  const auto w = phone_per_frame(a, seconds);
+  std::vector<bool> flagged(r.size(), false);
+  double aligned_end = 0;  // where the last word it aligned ends: after it, words were left out
+  for (const auto& p : a) {
+    if (p.phone != "SIL") aligned_end = p.end;
+    if (p.word != kUnmatchedWord) continue;
+    for (auto t = static_cast<std::size_t>(p.start * 100); t < flagged.size() && t < p.end * 100; ++t) flagged[t] = true;
+  }
+  std::size_t before = 0, before_same = 0, after = 0, after_wrong = 0;
+  for (std::size_t t = 0; t < r.size(); ++t) {
+    const double at = t / 100.0;
+    if (at < from - 3.0) {
+      ++before;
+      before_same += r[t] == w[t];
+    } else if (at > to && at < aligned_end) {
+      ++after;
+      after_wrong += r[t] != w[t] && !flagged[t];
+    }
+  }
+  EXPECT_GT(static_cast<double>(before_same) / before, 0.97) << before_same << " of " << before << " frames";
+  EXPECT_LT(static_cast<double>(after_wrong) / std::max<std::size_t>(after, 1), 0.1)
+      << after_wrong << " of " << after << " frames after the stretch differ unflagged";
+  std::cerr << "unmatched " << aligner.stats().unmatched << " words, left out " << aligner.stats().left_out
+            << "; after the stretch " << after_wrong << " of " << after << " frames differ unflagged\n";
 }
