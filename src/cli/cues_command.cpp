@@ -81,6 +81,7 @@ int run_cues(const CuesCommand& c) {
   LabelerOptions labeler;
   labeler.dictionary = c.dictionary;
   labeler.recognizer.context_independent = !c.triphones;
+  labeler.aligner.find_unmatched = false;  // as synth: cues follow the phones alike, and fast
   std::optional<Animator> animator;
   if (!c.model.empty()) animator.emplace(Animator::load(c.model));
   const Animator* with = animator ? &*animator : nullptr;

@@ -299,20 +299,21 @@ std::string phone_loop_grammar() {
 // a frame worse forced to its words than as any phones. One word alone says little (a short
 // or mumbled one scores badly); a wrong or missing stretch of transcript throws the forced
 // alignment off for several.
+// Without a `scorer`, only the stand-ins.
 void mark_unmatched(std::vector<AlignedWord>& aligned, const detail::Cepstra& ceps,
                     const std::vector<std::vector<Pronunciation>>& variants, double threshold,
-                    detail::SphinxDecoder& scorer) {
+                    detail::SphinxDecoder* scorer_ptr) {
   constexpr std::size_t kScoredNeighbours = 4;
+  for (auto& a : aligned) a.unmatched = a.stand_in;
+  if (!scorer_ptr) return;
+  detail::SphinxDecoder& scorer = *scorer_ptr;
   scorer.reset();
   const std::string loop = phone_loop_grammar();
   std::vector<std::size_t> scored;    // indices into `aligned`
   std::vector<double> gap, frames;    // free minus forced path score, and frames, per scored word
   for (std::size_t i = 0; i < aligned.size(); ++i) {
     AlignedWord& a = aligned[i];
-    if (a.stand_in) {
-      a.unmatched = true;
-      continue;
-    }
+    if (a.stand_in) continue;
     if (scorer.decode_grammar(ceps, a.first_frame, a.end_frame, jsgf(jsgf_alternatives(variants[a.word]))).empty()) {
       a.unmatched = true;  // its own pronunciation has no path through its frames on its own
       continue;
@@ -509,12 +510,12 @@ PhoneAlignment PhoneAligner::align_transcript(AudioReader& audio, const std::vec
     }
     append(rest, rest.segs.size());
   }
-  if (!scorer_) {
+  if (!scorer_ && options_.find_unmatched) {
     detail::SphinxDecoder::PhoneSearch scoring;
     scoring.all_senones = true;
     scorer_ = std::make_unique<detail::SphinxDecoder>(model_dir_, scoring);
   }
-  mark_unmatched(aligned, ceps, variants, options_.unmatched_score, *scorer_);
+  mark_unmatched(aligned, ceps, variants, options_.unmatched_score, scorer_.get());
   if (std::all_of(aligned.begin(), aligned.end(), [](const AlignedWord& a) { return a.unmatched; }))
     throw InputError(origin, "the transcript could not be aligned to the audio (none of its words fits it)");
   if (left_out > 0) report_left_out(aligned, words, left_out, unmatched_tail, frames / kDecoderRate, origin);
@@ -566,7 +567,8 @@ PhoneAlignment PhoneRecognizer::recognize(AudioReader& audio, const std::string&
 
 std::string transcript_alignment_key(const AlignerOptions& o) {
   // 1: stand-ins and unmatched words.
-  return fmt::format("transcript1|w{}|s{}|u{}", o.single_pass_seconds, o.stand_in_weight, o.unmatched_score);
+  return fmt::format("transcript1|w{}|s{}|u{}", o.single_pass_seconds, o.stand_in_weight,
+                     o.find_unmatched ? o.unmatched_score : -1.0);
 }
 
 std::vector<std::pair<std::string, Pronunciation>> words_and_phones(const PhoneAlignment& alignment) {

@@ -37,6 +37,10 @@ struct AlignerOptions {
   // it and its 4 scored neighbours either side score on average more than this a frame worse
   // forced to their words than decoded as any phones (PocketSphinx's scaled log units).
   double unmatched_score = 30.0;
+  // Score the words at all (a second decoder, about twice the alignment's time). Off, only
+  // stand-ins are unmatched: for animation, which moves the mouth alike either way (an
+  // unmatched word keeps its phones) and is wanted fast; training needs the check.
+  bool find_unmatched = true;
 };
 
 // What happened while aligning, summed over calls.

@@ -98,7 +98,9 @@ Animation Animator::animate(const MediaSource& media, const LabelSource& labels,
   a.labels = labels.kind == LabelSource::Kind::recognize ? LabelOrigin::recognised : LabelOrigin::aligned;
   std::tie(a.method, a.chosen_by) = choose_method(model_, o.method, a.labels);
   report_progress(o, "labels", 0.0);
-  FrontEnd frontend(o.frontend, Cache());
+  FrontEndOptions frontend_options = o.frontend;
+  frontend_options.labeler.aligner.find_unmatched = false;  // the mouth moves alike: the fast way
+  FrontEnd frontend(frontend_options, Cache());
   a.input = frontend.media(media, labels);
   report_progress(o, "synthesis", 0.3);
   a.synthesis = model_.animate(a.method, a.input.audio, a.input.labels, o.synthesis);
