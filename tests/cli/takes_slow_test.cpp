@@ -3,8 +3,11 @@
 // picture, trained on alone.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <map>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -205,4 +208,52 @@ TEST(CliTakes, ATakeTrainsInOtherVoicesTheSameEveryRun) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(slurp(dir / "a.thm"), slurp(dir / "b.thm"));
   EXPECT_NE(slurp(dir / "a.thm"), slurp(dir / "plain.thm"));
+}
+
+// A take whose transcript is not what was said over a stretch (six words of another text in
+// its seventh sentence) trains on the rest: the take is named with the seconds that do not
+// fit, the utterances there are left out (fewer than the same take with its right
+// transcript gives), and corpus info --speech marks them.
+TEST(CliTakes, ATakeWhoseTranscriptDiffersOverAStretchTrainsOnTheRest) {
+  const auto dir = temp_dir("cli-takes-unmatched");
+  const auto takes = dir / "takes";
+  auto r = eight_sentence_take(dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto train = [&](const std::string& cache) {
+    return run_talkhead("-q train " + quote(takes.string()) + " --cache " + quote((dir / cache).string()) +
+                        " --max-frames 20 --texture-scale 0.25 --methods phone-regression --json -o " +
+                        quote((dir / "m.thm").string()));
+  };
+  r = train("cache-right");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto right = nlohmann::json::parse(r.out);
+  EXPECT_EQ(right["files"][0]["unmatched_seconds"].get<double>(), 0.0) << r.err;
+  EXPECT_EQ(r.err.find("do not fit"), std::string::npos) << r.err;
+
+  std::istringstream words(slurp(takes / "txt/take_000.txt"));
+  std::vector<std::string> w{std::istream_iterator<std::string>(words), std::istream_iterator<std::string>()};
+  ASSERT_EQ(w.size(), 48u);  // 8 GRID sentences of 6 words
+  const std::vector<std::string> other{"however", "the", "committee", "finally", "decided", "against"};
+  std::copy(other.begin(), other.end(), w.begin() + 36);
+  std::string text;
+  for (const auto& x : w) text += x + " ";
+  put(takes / "txt/take_000.txt", text + "\n");
+
+  r = train("cache-wrong");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto wrong = nlohmann::json::parse(r.out);
+  EXPECT_NE(r.err.find("take_000: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("do not fit its transcript"), std::string::npos) << r.err;
+  EXPECT_GT(wrong["files"][0]["unmatched_seconds"].get<double>(), 1.0) << r.err;
+  EXPECT_LT(wrong["utterances"].get<int>(), right["utterances"].get<int>()) << r.err;
+  EXPECT_GE(wrong["utterances"].get<int>(), 2);
+
+  r = run_talkhead("corpus info " + quote(takes.string()) + " --speech --json --cache " +
+                   quote((dir / "cache-wrong").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto info = nlohmann::json::parse(r.out)["speech"];
+  EXPECT_EQ(info["utterances"], wrong["utterances"]) << info.dump();
+  std::size_t unmatched = 0;
+  for (const auto& u : info["files"][0]["utterances"]) unmatched += u["unmatched"].get<bool>();
+  EXPECT_GE(unmatched, 1u) << info.dump();
 }
