@@ -308,7 +308,7 @@ void mark_unmatched(std::vector<AlignedWord>& aligned, const detail::Cepstra& ce
   if (!scorer_ptr) return;
   detail::SphinxDecoder& scorer = *scorer_ptr;
   scorer.reset();
-  const std::string loop = phone_loop_grammar();
+  static const std::string loop = phone_loop_grammar();
   std::vector<std::size_t> scored;    // indices into `aligned`
   std::vector<double> gap, frames;    // free minus forced path score, and frames, per scored word
   for (std::size_t i = 0; i < aligned.size(); ++i) {
@@ -337,11 +337,18 @@ void mark_unmatched(std::vector<AlignedWord>& aligned, const detail::Cepstra& ce
   }
 }
 
+// Words [first, first + count) of `words` for a warning: at most 12, then " ...".
+std::string named_words(const std::vector<std::string>& words, std::size_t first, std::size_t count) {
+  constexpr std::size_t kWordsNamed = 12;
+  std::string text;
+  for (std::size_t w = first; w < first + std::min(count, kWordsNamed); ++w) text += (text.empty() ? "" : " ") + words[w];
+  return count > kWordsNamed ? text + " ..." : text;
+}
+
 // Labels the unmatched words' phones kUnmatchedWord (a stand-in's phone is SIL: none is
 // known), warns of each stretch of them naming its words, and returns their number.
 std::size_t label_unmatched(PhoneAlignment& out, const std::vector<AlignedWord>& aligned,
                             const std::vector<std::string>& words, const std::string& origin) {
-  constexpr std::size_t kWordsNamed = 12;
   std::size_t count = 0;
   for (std::size_t i = 0; i < aligned.size();) {
     if (!aligned[i].unmatched) {
@@ -350,13 +357,10 @@ std::size_t label_unmatched(PhoneAlignment& out, const std::vector<AlignedWord>&
     }
     std::size_t j = i;
     while (j + 1 < aligned.size() && aligned[j + 1].unmatched) ++j;
-    std::string text;
-    for (std::size_t k = i; k <= j && k < i + kWordsNamed; ++k) text += (text.empty() ? "" : " ") + words[aligned[k].word];
-    if (j + 1 - i > kWordsNamed) text += " ...";
+    // The stretch's words are consecutive in the transcript: each aligned word follows the last.
+    const std::string text = named_words(words, aligned[i].word, j + 1 - i);
     for (std::size_t k = i; k <= j; ++k)
-      for (std::size_t seg = aligned[k].first; seg < aligned[k].end; ++seg) {
-        out[seg].word = kUnmatchedWord;
-      }
+      for (std::size_t seg = aligned[k].first; seg < aligned[k].end; ++seg) out[seg].word = kUnmatchedWord;
     logger().warn("{}: the transcript does not fit the audio from {:.2f} s to {:.2f} s ({} word(s): '{}'): that "
                   "speech is labelled {}",
                   origin, out[aligned[i].first].start, out[aligned[j].end - 1].end, j + 1 - i, text, kUnmatchedWord);
@@ -372,11 +376,7 @@ std::size_t label_unmatched(PhoneAlignment& out, const std::vector<AlignedWord>&
 // short, so the words from the last such stretch on are unmatched too.
 void report_left_out(std::vector<AlignedWord>& aligned, const std::vector<std::string>& words, std::size_t count,
                      double unmatched_tail, double seconds, const std::string& origin) {
-  constexpr std::size_t kWordsNamed = 12;
-  std::string text;
-  for (std::size_t w = words.size() - count; w < words.size() && w < words.size() - count + kWordsNamed; ++w)
-    text += (text.empty() ? "" : " ") + words[w];
-  if (count > kWordsNamed) text += " ...";
+  const std::string text = named_words(words, words.size() - count, count);
   const auto last_unmatched = std::find_if(aligned.rbegin(), aligned.rend(), [](const AlignedWord& a) { return a.unmatched; });
   if (last_unmatched == aligned.rend() && unmatched_tail < 0) {
     logger().warn("{}: the audio ends before the transcript does: its last {} word(s) ('{}') left out", origin, count,
