@@ -192,3 +192,10 @@ endif()
 if(TARGET test_cli_slow AND TARGET lip_report AND TARGET make_takes)
   add_dependencies(test_cli_slow lip_report make_takes)
 endif()
+# bench/tts-voices end to end, on the slow tests' trained model (tests/support/train-test-model).
+if(TARGET lip_report AND TARGET speech_inputs)
+  add_test(NAME bench.tts_voices_run COMMAND /usr/bin/python3 -m unittest -v test_tts_voices_run
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/tests/bench)
+  set_tests_properties(bench.tts_voices_run PROPERTIES LABELS cli-slow TIMEOUT 600 FIXTURES_REQUIRED trained_model
+    ENVIRONMENT "TALKHEAD_BIN=$<TARGET_FILE:talkhead>;TALKHEAD_TRAINED_MODEL=${CMAKE_BINARY_DIR}/trained-test-model;TALKHEAD_MINI=${PROJECT_SOURCE_DIR}/data/grid-s1-mini")
+endif()

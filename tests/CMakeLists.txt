@@ -98,6 +98,11 @@ add_test(NAME serve.browser COMMAND /usr/bin/python3 -m unittest -v browser_test
 set_tests_properties(serve.browser PROPERTIES LABELS serve-slow TIMEOUT 600 FIXTURES_REQUIRED trained_model
   ENVIRONMENT "TALKHEAD_BIN=$<TARGET_FILE:talkhead>;TALKHEAD_SERVE_MODEL=${serve_fixture}/m.thm;TALKHEAD_SERVE_FIXTURE=${serve_fixture};TALKHEAD_MINI=${PROJECT_SOURCE_DIR}/data/grid-s1-mini;TALKHEAD_TEST_OUT=${CMAKE_BINARY_DIR}/serve-browser")
 
+# bench/tts-voices' warp on synthetic tracks (its whole run: the top CMakeLists.txt, beside bench).
+add_test(NAME bench.tts_voices COMMAND /usr/bin/python3 -W error -m unittest -v test_tts_voices
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+set_tests_properties(bench.tts_voices PROPERTIES LABELS bench TIMEOUT 60)
+
 # The Python module (built unless sanitized): a quick test and a slow one that trains.
 if(TARGET talkhead_python)
   foreach(kind quick slow)

@@ -409,6 +409,10 @@ void add_network_options(CLI::App* train, MethodOptions& b) {
   train->add_flag("!--no-networks", b.networks, "Skip the sliding-window networks (dnn-window, dnn-window-audio, dnn-stream)");
   train->add_option("--dnn-context", o.input_context, "dnn-window input: phone frames t-K..t+K")->capture_default_str();
   train->add_flag("!--dnn-phones-only", b.phone_network_audio, "dnn-window sees the phones alone, not the MFCC too");
+  train->add_option("--dnn-coefficients", b.network_coefficients,
+                    "The networks read each frame's first N MFCC coefficients (0: all 20); the higher ones "
+                    "resolve the voice's pitch")
+      ->capture_default_str();
   train->add_option("--dnn-audio-context", b.audio_network.input_context,
                     "dnn-window-audio input: MFCC frames t-K..t+K")
       ->capture_default_str();

@@ -42,6 +42,13 @@ std::vector<std::string> read_alphabet(BinaryReader& r) {
   return alphabet;
 }
 
+Eigen::MatrixXd leading_coefficients(const Eigen::MatrixXd& audio, int n) {
+  if (n == 0) return audio;
+  if (n < 0 || n > audio.cols())
+    throw InputError("network", "reads " + std::to_string(n) + " MFCC coefficients of " + std::to_string(audio.cols()));
+  return audio.leftCols(n);
+}
+
 Eigen::MatrixXd frame_inputs(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
                              const std::vector<std::string>& alphabet, bool one_hot) {
   if (!one_hot) return audio;

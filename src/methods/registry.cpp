@@ -75,7 +75,7 @@ std::vector<MethodType> make_table() {
   MethodType dw = trained_row("dnn-window", "sliding-window network from the phones (and the MFCC)", true, true);
   dw.wanted = [](const MethodOptions& o) { return o.networks; };
   dw.train = [](const MethodTrainingData& t, const MethodTrainingData& v, const MethodOptions& o) {
-    return train_window_network("dnn-window", t, v, o.phone_network, o.phone_network_audio);
+    return train_window_network("dnn-window", t, v, o.phone_network, o.phone_network_audio, o.network_coefficients);
   };
   dw.read = [](BinaryReader& in) { return read_window_network("dnn-window", in); };
   dw.own_core = true;
@@ -85,7 +85,7 @@ std::vector<MethodType> make_table() {
   MethodType da = trained_row("dnn-window-audio", "sliding-window network from the MFCC alone", true, false);
   da.wanted = dw.wanted;
   da.train = [](const MethodTrainingData& t, const MethodTrainingData& v, const MethodOptions& o) {
-    return train_window_network("dnn-window-audio", t, v, o.audio_network);
+    return train_window_network("dnn-window-audio", t, v, o.audio_network, false, o.network_coefficients);
   };
   da.read = [](BinaryReader& in) { return read_window_network("dnn-window-audio", in); };
   da.own_core = true;
@@ -95,7 +95,7 @@ std::vector<MethodType> make_table() {
   MethodType ds = trained_row("dnn-stream", "causal network for live audio (120 ms of look-ahead)", true, false);
   ds.wanted = [](const MethodOptions& o) { return o.networks && o.stream_network_on; };
   ds.train = [](const MethodTrainingData& t, const MethodTrainingData& v, const MethodOptions& o) {
-    return train_stream_network(t, v, o.stream_network, o.stream_lookahead);
+    return train_stream_network(t, v, o.stream_network, o.stream_lookahead, o.network_coefficients);
   };
   ds.read = read_stream_network;
   ds.own_core = true;
@@ -171,6 +171,8 @@ void MethodOptions::validate() const {
   sparse_sgpdm.validate();
   if (stream_network.output_context != 0 || stream_lookahead < 0 || stream_lookahead > stream_network.input_context)
     throw InputError("options", "the stream network needs no output context and a look-ahead within its input context");
+  if (network_coefficients < 0 || network_coefficients > 100)
+    throw InputError("options", "the networks' MFCC coefficients must be 0 (all) or 1..the MFCC's count");
   if (voice_shifts.size() > 16) throw InputError("options", "at most 16 voice shifts");
   for (const auto& v : voice_shifts) v.validate();
 }

@@ -53,6 +53,11 @@ struct MethodOptions {
     return o;
   }();
   int stream_lookahead = 3;                // frames (120 ms)
+  // The three networks read the first N MFCC coefficients of each frame (c0, the log energy,
+  // first; 0: all 20). The higher cepstra resolve the voice's harmonics, so with all 20 a
+  // voice higher or deeper than the speaker's moves the mouth much less like the speaker's
+  // own; the first 13 lose nothing on the speaker's voice (docs/methods.md, "Other voices").
+  int network_coefficients = 13;
   // Other voices of the speaker for the three networks: each training utterance is learnt a
   // second time from its audio in one of these voices (audio/voice_shift.hpp; chosen by a
   // hash of the seed and its name). Empty: none; at most 16.

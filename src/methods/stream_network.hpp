@@ -17,7 +17,8 @@ namespace talkhead {
 
 class StreamNetwork : public Method {
  public:
-  StreamNetwork(int lookahead, nn::WindowNetwork net);
+  // `coefficients`: it reads the first N MFCC coefficients of every frame (0: all).
+  StreamNetwork(int lookahead, int coefficients, nn::WindowNetwork net);
   std::string name() const override { return "dnn-stream"; }
   std::string settings() const override;
   bool fits(Eigen::Index audio_dims, Eigen::Index params) const override;
@@ -34,13 +35,15 @@ class StreamNetwork : public Method {
  private:
   int shift() const { return net_.options().input_context - lookahead_; }
   int lookahead_;
+  int coefficients_;
   nn::WindowNetwork net_;
 };
 
-// `options.output_context` must be 0 and 0 <= lookahead <= options.input_context
+// `options.output_context` must be 0, 0 <= lookahead <= options.input_context and 0 <=
+// coefficients <= the audio's columns (the first N MFCC coefficients it reads; 0: all)
 // (InputError("options", ...)).
 MethodPtr train_stream_network(const MethodTrainingData& train, const MethodTrainingData& validation,
-                                 const nn::WindowNetworkOptions& options, int lookahead);
+                                 const nn::WindowNetworkOptions& options, int lookahead, int coefficients = 0);
 // Reads the record write() made after the name.
 MethodPtr read_stream_network(BinaryReader& r);
 

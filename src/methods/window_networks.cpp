@@ -5,6 +5,10 @@
 namespace talkhead {
 namespace {
 
+// A network record's input kind: phones alone, every audio coefficient (files before model
+// version 12), or the first N (an int32 N follows).
+enum InputKind : std::uint8_t { kPhonesAlone = 0, kAllCoefficients = 1, kLeadingCoefficients = 2 };
+
 // A frame's inputs: its phone's one-hot row (when the network uses phones), then its audio row
 // (when it uses audio).
 Eigen::MatrixXd network_inputs(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
@@ -19,24 +23,34 @@ Eigen::MatrixXd network_inputs(const Eigen::MatrixXd& audio, const std::vector<s
 
 class WindowNetworkMethod : public Method {
  public:
-  WindowNetworkMethod(std::string name, std::vector<std::string> alphabet, bool with_audio, nn::WindowNetwork net)
-      : name_(std::move(name)), alphabet_(std::move(alphabet)), with_audio_(with_audio), net_(std::move(net)) {}
+  WindowNetworkMethod(std::string name, std::vector<std::string> alphabet, bool with_audio, int coefficients,
+                      nn::WindowNetwork net)
+      : name_(std::move(name)),
+        alphabet_(std::move(alphabet)),
+        with_audio_(with_audio),
+        coefficients_(coefficients),
+        net_(std::move(net)) {}
   std::string name() const override { return name_; }
-  std::string settings() const override { return net_.settings(); }
+  std::string settings() const override {
+    return net_.settings() + (with_audio_ && coefficients_ ? " mfcc=" + std::to_string(coefficients_) : "");
+  }
   bool fits(Eigen::Index audio_dims, Eigen::Index params) const override {
     const Eigen::Index D = uses_phones() ? static_cast<Eigen::Index>(alphabet_.size()) + 1 : 0;
-    return net_.input_dims() == D + (with_audio_ ? audio_dims : 0) && net_.output_dims() == params;
+    const Eigen::Index A = coefficients_ ? coefficients_ : audio_dims;
+    return A <= audio_dims && net_.input_dims() == D + (with_audio_ ? A : 0) && net_.output_dims() == params;
   }
   Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
                           const SynthesisOptions&) const override {
-    return net_.predict(network_inputs(audio, phones, alphabet_, uses_phones(), with_audio_));
+    return net_.predict(network_inputs(leading_coefficients(audio, with_audio_ ? coefficients_ : 0), phones, alphabet_,
+                                       uses_phones(), with_audio_));
   }
   // A frame is the mean of the 2M+1 output windows over it, each of 2K+1 input frames.
   int context_frames() const override { return net_.options().input_context + net_.options().output_context; }
   void write(BinaryWriter& w) const override {
     w.put_string(name_);
     write_alphabet(w, alphabet_);
-    w.put<std::uint8_t>(with_audio_);
+    w.put<std::uint8_t>(!with_audio_ ? kPhonesAlone : coefficients_ ? kLeadingCoefficients : kAllCoefficients);
+    if (with_audio_ && coefficients_) w.put<std::int32_t>(coefficients_);
     net_.write(w);
   }
   bool uses_phones() const { return name_ == "dnn-window"; }
@@ -45,26 +59,31 @@ class WindowNetworkMethod : public Method {
   std::string name_;
   std::vector<std::string> alphabet_;
   bool with_audio_;
+  int coefficients_;  // the first N MFCC coefficients it reads; 0: all
   nn::WindowNetwork net_;
 };
 
 std::vector<Eigen::MatrixXd> inputs_of(const MethodTrainingData& d, const std::vector<std::string>& alphabet, bool one_hot,
-                                       bool with_audio, std::size_t first, std::size_t end) {
+                                       bool with_audio, int coefficients, std::size_t first, std::size_t end) {
   std::vector<Eigen::MatrixXd> out;
   for (std::size_t i = first; i < end; ++i)
-    out.push_back(network_inputs(d.audio[i], d.phones[i], alphabet, one_hot, with_audio));
+    out.push_back(network_inputs(leading_coefficients(d.audio[i], with_audio ? coefficients : 0), d.phones[i], alphabet,
+                                 one_hot, with_audio));
   return out;
 }
 
 }  // namespace
 
 MethodPtr train_window_network(const std::string& name, const MethodTrainingData& train, const MethodTrainingData& validation,
-                                 const nn::WindowNetworkOptions& options, bool phones_with_audio) {
+                                 const nn::WindowNetworkOptions& options, bool phones_with_audio, int coefficients) {
   const bool one_hot = name == "dnn-window";
   const bool with_audio = !one_hot || phones_with_audio;
   const std::vector<std::string> alphabet = one_hot ? phone_alphabet(train) : std::vector<std::string>{};
   const std::size_t n = train.audio.size();
   if (n == 0) throw InputError("network training", "no training sentences");
+  if (coefficients < 0 || coefficients > train.audio[0].cols())
+    throw InputError("options", "the networks read 1.." + std::to_string(train.audio[0].cols()) +
+                                    " MFCC coefficients (0: all), not " + std::to_string(coefficients));
   std::size_t used = n;
   const MethodTrainingData* heldout = &validation;
   std::size_t held_first = 0;
@@ -77,18 +96,21 @@ MethodPtr train_window_network(const std::string& name, const MethodTrainingData
   const std::size_t held_end = heldout == &train ? n : validation.audio.size();
   const MethodTrainingData learn = with_other_voices(train, 0, used);
   std::vector<Eigen::MatrixXd> held_targets(heldout->visual.begin() + held_first, heldout->visual.begin() + held_end);
-  nn::WindowNetwork net = nn::WindowNetwork::train(inputs_of(learn, alphabet, one_hot, with_audio, 0, learn.audio.size()),
-                                                   learn.visual,
-                                                   inputs_of(*heldout, alphabet, one_hot, with_audio, held_first, held_end),
-                                                   held_targets, options);
-  return std::make_shared<WindowNetworkMethod>(name, alphabet, with_audio, std::move(net));
+  nn::WindowNetwork net = nn::WindowNetwork::train(
+      inputs_of(learn, alphabet, one_hot, with_audio, coefficients, 0, learn.audio.size()), learn.visual,
+      inputs_of(*heldout, alphabet, one_hot, with_audio, coefficients, held_first, held_end), held_targets, options);
+  return std::make_shared<WindowNetworkMethod>(name, alphabet, with_audio, with_audio ? coefficients : 0, std::move(net));
 }
 
 MethodPtr read_window_network(const std::string& name, BinaryReader& r) {
   std::vector<std::string> alphabet = read_alphabet(r);
-  const auto with_audio = r.get<std::uint8_t>();
-  if (with_audio > 1 || (name == "dnn-window-audio" && !with_audio)) r.fail("has a bad network input kind");
-  return std::make_shared<WindowNetworkMethod>(name, std::move(alphabet), with_audio, nn::WindowNetwork::read(r));
+  const auto kind = r.get<std::uint8_t>();
+  if (kind > kLeadingCoefficients || (name == "dnn-window-audio" && kind == kPhonesAlone))
+    r.fail("has a bad network input kind");
+  const int coefficients = kind == kLeadingCoefficients ? r.get<std::int32_t>() : 0;
+  if (kind == kLeadingCoefficients && (coefficients < 1 || coefficients > 1000)) r.fail("has a bad MFCC coefficient count");
+  return std::make_shared<WindowNetworkMethod>(name, std::move(alphabet), kind != kPhonesAlone, coefficients,
+                                               nn::WindowNetwork::read(r));
 }
 
 }  // namespace talkhead

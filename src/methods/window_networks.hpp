@@ -15,9 +15,11 @@
 namespace talkhead {
 
 // `name` is "dnn-window" or "dnn-window-audio"; `phones_with_audio`: dnn-window sees the MFCC
-// window beside the phones.
+// window beside the phones; `coefficients`: the network reads the first N MFCC coefficients
+// of every frame (0: all; InputError("options", ...) beyond the audio's columns).
 MethodPtr train_window_network(const std::string& name, const MethodTrainingData& train, const MethodTrainingData& validation,
-                                 const nn::WindowNetworkOptions& options, bool phones_with_audio = false);
+                                 const nn::WindowNetworkOptions& options, bool phones_with_audio = false,
+                                 int coefficients = 0);
 // Reads the record write() made after the name (already read by read_method).
 MethodPtr read_window_network(const std::string& name, BinaryReader& r);
 

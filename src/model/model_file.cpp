@@ -1,4 +1,4 @@
-// Talking-head model file (version 11; versions 7 to 10 are read too): one binary record (core/binary.hpp), magic
+// Talking-head model file (version 12; versions 7 to 11 are read too): one binary record (core/binary.hpp), magic
 // "THMODEL\0", then the state models' SGPDM records one after another, each with its own
 // checksum (the file ends with the last), so that a load checks the model record's bytes and
 // leaves the state models, four fifths of the file, for their first use. The model record's
@@ -14,7 +14,8 @@
 // (trained with --methods naming other methods alone): every state's record is then empty.
 // Version 10: the versions of the libraries that shaped its numbers (model/versions.hpp), JSON.
 // Version 11: each validation score holds its lip measures against dlib's tracks (4 doubles,
-// NaN where unknown).
+// NaN where unknown). Version 12: a network's record may name how many of the MFCC
+// coefficients it reads (methods/window_networks.cpp, stream_network.cpp).
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -36,8 +37,8 @@ constexpr char kMagic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
 // 5: the background frame's 68 landmarks; 6: XXH3 checksums, SGPDM records with predictors
 // (version 4); 7: the state models' records after the model record, each checked on its own;
 // 8: the training sentences' fit PSNRs; 9: models without state models; 10: built-with versions;
-// 11: lip measures in the validation scores
-constexpr std::uint32_t kVersion = 11;
+// 11: lip measures in the validation scores; 12: the networks' MFCC coefficients
+constexpr std::uint32_t kVersion = 12;
 constexpr std::uint32_t kOldestVersion = 7;
 }  // namespace
 

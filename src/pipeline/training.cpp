@@ -206,6 +206,7 @@ nlohmann::json train_options_json(const TrainOptions& o) {
           {"dnn_window_audio", network_json(m.audio_network)},
           {"dnn_stream", m.stream_network_on ? network_json(m.stream_network) : nlohmann::json()},
           {"stream_lookahead", m.stream_lookahead},
+          {"network_coefficients", m.network_coefficients},
           {"voice_shifts", [&] {
              std::vector<std::string> v;
              for (const auto& s : m.voice_shifts) v.push_back(s.text());

@@ -91,6 +91,7 @@ TrainOptions train_options_of(const py::dict& options) {
     else if (k == "dnn_hidden") net.hidden = value.cast<int>();
     else if (k == "dnn_depth") net.depth = value.cast<int>();
     else if (k == "dnn_epochs") net.max_epochs = value.cast<int>();
+    else if (k == "dnn_coefficients") o.methods.network_coefficients = value.cast<int>();
     else if (k == "stream_hidden") o.methods.stream_network.hidden = value.cast<int>();
     else if (k == "stream_depth") o.methods.stream_network.depth = value.cast<int>();
     else if (k == "sparse_sgpdm") o.methods.sparse_sgpdm_on = value.cast<bool>();

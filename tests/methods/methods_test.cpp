@@ -61,6 +61,7 @@ TEST(Methods, TrainPredictAndPersist) {
     n->max_epochs = 60;
   }
   options.stream_lookahead = 1;
+  options.network_coefficients = 0;  // the two columns: all of them
   options.sparse_sgpdm_on = true;
   options.sparse_sgpdm.inducing = 40;
   options.sparse_sgpdm.latent_dim = 3;
@@ -118,6 +119,69 @@ TEST(Methods, TrainPredictAndPersist) {
   }
 }
 
+TEST(Methods, NetworksReadOnlyTheirLeadingCoefficients) {
+  // The face follows the audio's first column; networks reading 2 of its 3 columns predict the
+  // same whatever the third holds, before and after their records are written and read.
+  std::srand(3);
+  MethodTrainingData train, val;
+  for (int s = 0; s < 5; ++s) {
+    Eigen::MatrixXd a = Eigen::MatrixXd::Random(40, 3);
+    (s < 4 ? train : val).audio.push_back(a);
+    (s < 4 ? train : val).visual.push_back(a.col(0));
+    (s < 4 ? train : val).phones.push_back(std::vector<std::string>(40, s % 2 ? "AA" : "M"));
+  }
+  MethodOptions options;
+  for (auto* n : {&options.phone_network, &options.audio_network, &options.stream_network}) {
+    n->hidden = 16;
+    n->depth = 1;
+    n->input_context = 1;
+    n->batch = 16;
+    n->max_epochs = 5;
+  }
+  options.stream_lookahead = 1;
+  options.network_coefficients = 2;
+  options.only = {"dnn-window", "dnn-window-audio", "dnn-stream"};
+  const auto models = train_methods(train, val, options);
+  ASSERT_EQ(models.size(), 3u);
+  Eigen::MatrixXd altered = val.audio[0];
+  altered.col(2).setRandom();
+  BinaryWriter w;
+  for (const auto& m : models) m->write(w);
+  const std::string bytes = w.bytes();
+  BinaryReader r(bytes, 0, bytes.size(), "mem", "methods");
+  for (const auto& m : models) {
+    const MethodPtr back = read_method(r);
+    const Eigen::MatrixXd p = m->predict(val.audio[0], val.phones[0], {});
+    EXPECT_EQ(m->predict(altered, val.phones[0], {}), p) << m->name();
+    EXPECT_EQ(back->predict(altered, val.phones[0], {}), p) << m->name();
+    EXPECT_NE(m->settings().find("mfcc=2"), std::string::npos) << m->settings();
+    EXPECT_EQ(back->settings(), m->settings());
+    EXPECT_TRUE(back->fits(3, 1)) << m->name();
+    EXPECT_TRUE(back->fits(2, 1)) << m->name();  // the model's MFCC may have just the 2 it reads
+    EXPECT_FALSE(back->fits(1, 1)) << m->name();
+  }
+  altered.col(1).setRandom();  // a column it reads
+  EXPECT_NE(models[1]->predict(altered, val.phones[0], {}), models[1]->predict(val.audio[0], val.phones[0], {}));
+  // More coefficients than the audio has: an options error, not a crash.
+  options.network_coefficients = 4;
+  for (const char* name : {"dnn-window-audio", "dnn-stream"}) {
+    try {
+      train_method(*find_method_type(name), train, val, options);
+      ADD_FAILURE() << name;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("MFCC coefficients"), std::string::npos) << e.what();
+    }
+  }
+  // A stream record naming no coefficients after its tag is refused.
+  BinaryWriter bad;
+  bad.put_string("dnn-stream");
+  bad.put<std::int32_t>(-1);
+  bad.put<std::int32_t>(0);
+  const std::string bad_bytes = bad.bytes();
+  BinaryReader rb(bad_bytes, 0, bad_bytes.size(), "mem", "methods");
+  EXPECT_THROW(read_method(rb), InputError);
+}
+
 TEST(Methods, OtherVoicesFollowTheirSentencesAndStayOutWithThem) {
   MethodTrainingData d;
   for (int s = 0; s < 3; ++s) {
@@ -164,6 +228,7 @@ TEST(Methods, NetworksLearnFromTheOtherVoices) {
   options.audio_network.batch = 16;
   options.audio_network.max_epochs = 40;
   options.only = {"dnn-window-audio"};
+  options.network_coefficients = 0;
   const MethodType& row = *find_method_type("dnn-window-audio");
   auto error = [&](const MethodTrainingData& t) {
     const MethodPtr m = train_method(row, t, other_voice, options);

@@ -23,12 +23,14 @@ inline MiniTraining mini_training(std::size_t sentences) {
   return t;
 }
 
-// Networks of 32 units in two layers for 4 epochs: seconds, not minutes.
+// Networks of 32 units in two layers for 8 epochs: seconds, not minutes. (After 4 their mouth's
+// opening r on a training sentence ranged from -0.01 to 0.54 over three seeds; after 8, from
+// 0.34 to 0.70.)
 inline void small_networks(MethodOptions& b) {
   for (auto* n : {&b.phone_network, &b.audio_network, &b.stream_network}) {
     n->hidden = 32;
     n->depth = 2;
-    n->max_epochs = 4;
+    n->max_epochs = 8;
   }
   b.sparse_sgpdm_on = true;  // off by default; on here so that it survives the model file's tests
   b.sparse_sgpdm.inducing = 40;

@@ -58,7 +58,7 @@ TEST(Animator, AnimatesAVideoByEveryMethodWithPlacementAndScore) {
     // Landmarks lie on the recording's face: near the fitted lips, in its pixels.
     EXPECT_LT(r.score->lip_rmse_px, 10.0);
     // Its lips against dlib's own points on the recording: this small model's mouth follows
-    // the real one's opening a little (0.24 measured; a still mouth scores 0).
+    // the real one's opening a little (0.34 measured; a still mouth scores 0).
     EXPECT_GT(r.score->lips.opening_cc, 0.1);
     EXPECT_TRUE(std::isfinite(r.score->lips.opening_cc_speech));
     EXPECT_TRUE(std::isfinite(r.score->lips.width_cc));
