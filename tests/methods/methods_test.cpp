@@ -12,6 +12,24 @@
 
 using namespace talkhead;
 
+namespace {
+
+// The three networks small, in batches of 16, the stream looking 1 frame ahead.
+MethodOptions small_networks(int hidden, int depth, int input_context, int epochs) {
+  MethodOptions o;
+  for (auto* n : {&o.phone_network, &o.audio_network, &o.stream_network}) {
+    n->hidden = hidden;
+    n->depth = depth;
+    n->input_context = input_context;
+    n->batch = 16;
+    n->max_epochs = epochs;
+  }
+  o.stream_lookahead = 1;
+  return o;
+}
+
+}  // namespace
+
 TEST(Ridge, MatchesTheClosedFormWithAnUnpenalisedIntercept) {
   // Small hand case: z = 2 + 3 x exactly; lambda = 0 recovers it, lambda > 0 shrinks only the
   // slope: slope = Sxz / (Sxx + lambda) with centred sums, intercept = mean(z) - slope mean(x).
@@ -51,16 +69,8 @@ TEST(Methods, TrainPredictAndPersist) {
     (s < 4 ? train : val).visual.push_back(v);
     (s < 4 ? train : val).phones.push_back(ph);
   }
-  MethodOptions options;
-  for (auto* n : {&options.phone_network, &options.audio_network, &options.stream_network}) {
-    n->hidden = 32;
-    n->depth = 2;
-    n->dropout = 0.1;
-    n->input_context = 2;
-    n->batch = 16;
-    n->max_epochs = 60;
-  }
-  options.stream_lookahead = 1;
+  MethodOptions options = small_networks(32, 2, 2, 60);
+  for (auto* n : {&options.phone_network, &options.audio_network, &options.stream_network}) n->dropout = 0.1;
   options.network_coefficients = 0;  // the two columns: all of them
   options.sparse_sgpdm_on = true;
   options.sparse_sgpdm.inducing = 40;
@@ -130,15 +140,7 @@ TEST(Methods, NetworksReadOnlyTheirLeadingCoefficients) {
     (s < 4 ? train : val).visual.push_back(a.col(0));
     (s < 4 ? train : val).phones.push_back(std::vector<std::string>(40, s % 2 ? "AA" : "M"));
   }
-  MethodOptions options;
-  for (auto* n : {&options.phone_network, &options.audio_network, &options.stream_network}) {
-    n->hidden = 16;
-    n->depth = 1;
-    n->input_context = 1;
-    n->batch = 16;
-    n->max_epochs = 5;
-  }
-  options.stream_lookahead = 1;
+  MethodOptions options = small_networks(16, 1, 1, 5);
   options.network_coefficients = 2;
   options.only = {"dnn-window", "dnn-window-audio", "dnn-stream"};
   const auto models = train_methods(train, val, options);
