@@ -49,6 +49,12 @@ Eigen::MatrixXd leading_coefficients(const Eigen::MatrixXd& audio, int n) {
   return audio.leftCols(n);
 }
 
+void check_coefficients(int n, Eigen::Index columns) {
+  if (n < 0 || n > columns)
+    throw InputError("options", "the networks read 1.." + std::to_string(columns) + " MFCC coefficients (0: all), not " +
+                                    std::to_string(n));
+}
+
 Eigen::MatrixXd frame_inputs(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
                              const std::vector<std::string>& alphabet, bool one_hot) {
   if (!one_hot) return audio;

@@ -82,6 +82,9 @@ std::vector<std::string> read_alphabet(BinaryReader& r);
 // The first `n` columns of normalised audio rows (the MFCC's lowest cepstra, c0 first); all
 // of them when n is 0. InputError("network", ...) when n exceeds the columns.
 Eigen::MatrixXd leading_coefficients(const Eigen::MatrixXd& audio, int n);
+// A network's training check: it may read 0 (all) or 1..`columns` coefficients
+// (InputError("options", ...) otherwise).
+void check_coefficients(int n, Eigen::Index columns);
 // Per-frame inputs: the audio rows, or (one_hot) each frame's phone as a one-hot row over
 // `alphabet` (sorted) plus a last column for a phone outside it.
 Eigen::MatrixXd frame_inputs(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <exception>
 
+#include "audio/mfcc.hpp"
 #include "core/error.hpp"
 #include "core/failpoint.hpp"
 #include "methods/regression.hpp"
@@ -171,8 +172,9 @@ void MethodOptions::validate() const {
   sparse_sgpdm.validate();
   if (stream_network.output_context != 0 || stream_lookahead < 0 || stream_lookahead > stream_network.input_context)
     throw InputError("options", "the stream network needs no output context and a look-ahead within its input context");
-  if (network_coefficients < 0 || network_coefficients > 100)
-    throw InputError("options", "the networks' MFCC coefficients must be 0 (all) or 1..the MFCC's count");
+  if (network_coefficients < 0 || network_coefficients > MfccOptions{}.num_ceps)
+    throw InputError("options", "the networks' MFCC coefficients must be 0 (all) or 1.." +
+                                    std::to_string(MfccOptions{}.num_ceps));
   if (voice_shifts.size() > 16) throw InputError("options", "at most 16 voice shifts");
   for (const auto& v : voice_shifts) v.validate();
 }

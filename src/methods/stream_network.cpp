@@ -82,9 +82,7 @@ MethodPtr train_stream_network(const MethodTrainingData& train, const MethodTrai
   };
   const std::size_t n = train.audio.size();
   if (n == 0) throw InputError("network training", "no training sentences");
-  if (coefficients < 0 || coefficients > train.audio[0].cols())
-    throw InputError("options", "the networks read 1.." + std::to_string(train.audio[0].cols()) +
-                                    " MFCC coefficients (0: all), not " + std::to_string(coefficients));
+  check_coefficients(coefficients, train.audio[0].cols());
   std::vector<Eigen::MatrixXd> in, out, held_in, held_out;
   std::size_t used = n;  // the last tenth held out when there are no validation sentences
   if (validation.audio.empty()) {

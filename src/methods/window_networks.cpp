@@ -81,9 +81,7 @@ MethodPtr train_window_network(const std::string& name, const MethodTrainingData
   const std::vector<std::string> alphabet = one_hot ? phone_alphabet(train) : std::vector<std::string>{};
   const std::size_t n = train.audio.size();
   if (n == 0) throw InputError("network training", "no training sentences");
-  if (coefficients < 0 || coefficients > train.audio[0].cols())
-    throw InputError("options", "the networks read 1.." + std::to_string(train.audio[0].cols()) +
-                                    " MFCC coefficients (0: all), not " + std::to_string(coefficients));
+  if (with_audio) check_coefficients(coefficients, train.audio[0].cols());
   std::size_t used = n;
   const MethodTrainingData* heldout = &validation;
   std::size_t held_first = 0;

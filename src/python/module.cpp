@@ -299,7 +299,7 @@ PYBIND11_MODULE(_talkhead, m) {
       "Trains a model on a corpus split, or on media files (takes, with one transcript file each or their labels "
       "beside them), as `talkhead train` does (without validation=, a share of the training "
       "sentences held out unless hold_out=False; options, named as its flags: max_frames, "
-      "train_iterations, texture_scale, seed, networks, dnn_hidden, dnn_depth, dnn_epochs, dnn_voices "
+      "train_iterations, texture_scale, seed, networks, dnn_hidden, dnn_depth, dnn_epochs, dnn_coefficients, dnn_voices "
       "(a list of 'PITCH:FORMANTS' strings), stream_hidden, stream_depth, sparse_sgpdm)");
 
   m.def(

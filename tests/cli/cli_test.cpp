@@ -39,6 +39,17 @@ TEST(Cli, TrainVoicesArePrintedAndBadOnesAreUsageErrors) {
   }
 }
 
+TEST(Cli, TrainNetworkCoefficientsArePrintedAndOutOfRangeOnesAreUsageErrors) {
+  auto ok = run_talkhead("train " + quote(mini_corpus()) + " --print-options");
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(nlohmann::json::parse(ok.out)["network_coefficients"], 13);  // the default
+  for (const char* bad : {"21", "-1"}) {  // the MFCC has 20
+    auto r = run_talkhead("train " + quote(mini_corpus()) + " --dnn-coefficients " + bad + " -o x.thm");
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("MFCC coefficients must be 0 (all) or 1..20"), std::string::npos) << r.err;
+  }
+}
+
 TEST(Cli, CorpusInfoOnEmbeddedCorpus) {
   auto r = run_talkhead("corpus info " + quote(mini_corpus()) + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -162,6 +162,15 @@ TEST(Methods, NetworksReadOnlyTheirLeadingCoefficients) {
     EXPECT_TRUE(back->fits(2, 1)) << m->name();  // the model's MFCC may have just the 2 it reads
     EXPECT_FALSE(back->fits(1, 1)) << m->name();
   }
+  // The live path reads the same coefficients: a frame from the rows it sees is that frame.
+  const auto& stream = dynamic_cast<const StreamNetwork&>(*models[2]);
+  const Eigen::MatrixXd whole = stream.predict(altered, val.phones[0], {});
+  for (int u : {0, 17, 39}) {
+    Eigen::MatrixXd window(stream.past() + stream.lookahead() + 1, 3);
+    for (Eigen::Index j = 0; j < window.rows(); ++j)
+      window.row(j) = val.audio[0].row(std::clamp<Eigen::Index>(u - stream.past() + j, 0, 39));
+    EXPECT_NEAR((stream.predict_window(window) - whole.row(u)).cwiseAbs().maxCoeff(), 0.0, 1e-5) << "frame " << u;
+  }
   altered.col(1).setRandom();  // a column it reads
   EXPECT_NE(models[1]->predict(altered, val.phones[0], {}), models[1]->predict(val.audio[0], val.phones[0], {}));
   // More coefficients than the audio has: an options error, not a crash.
@@ -174,14 +183,28 @@ TEST(Methods, NetworksReadOnlyTheirLeadingCoefficients) {
       EXPECT_NE(std::string(e.what()).find("MFCC coefficients"), std::string::npos) << e.what();
     }
   }
-  // A stream record naming no coefficients after its tag is refused.
-  BinaryWriter bad;
-  bad.put_string("dnn-stream");
-  bad.put<std::int32_t>(-1);
-  bad.put<std::int32_t>(0);
-  const std::string bad_bytes = bad.bytes();
-  BinaryReader rb(bad_bytes, 0, bad_bytes.size(), "mem", "methods");
-  EXPECT_THROW(read_method(rb), InputError);
+  // Records with a bad coefficient count or input kind are refused as such.
+  auto refused = [](const std::string& record, const std::string& why) {
+    BinaryReader r(record, 0, record.size(), "mem", "methods");
+    try {
+      read_method(r);
+      ADD_FAILURE() << why;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  BinaryWriter stream_record;
+  stream_record.put_string("dnn-stream");
+  for (std::int32_t v : {-1, 0, 1}) stream_record.put<std::int32_t>(v);  // tag, count 0, look-ahead
+  refused(stream_record.bytes(), "bad MFCC coefficient count");
+  for (std::uint8_t kind : {2, 3}) {
+    BinaryWriter window_record;
+    window_record.put_string("dnn-window-audio");
+    window_record.put<std::uint64_t>(0);  // an empty alphabet
+    window_record.put<std::uint8_t>(kind);
+    window_record.put<std::int32_t>(0);
+    refused(window_record.bytes(), kind == 2 ? "bad MFCC coefficient count" : "bad network input kind");
+  }
 }
 
 TEST(Methods, OtherVoicesFollowTheirSentencesAndStayOutWithThem) {
