@@ -49,8 +49,10 @@ void write_state_report(const std::string& path, const TalkingHeadModel& model, 
 // that switch methods on or off may not be given with it.
 void set_methods(const TrainCommand& c, TrainOptions& o) {
   const MethodOptions& m = o.methods;
-  if (!m.networks || !m.stream_network_on || m.sparse_sgpdm_on)
-    throw UsageError("--methods names what is trained: give it without --no-networks, --no-stream-network or --sparse-sgpdm");
+  if (!m.networks || !m.stream_network_on || m.phones_network_on || m.sparse_sgpdm_on)
+    throw UsageError(
+        "--methods names what is trained: give it without --no-networks, --no-stream-network, --phones-network or "
+        "--sparse-sgpdm");
   const std::string switching = o.switching == Switching::vlmm ? "vlmm" : "phoneme";
   for (const auto& part : split(c.methods, ',')) {
     const std::string name = trim(part);
@@ -446,6 +448,9 @@ void add_network_options(CLI::App* train, MethodOptions& b) {
           "in semitones from the original voice (e.g. 7:3,-3:-2)")
       ->delimiter(',');
   train->add_flag("!--no-stream-network", b.stream_network_on, "Skip dnn-stream, the network for live audio");
+  train->add_flag("--phones-network", b.phones_network_on,
+                  "Also train dnn-window-phones, from the phones alone, for text-to-speech voices (synth --method "
+                  "dnn-window-phones)");
   train->add_option("--stream-context", b.stream_network.input_context,
                     "dnn-stream: half-width K of its MFCC window (2K - look-ahead past frames)")
       ->capture_default_str();

@@ -93,6 +93,17 @@ std::vector<MethodType> make_table() {
   da.learns_other_voices = true;
   rows.push_back(da);
 
+  MethodType dp = trained_row("dnn-window-phones",
+                              "sliding-window network from the phones alone, for a voice not the speaker's (text-to-speech)",
+                              false, true);
+  dp.wanted = [](const MethodOptions& o) { return o.networks && o.phones_network_on; };
+  dp.train = [](const MethodTrainingData& t, const MethodTrainingData& v, const MethodOptions& o) {
+    return train_window_network("dnn-window-phones", t, v, o.phone_network);
+  };
+  dp.read = [](BinaryReader& in) { return read_window_network("dnn-window-phones", in); };
+  dp.own_core = true;
+  rows.push_back(dp);
+
   MethodType ds = trained_row("dnn-stream", "causal network for live audio (120 ms of look-ahead)", true, false);
   ds.wanted = [](const MethodOptions& o) { return o.networks && o.stream_network_on; };
   ds.train = [](const MethodTrainingData& t, const MethodTrainingData& v, const MethodOptions& o) {

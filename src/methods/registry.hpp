@@ -9,7 +9,7 @@
 //       talking head's own records, trained with it;
 //   mean-face, window-regression, phone-regression  (regression.hpp);
 //   voice-puppetry     Brand's HMM (voice_puppetry.hpp);
-//   dnn-window, dnn-window-audio  sliding-window networks (window_networks.hpp);
+//   dnn-window, dnn-window-audio, dnn-window-phones  sliding-window networks (window_networks.hpp);
 //   dnn-stream         the causal network for live audio (stream_network.hpp);
 //   sgpdm-sparse       one whole-corpus SGPDM with inducing points (sparse_sgpdm.hpp).
 //
@@ -44,6 +44,10 @@ struct MethodOptions {
   // `stream_lookahead` coming ones, one output frame per window; smaller than the others, it
   // is the live method.
   bool stream_network_on = true;
+  // dnn-window-phones: dnn-window's network from the phones alone, for text-to-speech. Off by
+  // default: on s1's voice it loses 0.028 validation ACC to dnn-window, but espeak-ng's voices
+  // drive it far better (lip r 0.70-0.74 against 0.49-0.54; docs/methods.md).
+  bool phones_network_on = false;
   nn::WindowNetworkOptions stream_network = [] {
     nn::WindowNetworkOptions o;
     o.input_context = 8;

@@ -53,7 +53,7 @@ class WindowNetworkMethod : public Method {
     if (with_audio_ && coefficients_) w.put<std::int32_t>(coefficients_);
     net_.write(w);
   }
-  bool uses_phones() const { return name_ == "dnn-window"; }
+  bool uses_phones() const { return name_ != "dnn-window-audio"; }
 
  private:
   std::string name_;
@@ -76,8 +76,8 @@ std::vector<Eigen::MatrixXd> inputs_of(const MethodTrainingData& d, const std::v
 
 MethodPtr train_window_network(const std::string& name, const MethodTrainingData& train, const MethodTrainingData& validation,
                                  const nn::WindowNetworkOptions& options, bool phones_with_audio, int coefficients) {
-  const bool one_hot = name == "dnn-window";
-  const bool with_audio = !one_hot || phones_with_audio;
+  const bool one_hot = name != "dnn-window-audio";
+  const bool with_audio = name == "dnn-window-audio" || (name == "dnn-window" && phones_with_audio);
   const std::vector<std::string> alphabet = one_hot ? phone_alphabet(train) : std::vector<std::string>{};
   const std::size_t n = train.audio.size();
   if (n == 0) throw InputError("network training", "no training sentences");
@@ -103,7 +103,8 @@ MethodPtr train_window_network(const std::string& name, const MethodTrainingData
 MethodPtr read_window_network(const std::string& name, BinaryReader& r) {
   std::vector<std::string> alphabet = read_alphabet(r);
   const auto kind = r.get<std::uint8_t>();
-  if (kind > kLeadingCoefficients || (name == "dnn-window-audio" && kind == kPhonesAlone))
+  if (kind > kLeadingCoefficients || (name == "dnn-window-audio" && kind == kPhonesAlone) ||
+      (name == "dnn-window-phones" && kind != kPhonesAlone))
     r.fail("has a bad network input kind");
   const int coefficients = kind == kLeadingCoefficients ? r.get<std::int32_t>() : 0;
   if (kind == kLeadingCoefficients && (coefficients < 1 || coefficients > 1000)) r.fail("has a bad MFCC coefficient count");

@@ -1,6 +1,8 @@
 // Sliding-window networks as synthesis methods (Taylor et al., SIGGRAPH 2017):
 //   dnn-window        from a window of per-frame phone one-hots (optionally with the MFCC);
-//   dnn-window-audio  from a window of the model's normalised MFCC, for speech without text.
+//   dnn-window-audio  from a window of the model's normalised MFCC, for speech without text;
+//   dnn-window-phones from the phones alone, for a voice that is not the speaker's (a
+//                     text-to-speech voice): what the sound says of the mouth is the speaker's.
 // Each network stops early on the validation sentences (when there are none, on the last
 // tenth of the training sentences, which it then does not train on).
 //
@@ -14,7 +16,7 @@
 
 namespace talkhead {
 
-// `name` is "dnn-window" or "dnn-window-audio"; `phones_with_audio`: dnn-window sees the MFCC
+// `name` is "dnn-window", "dnn-window-audio" or "dnn-window-phones"; `phones_with_audio`: dnn-window sees the MFCC
 // window beside the phones; `coefficients`: the network reads the first N MFCC coefficients
 // of every frame (0: all; InputError("options", ...) beyond the audio's columns).
 MethodPtr train_window_network(const std::string& name, const MethodTrainingData& train, const MethodTrainingData& validation,

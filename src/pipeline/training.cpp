@@ -205,6 +205,7 @@ nlohmann::json train_options_json(const TrainOptions& o) {
           {"dnn_window_phones_with_audio", m.phone_network_audio},
           {"dnn_window_audio", network_json(m.audio_network)},
           {"dnn_stream", m.stream_network_on ? network_json(m.stream_network) : nlohmann::json()},
+          {"phones_network", m.phones_network_on},
           {"stream_lookahead", m.stream_lookahead},
           {"network_coefficients", m.network_coefficients},
           {"voice_shifts", [&] {

@@ -92,6 +92,7 @@ TrainOptions train_options_of(const py::dict& options) {
     else if (k == "dnn_depth") net.depth = value.cast<int>();
     else if (k == "dnn_epochs") net.max_epochs = value.cast<int>();
     else if (k == "dnn_coefficients") o.methods.network_coefficients = value.cast<int>();
+    else if (k == "phones_network") o.methods.phones_network_on = value.cast<bool>();
     else if (k == "stream_hidden") o.methods.stream_network.hidden = value.cast<int>();
     else if (k == "stream_depth") o.methods.stream_network.depth = value.cast<int>();
     else if (k == "sparse_sgpdm") o.methods.sparse_sgpdm_on = value.cast<bool>();
@@ -299,7 +300,7 @@ PYBIND11_MODULE(_talkhead, m) {
       "Trains a model on a corpus split, or on media files (takes, with one transcript file each or their labels "
       "beside them), as `talkhead train` does (without validation=, a share of the training "
       "sentences held out unless hold_out=False; options, named as its flags: max_frames, "
-      "train_iterations, texture_scale, seed, networks, dnn_hidden, dnn_depth, dnn_epochs, dnn_coefficients, dnn_voices "
+      "train_iterations, texture_scale, seed, networks, dnn_hidden, dnn_depth, dnn_epochs, dnn_coefficients, phones_network, dnn_voices "
       "(a list of 'PITCH:FORMANTS' strings), stream_hidden, stream_depth, sparse_sgpdm)");
 
   m.def(

@@ -50,6 +50,15 @@ TEST(Cli, TrainNetworkCoefficientsArePrintedAndOutOfRangeOnesAreUsageErrors) {
   }
 }
 
+TEST(Cli, ThePhonesNetworkIsAskedForByItsFlagAndNotBesideMethods) {
+  auto ok = run_talkhead("train " + quote(mini_corpus()) + " --print-options --phones-network");
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(nlohmann::json::parse(ok.out)["phones_network"], true);
+  auto r = run_talkhead("train " + quote(mini_corpus()) + " --methods dnn-window --phones-network -o x.thm");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--phones-network"), std::string::npos) << r.err;
+}
+
 TEST(Cli, CorpusInfoOnEmbeddedCorpus) {
   auto r = run_talkhead("corpus info " + quote(mini_corpus()) + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -207,6 +207,51 @@ TEST(Methods, NetworksReadOnlyTheirLeadingCoefficients) {
   }
 }
 
+TEST(Methods, ThePhonesNetworkIsTrainedWhenAskedAndHearsNoSound) {
+  // The face follows the phones; dnn-window-phones predicts the same from any sound.
+  std::srand(4);
+  MethodTrainingData train, val;
+  for (int s = 0; s < 5; ++s) {
+    std::vector<std::string> ph(40);
+    Eigen::MatrixXd v(40, 1);
+    for (int t = 0; t < 40; ++t) {
+      ph[t] = (t / 4 + s) % 2 ? "AA" : "M";
+      v(t, 0) = ph[t] == "AA" ? 1.0 : 0.0;
+    }
+    (s < 4 ? train : val).audio.push_back(Eigen::MatrixXd::Random(40, 3));
+    (s < 4 ? train : val).visual.push_back(v);
+    (s < 4 ? train : val).phones.push_back(ph);
+  }
+  MethodOptions options = small_networks(32, 1, 1, 60);
+  options.phone_network.dropout = 0;  // the face is a function of the phones: fit it
+  options.network_coefficients = 2;
+  options.stream_network_on = false;
+  auto names = [](const std::vector<MethodPtr>& ms) {
+    std::set<std::string> out;
+    for (const auto& m : ms) out.insert(m->name());
+    return out;
+  };
+  EXPECT_FALSE(names(train_methods(train, val, options)).count("dnn-window-phones"));  // off by default
+  options.phones_network_on = true;
+  const auto models = train_methods(train, val, options);
+  const auto it = std::find_if(models.begin(), models.end(), [](const MethodPtr& m) { return m->name() == "dnn-window-phones"; });
+  ASSERT_NE(it, models.end());
+  const MethodPtr& net = *it;
+  const Eigen::MatrixXd p = net->predict(val.audio[0], val.phones[0], {});
+  EXPECT_EQ(net->predict(Eigen::MatrixXd::Random(40, 3), val.phones[0], {}), p);
+  EXPECT_LT((p - val.visual[0]).squaredNorm() / 40, 0.05);  // the variance is 0.25
+  EXPECT_TRUE(net->fits(3, 1));
+  EXPECT_TRUE(net->fits(20, 1));  // it reads no audio: any MFCC width
+  EXPECT_EQ(net->settings().find("mfcc"), std::string::npos);
+  BinaryWriter w;
+  net->write(w);
+  const std::string bytes = w.bytes();
+  BinaryReader r(bytes, 0, bytes.size(), "mem", "methods");
+  const MethodPtr back = read_method(r);
+  EXPECT_EQ(back->name(), "dnn-window-phones");
+  EXPECT_EQ(back->predict(val.audio[0], val.phones[0], {}), p);
+}
+
 TEST(Methods, OtherVoicesFollowTheirSentencesAndStayOutWithThem) {
   MethodTrainingData d;
   for (int s = 0; s < 3; ++s) {
@@ -282,6 +327,8 @@ TEST(MethodRegistry, NamesAreUniqueAliasesResolveAndTrainedRowsAreComplete) {
   }
   EXPECT_TRUE(names.count("sgpdm-sparse"));
   EXPECT_TRUE(names.count("dnn-window"));
+  EXPECT_TRUE(names.count("dnn-window-phones"));
+  EXPECT_FALSE(find_method_type("dnn-window-phones")->reads_audio);
   ASSERT_NE(find_method_type("optimise"), nullptr);
   EXPECT_EQ(find_method_type("optimise")->name, "ssgpdm-vlmm-optimise");
   EXPECT_EQ(find_method_type("predict")->name, "ssgpdm-vlmm-predict");
