@@ -32,7 +32,8 @@ TEST(CliMethods, ListsEveryMethodWithItsValidationScores) {
   const std::vector<std::string> methods = j["methods"];
   EXPECT_EQ(methods, (std::vector<std::string>{"ssgpdm-vlmm-optimise", "ssgpdm-vlmm-predict", "mean-face",
                                                "window-regression", "phone-regression", "voice-puppetry",
-                                               "dnn-window", "dnn-window-audio", "dnn-stream", "sgpdm-sparse"}));
+                                               "dnn-window", "dnn-window-audio", "dnn-window-phones", "dnn-stream",
+                                               "sgpdm-sparse"}));
   // Each method scored with both kinds of labels on the 3 validation sentences.
   ASSERT_EQ(j["validation"].size(), 2 * methods.size());
   double best_aligned = -2, best_recognised = -2;
