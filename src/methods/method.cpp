@@ -42,11 +42,20 @@ std::vector<std::string> read_alphabet(BinaryReader& r) {
   return alphabet;
 }
 
+Eigen::Index leading_count(int n, Eigen::Index columns) {
+  if (n < 0 || n > columns)
+    throw InputError("network", "reads " + std::to_string(n) + " MFCC coefficients of " + std::to_string(columns));
+  return n == 0 ? columns : n;
+}
+
 Eigen::MatrixXd leading_coefficients(const Eigen::MatrixXd& audio, int n) {
-  if (n == 0) return audio;
-  if (n < 0 || n > audio.cols())
-    throw InputError("network", "reads " + std::to_string(n) + " MFCC coefficients of " + std::to_string(audio.cols()));
-  return audio.leftCols(n);
+  return audio.leftCols(leading_count(n, audio.cols()));
+}
+
+int read_coefficient_count(BinaryReader& r) {
+  const auto n = r.get<std::int32_t>();
+  if (n < 1 || n > 1000) r.fail("has a bad MFCC coefficient count");
+  return n;
 }
 
 void check_coefficients(int n, Eigen::Index columns) {

@@ -82,6 +82,10 @@ std::vector<std::string> read_alphabet(BinaryReader& r);
 // The first `n` columns of normalised audio rows (the MFCC's lowest cepstra, c0 first); all
 // of them when n is 0. InputError("network", ...) when n exceeds the columns.
 Eigen::MatrixXd leading_coefficients(const Eigen::MatrixXd& audio, int n);
+// How many columns those are (the same InputError when n exceeds them).
+Eigen::Index leading_count(int n, Eigen::Index columns);
+// A network record's coefficient count, 1..1000 (the record's reader fails otherwise).
+int read_coefficient_count(BinaryReader& r);
 // A network's training check: it may read 0 (all) or 1..`columns` coefficients
 // (InputError("options", ...) otherwise).
 void check_coefficients(int n, Eigen::Index columns);

@@ -101,8 +101,7 @@ MethodPtr train_stream_network(const MethodTrainingData& train, const MethodTrai
 MethodPtr read_stream_network(BinaryReader& r) {
   int coefficients = 0, lookahead = r.get<std::int32_t>();
   if (lookahead == kCoefficientsTag) {
-    coefficients = r.get<std::int32_t>();
-    if (coefficients < 1 || coefficients > 1000) r.fail("has a bad MFCC coefficient count");
+    coefficients = read_coefficient_count(r);
     lookahead = r.get<std::int32_t>();
   }
   nn::WindowNetwork net = nn::WindowNetwork::read(r);

@@ -9,15 +9,17 @@ namespace {
 // version 12), or the first N (an int32 N follows).
 enum InputKind : std::uint8_t { kPhonesAlone = 0, kAllCoefficients = 1, kLeadingCoefficients = 2 };
 
-// A frame's inputs: its phone's one-hot row (when the network uses phones), then its audio row
-// (when it uses audio).
+// A frame's inputs: its phone's one-hot row (when the network uses phones), then the first
+// `coefficients` of its audio row (all for 0; when the network uses audio), copied once.
 Eigen::MatrixXd network_inputs(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
-                               const std::vector<std::string>& alphabet, bool phones_in, bool audio_in) {
-  if (!phones_in) return audio;
+                               const std::vector<std::string>& alphabet, bool phones_in, bool audio_in,
+                               int coefficients) {
+  if (!phones_in) return leading_coefficients(audio, coefficients);
   Eigen::MatrixXd h = frame_inputs(audio, phones, alphabet, true);
   if (!audio_in) return h;
-  Eigen::MatrixXd both(h.rows(), h.cols() + audio.cols());
-  both << h, audio;
+  const Eigen::Index A = leading_count(coefficients, audio.cols());
+  Eigen::MatrixXd both(h.rows(), h.cols() + A);
+  both << h, audio.leftCols(A);
   return both;
 }
 
@@ -41,8 +43,7 @@ class WindowNetworkMethod : public Method {
   }
   Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
                           const SynthesisOptions&) const override {
-    return net_.predict(network_inputs(leading_coefficients(audio, with_audio_ ? coefficients_ : 0), phones, alphabet_,
-                                       uses_phones(), with_audio_));
+    return net_.predict(network_inputs(audio, phones, alphabet_, uses_phones(), with_audio_, coefficients_));
   }
   // A frame is the mean of the 2M+1 output windows over it, each of 2K+1 input frames.
   int context_frames() const override { return net_.options().input_context + net_.options().output_context; }
@@ -67,8 +68,7 @@ std::vector<Eigen::MatrixXd> inputs_of(const MethodTrainingData& d, const std::v
                                        bool with_audio, int coefficients, std::size_t first, std::size_t end) {
   std::vector<Eigen::MatrixXd> out;
   for (std::size_t i = first; i < end; ++i)
-    out.push_back(network_inputs(leading_coefficients(d.audio[i], with_audio ? coefficients : 0), d.phones[i], alphabet,
-                                 one_hot, with_audio));
+    out.push_back(network_inputs(d.audio[i], d.phones[i], alphabet, one_hot, with_audio, coefficients));
   return out;
 }
 
@@ -106,8 +106,7 @@ MethodPtr read_window_network(const std::string& name, BinaryReader& r) {
   if (kind > kLeadingCoefficients || (name == "dnn-window-audio" && kind == kPhonesAlone) ||
       (name == "dnn-window-phones" && kind != kPhonesAlone))
     r.fail("has a bad network input kind");
-  const int coefficients = kind == kLeadingCoefficients ? r.get<std::int32_t>() : 0;
-  if (kind == kLeadingCoefficients && (coefficients < 1 || coefficients > 1000)) r.fail("has a bad MFCC coefficient count");
+  const int coefficients = kind == kLeadingCoefficients ? read_coefficient_count(r) : 0;
   return std::make_shared<WindowNetworkMethod>(name, std::move(alphabet), kind != kPhonesAlone, coefficients,
                                                nn::WindowNetwork::read(r));
 }
