@@ -76,7 +76,7 @@ add_test(NAME trained_test_model COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/tra
 set_tests_properties(trained_test_model PROPERTIES FIXTURES_SETUP trained_model LABELS "cli-slow;serve-slow"
                      TIMEOUT 900)
 set(test_cli_slow_properties FIXTURES_REQUIRED trained_model ENVIRONMENT TALKHEAD_TRAINED_MODEL=${trained_model})
-talkhead_test(cli th_media test_crafted_media)
+talkhead_test(cli th_media th_audio test_crafted_media)
 
 # The service: quick tests of its parts; slow ones against a running `talkhead serve` with a
 # model trained once by the trained_test_model fixture, and the web page in headless Chromium.

@@ -49,9 +49,9 @@ void write_state_report(const std::string& path, const TalkingHeadModel& model, 
 // that switch methods on or off may not be given with it.
 void set_methods(const TrainCommand& c, TrainOptions& o) {
   const MethodOptions& m = o.methods;
-  if (!m.networks || !m.stream_network_on || m.phones_network_on || m.sparse_sgpdm_on)
+  if (!m.networks || !m.stream_network_on || !m.phones_network_on || m.sparse_sgpdm_on)
     throw UsageError(
-        "--methods names what is trained: give it without --no-networks, --no-stream-network, --phones-network or "
+        "--methods names what is trained: give it without --no-networks, --no-stream-network, --no-phones-network or "
         "--sparse-sgpdm");
   const std::string switching = o.switching == Switching::vlmm ? "vlmm" : "phoneme";
   for (const auto& part : split(c.methods, ',')) {
@@ -300,7 +300,12 @@ void print_method_scores(std::ostream& out, const TalkingHeadModel& model) {
                        number(a, a ? a->lips.opening_cc_speech : 0, 3), number(a, a ? a->lips.lmd_px : 0, 2));
   }
   out << "synth's default: " << model.default_method(LabelOrigin::aligned) << " with a transcript or alignment, "
-      << model.default_method(LabelOrigin::recognised) << " with recognised phones\n";
+      << model.default_method(LabelOrigin::recognised) << " with recognised phones";
+  if (model.voice_profile().calibrated())
+    out << "; " << model.default_method(LabelOrigin::aligned, true)
+        << " with a transcript or alignment in a voice unlike the speaker's (voice ratio over "
+        << fmt::format("{:.2f}", model.voice_profile().foreign_above()) << ")";
+  out << "\n";
 }
 
 void print_evaluation(const Evaluation& e, bool recognised) {
@@ -448,9 +453,9 @@ void add_network_options(CLI::App* train, MethodOptions& b) {
           "in semitones from the original voice (e.g. 7:3,-3:-2)")
       ->delimiter(',');
   train->add_flag("!--no-stream-network", b.stream_network_on, "Skip dnn-stream, the network for live audio");
-  train->add_flag("--phones-network", b.phones_network_on,
-                  "Also train dnn-window-phones, from the phones alone, for text-to-speech voices (synth --method "
-                  "dnn-window-phones)");
+  train->add_flag("!--no-phones-network", b.phones_network_on,
+                  "Skip dnn-window-phones, the network from the phones alone that synth chooses for a voice far "
+                  "from the speaker's (another person, text-to-speech)");
   train->add_option("--stream-context", b.stream_network.input_context,
                     "dnn-stream: half-width K of its MFCC window (2K - look-ahead past frames)")
       ->capture_default_str();

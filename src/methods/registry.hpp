@@ -44,10 +44,11 @@ struct MethodOptions {
   // `stream_lookahead` coming ones, one output frame per window; smaller than the others, it
   // is the live method.
   bool stream_network_on = true;
-  // dnn-window-phones: dnn-window's network from the phones alone, for text-to-speech. Off by
-  // default: on s1's voice it loses 0.028 validation ACC to dnn-window, but espeak-ng's voices
-  // drive it far better (lip r 0.70-0.74 against 0.49-0.54; docs/methods.md).
-  bool phones_network_on = false;
+  // dnn-window-phones: dnn-window's network from the phones alone, what synth chooses for a
+  // voice far from the speaker's (TalkingHeadModel::default_method): on s1's voice it loses
+  // 0.028 validation ACC to dnn-window, but it follows every other voice as well as his
+  // (espeak-ng's voices: lip r 0.70-0.74 against 0.49-0.54; docs/methods.md).
+  bool phones_network_on = true;
   nn::WindowNetworkOptions stream_network = [] {
     nn::WindowNetworkOptions o;
     o.input_context = 8;

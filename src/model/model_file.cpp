@@ -15,7 +15,8 @@
 // Version 10: the versions of the libraries that shaped its numbers (model/versions.hpp), JSON.
 // Version 11: each validation score holds its lip measures against dlib's tracks (4 doubles,
 // NaN where unknown). Version 12: a network's record may name how many of the MFCC
-// coefficients it reads (methods/window_networks.cpp, stream_network.cpp).
+// coefficients it reads (methods/window_networks.cpp, stream_network.cpp). Version 13: the
+// speaker's voice profile (audio/voice_profile.hpp; empty matrices for none).
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -37,8 +38,9 @@ constexpr char kMagic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
 // 5: the background frame's 68 landmarks; 6: XXH3 checksums, SGPDM records with predictors
 // (version 4); 7: the state models' records after the model record, each checked on its own;
 // 8: the training sentences' fit PSNRs; 9: models without state models; 10: built-with versions;
-// 11: lip measures in the validation scores; 12: the networks' MFCC coefficients
-constexpr std::uint32_t kVersion = 12;
+// 11: lip measures in the validation scores; 12: the networks' MFCC coefficients; 13: the
+// voice profile
+constexpr std::uint32_t kVersion = 13;
 constexpr std::uint32_t kOldestVersion = 7;
 }  // namespace
 
@@ -88,6 +90,7 @@ std::string TalkingHeadModel::bytes() const {
   w.put_matrix(reference_);
   w.put_matrix(Eigen::Map<const Eigen::VectorXd>(training_fit_psnr_.data(), static_cast<Eigen::Index>(training_fit_psnr_.size())));
   w.put_string(nlohmann::json(built_with_).dump());
+  voice_.write(w);
   std::string out;
   write_record(out, kMagic, kVersion, w.bytes());
   out += state_records;
@@ -213,6 +216,10 @@ TalkingHeadModel TalkingHeadModel::read(std::string_view in, const std::string& 
       if (!v.is_string()) r.fail("has bad library versions");
       m.built_with_[k] = v.get<std::string>();
     }
+  }
+  if (version >= 13) {
+    m.voice_ = VoiceProfile::read(r);
+    if (!m.voice_.empty() && m.voice_.width() != m.audio_mean_.size()) r.fail("has a voice profile of another width");
   }
   if (!r.at_end()) r.fail("has bytes after its last field");
   const auto k = m.aam_.params();

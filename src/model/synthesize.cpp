@@ -86,12 +86,34 @@ void TalkingHeadModel::set_method_scores(std::vector<MethodScore> scores) {
   method_scores_ = std::move(scores);
 }
 
-std::string TalkingHeadModel::default_method(LabelOrigin labels) const {
-  const MethodScore* best = nullptr;
-  for (const auto& s : method_scores_)
-    if (s.labels == labels && (!best || s.acc > best->acc)) best = &s;
+std::string TalkingHeadModel::default_method(LabelOrigin labels, bool foreign_voice) const {
+  const auto best_of = [&](bool deaf_only) {
+    const MethodScore* best = nullptr;
+    for (const auto& s : method_scores_) {
+      const MethodType* type = find_method_type(s.method);
+      const bool deaf = type && !type->reads_audio && type->reads_phones;
+      if (s.labels == labels && (deaf || !deaf_only) && (!best || s.acc > best->acc)) best = &s;
+    }
+    return best;
+  };
+  const MethodScore* best = foreign_voice && labels == LabelOrigin::aligned ? best_of(true) : nullptr;
+  if (!best) best = best_of(false);
   if (best) return best->method;
   return has_state_models() || methods_.empty() ? paper_method() : methods_.front()->name();
+}
+
+Eigen::MatrixXd TalkingHeadModel::speech_frames(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) {
+  const auto n = std::min<std::size_t>(labels.size(), static_cast<std::size_t>(audio.rows()));
+  std::vector<Eigen::Index> speech;
+  for (std::size_t t = 0; t < n; ++t)
+    if (labels[t].phone != "SIL") speech.push_back(static_cast<Eigen::Index>(t));
+  return audio(speech, Eigen::all);
+}
+
+std::optional<double> TalkingHeadModel::voice_ratio(const FeatureMatrix& audio,
+                                                    const std::vector<FrameLabel>& labels) const {
+  if (!voice_.calibrated() || audio.cols() != voice_.width()) return std::nullopt;
+  return voice_.ratio(speech_frames(audio, labels));
 }
 
 SynthesisResult TalkingHeadModel::animate(const std::string& name, const FeatureMatrix& audio,

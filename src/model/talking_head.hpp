@@ -13,9 +13,11 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "audio/voice_profile.hpp"
 #include "core/task_graph.hpp"
 #include "face/aam.hpp"
 #include "frontend/coverage.hpp"
@@ -171,7 +173,20 @@ class TalkingHeadModel {
   // The method with the best stored validation ACC for labels of this origin; without scores,
   // paper_method(), or for a model without state models the first method it holds (in
   // registry order).
-  std::string default_method(LabelOrigin labels) const;
+  // `foreign_voice` (voice_is_foreign()): with labels from a transcript or alignment, the
+  // best by the same scores among the methods that hear no sound (dnn-window-phones,
+  // phone-regression), when the model holds one with a score: the phones were found in the
+  // speech, but the voice would drive the audio methods worse than its words drive the face.
+  std::string default_method(LabelOrigin labels, bool foreign_voice = false) const;
+  // How the speaker's voice model judges speech (audio/voice_profile.hpp): the ratio of its
+  // distance to the speaker's own, over its speech frames (those whose label is not SIL);
+  // nullopt for a model without a calibrated profile (before version 13, or trained without
+  // held-out utterances) or for less than a second of speech.
+  std::optional<double> voice_ratio(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) const;
+  const VoiceProfile& voice_profile() const { return voice_; }
+  // The rows of `audio` whose label is a phone, not SIL (what voice_ratio() and the profile's
+  // training judge a voice by).
+  static Eigen::MatrixXd speech_frames(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels);
   // Whether it holds the SSGPDM (state models); a model trained with `--methods` naming
   // other methods alone does not.
   bool has_state_models() const;
@@ -288,6 +303,7 @@ class TalkingHeadModel {
   Eigen::MatrixXd reference_;                     // reference_features()
   std::vector<double> training_fit_psnr_;         // training_fit_psnr()
   std::map<std::string, std::string> built_with_;  // built_with()
+  VoiceProfile voice_;                            // voice_profile()
   std::string origin_ = "model";  // the file it was loaded from, for errors
 };
 

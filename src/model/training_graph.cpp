@@ -280,6 +280,41 @@ std::vector<Eigen::MatrixXd> other_voice_copies(const std::vector<SentenceData>&
   return out;
 }
 
+// The speaker's voice profile (audio/voice_profile.hpp): the speech the audio networks learn
+// from (the training utterances', in the other voices of --dnn-voices too, which move the
+// margin of a foreign voice out), calibrated on the held-out utterances'. Empty when either
+// is too little to judge a voice by.
+VoiceProfile speaker_voice(const std::vector<SentenceData>& train, const std::vector<SentenceData>& held_out) {
+  std::vector<Eigen::MatrixXd> parts;
+  Eigen::Index rows = 0;
+  bool learnt_voices = false;
+  for (const auto& s : train) {
+    learnt_voices = learnt_voices || !s.other_voices.empty();
+    std::vector<const FeatureMatrix*> voices = {&s.audio};
+    for (const auto& v : s.other_voices) voices.push_back(&v);
+    for (const FeatureMatrix* audio : voices) {
+      parts.push_back(TalkingHeadModel::speech_frames(*audio, s.labels));
+      rows += parts.back().rows();
+    }
+  }
+  std::vector<Eigen::MatrixXd> own;
+  for (const auto& s : held_out) own.push_back(TalkingHeadModel::speech_frames(s.audio, s.labels));
+  if (parts.empty() || own.empty()) return {};
+  Eigen::MatrixXd all(rows, parts[0].cols());
+  Eigen::Index at = 0;
+  for (const auto& p : parts) {
+    all.middleRows(at, p.rows()) = p;
+    at += p.rows();
+  }
+  try {
+    VoiceProfile profile = VoiceProfile::build(all);
+    profile.calibrate(own, learnt_voices ? VoiceProfile::kForeignRatioLearntVoices : VoiceProfile::kForeignRatio);
+    return profile;
+  } catch (const std::invalid_argument&) {  // too little speech on either side
+    return {};
+  }
+}
+
 }  // namespace
 
 // The steps, with the model's private parts in reach.
@@ -388,6 +423,7 @@ class TrainingSteps {
     for (double psnr : file_psnr)
       if (!std::isnan(psnr)) m.training_fit_psnr_.push_back(std::clamp(psnr, 0.0, 200.0));
     std::sort(m.training_fit_psnr_.begin(), m.training_fit_psnr_.end());
+    m.voice_ = speaker_voice(sentences, validation.sentences);
 
     // The other methods on the same features, settings chosen on the validation sentences.
     for (std::size_t i = 0; i < sentences.size(); ++i) {
@@ -626,6 +662,7 @@ class TrainingSteps {
     w.put_matrix(Eigen::MatrixXd(m.background_landmarks_));
     w.put_matrix(Eigen::Map<const Eigen::VectorXd>(m.training_fit_psnr_.data(),
                                                    static_cast<Eigen::Index>(m.training_fit_psnr_.size())));
+    m.voice_.write(w);
     const SsgpdmVlmm& core = *m.ssgpdm_;
     w.put<std::uint8_t>(core.switching == Switching::vlmm ? 0 : 1);
     w.put<std::uint8_t>(m.pose_normalise_);
@@ -677,6 +714,7 @@ class TrainingSteps {
     m.background_landmarks_ = r.matrix();
     const Eigen::MatrixXd psnr = r.matrix();
     m.training_fit_psnr_.assign(psnr.data(), psnr.data() + psnr.size());
+    m.voice_ = VoiceProfile::read(r);
     SsgpdmVlmm& core = *m.ssgpdm_;
     core.switching = r.get<std::uint8_t>() == 0 ? Switching::vlmm : Switching::phoneme;
     m.pose_normalise_ = r.get<std::uint8_t>() != 0;

@@ -92,6 +92,7 @@ AnimationSummary summary_of(const Animation& a, std::vector<std::filesystem::pat
   AnimationSummary s;
   s.method = a.method;
   s.chosen_by = a.chosen_by;
+  s.voice_ratio = a.voice_ratio;
   s.labels = a.labels;
   s.frames = static_cast<std::size_t>(a.params.rows());
   s.unseen_phone_frames = a.synthesis.unseen_phone_frames;
@@ -134,6 +135,11 @@ AnimationSummary Animator::animate_to(const MediaSource& media, const LabelSourc
     const std::vector<FrameLabel> frame_labels_of_line = frame_labels(alignment, s.frames);
     phones.emplace(frame_labels_of_line);
     mfcc.emplace(media, mfcc_options, s.frames);
+    if (o.method.empty()) {  // the voice judged on the line's first piece
+      const std::size_t judged = std::min(s.frames, o.piece_frames);
+      s.voice_ratio = model_.voice_ratio(mfcc->rows(0, judged), phones->slice(0, judged));
+      std::tie(s.method, s.chosen_by) = choose_method(model_, o.method, s.labels, s.voice_ratio);
+    }
     synthesis.emplace(model_, s.method, o.synthesis, frame_labels_of_line, [&](std::size_t first, std::size_t last) {
       return LineInputs{mfcc->rows(first, last), phones->slice(first, last)};
     });

@@ -27,7 +27,7 @@ class Cancelled : public std::runtime_error {
 using ProgressHook = std::function<bool(const std::string& stage, double fraction)>;
 
 struct AnimateOptions {
-  std::string method;          // empty: the model's best for the labels' origin (default_method)
+  std::string method;          // empty: the model's best for the labels' origin and the voice (default_method)
   SynthesisOptions synthesis;  // the SSGPDM's algorithm settings; other methods ignore them
   FrontEndOptions frontend;    // MFCC and labelling
   bool render = true;          // rendered frames (on the input's own video when it has one)
@@ -44,6 +44,9 @@ struct AnimateOptions {
 struct Animation {
   std::string method;     // the method used
   std::string chosen_by;  // "--method" (asked for) or why the default was chosen
+  // Without a method asked for: how far the voice lies from the speaker's
+  // (TalkingHeadModel::voice_ratio; unknown for a model without a voice profile or too little speech).
+  std::optional<double> voice_ratio;
   LabelOrigin labels = LabelOrigin::aligned;
   SentenceData input;     // the media's features and per-frame labels
   SynthesisResult synthesis;
@@ -61,6 +64,7 @@ struct Animation {
 // What Animator::animate_to() made.
 struct AnimationSummary {
   std::string method, chosen_by;  // as Animation's
+  std::optional<double> voice_ratio;  // as Animation's (judged on the first piece)
   LabelOrigin labels = LabelOrigin::aligned;
   std::size_t frames = 0;
   std::size_t unseen_phone_frames = 0;  // frames whose phone the model never saw

@@ -102,6 +102,10 @@ Animation Animator::animate(const MediaSource& media, const LabelSource& labels,
   frontend_options.labeler.aligner.find_unmatched = false;  // the mouth moves alike: the fast way
   FrontEnd frontend(frontend_options, Cache());
   a.input = frontend.media(media, labels);
+  if (o.method.empty()) {
+    a.voice_ratio = model_.voice_ratio(a.input.audio, a.input.labels);
+    std::tie(a.method, a.chosen_by) = choose_method(model_, o.method, a.labels, a.voice_ratio);
+  }
   report_progress(o, "synthesis", 0.3);
   a.synthesis = model_.animate(a.method, a.input.audio, a.input.labels, o.synthesis);
   const auto& aam = model_.aam();

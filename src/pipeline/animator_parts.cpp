@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <iterator>
 
+#include <fmt/format.h>
+
 #include "pipeline/params_csv.hpp"
 
 namespace talkhead {
@@ -13,15 +15,22 @@ void report_progress(const AnimateOptions& o, const std::string& stage, double f
 
 // The method asked for, or the model's best for labels of this origin.
 std::pair<std::string, std::string> choose_method(const TalkingHeadModel& model, const std::string& asked,
-                                                  LabelOrigin origin) {
+                                                  LabelOrigin origin, std::optional<double> voice_ratio) {
   // A name or an alias; an unknown one is InputError("method", ...), listing the model's methods.
   if (!asked.empty()) return {model.method(asked).name(), "--method"};
+  const bool foreign = voice_ratio && model.voice_profile().is_foreign(*voice_ratio);
+  const std::string method = model.default_method(origin, foreign);
+  const MethodType* type = find_method_type(method);
+  if (foreign && origin == LabelOrigin::aligned && type && !type->reads_audio)
+    return {method, fmt::format("best validation ACC of the methods that hear no voice: the voice lies {:.2f} times "
+                                "as far from the speaker's as the speaker's own unseen speech (foreign above {:.2f})",
+                                *voice_ratio, model.voice_profile().foreign_above())};
   const std::string why = !model.method_scores().empty()
                               ? std::string("best validation ACC with ") + to_string(origin) + " labels"
                           : model.has_state_models()
                               ? std::string("the paper's method (the model holds no validation scores)")
                               : std::string("the model's first method (it holds no validation scores, nor the SSGPDM)");
-  return {model.default_method(origin), why};
+  return {method, why};
 }
 
 Eigen::RowVectorXd landmark_row(const AppearanceModel& aam, const Eigen::RowVectorXd& params, const Similarity& pose) {

@@ -1,6 +1,7 @@
 // Internal to the pipeline: what Animator's whole-line and piece-at-a-time paths share.
 #pragma once
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -13,9 +14,11 @@ namespace talkhead {
 // Calls the options' progress hook; throws Cancelled when it asks to stop.
 void report_progress(const AnimateOptions& o, const std::string& stage, double fraction);
 
-// The method asked for, or the model's best for labels of this origin, with why it was chosen.
+// The method asked for, or the model's best for labels of this origin and a voice whose
+// ratio to the speaker's is `voice_ratio` (TalkingHeadModel::default_method, foreign above
+// VoiceProfile::kForeignRatio; unknown: the speaker's), with why it was chosen.
 std::pair<std::string, std::string> choose_method(const TalkingHeadModel& model, const std::string& asked,
-                                                  LabelOrigin origin);
+                                                  LabelOrigin origin, std::optional<double> voice_ratio = {});
 
 // An animation's two tables, params.csv and landmarks.csv, written a frame at a time, so that
 // a line of any length needs memory for one row, not for the tables. add() frames in order;

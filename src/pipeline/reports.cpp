@@ -51,6 +51,7 @@ nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem
   nlohmann::json j = {{"frames", s.frames},
                       {"method", s.method},
                       {"method_chosen_by", s.chosen_by},
+                      {"voice_ratio", s.voice_ratio ? nlohmann::json(*s.voice_ratio) : nlohmann::json()},
                       {"labels", to_string(s.labels)},
                       {"unseen_phone_frames", s.unseen_phone_frames},
                       {"video", d.video.string()},
@@ -84,6 +85,7 @@ nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& 
                       {"methods", nlohmann::json::array()},
                       {"default_aligned", model.default_method(LabelOrigin::aligned)},
                       {"default_recognised", model.default_method(LabelOrigin::recognised)},
+                      {"default_foreign_voice", model.default_method(LabelOrigin::aligned, true)},
                       {"validation", nlohmann::json::array()}};
   for (const auto& name : model.methods()) {
     nlohmann::json m = {{"name", name}, {"settings", model.method(name).settings()}};
@@ -280,6 +282,11 @@ nlohmann::json methods_json(const TalkingHeadModel& model) {
                       {"types", nlohmann::json::array()},
                       {"default_aligned", model.default_method(LabelOrigin::aligned)},
                       {"default_recognised", model.default_method(LabelOrigin::recognised)},
+                      {"default_foreign_voice", model.default_method(LabelOrigin::aligned, true)},
+                      {"voice_profile", model.voice_profile().calibrated()
+                                            ? nlohmann::json{{"foreign_above", model.voice_profile().foreign_above()},
+                                                             {"own_median_distance", model.voice_profile().own_median()}}
+                                            : nlohmann::json()},
                       {"validation", nlohmann::json::array()},
                       {"built_with", model.built_with()}};
   for (const auto& name : model.methods()) {

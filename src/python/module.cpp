@@ -176,6 +176,8 @@ PYBIND11_MODULE(_talkhead, m) {
   py::class_<LineAnimation>(m, "Animation", "One animated line: parameters, landmarks, states")
       .def_property_readonly("method", [](const LineAnimation& l) { return l.a.method; })
       .def_property_readonly("chosen_by", [](const LineAnimation& l) { return l.a.chosen_by; })
+      .def_property_readonly("voice_ratio", [](const LineAnimation& l) { return l.a.voice_ratio; },
+                             "how far the voice lies from the speaker's (1: the speaker's own unseen speech; None: not judged)")
       .def_property_readonly("warnings", [](const LineAnimation& l) { return l.a.warnings; },
                              "what the media policy trimmed, each 'FILE: ...'")
       .def_property_readonly("params", [](const LineAnimation& l) { return l.a.params; },

@@ -50,13 +50,16 @@ TEST(Cli, TrainNetworkCoefficientsArePrintedAndOutOfRangeOnesAreUsageErrors) {
   }
 }
 
-TEST(Cli, ThePhonesNetworkIsAskedForByItsFlagAndNotBesideMethods) {
-  auto ok = run_talkhead("train " + quote(mini_corpus()) + " --print-options --phones-network");
-  ASSERT_EQ(ok.exit_code, 0) << ok.err;
-  EXPECT_EQ(nlohmann::json::parse(ok.out)["phones_network"], true);
-  auto r = run_talkhead("train " + quote(mini_corpus()) + " --methods dnn-window --phones-network -o x.thm");
+TEST(Cli, ThePhonesNetworkIsSkippedByItsFlagAndNotBesideMethods) {
+  auto on = run_talkhead("train " + quote(mini_corpus()) + " --print-options");
+  ASSERT_EQ(on.exit_code, 0) << on.err;
+  EXPECT_EQ(nlohmann::json::parse(on.out)["phones_network"], true);
+  auto off = run_talkhead("train " + quote(mini_corpus()) + " --print-options --no-phones-network");
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  EXPECT_EQ(nlohmann::json::parse(off.out)["phones_network"], false);
+  auto r = run_talkhead("train " + quote(mini_corpus()) + " --methods dnn-window --no-phones-network -o x.thm");
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("--phones-network"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--no-phones-network"), std::string::npos) << r.err;
 }
 
 TEST(Cli, CorpusInfoOnEmbeddedCorpus) {

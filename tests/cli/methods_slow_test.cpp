@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
+#include "audio/voice_shift.hpp"
 #include "media/media.hpp"
 #include "test_paths.hpp"
 #include "trained_cli_model.hpp"
@@ -88,6 +89,49 @@ TEST(CliMethods, SynthRunsEveryStoredMethodAndNamesIt) {
     EXPECT_EQ(j["method"], list[recognise ? "default_recognised" : "default_aligned"]);
     EXPECT_NE(j["method_chosen_by"].get<std::string>().find(recognise ? "recognised" : "aligned"), std::string::npos);
   }
+}
+
+// Without --method, a voice unlike the speaker's (his sentence a higher voice, 7 semitones up and
+// formants 3) is animated by the best method that hears no voice, when its phones are known;
+// his own voice, recognised phones and a method asked for are not judged otherwise.
+TEST(CliMethods, AVoiceUnlikeTheSpeakersIsAnimatedByAMethodThatHearsNoVoice) {
+  const auto& t = trained();
+  auto list = nlohmann::json::parse(run_talkhead("methods --json --model " + quote(t.model.string())).out);
+  ASSERT_TRUE(list["voice_profile"].is_object()) << list.dump();
+  const double foreign_above = list["voice_profile"]["foreign_above"];
+  const std::string deaf = list["default_foreign_voice"];
+  for (const auto& type : list["types"])
+    if (type["name"] == deaf) {
+      EXPECT_FALSE(type["reads_audio"].get<bool>()) << deaf;
+    }
+  const auto align = quote((mini_corpus() / "align" / "bbaf3s.align").string());
+  auto synth = [&](const std::string& input, const std::string& rest, const std::string& tag) {
+    auto r = run_talkhead("-q synth --model " + quote(t.model.string()) + " " + input + " " + rest + " -o " +
+                          quote((t.dir / ("voice-" + tag)).string()));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto own = synth(video("bbaf3s"), "--align " + align, "own");  // the whole line (it has video)
+  ASSERT_TRUE(own["voice_ratio"].is_number()) << own.dump();
+  EXPECT_LT(own["voice_ratio"].get<double>(), foreign_above);
+  EXPECT_EQ(own["method"], list["default_aligned"]);
+
+  const auto female = t.dir / "female.wav";
+  {
+    const talkhead::Audio a = talkhead::decode_audio(mini_corpus() / "video" / "bbaf3s.mpg", 16000);
+    std::ofstream(female, std::ios::binary)
+        << talkhead::encode_wav(talkhead::shift_voice(a, talkhead::VoiceShift::parse("7:3")));
+  }
+  const auto higher = synth(quote(female.string()), "--align " + align, "female");  // in pieces (audio alone)
+  ASSERT_TRUE(higher["voice_ratio"].is_number()) << higher.dump();
+  EXPECT_GT(higher["voice_ratio"].get<double>(), foreign_above);
+  EXPECT_EQ(higher["method"], deaf);
+  EXPECT_NE(higher["method_chosen_by"].get<std::string>().find("hear no voice"), std::string::npos)
+      << higher["method_chosen_by"];
+  EXPECT_EQ(synth(quote(female.string()), "--recognize", "female-rec")["method"], list["default_recognised"]);
+  const auto asked = synth(quote(female.string()), "--align " + align + " --method dnn-window", "female-asked");
+  EXPECT_EQ(asked["method"], "dnn-window");
+  EXPECT_TRUE(asked["voice_ratio"].is_null());
 }
 
 // A model with phoneme switching (the registry's other SSGPDM rows), no networks.

@@ -72,6 +72,7 @@ TEST(Methods, TrainPredictAndPersist) {
   MethodOptions options = small_networks(32, 2, 2, 60);
   for (auto* n : {&options.phone_network, &options.audio_network, &options.stream_network}) n->dropout = 0.1;
   options.network_coefficients = 0;  // the two columns: all of them
+  options.phones_network_on = false;  // its own test: ThePhonesNetworkIsTrainedByDefaultAndHearsNoSound
   options.sparse_sgpdm_on = true;
   options.sparse_sgpdm.inducing = 40;
   options.sparse_sgpdm.latent_dim = 3;
@@ -207,7 +208,7 @@ TEST(Methods, NetworksReadOnlyTheirLeadingCoefficients) {
   }
 }
 
-TEST(Methods, ThePhonesNetworkIsTrainedWhenAskedAndHearsNoSound) {
+TEST(Methods, ThePhonesNetworkIsTrainedByDefaultAndHearsNoSound) {
   // The face follows the phones; dnn-window-phones predicts the same from any sound.
   std::srand(4);
   MethodTrainingData train, val;
@@ -231,7 +232,9 @@ TEST(Methods, ThePhonesNetworkIsTrainedWhenAskedAndHearsNoSound) {
     for (const auto& m : ms) out.insert(m->name());
     return out;
   };
-  EXPECT_FALSE(names(train_methods(train, val, options)).count("dnn-window-phones"));  // off by default
+  EXPECT_TRUE(MethodOptions{}.phones_network_on);  // on by default
+  options.phones_network_on = false;
+  EXPECT_FALSE(names(train_methods(train, val, options)).count("dnn-window-phones"));
   options.phones_network_on = true;
   const auto models = train_methods(train, val, options);
   const auto it = std::find_if(models.begin(), models.end(), [](const MethodPtr& m) { return m->name() == "dnn-window-phones"; });

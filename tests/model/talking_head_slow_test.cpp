@@ -90,8 +90,8 @@ TEST(TalkingHead, ModelFileRoundTripGivesIdenticalSynthesis) {
   damaged[20 + payload / 2] ^= 1;
   expect_bad("damaged.thm", damaged, "checksum");
   std::string version = bytes;
-  version[8] = 13;  // u32 version after the magic: one newer than this talkhead reads
-  expect_bad("version.thm", version, "version 13");
+  version[8] = 14;  // u32 version after the magic: one newer than this talkhead reads
+  expect_bad("version.thm", version, "version 14");
   expect_bad("truncated.thm", bytes.substr(0, 100), "truncated");
   expect_bad("aam.thm", "THAAM\0\0\0" + std::string(40, 'x'), "bad magic");
 }

@@ -49,11 +49,11 @@ class Quick(unittest.TestCase):
     def test_the_cli_and_python_give_training_the_same_options(self):
         python = talkhead.train_options({"dnn_hidden": 48, "dnn_depth": 3, "dnn_epochs": 7, "seed": 5,
                                          "max_frames": 30, "stream_hidden": 64, "dnn_voices": ["7:3", "-3:-2"],
-                                         "dnn_coefficients": 10, "phones_network": True})
+                                         "dnn_coefficients": 10, "phones_network": False})
         cli = json.loads(subprocess.run(
             [os.environ["TALKHEAD_BIN"], "train", MINI, "--print-options", "--dnn-hidden", "48", "--dnn-depth", "3",
              "--dnn-epochs", "7", "--seed", "5", "--max-frames", "30", "--stream-hidden", "64",
-             "--dnn-voices=7:3,-3:-2", "--dnn-coefficients", "10", "--phones-network"],
+             "--dnn-voices=7:3,-3:-2", "--dnn-coefficients", "10", "--no-phones-network"],
             check=True, capture_output=True, text=True).stdout)
         self.assertEqual(python, cli)
         self.assertEqual(cli["voice_shifts"], ["7:3", "-3:-2"])
