@@ -31,9 +31,10 @@ TEST(Cli, DemoTrainsEvaluatesAndWritesVideos) {
     if (row >> name >> amse >> pm1 >> amse_sd >> a >> pm2 && pm1 == "+-" && pm2 == "+-") acc[name] = a;
   }
   for (const char* m : {"ssgpdm-vlmm-optimise", "ssgpdm-vlmm-predict", "mean-face", "window-regression",
-                        "phone-regression", "voice-puppetry", "dnn-window", "dnn-window-audio", "dnn-stream"})
+                        "phone-regression", "voice-puppetry", "dnn-window", "dnn-window-audio", "dnn-window-phones",
+                        "dnn-stream"})
     EXPECT_TRUE(acc.count(m)) << m << " missing from\n" << r.out;
-  EXPECT_EQ(acc.size(), 9u) << r.out;
+  EXPECT_EQ(acc.size(), 10u) << r.out;
   for (const auto& [name, a] : acc) {
     if (name == "mean-face") EXPECT_EQ(a, 0.0);
     else EXPECT_GT(a, 0.2) << name;

@@ -30,7 +30,7 @@ std::string test_bytes(const std::filesystem::path& p) {
 TEST(TalkingHead, EvaluationReportsBothMethods) {
   const auto& t = tiny();
   Evaluation e = evaluate({&t.model}, t.test, t.test_media, {}, {}, Cache());
-  ASSERT_EQ(e.methods.size(), 9u);
+  ASSERT_EQ(e.methods.size(), 10u);
   EXPECT_EQ(e.methods[0].name, "ssgpdm-vlmm-optimise");
   EXPECT_EQ(e.methods[1].name, "ssgpdm-vlmm-predict");
   EXPECT_EQ(e.methods[2].name, "mean-face");
@@ -39,9 +39,10 @@ TEST(TalkingHead, EvaluationReportsBothMethods) {
   EXPECT_EQ(e.methods[5].name, "voice-puppetry");
   EXPECT_EQ(e.methods[6].name, "dnn-window");
   EXPECT_EQ(e.methods[7].name, "dnn-window-audio");
-  EXPECT_EQ(e.methods[8].name, "dnn-stream");
+  EXPECT_EQ(e.methods[8].name, "dnn-window-phones");
+  EXPECT_EQ(e.methods[9].name, "dnn-stream");
   // The networks, even small and briefly trained on 10 sentences, beat the constant face.
-  for (int k : {6, 7, 8}) EXPECT_LT(e.methods[k].amse, e.methods[2].amse) << e.methods[k].name;
+  for (int k : {6, 7, 8, 9}) EXPECT_LT(e.methods[k].amse, e.methods[2].amse) << e.methods[k].name;
   for (const auto& m : e.methods) {
     EXPECT_TRUE(std::isfinite(m.amse) && std::isfinite(m.acc) && std::isfinite(m.nmse)) << m.name;
     // Every method but the constant face correlates with the real face: a model that has

@@ -125,15 +125,18 @@ TEST(FaceCheck, TheFitsAreSavedAndAVersion7FileLoadsWithoutThem) {
   const TalkingHeadModel loaded = TalkingHeadModel::load(dir / "m.thm");
   EXPECT_EQ(loaded.training_fit_psnr(), small_model().training_fit_psnr());
 
-  // Version 7's bytes: the record without its last two fields (the library versions, as a
-  // length and JSON text; the fits: rows, cols, 6 doubles).
+  // Version 7's bytes: the record without its last three fields (the voice profile, empty for
+  // this model trained without validation: three empty matrices and two doubles; the library
+  // versions, as a length and JSON text; the fits: rows, cols, 6 doubles).
   std::ifstream in(dir / "m.thm", std::ios::binary);
   const std::string v8((std::istreambuf_iterator<char>(in)), {});
   std::uint64_t size;
   std::memcpy(&size, v8.data() + 12, 8);
   const std::size_t versions = 8 + nlohmann::json(small_model().built_with()).dump().size();
   EXPECT_FALSE(small_model().built_with().empty());
-  const std::string payload = v8.substr(20, size - versions - (16 + 6 * 8));
+  EXPECT_TRUE(small_model().voice_profile().empty());
+  const std::size_t voice = 3 * 16 + 2 * 8;
+  const std::string payload = v8.substr(20, size - voice - versions - (16 + 6 * 8));
   std::string v7;
   const char magic[8] = {'T', 'H', 'M', 'O', 'D', 'E', 'L', '\0'};
   write_record(v7, magic, 7, payload);

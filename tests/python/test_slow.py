@@ -43,6 +43,10 @@ class EndToEnd(unittest.TestCase):
         default = self.model.animate(VIDEO, align=os.path.join(MINI, "align", "bbaf3s.align"))
         self.assertIn(default.method, self.model.methods)
         self.assertIn("aligned", default.chosen_by)
+        # The speaker's own voice (a training sentence), judged and not taken for another.
+        self.assertIsNotNone(default.voice_ratio)
+        self.assertLess(default.voice_ratio, 1.12)
+        self.assertIsNone(r.voice_ratio)  # a method asked for: not judged
         self.assertEqual(default.warnings, [])
         # The same line from the file's bytes (an upload): the same animation.
         with open(VIDEO, "rb") as f:
