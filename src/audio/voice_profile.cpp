@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace talkhead {
@@ -37,9 +38,13 @@ VoiceProfile VoiceProfile::build(const Eigen::MatrixXd& speaker_frames) {
   // synthetic case) does not make the whitening singular.
   cov.diagonal().array() += 1e-9 * std::max(1.0, cov.diagonal().mean());
   const Eigen::MatrixXd inverse = cov.ldlt().solve(Eigen::MatrixXd::Identity(d, d));
-  p.whiten_ = Eigen::LLT<Eigen::MatrixXd>(inverse).matrixL();
+  const Eigen::LLT<Eigen::MatrixXd> llt(inverse);
+  if (llt.info() != Eigen::Success) throw std::invalid_argument("voice profile: the speaker's frames are degenerate");
+  p.whiten_ = llt.matrixL();
   p.sample_ = (thinned(speaker_frames, kSampleFrames).rowwise() - p.mean_) * p.whiten_;
   p.sample_sq_ = p.sample_.rowwise().squaredNorm();
+  if (!p.whiten_.allFinite() || !p.sample_sq_.allFinite())
+    throw std::invalid_argument("voice profile: the speaker's frames are degenerate");
   return p;
 }
 
@@ -58,19 +63,25 @@ std::optional<double> VoiceProfile::distance(const Eigen::MatrixXd& frames) cons
     const Eigen::MatrixXd cross = z.middleRows(first, n) * sample_.transpose();
     for (Eigen::Index i = 0; i < n; ++i) {
       const double zz = z.row(first + i).squaredNorm();
-      for (std::size_t j = 0; j < row.size(); ++j)
-        row[j] = std::max(0.0, zz + sample_sq_(static_cast<Eigen::Index>(j)) - 2 * cross(i, static_cast<Eigen::Index>(j)));
+      for (std::size_t j = 0; j < row.size(); ++j) {
+        const double sq = zz + sample_sq_(static_cast<Eigen::Index>(j)) - 2 * cross(i, static_cast<Eigen::Index>(j));
+        // Rounding may make a near-zero distance negative; an overflow (NaN) counts as far.
+        row[j] = std::isnan(sq) ? std::numeric_limits<double>::infinity() : std::max(0.0, sq);
+      }
       std::partial_sort(row.begin(), row.begin() + static_cast<std::ptrdiff_t>(k), row.end());
       double nearest = 0;
       for (std::size_t j = 0; j < k; ++j) nearest += row[j];
       sum += std::sqrt(nearest / static_cast<double>(k));
     }
   }
-  return sum / static_cast<double>(z.rows());
+  const double d = sum / static_cast<double>(z.rows());
+  if (!std::isfinite(d)) return std::nullopt;  // frames far outside any speech
+  return d;
 }
 
 void VoiceProfile::calibrate(const std::vector<Eigen::MatrixXd>& own_utterances, double foreign_above) {
-  if (!(foreign_above > 1)) throw std::invalid_argument("voice profile: a foreign voice's ratio must exceed 1");
+  if (!(foreign_above > 1 && foreign_above < kMaxForeignRatio))
+    throw std::invalid_argument("voice profile: a foreign voice's ratio must lie in (1, 100)");
   std::vector<double> d;
   for (const auto& u : own_utterances)
     if (auto v = distance(u)) d.push_back(*v);
@@ -78,7 +89,8 @@ void VoiceProfile::calibrate(const std::vector<Eigen::MatrixXd>& own_utterances,
   std::sort(d.begin(), d.end());
   const std::size_t n = d.size();
   own_median_ = n % 2 ? d[n / 2] : (d[n / 2 - 1] + d[n / 2]) / 2;
-  if (!(own_median_ > 0)) throw std::invalid_argument("voice profile: the held-out utterances lie on the sample");
+  if (!(own_median_ >= kMinOwnMedian && own_median_ <= kMaxOwnMedian))
+    throw std::invalid_argument("voice profile: the held-out utterances lie on the sample or far from it");
   foreign_above_ = foreign_above;
 }
 
@@ -104,19 +116,23 @@ VoiceProfile VoiceProfile::read(BinaryReader& r) {
   r.matrix_into(p.sample_);
   p.own_median_ = r.real();
   p.foreign_above_ = r.real();
+  if (!(p.foreign_above_ > 1 && p.foreign_above_ < kMaxForeignRatio)) r.fail("has a bad voice profile");
   const Eigen::Index d = p.mean_.size();
   if (d == 0) {
     if (p.whiten_.size() || p.sample_.size() || p.own_median_ != 0) r.fail("has a bad voice profile");
     return p;
   }
-  if (!(p.foreign_above_ > 1 && p.foreign_above_ < 100)) r.fail("has a bad voice profile");
   const bool lower = p.whiten_.rows() == d && p.whiten_.cols() == d &&
                      p.whiten_.triangularView<Eigen::StrictlyUpper>().toDenseMatrix().isZero(0) &&
                      (p.whiten_.diagonal().array() > 0).all();
   if (!lower || p.sample_.cols() != d || p.sample_.rows() < 1 ||
-      static_cast<std::size_t>(p.sample_.rows()) > kSampleFrames || p.own_median_ < 0)
+      static_cast<std::size_t>(p.sample_.rows()) > kSampleFrames ||
+      !(p.own_median_ == 0 || (p.own_median_ >= kMinOwnMedian && p.own_median_ <= kMaxOwnMedian)))
     r.fail("has a bad voice profile");
   p.sample_sq_ = p.sample_.rowwise().squaredNorm();
+  // Finite numbers whose squares are not would make every distance 0 or NaN.
+  if (!p.sample_sq_.allFinite() || !p.whiten_.cwiseAbs2().allFinite() || !p.mean_.cwiseAbs2().allFinite())
+    r.fail("has a bad voice profile");
   return p;
 }
 

@@ -16,11 +16,13 @@
 // the same loudness and spectral tilt can miss by far (the margin and the measure were chosen
 // on s1's validation sentences re-voiced, docs/methods.md).
 //
-// Contract: build() requires at least kMinFrames rows of finite MFCC, all of one width; the
-// sample is the frames thinned evenly (deterministic). calibrate() requires at least one
-// utterance with kMinFrames or more frames. distance() and ratio() require frames of the
-// profile's width; they return nullopt for fewer than kMinFrames frames (too little speech to
-// judge), and ratio() for an uncalibrated profile too. An empty profile (default-constructed,
+// Contract: build() requires at least max(kMinFrames, width + 1) rows of finite MFCC, all of
+// one width, whose covariance can be whitened (std::invalid_argument otherwise); the sample is
+// the frames thinned evenly (deterministic). calibrate() requires at least one utterance with
+// kMinFrames or more frames and 1 < foreign_above < kMaxForeignRatio. distance() and ratio()
+// require frames of the profile's width; they return nullopt for fewer than kMinFrames frames
+// (too little speech to judge) or a non-finite distance, and ratio() for an uncalibrated
+// profile too. An empty profile (default-constructed,
 // or read from a model trained without one) judges nothing. Immutable once calibrated; safe to
 // share across threads.
 #pragma once
@@ -41,6 +43,10 @@ class VoiceProfile {
   static constexpr std::size_t kMaxJudgedFrames = 3000;
   static constexpr double kForeignRatio = 1.12;
   static constexpr double kForeignRatioLearntVoices = 1.5;
+  static constexpr double kMaxForeignRatio = 100;
+  // Bounds of a calibrated profile's median that read() accepts (whitened units: the
+  // speaker's own speech lies near 1-5).
+  static constexpr double kMinOwnMedian = 1e-6, kMaxOwnMedian = 1e6;
 
   VoiceProfile() = default;
   static VoiceProfile build(const Eigen::MatrixXd& speaker_frames);

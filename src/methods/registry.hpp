@@ -109,6 +109,9 @@ struct MethodType {
   bool learns_other_voices = false;
 };
 
+// A method that reads the phones and no sound: what a voice unlike the speaker's is animated
+// by (TalkingHeadModel::default_method).
+inline bool hears_no_voice(const MethodType& t) { return !t.reads_audio && t.reads_phones; }
 // Every method, in the order a model holds them.
 const std::vector<MethodType>& method_types();
 // The row named `name` or with `name` among its aliases (the first such row), or null.

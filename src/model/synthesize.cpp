@@ -91,7 +91,7 @@ std::string TalkingHeadModel::default_method(LabelOrigin labels, bool foreign_vo
     const MethodScore* best = nullptr;
     for (const auto& s : method_scores_) {
       const MethodType* type = find_method_type(s.method);
-      const bool deaf = type && !type->reads_audio && type->reads_phones;
+      const bool deaf = type && hears_no_voice(*type);
       if (s.labels == labels && (deaf || !deaf_only) && (!best || s.acc > best->acc)) best = &s;
     }
     return best;
@@ -113,7 +113,9 @@ Eigen::MatrixXd TalkingHeadModel::speech_frames(const FeatureMatrix& audio, cons
 std::optional<double> TalkingHeadModel::voice_ratio(const FeatureMatrix& audio,
                                                     const std::vector<FrameLabel>& labels) const {
   if (!voice_.calibrated() || audio.cols() != voice_.width()) return std::nullopt;
-  return voice_.ratio(speech_frames(audio, labels));
+  const auto n = std::min({labels.size(), static_cast<std::size_t>(audio.rows()), kVoiceJudgedFrames});
+  const std::vector<FrameLabel> first(labels.begin(), labels.begin() + static_cast<std::ptrdiff_t>(n));
+  return voice_.ratio(speech_frames(audio.topRows(static_cast<Eigen::Index>(n)), first));
 }
 
 SynthesisResult TalkingHeadModel::animate(const std::string& name, const FeatureMatrix& audio,

@@ -173,15 +173,18 @@ class TalkingHeadModel {
   // The method with the best stored validation ACC for labels of this origin; without scores,
   // paper_method(), or for a model without state models the first method it holds (in
   // registry order).
-  // `foreign_voice` (voice_is_foreign()): with labels from a transcript or alignment, the
-  // best by the same scores among the methods that hear no sound (dnn-window-phones,
-  // phone-regression), when the model holds one with a score: the phones were found in the
-  // speech, but the voice would drive the audio methods worse than its words drive the face.
+  // `foreign_voice` (voice_profile().is_foreign(voice_ratio(...))): with labels from a
+  // transcript or alignment, the best by the same scores among the methods that hear no voice
+  // (hears_no_voice(): dnn-window-phones, phone-regression), when the model holds one with a
+  // score: the phones were found in the speech, but the voice would drive the audio methods
+  // worse than its words drive the face.
   std::string default_method(LabelOrigin labels, bool foreign_voice = false) const;
-  // How the speaker's voice model judges speech (audio/voice_profile.hpp): the ratio of its
-  // distance to the speaker's own, over its speech frames (those whose label is not SIL);
+  // How the speaker's voice profile judges a line (audio/voice_profile.hpp): the ratio of its
+  // distance to the speaker's own, over the speech frames (those whose label is not SIL) of
+  // its first kVoiceJudgedFrames (a minute), so that a line judges alike whole or in pieces;
   // nullopt for a model without a calibrated profile (before version 13, or trained without
-  // held-out utterances) or for less than a second of speech.
+  // held-out utterances) or for less than a second of speech there.
+  static constexpr std::size_t kVoiceJudgedFrames = 1500;
   std::optional<double> voice_ratio(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) const;
   const VoiceProfile& voice_profile() const { return voice_; }
   // The rows of `audio` whose label is a phone, not SIL (what voice_ratio() and the profile's

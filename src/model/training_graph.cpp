@@ -280,10 +280,10 @@ std::vector<Eigen::MatrixXd> other_voice_copies(const std::vector<SentenceData>&
   return out;
 }
 
-// The speaker's voice profile (audio/voice_profile.hpp): the speech the audio networks learn
-// from (the training utterances', in the other voices of --dnn-voices too, which move the
-// margin of a foreign voice out), calibrated on the held-out utterances'. Empty when either
-// is too little to judge a voice by.
+// The speaker's voice profile (audio/voice_profile.hpp): the training utterances' speech, in
+// every other voice of --dnn-voices made for them too (the networks learn each utterance in
+// one of those), which also moves the margin of a foreign voice out; calibrated on the
+// held-out utterances'. Empty when either is too little to judge a voice by.
 VoiceProfile speaker_voice(const std::vector<SentenceData>& train, const std::vector<SentenceData>& held_out) {
   std::vector<Eigen::MatrixXd> parts;
   Eigen::Index rows = 0;

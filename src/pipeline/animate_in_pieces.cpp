@@ -118,8 +118,7 @@ AnimationSummary Animator::animate_to(const MediaSource& media, const LabelSourc
   SerialBlas serial;  // as animate()
   s.in_pieces = true;
   s.labels = labels.kind == LabelSource::Kind::recognize ? LabelOrigin::recognised : LabelOrigin::aligned;
-  std::tie(s.method, s.chosen_by) = choose_method(model_, o.method, s.labels);
-  model_.context_frames(s.method);  // an unknown method fails here, before any work
+  model_.context_frames(choose_method(model_, o.method, s.labels).method);  // an unknown method fails here, before any work
 
   // The whole line's labels: the audio read once, the per-frame phones (and, in the
   // synthesis, the states) kept.
@@ -135,11 +134,14 @@ AnimationSummary Animator::animate_to(const MediaSource& media, const LabelSourc
     const std::vector<FrameLabel> frame_labels_of_line = frame_labels(alignment, s.frames);
     phones.emplace(frame_labels_of_line);
     mfcc.emplace(media, mfcc_options, s.frames);
-    if (o.method.empty()) {  // the voice judged on the line's first piece
-      const std::size_t judged = std::min(s.frames, o.piece_frames);
-      s.voice_ratio = model_.voice_ratio(mfcc->rows(0, judged), phones->slice(0, judged));
-      std::tie(s.method, s.chosen_by) = choose_method(model_, o.method, s.labels, s.voice_ratio);
-    }
+    // The voice judged on the line's first minute, as a whole line is.
+    const std::size_t judged = std::min(s.frames, TalkingHeadModel::kVoiceJudgedFrames);
+    const std::vector<FrameLabel> first(frame_labels_of_line.begin(),
+                                        frame_labels_of_line.begin() + static_cast<std::ptrdiff_t>(judged));
+    const MethodChoice choice = choose_method(model_, o.method, s.labels, mfcc->rows(0, judged), first);
+    s.method = choice.method;
+    s.chosen_by = choice.chosen_by;
+    s.voice_ratio = choice.voice_ratio;
     synthesis.emplace(model_, s.method, o.synthesis, frame_labels_of_line, [&](std::size_t first, std::size_t last) {
       return LineInputs{mfcc->rows(first, last), phones->slice(first, last)};
     });

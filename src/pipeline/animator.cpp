@@ -96,16 +96,16 @@ Animation Animator::animate(const MediaSource& media, const LabelSource& labels,
   SerialBlas serial;
   Animation a;
   a.labels = labels.kind == LabelSource::Kind::recognize ? LabelOrigin::recognised : LabelOrigin::aligned;
-  std::tie(a.method, a.chosen_by) = choose_method(model_, o.method, a.labels);
+  a.method = choose_method(model_, o.method, a.labels).method;  // an unknown name fails before any work
   report_progress(o, "labels", 0.0);
   FrontEndOptions frontend_options = o.frontend;
   frontend_options.labeler.aligner.find_unmatched = false;  // the mouth moves alike: the fast way
   FrontEnd frontend(frontend_options, Cache());
   a.input = frontend.media(media, labels);
-  if (o.method.empty()) {
-    a.voice_ratio = model_.voice_ratio(a.input.audio, a.input.labels);
-    std::tie(a.method, a.chosen_by) = choose_method(model_, o.method, a.labels, a.voice_ratio);
-  }
+  const MethodChoice choice = choose_method(model_, o.method, a.labels, a.input.audio, a.input.labels);
+  a.method = choice.method;
+  a.chosen_by = choice.chosen_by;
+  a.voice_ratio = choice.voice_ratio;
   report_progress(o, "synthesis", 0.3);
   a.synthesis = model_.animate(a.method, a.input.audio, a.input.labels, o.synthesis);
   const auto& aam = model_.aam();

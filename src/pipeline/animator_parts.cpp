@@ -13,24 +13,32 @@ void report_progress(const AnimateOptions& o, const std::string& stage, double f
   if (o.progress && !o.progress(stage, fraction)) throw Cancelled();
 }
 
-// The method asked for, or the model's best for labels of this origin.
-std::pair<std::string, std::string> choose_method(const TalkingHeadModel& model, const std::string& asked,
-                                                  LabelOrigin origin, std::optional<double> voice_ratio) {
+MethodChoice choose_method(const TalkingHeadModel& model, const std::string& asked, LabelOrigin origin) {
   // A name or an alias; an unknown one is InputError("method", ...), listing the model's methods.
-  if (!asked.empty()) return {model.method(asked).name(), "--method"};
-  const bool foreign = voice_ratio && model.voice_profile().is_foreign(*voice_ratio);
-  const std::string method = model.default_method(origin, foreign);
-  const MethodType* type = find_method_type(method);
-  if (foreign && origin == LabelOrigin::aligned && type && !type->reads_audio)
-    return {method, fmt::format("best validation ACC of the methods that hear no voice: the voice lies {:.2f} times "
-                                "as far from the speaker's as the speaker's own unseen speech (foreign above {:.2f})",
-                                *voice_ratio, model.voice_profile().foreign_above())};
+  if (!asked.empty()) return {model.method(asked).name(), "--method", std::nullopt};
   const std::string why = !model.method_scores().empty()
                               ? std::string("best validation ACC with ") + to_string(origin) + " labels"
                           : model.has_state_models()
                               ? std::string("the paper's method (the model holds no validation scores)")
                               : std::string("the model's first method (it holds no validation scores, nor the SSGPDM)");
-  return {method, why};
+  return {model.default_method(origin), why, std::nullopt};
+}
+
+MethodChoice choose_method(const TalkingHeadModel& model, const std::string& asked, LabelOrigin origin,
+                           const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) {
+  MethodChoice choice = choose_method(model, asked, origin);
+  if (!asked.empty() || origin != LabelOrigin::aligned) return choice;
+  choice.voice_ratio = model.voice_ratio(audio, labels);
+  const VoiceProfile& voice = model.voice_profile();
+  if (!choice.voice_ratio || !voice.is_foreign(*choice.voice_ratio)) return choice;
+  const std::string method = model.default_method(origin, true);
+  const MethodType* type = find_method_type(method);
+  if (!type || !hears_no_voice(*type)) return choice;  // the model holds no such method with a score
+  return {method,
+          fmt::format("best validation ACC of the methods that hear no voice: the voice lies {:.2f} times as far "
+                      "from the speaker's as the speaker's own unseen speech (foreign above {:.2f})",
+                      *choice.voice_ratio, voice.foreign_above()),
+          choice.voice_ratio};
 }
 
 Eigen::RowVectorXd landmark_row(const AppearanceModel& aam, const Eigen::RowVectorXd& params, const Similarity& pose) {

@@ -14,11 +14,19 @@ namespace talkhead {
 // Calls the options' progress hook; throws Cancelled when it asks to stop.
 void report_progress(const AnimateOptions& o, const std::string& stage, double fraction);
 
-// The method asked for, or the model's best for labels of this origin and a voice whose
-// ratio to the speaker's is `voice_ratio` (TalkingHeadModel::default_method, foreign above
-// VoiceProfile::kForeignRatio; unknown: the speaker's), with why it was chosen.
-std::pair<std::string, std::string> choose_method(const TalkingHeadModel& model, const std::string& asked,
-                                                  LabelOrigin origin, std::optional<double> voice_ratio = {});
+struct MethodChoice {
+  std::string method, chosen_by;      // as Animation's
+  std::optional<double> voice_ratio;  // as Animation's
+};
+// The method asked for, or the model's best for labels of this origin, with why it was chosen
+// (an unknown name is InputError("method", ...): called before any work).
+MethodChoice choose_method(const TalkingHeadModel& model, const std::string& asked, LabelOrigin origin);
+// The same once the line's features are known: without a method asked for and with aligned
+// labels, its voice judged (TalkingHeadModel::voice_ratio), and a voice unlike the speaker's
+// (VoiceProfile::is_foreign) animated by the best method that hears no voice
+// (TalkingHeadModel::default_method). Both paths of an Animator choose by it.
+MethodChoice choose_method(const TalkingHeadModel& model, const std::string& asked, LabelOrigin origin,
+                           const FeatureMatrix& audio, const std::vector<FrameLabel>& labels);
 
 // An animation's two tables, params.csv and landmarks.csv, written a frame at a time, so that
 // a line of any length needs memory for one row, not for the tables. add() frames in order;

@@ -37,6 +37,12 @@ nlohmann::json validation_json(const TalkingHeadModel& model) {
   return rows;
 }
 
+// The method synth takes for a voice unlike the speaker's; null for a model that judges no voice.
+nlohmann::json foreign_voice_default(const TalkingHeadModel& model) {
+  if (!model.voice_profile().calibrated()) return nullptr;
+  return model.default_method(LabelOrigin::aligned, true);
+}
+
 }  // namespace
 
 nlohmann::json lips_json(const LipScore& l) {
@@ -85,7 +91,7 @@ nlohmann::json training_json(const TrainReport& report, const TalkingHeadModel& 
                       {"methods", nlohmann::json::array()},
                       {"default_aligned", model.default_method(LabelOrigin::aligned)},
                       {"default_recognised", model.default_method(LabelOrigin::recognised)},
-                      {"default_foreign_voice", model.default_method(LabelOrigin::aligned, true)},
+                      {"default_foreign_voice", foreign_voice_default(model)},
                       {"validation", nlohmann::json::array()}};
   for (const auto& name : model.methods()) {
     nlohmann::json m = {{"name", name}, {"settings", model.method(name).settings()}};
@@ -282,7 +288,7 @@ nlohmann::json methods_json(const TalkingHeadModel& model) {
                       {"types", nlohmann::json::array()},
                       {"default_aligned", model.default_method(LabelOrigin::aligned)},
                       {"default_recognised", model.default_method(LabelOrigin::recognised)},
-                      {"default_foreign_voice", model.default_method(LabelOrigin::aligned, true)},
+                      {"default_foreign_voice", foreign_voice_default(model)},
                       {"voice_profile", model.voice_profile().calibrated()
                                             ? nlohmann::json{{"foreign_above", model.voice_profile().foreign_above()},
                                                              {"own_median_distance", model.voice_profile().own_median()}}

@@ -112,14 +112,47 @@ TEST(VoiceProfile, ReadsBackWhatItWroteAndRefusesADamagedRecord) {
   VoiceProfile().write(none);
   BinaryReader rn(none.bytes(), 0, none.bytes().size(), "test", "voice");
   EXPECT_TRUE(VoiceProfile::read(rn).empty());
+  std::string judged_empty = none.bytes();  // an empty profile with a median
+  const double one = 1;
+  std::memcpy(judged_empty.data() + judged_empty.size() - 16, &one, 8);
+  BinaryReader re(judged_empty, 0, judged_empty.size(), "test", "voice");
+  EXPECT_THROW(VoiceProfile::read(re), InputError);
 
-  // The whitening's upper triangle made non-zero: refused.
-  std::string bad = w.bytes();
-  const std::size_t whiten = 8 + 8 + 4 * 8 + 8 + 8;  // after the mean (2 sizes + 4 doubles), its 2 sizes
-  double v = 0.5;
-  std::memcpy(bad.data() + whiten + 4 * 8, &v, 8);  // entry (0, 1), column-major
-  BinaryReader rb(bad, 0, bad.size(), "test", "voice");
-  EXPECT_THROW(VoiceProfile::read(rb), InputError);
+  // Damaged records, each refused: the layout is the mean (2 sizes, 4 doubles), the whitening
+  // (2 sizes, 16 doubles, column-major), the sample (2 sizes, rows x 4), the median, the margin.
+  const std::string good = w.bytes();
+  const std::size_t whiten = 16 + 4 * 8 + 16, sample = whiten + 16 * 8;
+  const std::size_t median = good.size() - 16, margin = good.size() - 8;
+  auto refused = [&](std::size_t at, double value, const char* what) {
+    std::string bad = good;
+    std::memcpy(bad.data() + at, &value, 8);
+    BinaryReader rb(bad, 0, bad.size(), "test", "voice");
+    EXPECT_THROW(VoiceProfile::read(rb), InputError) << what;
+  };
+  refused(whiten + 4 * 8, 0.5, "the whitening's upper triangle not zero");  // entry (0, 1)
+  refused(whiten, -1.0, "a whitening diagonal not positive");
+  refused(sample + 16, 1e200, "a sample value whose square overflows");
+  refused(median, 1e-9, "a median no held-out speech gives");
+  refused(margin, 1.0, "a margin of nothing");
+  refused(margin, 1e3, "a margin no voice reaches");
+  BinaryWriter wide;  // a sample one column wider than the mean and the whitening
+  wide.put_bytes(std::string_view(good).substr(0, sample));
+  wide.put_matrix(Eigen::MatrixXd::Zero(10, 5));
+  wide.put<double>(p.own_median());
+  wide.put<double>(p.foreign_above());
+  BinaryReader rw(wide.bytes(), 0, wide.bytes().size(), "test", "voice");
+  EXPECT_THROW(VoiceProfile::read(rw), InputError);
+}
+
+TEST(VoiceProfile, ALongUtteranceIsJudgedOnAnEvenThinningOfItsFrames) {
+  Eigen::MatrixXd line(100, 1);
+  for (int i = 0; i < 100; ++i) line(i, 0) = i;
+  const VoiceProfile p = VoiceProfile::build(line);
+  // Twice kMaxJudgedFrames frames: rows i * n / k are the even ones (at 50), the odd ones far.
+  const auto n = static_cast<Eigen::Index>(2 * VoiceProfile::kMaxJudgedFrames);
+  Eigen::MatrixXd frames(n, 1);
+  for (Eigen::Index i = 0; i < n; ++i) frames(i, 0) = i % 2 ? 1e4 : 50.0;
+  EXPECT_NEAR(*p.distance(frames), *p.distance(Eigen::MatrixXd::Constant(30, 1, 50.0)), 1e-12);
 }
 
 TEST(VoiceProfile, OnTheEmbeddedCorpusAHigherVoiceOfTheSpeakerIsForeignAndHisOwnIsNot) {

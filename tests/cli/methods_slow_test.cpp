@@ -91,45 +91,54 @@ TEST(CliMethods, SynthRunsEveryStoredMethodAndNamesIt) {
   }
 }
 
-// Without --method, a voice unlike the speaker's (his sentence a higher voice, 7 semitones up and
-// formants 3) is animated by the best method that hears no voice, when its phones are known;
-// his own voice, recognised phones and a method asked for are not judged otherwise.
+// Without --method, a voice unlike the speaker's (a held-out sentence of his, 7 semitones up
+// and formants 3) is animated by the best method that hears no voice, when its phones are
+// known; his own voice, recognised phones and a method asked for are not judged otherwise. A
+// line is judged alike whole (a video) and in pieces (audio alone).
 TEST(CliMethods, AVoiceUnlikeTheSpeakersIsAnimatedByAMethodThatHearsNoVoice) {
   const auto& t = trained();
   auto list = nlohmann::json::parse(run_talkhead("methods --json --model " + quote(t.model.string())).out);
   ASSERT_TRUE(list["voice_profile"].is_object()) << list.dump();
   const double foreign_above = list["voice_profile"]["foreign_above"];
   const std::string deaf = list["default_foreign_voice"];
+  EXPECT_NE(deaf, list["default_aligned"].get<std::string>());  // the choice changes
   for (const auto& type : list["types"])
     if (type["name"] == deaf) {
       EXPECT_FALSE(type["reads_audio"].get<bool>()) << deaf;
     }
-  const auto align = quote((mini_corpus() / "align" / "bbaf3s.align").string());
-  auto synth = [&](const std::string& input, const std::string& rest, const std::string& tag) {
-    auto r = run_talkhead("-q synth --model " + quote(t.model.string()) + " " + input + " " + rest + " -o " +
-                          quote((t.dir / ("voice-" + tag)).string()));
+  const std::string name = "sbbn6n";  // not one of the model's training or validation sentences
+  const auto align = quote((mini_corpus() / "align" / (name + ".align")).string());
+  auto synth = [&](const std::filesystem::path& input, const std::string& rest, const std::string& tag) {
+    auto r = run_talkhead("-q synth --model " + quote(t.model.string()) + " " + quote(input.string()) + " " + rest +
+                          " -o " + quote((t.dir / ("voice-" + tag)).string()));
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return nlohmann::json::parse(r.out);
   };
-  const auto own = synth(video("bbaf3s"), "--align " + align, "own");  // the whole line (it has video)
+  const talkhead::Audio audio = talkhead::decode_audio(mini_corpus() / "video" / (name + ".mpg"), 16000);
+  const auto own_wav = t.dir / "own.wav", female = t.dir / "female.wav";
+  std::ofstream(own_wav, std::ios::binary) << talkhead::encode_wav(audio);
+  std::ofstream(female, std::ios::binary)
+      << talkhead::encode_wav(talkhead::shift_voice(audio, talkhead::VoiceShift::parse("7:3")));
+
+  const auto own = synth(mini_corpus() / "video" / (name + ".mpg"), "--align " + align, "own");  // whole
   ASSERT_TRUE(own["voice_ratio"].is_number()) << own.dump();
   EXPECT_LT(own["voice_ratio"].get<double>(), foreign_above);
   EXPECT_EQ(own["method"], list["default_aligned"]);
+  const auto own_in_pieces = synth(own_wav, "--align " + align, "own-wav");
+  ASSERT_TRUE(own_in_pieces["voice_ratio"].is_number()) << own_in_pieces.dump();
+  EXPECT_NEAR(own_in_pieces["voice_ratio"].get<double>(), own["voice_ratio"].get<double>(), 0.02);
+  EXPECT_EQ(own_in_pieces["method"], list["default_aligned"]);
 
-  const auto female = t.dir / "female.wav";
-  {
-    const talkhead::Audio a = talkhead::decode_audio(mini_corpus() / "video" / "bbaf3s.mpg", 16000);
-    std::ofstream(female, std::ios::binary)
-        << talkhead::encode_wav(talkhead::shift_voice(a, talkhead::VoiceShift::parse("7:3")));
-  }
-  const auto higher = synth(quote(female.string()), "--align " + align, "female");  // in pieces (audio alone)
+  const auto higher = synth(female, "--align " + align, "female");
   ASSERT_TRUE(higher["voice_ratio"].is_number()) << higher.dump();
   EXPECT_GT(higher["voice_ratio"].get<double>(), foreign_above);
   EXPECT_EQ(higher["method"], deaf);
   EXPECT_NE(higher["method_chosen_by"].get<std::string>().find("hear no voice"), std::string::npos)
       << higher["method_chosen_by"];
-  EXPECT_EQ(synth(quote(female.string()), "--recognize", "female-rec")["method"], list["default_recognised"]);
-  const auto asked = synth(quote(female.string()), "--align " + align + " --method dnn-window", "female-asked");
+  const auto recognised = synth(female, "--recognize", "female-rec");
+  EXPECT_EQ(recognised["method"], list["default_recognised"]);
+  EXPECT_TRUE(recognised["voice_ratio"].is_null());
+  const auto asked = synth(female, "--align " + align + " --method dnn-window", "female-asked");
   EXPECT_EQ(asked["method"], "dnn-window");
   EXPECT_TRUE(asked["voice_ratio"].is_null());
 }
