@@ -1,20 +1,20 @@
 // Whether speech sounds like the speaker a model learnt from: the audio networks map the
-// speaker's own voice to his mouth, and a voice far from it (another person, a pitch-shifted
-// take, text-to-speech) drives them much worse than the phones do (docs/methods.md, "Which
-// method for which voice").
+// speaker's own voice to the speaker's mouth, and a voice far from it (another person, a
+// pitch-shifted take, text-to-speech) drives them much worse than the phones do
+// (docs/methods.md, "Which method for which voice").
 //
 // A profile holds a sample of the speaker's speech frames (MFCC rows, whitened by their
-// covariance) and the typical distance of his own held-out speech to it. An utterance's
-// distance is the mean over its speech frames of the root mean square distance of each frame
-// to its kNearest nearest frames of the sample (in whitened units); its ratio divides that by
-// the median distance of the speaker's own held-out utterances, so the speaker's unseen
-// speech lies near 1, and a voice is taken as foreign above foreign_above(): kForeignRatio
-// for a profile of the speaker's own voice, kForeignRatioLearntVoices for one whose sample
-// holds other voices of the speaker too (the networks learnt them: --dnn-voices, and they
-// follow such voices better than the phones do). A nearest-neighbour
-// distance, not one Gaussian's: the speaker's frames lie on a thin, curved set that a voice of
-// the same loudness and spectral tilt can miss by far (the margin and the measure were chosen
-// on s1's validation sentences re-voiced, docs/methods.md).
+// covariance) and the typical distance of the speaker's own held-out speech to it. An
+// utterance's distance is the mean over its speech frames of the root mean square distance of
+// each frame to its kNearest nearest frames of the sample (in whitened units); its ratio
+// divides that by the median distance of the speaker's own held-out utterances, so the
+// speaker's unseen speech lies near 1, and a voice is taken as foreign above foreign_above():
+// kForeignRatio for a profile of the speaker's own voice, kForeignRatioLearntVoices for one
+// whose sample holds other voices of the speaker too (the networks learnt them: --dnn-voices,
+// and they follow such voices better than the phones do). A nearest-neighbour distance, not one
+// Gaussian's: the speaker's frames lie on a thin, curved set that a voice of the same loudness
+// and spectral tilt can miss by far (the margin and the measure were chosen on s1's validation
+// sentences re-voiced, docs/methods.md).
 //
 // Contract: build() requires at least max(kMinFrames, width + 1) rows of finite MFCC, all of
 // one width, whose covariance can be whitened (std::invalid_argument otherwise); the sample is
