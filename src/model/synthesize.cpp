@@ -113,9 +113,9 @@ Eigen::MatrixXd TalkingHeadModel::speech_frames(const FeatureMatrix& audio, cons
 std::optional<double> TalkingHeadModel::voice_ratio(const FeatureMatrix& audio,
                                                     const std::vector<FrameLabel>& labels) const {
   if (!voice_.calibrated() || audio.cols() != voice_.width()) return std::nullopt;
-  const auto n = std::min({labels.size(), static_cast<std::size_t>(audio.rows()), kVoiceJudgedFrames});
-  const std::vector<FrameLabel> first(labels.begin(), labels.begin() + static_cast<std::ptrdiff_t>(n));
-  return voice_.ratio(speech_frames(audio.topRows(static_cast<Eigen::Index>(n)), first));
+  // speech_frames() reads as many labels as the audio has rows: the first minute's.
+  const auto n = std::min<Eigen::Index>(audio.rows(), static_cast<Eigen::Index>(kVoiceJudgedFrames));
+  return voice_.ratio(speech_frames(audio.topRows(n), labels));
 }
 
 SynthesisResult TalkingHeadModel::animate(const std::string& name, const FeatureMatrix& audio,

@@ -188,7 +188,7 @@ class TalkingHeadModel {
   std::optional<double> voice_ratio(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) const;
   const VoiceProfile& voice_profile() const { return voice_; }
   // The rows of `audio` whose label is a phone, not SIL (what voice_ratio() and the profile's
-  // training judge a voice by).
+  // training judge a voice by); rows past either's end are not read.
   static Eigen::MatrixXd speech_frames(const FeatureMatrix& audio, const std::vector<FrameLabel>& labels);
   // Whether it holds the SSGPDM (state models); a model trained with `--methods` naming
   // other methods alone does not.

@@ -136,9 +136,7 @@ AnimationSummary Animator::animate_to(const MediaSource& media, const LabelSourc
     mfcc.emplace(media, mfcc_options, s.frames);
     // The voice judged on the line's first minute, as a whole line is.
     const std::size_t judged = std::min(s.frames, TalkingHeadModel::kVoiceJudgedFrames);
-    const std::vector<FrameLabel> first(frame_labels_of_line.begin(),
-                                        frame_labels_of_line.begin() + static_cast<std::ptrdiff_t>(judged));
-    const MethodChoice choice = choose_method(model_, o.method, s.labels, mfcc->rows(0, judged), first);
+    const MethodChoice choice = choose_method(model_, o.method, s.labels, mfcc->rows(0, judged), frame_labels_of_line);
     s.method = choice.method;
     s.chosen_by = choice.chosen_by;
     s.voice_ratio = choice.voice_ratio;
