@@ -46,7 +46,7 @@ talkhead_test(media th_media test_crafted_media)
 talkhead_test(corpus th_corpus)
 talkhead_test(audio th_audio th_corpus)
 talkhead_test(vlmm th_vlmm th_corpus)
-talkhead_test(phonetics th_phonetics)
+talkhead_test(phonetics th_phonetics th_audio)  # th_audio: re-voiced speech (shift_voice) to align
 talkhead_test(face th_face)
 talkhead_test(gp th_gp)
 talkhead_test(nn th_nn)

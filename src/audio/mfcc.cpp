@@ -25,6 +25,8 @@ void MfccOptions::validate() const {
   if (!(low_hz >= 0) || !(high_hz > low_hz) || high_hz > sample_rate / 2.0) bad("filterbank range must satisfy 0 <= low < high <= rate/2");
   if (lifter < 0) bad("lifter must be >= 0");
   if (!(pre_emphasis >= 0 && pre_emphasis < 1)) bad("pre-emphasis must be in [0, 1)");
+  if (!(frequency_warp >= kMinFrequencyWarp && frequency_warp <= kMaxFrequencyWarp))
+    bad("frequency warp must be between 0.5 and 2");
   if (transform != "legacy" && transform != "dct" && transform != "htk") bad("transform must be legacy, dct or htk");
 }
 
@@ -46,6 +48,7 @@ std::string Mfcc::settings_key() const {
   s << "mfcc1:" << o.sample_rate << ':' << o.window_s << ':' << o.hop_s << ':' << o.num_ceps << ':' << o.num_filters
     << ':' << o.low_hz << ':' << o.high_hz << ':' << o.lifter << ':' << o.pre_emphasis << ':' << o.include_c0 << ':'
     << o.cepstral_mean_norm << ':' << o.transform;
+  if (o.frequency_warp != 1.0) s << ":w" << o.frequency_warp;  // keys of unwarped features unchanged
   return s.str();
 }
 

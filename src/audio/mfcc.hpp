@@ -13,6 +13,8 @@
 
 namespace talkhead {
 
+inline constexpr double kMinFrequencyWarp = 0.5, kMaxFrequencyWarp = 2.0;
+
 struct MfccOptions {
   int sample_rate = 16000;     // audio is resampled to this rate first
   double window_s = 0.060;     // analysis window (Hamming)
@@ -26,6 +28,11 @@ struct MfccOptions {
   bool include_c0 = true;      // c0 (log energy) as the first coefficient; else c1..cN
   bool cepstral_mean_norm = false;  // subtract the per-sentence mean of each coefficient
   std::string transform = "dct";    // sphinxbase transform: legacy, dct or htk
+  // Vocal-tract-length normalisation (sphinxbase's inverse_linear warp): the mel filters'
+  // centres are placed as for frequencies divided by frequency_warp, between the same band
+  // edges, so above 1 a voice's frequencies read lower (a 1250 Hz tone read with 1.25 looks
+  // like 1170 Hz unwarped), below 1 higher. 1: none.
+  double frequency_warp = 1.0;
   // Throws InputError("options: ...") if inconsistent.
   void validate() const;
 };

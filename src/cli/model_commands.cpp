@@ -185,6 +185,7 @@ struct SynthCommand {
   ExportOptions export_options;
   bool no_smoothness = false;
   bool strict_face = false;
+  std::string frequency_warp = "1";
   LabelArgs labels;
   SynthesisOptions options;
   FrontEndArgs frontend;
@@ -241,6 +242,14 @@ int run_synth(const SynthCommand& c) {
   request.strict_face = c.strict_face;
   request.frontend = c.frontend.options();
   request.exports = c.export_options;
+  if (c.frequency_warp == "auto") {
+    request.choose_frequency_warp = true;
+  } else {
+    const std::optional<double> warp = parse_double(c.frequency_warp);
+    if (!warp || !(*warp >= kMinAlignWarp && *warp <= kMaxAlignWarp))
+      throw UsageError("--frequency-warp: '" + c.frequency_warp + "' is neither auto nor a number from 0.5 to 2");
+    request.frontend.labeler.aligner.frequency_warp = *warp;
+  }
   Shard shard;
   check_options([&] {
     if (!c.shard.empty()) shard = Shard::parse(c.shard);
@@ -595,6 +604,12 @@ void add_model_commands(CLI::App& app, Actions& actions) {
       ->capture_default_str();
   synth->add_flag("--strict-face", s->strict_face,
                   "Refuse a video whose face does not look like the model's speaker (default: a warning)");
+  synth->add_option("--frequency-warp", s->frequency_warp,
+                    "Vocal-tract-length warp of the audio the phones are aligned from (above 1 for a voice "
+                    "with higher formants than an average man's, below 1 for a deeper one), or auto: a voice "
+                    "judged unlike the speaker's has its phones aligned with the warp, of 0.88, 1 and 1.24, "
+                    "at which it lies nearest the speaker's")
+      ->capture_default_str();
   synth->add_option("--dat-fps", s->export_options.dat_fps, "Frame rate of exported .dat frame numbers")
       ->capture_default_str();
   s->frontend.add_to(synth);

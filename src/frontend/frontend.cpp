@@ -42,7 +42,7 @@ std::string FrontEnd::key_of(const SentenceFiles& s, const LabelSource& source) 
   // 2: the media policy (frame counts reconciled, frame times checked) decides what is cached.
   return std::string("sentence2|") + file_checksum(s.media) + "|" + source.describe() + "|" +
          Mfcc(options_.mfcc).settings_key() + "|" + l.dictionary.string() + "|" + l.aligner.acoustic_model.string() +
-         "|" + std::to_string(l.aligner.retry_margin_frames) + "|" + l.recognizer.phone_lm.string() +
+         "|" + std::to_string(l.aligner.retry_margin_frames) + alignment_warp_key(l.aligner) + "|" + l.recognizer.phone_lm.string() +
          (l.recognizer.context_independent ? "|ci" : "|cd") +
          // A transcript longer than this is aligned in windows.
          (source.kind == LabelSource::Kind::transcript ? "|" + transcript_alignment_key(l.aligner) : "") +

@@ -110,8 +110,12 @@ PhoneAligner::PhoneAligner(std::shared_ptr<const PronouncingDictionary> dictiona
     : dictionary_(std::move(dictionary)), options_(std::move(options)) {
   if (!(options_.stand_in_weight >= 1e-30 && options_.stand_in_weight <= 1))
     throw std::invalid_argument("AlignerOptions::stand_in_weight must be in [1e-30, 1]");
+  if (!(options_.frequency_warp >= kMinAlignWarp && options_.frequency_warp <= kMaxAlignWarp))
+    throw std::invalid_argument("AlignerOptions::frequency_warp must be in [0.5, 2]");
   model_dir_ = options_.acoustic_model.empty() ? detail::default_acoustic_model() : options_.acoustic_model;
-  decoder_ = std::make_unique<detail::SphinxDecoder>(model_dir_, detail::SphinxDecoder::PhoneSearch{});
+  detail::SphinxDecoder::PhoneSearch alignment;
+  alignment.frequency_warp = options_.frequency_warp;  // the scorer reads the cepstra this one computes
+  decoder_ = std::make_unique<detail::SphinxDecoder>(model_dir_, alignment);
 }
 
 PhoneAligner::~PhoneAligner() = default;
@@ -569,6 +573,10 @@ std::string transcript_alignment_key(const AlignerOptions& o) {
   // 1: stand-ins and unmatched words.
   return fmt::format("transcript1|w{}|s{}|u{}", o.single_pass_seconds, o.stand_in_weight,
                      o.find_unmatched ? o.unmatched_score : -1.0);
+}
+
+std::string alignment_warp_key(const AlignerOptions& o) {
+  return o.frequency_warp == 1.0 ? "" : fmt::format("|vtln{}", o.frequency_warp);  // unwarped keys as before
 }
 
 std::vector<std::pair<std::string, Pronunciation>> words_and_phones(const PhoneAlignment& alignment) {

@@ -41,7 +41,14 @@ struct AlignerOptions {
   // stand-ins are unmatched: for animation, which moves the mouth alike either way (an
   // unmatched word keeps its phones) and is wanted fast; training needs the check.
   bool find_unmatched = true;
+  // Vocal-tract-length normalisation of the audio before alignment (sphinxbase's
+  // inverse_linear warp of the filterbank, 1 for none): above 1 a voice's frequencies read
+  // lower, so a voice with higher formants than the acoustic model's (a woman's, a child's)
+  // aligns better; below 1 a deeper one (docs/methods.md, "Which method for which voice").
+  // In [kMinAlignWarp, kMaxAlignWarp] (std::invalid_argument otherwise).
+  double frequency_warp = 1.0;
 };
+inline constexpr double kMinAlignWarp = 0.5, kMaxAlignWarp = 2.0;
 
 // What happened while aligning, summed over calls.
 struct AlignStats {
@@ -120,6 +127,8 @@ class PhoneRecognizer {
 // What decides a transcript's alignment beyond the dictionary and acoustic model, with the
 // version of the rules, for cache keys.
 std::string transcript_alignment_key(const AlignerOptions& options);
+// What the frequency warp adds to any alignment's cache key ("" for none).
+std::string alignment_warp_key(const AlignerOptions& options);
 
 // The pronunciation the phones of each word form, word by word (silence excluded).
 std::vector<std::pair<std::string, Pronunciation>> words_and_phones(const PhoneAlignment& alignment);

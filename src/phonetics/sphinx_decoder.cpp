@@ -15,6 +15,8 @@
 #include <mutex>
 #include <type_traits>
 
+#include <fmt/format.h>
+
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "phonetics/phones.hpp"
@@ -76,6 +78,11 @@ void SphinxDecoder::init() {
                          "-bestpath", "no", "-remove_silence", "no", "-dither", "no", nullptr);
   }
   if (!config) throw InputError(hmm, "PocketSphinx rejected the decoder configuration");
+  if (search.frequency_warp != 1.0) {
+    const std::string warp = fmt::format("{}", search.frequency_warp);
+    cmd_ln_set_str_r(config, "-warp_type", "inverse_linear");
+    cmd_ln_set_str_r(config, "-warp_params", warp.c_str());
+  }
   ps_ = ps_init(config);
   cmd_ln_free_r(config);
   if (!ps_) throw InputError(hmm, "PocketSphinx could not load the acoustic model");

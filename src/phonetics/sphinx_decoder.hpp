@@ -49,6 +49,10 @@ class SphinxDecoder {
     // frame against its best scored senone). Slower; off for alignment itself, whose labels it
     // changes at near-ties.
     bool all_senones = false;
+    // The front end's vocal-tract-length warp (sphinxbase's inverse_linear, as
+    // audio/mfcc.hpp's MfccOptions::frequency_warp), 1 for none: above 1, cepstra() of a
+    // voice with higher formants than the acoustic model's speakers read nearer theirs.
+    double frequency_warp = 1.0;
   };
   SphinxDecoder(const std::filesystem::path& model_dir, const PhoneSearch& phones);
   ~SphinxDecoder();

@@ -93,6 +93,7 @@ AnimationSummary summary_of(const Animation& a, std::vector<std::filesystem::pat
   s.method = a.method;
   s.chosen_by = a.chosen_by;
   s.voice_ratio = a.voice_ratio;
+  s.frequency_warp = a.frequency_warp;
   s.labels = a.labels;
   s.frames = static_cast<std::size_t>(a.params.rows());
   s.unseen_phone_frames = a.synthesis.unseen_phone_frames;
@@ -131,15 +132,25 @@ AnimationSummary Animator::animate_to(const MediaSource& media, const LabelSourc
     Labeler labeler(o.frontend.labeler);
     const PhoneAlignment alignment = labeler.label(audio, labels, media.name());
     s.frames = media_frame_count(media, audio.skip_to_end());
-    const std::vector<FrameLabel> frame_labels_of_line = frame_labels(alignment, s.frames);
-    phones.emplace(frame_labels_of_line);
+    std::vector<FrameLabel> frame_labels_of_line = frame_labels(alignment, s.frames);
     mfcc.emplace(media, mfcc_options, s.frames);
     // The voice judged on the line's first minute, as a whole line is.
     const std::size_t judged = std::min(s.frames, TalkingHeadModel::kVoiceJudgedFrames);
-    const MethodChoice choice = choose_method(model_, o.method, s.labels, mfcc->rows(0, judged), frame_labels_of_line);
+    auto warped_audio = [&](double warp) {
+      MfccOptions warped = mfcc_options;
+      warped.frequency_warp = warp;
+      return MfccWindow(media, warped, s.frames).rows(0, judged);
+    };
+    MethodChoice choice =
+        choose_method(model_, o.method, s.labels, mfcc->rows(0, judged), frame_labels_of_line, warped_audio, o.choose_frequency_warp);
+    frame_labels_of_line = labels_for_choice(choice, std::move(frame_labels_of_line),
+                                             [&] { return AudioReader(media, 16000); }, labels, o, media);
+    phones.emplace(frame_labels_of_line);
     s.method = choice.method;
     s.chosen_by = choice.chosen_by;
     s.voice_ratio = choice.voice_ratio;
+    s.frequency_warp = choice.frequency_warp;
+    if (!s.frequency_warp && s.labels == LabelOrigin::aligned) s.frequency_warp = o.frontend.labeler.aligner.frequency_warp;
     synthesis.emplace(model_, s.method, o.synthesis, frame_labels_of_line, [&](std::size_t first, std::size_t last) {
       return LineInputs{mfcc->rows(first, last), phones->slice(first, last)};
     });

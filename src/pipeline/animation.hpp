@@ -36,6 +36,11 @@ struct AnimateOptions {
   // A video whose face fits the AAM far worse than the speaker's own videos
   // (TalkingHeadModel::face_psnr_threshold) is animated with a warning; strict: an InputError.
   bool strict_face = false;
+  // A voice judged unlike the speaker's and animated from its phones has them aligned again
+  // with the frequency warp at which it lies nearest the speaker's (pipeline/animator_parts.hpp;
+  // off by default: on s1's re-voiced validation sentences it helped some voices' lips and cost
+  // others', docs/methods.md). A fixed warp for every line is frontend.labeler.aligner's.
+  bool choose_frequency_warp = false;
   ProgressHook progress;       // may be empty
   // Animator::animate_to: frames synthesised at a time (60 s); >= 1.
   std::size_t piece_frames = 1500;
@@ -47,6 +52,8 @@ struct Animation {
   // Without a method asked for: how far the voice lies from the speaker's
   // (TalkingHeadModel::voice_ratio; unknown for a model without a voice profile or too little speech).
   std::optional<double> voice_ratio;
+  // The frequency warp the line's phones were aligned with (1: none); unset for recognised phones.
+  std::optional<double> frequency_warp;
   LabelOrigin labels = LabelOrigin::aligned;
   SentenceData input;     // the media's features and per-frame labels
   SynthesisResult synthesis;
@@ -65,6 +72,7 @@ struct Animation {
 struct AnimationSummary {
   std::string method, chosen_by;  // as Animation's
   std::optional<double> voice_ratio;  // as Animation's (judged on the first piece)
+  std::optional<double> frequency_warp;  // as Animation's
   LabelOrigin labels = LabelOrigin::aligned;
   std::size_t frames = 0;
   std::size_t unseen_phone_frames = 0;  // frames whose phone the model never saw

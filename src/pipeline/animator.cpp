@@ -102,10 +102,22 @@ Animation Animator::animate(const MediaSource& media, const LabelSource& labels,
   frontend_options.labeler.aligner.find_unmatched = false;  // the mouth moves alike: the fast way
   FrontEnd frontend(frontend_options, Cache());
   a.input = frontend.media(media, labels);
-  const MethodChoice choice = choose_method(model_, o.method, a.labels, a.input.audio, a.input.labels);
+  std::optional<Audio> audio;  // decoded again only for a voice unlike the speaker's
+  auto warped_audio = [&](double warp) {
+    if (!audio) audio = decode_audio(media, frontend_options.mfcc.sample_rate);
+    MfccOptions warped = frontend_options.mfcc;
+    warped.frequency_warp = warp;
+    return Mfcc(warped).compute(*audio, std::min(a.input.frames, TalkingHeadModel::kVoiceJudgedFrames), media.name());
+  };
+  MethodChoice choice = choose_method(model_, o.method, a.labels, a.input.audio, a.input.labels, warped_audio,
+                                       o.choose_frequency_warp);
+  a.input.labels = labels_for_choice(choice, std::move(a.input.labels), [&] { return AudioReader(media, 16000); },
+                                     labels, o, media);
   a.method = choice.method;
   a.chosen_by = choice.chosen_by;
   a.voice_ratio = choice.voice_ratio;
+  a.frequency_warp = choice.frequency_warp;
+  if (!a.frequency_warp && a.labels == LabelOrigin::aligned) a.frequency_warp = o.frontend.labeler.aligner.frequency_warp;
   report_progress(o, "synthesis", 0.3);
   a.synthesis = model_.animate(a.method, a.input.audio, a.input.labels, o.synthesis);
   const auto& aam = model_.aam();

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "core/error.hpp"
+#include "phonetics/labeler.hpp"
 #include "pipeline/params_csv.hpp"
 
 namespace talkhead {
@@ -15,17 +17,37 @@ void report_progress(const AnimateOptions& o, const std::string& stage, double f
 
 MethodChoice choose_method(const TalkingHeadModel& model, const std::string& asked, LabelOrigin origin) {
   // A name or an alias; an unknown one is InputError("method", ...), listing the model's methods.
-  if (!asked.empty()) return {model.method(asked).name(), "--method", std::nullopt};
+  if (!asked.empty()) return {model.method(asked).name(), "--method", std::nullopt, std::nullopt};
   const std::string why = !model.method_scores().empty()
                               ? std::string("best validation ACC with ") + to_string(origin) + " labels"
                           : model.has_state_models()
                               ? std::string("the paper's method (the model holds no validation scores)")
                               : std::string("the model's first method (it holds no validation scores, nor the SSGPDM)");
-  return {model.default_method(origin), why, std::nullopt};
+  return {model.default_method(origin), why, std::nullopt, std::nullopt};
 }
 
+namespace {
+
+// Of 1 and kAlignmentWarps, the warp at which the voice lies nearest the speaker's (ratio at 1:
+// `unwarped`); ties keep the earlier, so 1 unless another is nearer.
+double nearest_voice_warp(const TalkingHeadModel& model, double unwarped, const std::vector<FrameLabel>& labels,
+                          const WarpedAudio& judged_audio_at) {
+  double best = 1.0, nearest = unwarped;
+  for (const double warp : kAlignmentWarps) {
+    const std::optional<double> ratio = model.voice_ratio(judged_audio_at(warp), labels);
+    if (ratio && *ratio < nearest) {
+      best = warp;
+      nearest = *ratio;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
 MethodChoice choose_method(const TalkingHeadModel& model, const std::string& asked, LabelOrigin origin,
-                           const FeatureMatrix& audio, const std::vector<FrameLabel>& labels) {
+                           const FeatureMatrix& audio, const std::vector<FrameLabel>& labels,
+                           const WarpedAudio& judged_audio_at, bool choose_warp) {
   MethodChoice choice = choose_method(model, asked, origin);
   if (!asked.empty() || origin != LabelOrigin::aligned) return choice;
   choice.voice_ratio = model.voice_ratio(audio, labels);
@@ -34,11 +56,34 @@ MethodChoice choose_method(const TalkingHeadModel& model, const std::string& ask
   const std::string method = model.default_method(origin, true);
   const MethodType* type = find_method_type(method);
   if (!type || !hears_no_voice(*type)) return choice;  // the model holds no such method with a score
+  const std::optional<double> warp =
+      choose_warp ? std::optional(nearest_voice_warp(model, *choice.voice_ratio, labels, judged_audio_at)) : std::nullopt;
   return {method,
           fmt::format("best validation ACC of the methods that hear no voice: the voice lies {:.2f} times as far "
-                      "from the speaker's as the speaker's own unseen speech (foreign above {:.2f})",
-                      *choice.voice_ratio, voice.foreign_above()),
-          choice.voice_ratio};
+                      "from the speaker's as the speaker's own unseen speech (foreign above {:.2f}){}",
+                      *choice.voice_ratio, voice.foreign_above(),
+                      !warp || *warp == 1.0
+                          ? std::string()
+                          : fmt::format("; its phones aligned with the frequency warp {:.2f}", *warp)),
+          choice.voice_ratio, warp};
+}
+
+std::vector<FrameLabel> labels_for_choice(MethodChoice& choice, std::vector<FrameLabel> labels,
+                                          const std::function<AudioReader()>& audio, const LabelSource& source,
+                                          const AnimateOptions& o, const MediaSource& media) {
+  if (!choice.frequency_warp || *choice.frequency_warp == o.frontend.labeler.aligner.frequency_warp) return labels;
+  LabelerOptions warped = o.frontend.labeler;
+  warped.aligner.find_unmatched = false;  // as the line's first alignment: the mouth moves alike
+  warped.aligner.frequency_warp = *choice.frequency_warp;
+  try {
+    AudioReader reader = audio();
+    return frame_labels(Labeler(warped).label(reader, source, media.name()), labels.size());
+  } catch (const InputError& e) {
+    media.warn(fmt::format("its phones could not be aligned with the frequency warp {:.2f} ({}): aligned without",
+                           *choice.frequency_warp, e.problem()));
+    choice.frequency_warp = o.frontend.labeler.aligner.frequency_warp;
+    return labels;
+  }
 }
 
 Eigen::RowVectorXd landmark_row(const AppearanceModel& aam, const Eigen::RowVectorXd& params, const Similarity& pose) {

@@ -1,6 +1,7 @@
 // Internal to the pipeline: what Animator's whole-line and piece-at-a-time paths share.
 #pragma once
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -17,6 +18,7 @@ void report_progress(const AnimateOptions& o, const std::string& stage, double f
 struct MethodChoice {
   std::string method, chosen_by;      // as Animation's
   std::optional<double> voice_ratio;  // as Animation's
+  std::optional<double> frequency_warp;  // as Animation's: the phones are to be aligned again with it
 };
 // The method asked for, or the model's best for labels of this origin, with why it was chosen
 // (an unknown name is InputError("method", ...): called before any work).
@@ -25,8 +27,25 @@ MethodChoice choose_method(const TalkingHeadModel& model, const std::string& ask
 // labels, its voice judged (TalkingHeadModel::voice_ratio), and a voice unlike the speaker's
 // (VoiceProfile::is_foreign) animated by the best method that hears no voice
 // (TalkingHeadModel::default_method). Both paths of an Animator choose by it.
+// With `choose_warp` (AnimateOptions::choose_frequency_warp), a voice so animated has its
+// phones aligned again with the frequency warp, of 1 and kAlignmentWarps, at which the voice
+// lies nearest the speaker's: `judged_audio_at(warp)` gives the MFCC the voice is judged on (the
+// rows of `audio`) with the filterbank so warped. The profile tells a voice's formants higher
+// or lower than the speaker's, not by how much; the warps were chosen on s1's validation
+// sentences re-voiced, where they helped some voices' lips and not others' (docs/methods.md).
+inline constexpr double kAlignmentWarps[] = {0.88, 1.24};
+using WarpedAudio = std::function<FeatureMatrix(double warp)>;
 MethodChoice choose_method(const TalkingHeadModel& model, const std::string& asked, LabelOrigin origin,
-                           const FeatureMatrix& audio, const std::vector<FrameLabel>& labels);
+                           const FeatureMatrix& audio, const std::vector<FrameLabel>& labels,
+                           const WarpedAudio& judged_audio_at, bool choose_warp);
+
+// The line's labels aligned again with `choice`'s frequency warp, when it has one other than
+// the options' (o.frontend.labeler.aligner.frequency_warp), from `audio` (16 kHz, read from its
+// start); `labels` as they are otherwise, or when the warped alignment fails (with a warning;
+// choice's warp is then the options').
+std::vector<FrameLabel> labels_for_choice(MethodChoice& choice, std::vector<FrameLabel> labels,
+                                          const std::function<AudioReader()>& audio, const LabelSource& source,
+                                          const AnimateOptions& o, const MediaSource& media);
 
 // An animation's two tables, params.csv and landmarks.csv, written a frame at a time, so that
 // a line of any length needs memory for one row, not for the tables. add() frames in order;

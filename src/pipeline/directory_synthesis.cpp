@@ -15,6 +15,7 @@ DirectorySynthesis synthesize_to_directory(const Animator& animator, const Media
   options.synthesis = request.synthesis;
   options.frontend = request.frontend;
   options.strict_face = request.strict_face;
+  options.choose_frequency_warp = request.choose_frequency_warp;
   options.progress = request.progress;
   options.render = false;  // write() draws the video as it encodes it: memory bounded by a batch
   DirectorySynthesis d;

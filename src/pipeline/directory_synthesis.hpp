@@ -22,6 +22,7 @@ struct SynthRequest {
   FrontEndOptions frontend;    // MFCC and labelling
   ExportOptions exports;       // none by default
   bool strict_face = false;    // AnimateOptions::strict_face
+  bool choose_frequency_warp = false;  // AnimateOptions::choose_frequency_warp
   ProgressHook progress;       // AnimateOptions::progress: false stops the work (Cancelled)
 };
 

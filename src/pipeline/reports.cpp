@@ -58,6 +58,7 @@ nlohmann::json synthesis_json(const DirectorySynthesis& d, const std::filesystem
                       {"method", s.method},
                       {"method_chosen_by", s.chosen_by},
                       {"voice_ratio", s.voice_ratio ? nlohmann::json(*s.voice_ratio) : nlohmann::json()},
+                      {"frequency_warp", s.frequency_warp ? nlohmann::json(*s.frequency_warp) : nlohmann::json()},
                       {"labels", to_string(s.labels)},
                       {"unseen_phone_frames", s.unseen_phone_frames},
                       {"video", d.video.string()},

@@ -42,6 +42,7 @@ json frames_json(const Animation& a, const LipSync& sync, const TalkingHeadModel
   const RgbImage& bg = model.background();
   json j = {{"method", a.method},         {"method_chosen_by", a.chosen_by},
             {"voice_ratio", a.voice_ratio ? json(*a.voice_ratio) : json()},
+            {"frequency_warp", a.frequency_warp ? json(*a.frequency_warp) : json()},
             {"labels", to_string(a.labels)}, {"fps", kFrameRate},
             {"frames", a.params.rows()},  {"width", bg.width},
             {"height", bg.height},        {"landmark_ids", model.output_landmark_ids()},

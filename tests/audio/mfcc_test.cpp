@@ -38,6 +38,47 @@ TEST(Mfcc, PureToneMatchesMelFilterPosition) {
   for (int k = 2; k < 23; ++k) EXPECT_NEAR((f.row(k) - f.row(12)).norm(), 0.0, 1e-2) << k;
 }
 
+TEST(Mfcc, AFrequencyWarpAboveOneReadsFrequenciesLowerAndBelowOneHigher) {
+  auto tone = [](double hz) {
+    Audio a;
+    a.sample_rate = 16000;
+    for (int i = 0; i < 16000; ++i) a.samples.push_back(0.5f * std::sin(2 * M_PI * hz * i / 16000.0));
+    return a;
+  };
+  // The cepstra of the middle frame without c0 (the filters' widths change with the warp).
+  auto shape = [](const FeatureMatrix& f) { return Eigen::RowVectorXd(f.row(12).tail(19)); };
+  // The unwarped tone, on a 10 Hz grid, whose cepstra are nearest those of 1250 Hz read so warped.
+  auto read_as = [&](double warp) {
+    MfccOptions o;
+    o.frequency_warp = warp;
+    const Eigen::RowVectorXd x = shape(Mfcc(o).compute(tone(1250), 25, "tone"));
+    double nearest = 0, distance = 1e300;
+    for (double hz = 500; hz <= 2500; hz += 10)
+      if (const double d = (x - shape(Mfcc().compute(tone(hz), 25, "tone"))).norm(); d < distance) {
+        distance = d;
+        nearest = hz;
+      }
+    return nearest;
+  };
+  EXPECT_EQ(read_as(1.0), 1250);
+  // The band's edges stay where they are, so a tone inside it moves by less than the factor.
+  const double lower = read_as(1.25), higher = read_as(0.8);
+  EXPECT_LT(lower, 1210);
+  EXPECT_GT(lower, 1000);
+  EXPECT_GT(higher, 1290);
+  EXPECT_LT(higher, 1562);
+  MfccOptions warped;
+  warped.frequency_warp = 1.25;
+  EXPECT_NE(Mfcc(warped).settings_key(), Mfcc().settings_key());
+  MfccOptions unwarped;
+  unwarped.frequency_warp = 1.0;
+  EXPECT_EQ(Mfcc(unwarped).settings_key(), Mfcc().settings_key());
+  for (double bad : {0.3, 2.5, std::nan("")}) {
+    warped.frequency_warp = bad;
+    EXPECT_THROW(Mfcc{warped}, InputError) << bad;
+  }
+}
+
 TEST(Mfcc, CepstralMeanNormalisationZeroesTheMean) {
   MfccOptions o;
   o.cepstral_mean_norm = true;

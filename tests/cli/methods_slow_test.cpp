@@ -135,9 +135,26 @@ TEST(CliMethods, AVoiceUnlikeTheSpeakersIsAnimatedByAMethodThatHearsNoVoice) {
   EXPECT_EQ(higher["method"], deaf);
   EXPECT_NE(higher["method_chosen_by"].get<std::string>().find("hear no voice"), std::string::npos)
       << higher["method_chosen_by"];
+  EXPECT_EQ(higher["frequency_warp"], 1.0);  // aligned as it is unless asked
+  // --frequency-warp auto: the higher voice lies nearest the speaker's read lower (1.24), so its
+  // phones are aligned again so; the speaker's own voice is not judged foreign and keeps them.
+  const auto warped = synth(female, "--align " + align + " --frequency-warp auto", "female-warped");
+  EXPECT_EQ(warped["method"], deaf);
+  EXPECT_EQ(warped["frequency_warp"], 1.24) << warped.dump();
+  EXPECT_NE(warped["method_chosen_by"].get<std::string>().find("frequency warp 1.24"), std::string::npos)
+      << warped["method_chosen_by"];
+  EXPECT_EQ(synth(own_wav, "--align " + align + " --frequency-warp auto", "own-warped")["frequency_warp"], 1.0);
+  EXPECT_EQ(synth(female, "--align " + align + " --frequency-warp 1.1", "female-fixed")["frequency_warp"], 1.1);
+  for (const std::string bad : {"high", "0.2", "nan"}) {
+    auto r = run_talkhead("-q synth --model " + quote(t.model.string()) + " " + quote(female.string()) +
+                          " --align " + align + " --frequency-warp " + bad + " -o " + quote((t.dir / "bad-warp").string()));
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--frequency-warp"), std::string::npos) << r.err;
+  }
   const auto recognised = synth(female, "--recognize", "female-rec");
   EXPECT_EQ(recognised["method"], list["default_recognised"]);
   EXPECT_TRUE(recognised["voice_ratio"].is_null());
+  EXPECT_TRUE(recognised["frequency_warp"].is_null());
   const auto asked = synth(female, "--align " + align + " --method dnn-window", "female-asked");
   EXPECT_EQ(asked["method"], "dnn-window");
   EXPECT_TRUE(asked["voice_ratio"].is_null());

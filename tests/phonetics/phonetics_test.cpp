@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <set>
 
+#include "audio/voice_shift.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "corpus/labels.hpp"
@@ -412,4 +414,43 @@ TEST(PhoneAligner, AStretchOfWrongTranscriptIsLabelledUnmatched) {
       << after_wrong << " of " << after << " frames after the stretch differ unflagged";
   std::cerr << "unmatched " << aligner.stats().unmatched << " words, left out " << aligner.stats().left_out
             << "; after the stretch " << after_wrong << " of " << after << " frames differ unflagged\n";
+}
+
+// A voice 7 semitones higher, formants 3 (s1's sentences through Rubber Band), aligned from its
+// transcript with the frequency warp 1.24: the warp reaches the decoder (the phones move), the
+// alignment stays whole and tidy, and GRID's word frames get their word at least as often as
+// without (on s1's 22 validation sentences so re-voiced, 0.678 of them without and 0.738 with:
+// docs/methods.md; these sentences align well either way).
+TEST(PhoneAligner, AHigherVoiceIsAlignedWithTheFrequencyWarp) {
+  EXPECT_THROW(PhoneAligner(shared_dictionary(), AlignerOptions{.frequency_warp = 0.4}), std::invalid_argument);
+  LabelerOptions warped;
+  warped.aligner.frequency_warp = 1.24;
+  Labeler plain_labeler, warped_labeler(warped);
+  std::size_t frames = 0, plain_right = 0, warped_right = 0, moved = 0;
+  for (const std::string name : {"bbaf3s", "bgia5a", "lgbs7s", "pgik1a", "prii9a", "sban3s"}) {
+    SCOPED_TRACE(name);
+    const Audio higher = shift_voice(decode_audio(test::mini_video(name), 16000), VoiceShift::parse("7:3"));
+    const Segments words = read_grid_align(mini_align(name));
+    std::string transcript;
+    for (const auto& w : words)
+      if (!is_silence_word(w.label)) transcript += w.label + " ";
+    const LabelSource source{LabelSource::Kind::transcript, transcript};
+    const auto plain = plain_labeler.label(higher, source, name), read_warped = warped_labeler.label(higher, source, name);
+    expect_tidy(read_warped);
+    EXPECT_EQ(speech_of(read_warped).size(), speech_of(plain).size());  // every word, one pronunciation each
+    for (std::size_t i = 0; i < std::min(plain.size(), read_warped.size()); ++i)
+      moved += std::abs(plain[i].start - read_warped[i].start) > 1e-9;
+    const auto plain_frames = frame_labels(plain, 75), warped_frames = frame_labels(read_warped, 75);
+    for (const auto& w : words) {
+      if (is_silence_word(w.label)) continue;
+      for (auto k = static_cast<std::size_t>(std::lround(w.start * 25)); k < std::min<std::size_t>(75, std::lround(w.end * 25)); ++k) {
+        ++frames;
+        plain_right += plain_frames[k].word == w.label;
+        warped_right += warped_frames[k].word == w.label;
+      }
+    }
+  }
+  EXPECT_GT(moved, 0u);
+  ASSERT_GT(frames, 150u);
+  EXPECT_GE(warped_right, plain_right) << plain_right << " and " << warped_right << " of " << frames;
 }
