@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace talkhead::detail {
 
@@ -26,11 +27,14 @@ FrontEndPtr make_front_end(const MfccOptions& o, int ncep, int nfft) {
                                  "-alpha", alpha.c_str(), "-transform", o.transform.c_str(), "-remove_noise", "no",
                                  "-remove_silence", "no", "-dither", "no", "-vad_startspeech", "1", "-vad_prespeech", "0", nullptr);
   if (!config) throw InputError("options", "sphinxbase rejected the MFCC settings");
-  if (o.frequency_warp != 1.0) {
-    cmd_ln_set_str_r(config, "-warp_type", "inverse_linear");
-    cmd_ln_set_str_r(config, "-warp_params", f(o.frequency_warp).c_str());
+  // Always set: sphinxbase keeps the last warp it parsed and skips an equal one (core/parallel.hpp).
+  cmd_ln_set_str_r(config, "-warp_type", "inverse_linear");
+  cmd_ln_set_str_r(config, "-warp_params", f(o.frequency_warp).c_str());
+  fe_t* fe = nullptr;
+  {
+    const std::lock_guard hold(sphinx_front_end_lock());
+    fe = fe_init_auto_r(config);
   }
-  fe_t* fe = fe_init_auto_r(config);
   cmd_ln_free_r(config);  // fe_init_auto_r retains it
   if (!fe) throw InputError("options", "sphinxbase could not initialise the front end with these MFCC settings");
   return FrontEndPtr(fe);

@@ -18,6 +18,7 @@ namespace {
 struct LabelCommand {
   std::string media, output, dictionary;
   bool frames = false, triphones = false;
+  double frequency_warp = 1.0;
   LabelArgs labels;
 };
 
@@ -25,8 +26,11 @@ int run_label(const LabelCommand& c) {
   LabelSource source = c.labels.source(true);
   if (!c.output.empty() && !std::filesystem::is_directory(std::filesystem::absolute(c.output).parent_path()))
     throw InputError(c.output, "output directory does not exist");
+  if (!(c.frequency_warp >= kMinAlignWarp && c.frequency_warp <= kMaxAlignWarp))
+    throw UsageError("--frequency-warp: must be from 0.5 to 2");
   LabelerOptions options;
   options.dictionary = c.dictionary;
+  options.aligner.frequency_warp = c.frequency_warp;
   options.recognizer.context_independent = !c.triphones;
   const MediaLabels labelled = label_media(c.media, source, options, c.frames);
   const PhoneAlignment& phones = labelled.phones;
@@ -55,6 +59,10 @@ void add_label_command(CLI::App& app, Actions& actions) {
   cmd->add_option("-o,--output", c->output, "HTK .lab file to write (100 ns units)");
   cmd->add_flag("--frames", c->frames, "Print one line per 25 Hz frame: INDEX<TAB>PHONE<TAB>WORD");
   cmd->add_option("--dict", c->dictionary, "CMUdict-format pronouncing dictionary (default: pocketsphinx-en-us's)");
+  cmd->add_option("--frequency-warp", c->frequency_warp,
+                  "Vocal-tract-length warp of the audio the phones are aligned from: above 1 for a voice with "
+                  "higher formants than an average man's, below 1 for a deeper one (1: none)")
+      ->capture_default_str();
   cmd->add_flag("--triphones", c->triphones, "Recognition with triphones (40x slower; not more accurate on GRID)");
   actions.push_back({cmd, [c] { return run_label(*c); }});
 }

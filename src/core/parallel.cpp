@@ -46,4 +46,9 @@ Eigen::MatrixXd transpose_product(const Eigen::MatrixXd& A, const Eigen::MatrixX
   return out;
 }
 
+std::mutex& sphinx_front_end_lock() {
+  static std::mutex lock;
+  return lock;
+}
+
 }  // namespace talkhead

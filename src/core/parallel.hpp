@@ -6,6 +6,7 @@
 // 6.6 s on 2 cores). A SerialBlas guard makes BLAS single-threaded for its scope, so the
 // outer loop owns the cores; outside any guard, BLAS uses all cores for one large product.
 #pragma once
+#include <mutex>
 #include <Eigen/Core>
 #include <exception>
 
@@ -58,5 +59,11 @@ void parallel_for(Eigen::Index n, Body&& body) {
 // Rows are summed in fixed blocks, the blocks in parallel with serial BLAS, then added in
 // block order. Requires A.rows() == B.rows().
 Eigen::MatrixXd transpose_product(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B);
+
+// sphinxbase keeps the frequency warp of the front end it is building in process-wide globals
+// (fe_warp_inverse_linear.c, read while the filterbank is made): every sphinxbase front end
+// (audio's MFCC, phonetics' decoders) is built holding this lock, with its warp set
+// explicitly (1 for none), so that a warp never reaches another front end.
+std::mutex& sphinx_front_end_lock();
 
 }  // namespace talkhead

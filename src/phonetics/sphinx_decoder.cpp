@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "core/text.hpp"
 #include "phonetics/phones.hpp"
 
@@ -78,12 +79,14 @@ void SphinxDecoder::init() {
                          "-bestpath", "no", "-remove_silence", "no", "-dither", "no", nullptr);
   }
   if (!config) throw InputError(hmm, "PocketSphinx rejected the decoder configuration");
-  if (search.frequency_warp != 1.0) {
-    const std::string warp = fmt::format("{}", search.frequency_warp);
-    cmd_ln_set_str_r(config, "-warp_type", "inverse_linear");
-    cmd_ln_set_str_r(config, "-warp_params", warp.c_str());
+  // Always set: sphinxbase keeps the last warp it parsed and skips an equal one (core/parallel.hpp).
+  const std::string warp = fmt::format("{}", search.frequency_warp);
+  cmd_ln_set_str_r(config, "-warp_type", "inverse_linear");
+  cmd_ln_set_str_r(config, "-warp_params", warp.c_str());
+  {
+    const std::lock_guard hold(sphinx_front_end_lock());
+    ps_ = ps_init(config);
   }
-  ps_ = ps_init(config);
   cmd_ln_free_r(config);
   if (!ps_) throw InputError(hmm, "PocketSphinx could not load the acoustic model");
   // feat.params asks for batch CMN per decoded chunk; cepstra() normalises over the whole

@@ -144,7 +144,8 @@ AnimationSummary Animator::animate_to(const MediaSource& media, const LabelSourc
     MethodChoice choice =
         choose_method(model_, o.method, s.labels, mfcc->rows(0, judged), frame_labels_of_line, warped_audio, o.choose_frequency_warp);
     frame_labels_of_line = labels_for_choice(choice, std::move(frame_labels_of_line),
-                                             [&] { return AudioReader(media, 16000); }, labels, o, media);
+                                             [&] { return AudioReader(media, 16000); }, labels,
+                                             o.frontend.labeler, media);
     phones.emplace(frame_labels_of_line);
     s.method = choice.method;
     s.chosen_by = choice.chosen_by;

@@ -38,8 +38,8 @@ struct AnimateOptions {
   bool strict_face = false;
   // A voice judged unlike the speaker's and animated from its phones has them aligned again
   // with the frequency warp at which it lies nearest the speaker's (pipeline/animator_parts.hpp;
-  // off by default: on s1's re-voiced validation sentences it helped some voices' lips and cost
-  // others', docs/methods.md). A fixed warp for every line is frontend.labeler.aligner's.
+  // off by default: measured on s1's re-voiced validation sentences only, docs/methods.md). A
+  // fixed warp for every line is frontend.labeler.aligner's.
   bool choose_frequency_warp = false;
   ProgressHook progress;       // may be empty
   // Animator::animate_to: frames synthesised at a time (60 s); >= 1.

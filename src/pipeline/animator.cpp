@@ -112,7 +112,7 @@ Animation Animator::animate(const MediaSource& media, const LabelSource& labels,
   MethodChoice choice = choose_method(model_, o.method, a.labels, a.input.audio, a.input.labels, warped_audio,
                                        o.choose_frequency_warp);
   a.input.labels = labels_for_choice(choice, std::move(a.input.labels), [&] { return AudioReader(media, 16000); },
-                                     labels, o, media);
+                                     labels, frontend_options.labeler, media);
   a.method = choice.method;
   a.chosen_by = choice.chosen_by;
   a.voice_ratio = choice.voice_ratio;

@@ -70,10 +70,9 @@ MethodChoice choose_method(const TalkingHeadModel& model, const std::string& ask
 
 std::vector<FrameLabel> labels_for_choice(MethodChoice& choice, std::vector<FrameLabel> labels,
                                           const std::function<AudioReader()>& audio, const LabelSource& source,
-                                          const AnimateOptions& o, const MediaSource& media) {
-  if (!choice.frequency_warp || *choice.frequency_warp == o.frontend.labeler.aligner.frequency_warp) return labels;
-  LabelerOptions warped = o.frontend.labeler;
-  warped.aligner.find_unmatched = false;  // as the line's first alignment: the mouth moves alike
+                                          const LabelerOptions& first, const MediaSource& media) {
+  if (!choice.frequency_warp || *choice.frequency_warp == first.aligner.frequency_warp) return labels;
+  LabelerOptions warped = first;  // as the line's first alignment, but for the warp
   warped.aligner.frequency_warp = *choice.frequency_warp;
   try {
     AudioReader reader = audio();
@@ -81,7 +80,8 @@ std::vector<FrameLabel> labels_for_choice(MethodChoice& choice, std::vector<Fram
   } catch (const InputError& e) {
     media.warn(fmt::format("its phones could not be aligned with the frequency warp {:.2f} ({}): aligned without",
                            *choice.frequency_warp, e.problem()));
-    choice.frequency_warp = o.frontend.labeler.aligner.frequency_warp;
+    choice.frequency_warp = first.aligner.frequency_warp;
+    choice.chosen_by += " (that alignment failed: its phones as first aligned)";
     return labels;
   }
 }

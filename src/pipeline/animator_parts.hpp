@@ -32,7 +32,7 @@ MethodChoice choose_method(const TalkingHeadModel& model, const std::string& ask
 // lies nearest the speaker's: `judged_audio_at(warp)` gives the MFCC the voice is judged on (the
 // rows of `audio`) with the filterbank so warped. The profile tells a voice's formants higher
 // or lower than the speaker's, not by how much; the warps were chosen on s1's validation
-// sentences re-voiced, where they helped some voices' lips and not others' (docs/methods.md).
+// sentences re-voiced (docs/methods.md).
 inline constexpr double kAlignmentWarps[] = {0.88, 1.24};
 using WarpedAudio = std::function<FeatureMatrix(double warp)>;
 MethodChoice choose_method(const TalkingHeadModel& model, const std::string& asked, LabelOrigin origin,
@@ -40,12 +40,12 @@ MethodChoice choose_method(const TalkingHeadModel& model, const std::string& ask
                            const WarpedAudio& judged_audio_at, bool choose_warp);
 
 // The line's labels aligned again with `choice`'s frequency warp, when it has one other than
-// the options' (o.frontend.labeler.aligner.frequency_warp), from `audio` (16 kHz, read from its
-// start); `labels` as they are otherwise, or when the warped alignment fails (with a warning;
-// choice's warp is then the options').
+// that of `first` (the options of the line's first alignment), from `audio` (16 kHz, read from
+// its start); `labels` as they are otherwise, or when the warped alignment fails (with a
+// warning; choice's warp is then first's, and its chosen_by says so).
 std::vector<FrameLabel> labels_for_choice(MethodChoice& choice, std::vector<FrameLabel> labels,
                                           const std::function<AudioReader()>& audio, const LabelSource& source,
-                                          const AnimateOptions& o, const MediaSource& media);
+                                          const LabelerOptions& first, const MediaSource& media);
 
 // An animation's two tables, params.csv and landmarks.csv, written a frame at a time, so that
 // a line of any length needs memory for one row, not for the tables. add() frames in order;

@@ -179,8 +179,8 @@ PYBIND11_MODULE(_talkhead, m) {
       .def_property_readonly("voice_ratio", [](const LineAnimation& l) { return l.a.voice_ratio; },
                              "how far the voice lies from the speaker's (1: the speaker's own unseen speech; None: not judged)")
       .def_property_readonly("frequency_warp", [](const LineAnimation& l) { return l.a.frequency_warp; },
-                             "for a voice unlike the speaker's, animated from its phones: the frequency warp they "
-                             "were aligned with (1: none); None otherwise")
+                             "the vocal-tract-length warp its phones were aligned with (1: none); None for "
+                             "recognised phones")
       .def_property_readonly("warnings", [](const LineAnimation& l) { return l.a.warnings; },
                              "what the media policy trimmed, each 'FILE: ...'")
       .def_property_readonly("params", [](const LineAnimation& l) { return l.a.params; },
