@@ -61,6 +61,17 @@ TEST(Mfcc, AFrequencyWarpAboveOneReadsFrequenciesLowerAndBelowOneHigher) {
     return nearest;
   };
   EXPECT_EQ(read_as(1.0), 1250);
+  // sphinxbase keeps the last warp it parsed in globals: the same warp again after an unwarped
+  // front end is still the warp (it once came out unwarped).
+  {
+    MfccOptions o;
+    o.frequency_warp = 1.25;
+    const FeatureMatrix first = Mfcc(o).compute(tone(1250), 25, "tone");
+    const FeatureMatrix plain = Mfcc().compute(tone(1250), 25, "tone");
+    const FeatureMatrix again = Mfcc(o).compute(tone(1250), 25, "tone");
+    EXPECT_EQ((again - first).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_GT((plain - first).cwiseAbs().maxCoeff(), 0.1);
+  }
   // The band's edges stay where they are, so a tone inside it moves by less than the factor.
   const double lower = read_as(1.25), higher = read_as(0.8);
   EXPECT_LT(lower, 1210);

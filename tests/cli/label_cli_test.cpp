@@ -104,3 +104,18 @@ TEST(CliLabels, ALabelFileClaimingDaysIsRefusedInLittleMemory) {
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "w.json"));
 }
+
+TEST(CliLabel, AFrequencyWarpMovesThePhonesAndOutOfRangeIsAUsageError) {
+  const std::string words = " --transcript 'bin blue at f three soon' --frames";
+  auto plain = run_talkhead("label " + video("bbaf3s") + words);
+  auto one = run_talkhead("label " + video("bbaf3s") + words + " --frequency-warp 1");
+  auto warped = run_talkhead("label " + video("bbaf3s") + words + " --frequency-warp 1.3");
+  ASSERT_EQ(warped.exit_code, 0) << warped.err;
+  EXPECT_EQ(one.out, plain.out);  // 1 is no warp
+  EXPECT_NE(warped.out, plain.out);
+  EXPECT_EQ(lines(warped.out), 75);
+  for (const std::string bad : {"0.3", "2.5", "x"}) {
+    auto r = run_talkhead("label " + video("bbaf3s") + words + " --frequency-warp " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+  }
+}
