@@ -47,6 +47,7 @@ class EndToEnd(unittest.TestCase):
         self.assertIsNotNone(default.voice_ratio)
         self.assertLess(default.voice_ratio, 1.12)
         self.assertIsNone(r.voice_ratio)  # a method asked for: not judged
+        self.assertEqual(default.frequency_warp, 1.0)  # aligned as it is
         self.assertEqual(default.warnings, [])
         # The same line from the file's bytes (an upload): the same animation.
         with open(VIDEO, "rb") as f:
