@@ -142,7 +142,8 @@ AnimationSummary Animator::animate_to(const MediaSource& media, const LabelSourc
       return MfccWindow(media, warped, s.frames).rows(0, judged);
     };
     MethodChoice choice =
-        choose_method(model_, o.method, s.labels, mfcc->rows(0, judged), frame_labels_of_line, warped_audio, o.choose_frequency_warp);
+        choose_method(model_, o.method, s.labels, mfcc->rows(0, judged), frame_labels_of_line, warped_audio,
+                     o.choose_frequency_warp && aligned_by_the_aligner(labels));
     frame_labels_of_line = labels_for_choice(choice, std::move(frame_labels_of_line),
                                              [&] { return AudioReader(media, 16000); }, labels,
                                              o.frontend.labeler, media);
@@ -151,7 +152,7 @@ AnimationSummary Animator::animate_to(const MediaSource& media, const LabelSourc
     s.chosen_by = choice.chosen_by;
     s.voice_ratio = choice.voice_ratio;
     s.frequency_warp = choice.frequency_warp;
-    if (!s.frequency_warp && s.labels == LabelOrigin::aligned) s.frequency_warp = o.frontend.labeler.aligner.frequency_warp;
+    if (!s.frequency_warp && aligned_by_the_aligner(labels)) s.frequency_warp = o.frontend.labeler.aligner.frequency_warp;
     synthesis.emplace(model_, s.method, o.synthesis, frame_labels_of_line, [&](std::size_t first, std::size_t last) {
       return LineInputs{mfcc->rows(first, last), phones->slice(first, last)};
     });

@@ -52,7 +52,8 @@ struct Animation {
   // Without a method asked for: how far the voice lies from the speaker's
   // (TalkingHeadModel::voice_ratio; unknown for a model without a voice profile or too little speech).
   std::optional<double> voice_ratio;
-  // The frequency warp the line's phones were aligned with (1: none); unset for recognised phones.
+  // The frequency warp the line's phones were aligned with (1: none); unset for phones not
+  // aligned (recognised, or read from a .lab or .TextGrid).
   std::optional<double> frequency_warp;
   LabelOrigin labels = LabelOrigin::aligned;
   SentenceData input;     // the media's features and per-frame labels

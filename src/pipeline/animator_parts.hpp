@@ -47,6 +47,12 @@ std::vector<FrameLabel> labels_for_choice(MethodChoice& choice, std::vector<Fram
                                           const std::function<AudioReader()>& audio, const LabelSource& source,
                                           const LabelerOptions& first, const MediaSource& media);
 
+// Whether the line's phones come from the aligner (a transcript or word timings), which a
+// frequency warp changes; phones read from a file or recognised are not aligned.
+inline bool aligned_by_the_aligner(const LabelSource& source) {
+  return source.kind == LabelSource::Kind::transcript || source.kind == LabelSource::Kind::align;
+}
+
 // An animation's two tables, params.csv and landmarks.csv, written a frame at a time, so that
 // a line of any length needs memory for one row, not for the tables. add() frames in order;
 // commit() renames both files into place; destroyed before commit(), it leaves neither file.

@@ -180,7 +180,7 @@ PYBIND11_MODULE(_talkhead, m) {
                              "how far the voice lies from the speaker's (1: the speaker's own unseen speech; None: not judged)")
       .def_property_readonly("frequency_warp", [](const LineAnimation& l) { return l.a.frequency_warp; },
                              "the vocal-tract-length warp its phones were aligned with (1: none); None for "
-                             "recognised phones")
+                             "phones not aligned (recognised, or read from a .lab or .TextGrid)")
       .def_property_readonly("warnings", [](const LineAnimation& l) { return l.a.warnings; },
                              "what the media policy trimmed, each 'FILE: ...'")
       .def_property_readonly("params", [](const LineAnimation& l) { return l.a.params; },

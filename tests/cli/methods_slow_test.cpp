@@ -145,6 +145,9 @@ TEST(CliMethods, AVoiceUnlikeTheSpeakersIsAnimatedByAMethodThatHearsNoVoice) {
       << warped["method_chosen_by"];
   EXPECT_EQ(synth(own_wav, "--align " + align + " --frequency-warp auto", "own-warped")["frequency_warp"], 1.0);
   EXPECT_EQ(synth(female, "--align " + align + " --frequency-warp 1.1", "female-fixed")["frequency_warp"], 1.1);
+  const auto lab = t.dir / "female.lab";  // phones read from a file are not aligned: no warp
+  ASSERT_EQ(run_talkhead("-q label " + quote(female.string()) + " --align " + align + " -o " + quote(lab.string())).exit_code, 0);
+  EXPECT_TRUE(synth(female, "--lab " + quote(lab.string()) + " --frequency-warp auto", "female-lab")["frequency_warp"].is_null());
   for (const std::string bad : {"high", "0.2", "nan"}) {
     auto r = run_talkhead("-q synth --model " + quote(t.model.string()) + " " + quote(female.string()) +
                           " --align " + align + " --frequency-warp " + bad + " -o " + quote((t.dir / "bad-warp").string()));
