@@ -144,15 +144,12 @@ AnimationSummary Animator::animate_to(const MediaSource& media, const LabelSourc
     MethodChoice choice =
         choose_method(model_, o.method, s.labels, mfcc->rows(0, judged), frame_labels_of_line, warped_audio,
                      o.choose_frequency_warp && aligned_by_the_aligner(labels));
-    frame_labels_of_line = labels_for_choice(choice, std::move(frame_labels_of_line),
-                                             [&] { return AudioReader(media, 16000); }, labels,
-                                             o.frontend.labeler, media);
+    frame_labels_of_line = labels_for_choice(choice, std::move(frame_labels_of_line), labels, o.frontend.labeler, media);
     phones.emplace(frame_labels_of_line);
     s.method = choice.method;
     s.chosen_by = choice.chosen_by;
     s.voice_ratio = choice.voice_ratio;
     s.frequency_warp = choice.frequency_warp;
-    if (!s.frequency_warp && aligned_by_the_aligner(labels)) s.frequency_warp = o.frontend.labeler.aligner.frequency_warp;
     synthesis.emplace(model_, s.method, o.synthesis, frame_labels_of_line, [&](std::size_t first, std::size_t last) {
       return LineInputs{mfcc->rows(first, last), phones->slice(first, last)};
     });

@@ -111,13 +111,11 @@ Animation Animator::animate(const MediaSource& media, const LabelSource& labels,
   };
   MethodChoice choice = choose_method(model_, o.method, a.labels, a.input.audio, a.input.labels, warped_audio,
                                        o.choose_frequency_warp && aligned_by_the_aligner(labels));
-  a.input.labels = labels_for_choice(choice, std::move(a.input.labels), [&] { return AudioReader(media, 16000); },
-                                     labels, frontend_options.labeler, media);
+  a.input.labels = labels_for_choice(choice, std::move(a.input.labels), labels, frontend_options.labeler, media);
   a.method = choice.method;
   a.chosen_by = choice.chosen_by;
   a.voice_ratio = choice.voice_ratio;
   a.frequency_warp = choice.frequency_warp;
-  if (!a.frequency_warp && aligned_by_the_aligner(labels)) a.frequency_warp = o.frontend.labeler.aligner.frequency_warp;
   report_progress(o, "synthesis", 0.3);
   a.synthesis = model_.animate(a.method, a.input.audio, a.input.labels, o.synthesis);
   const auto& aam = model_.aam();

@@ -69,13 +69,17 @@ MethodChoice choose_method(const TalkingHeadModel& model, const std::string& ask
 }
 
 std::vector<FrameLabel> labels_for_choice(MethodChoice& choice, std::vector<FrameLabel> labels,
-                                          const std::function<AudioReader()>& audio, const LabelSource& source,
-                                          const LabelerOptions& first, const MediaSource& media) {
-  if (!choice.frequency_warp || *choice.frequency_warp == first.aligner.frequency_warp) return labels;
+                                          const LabelSource& source, const LabelerOptions& first,
+                                          const MediaSource& media) {
+  if (!aligned_by_the_aligner(source)) return labels;  // read or recognised: no warp to report
+  if (!choice.frequency_warp || *choice.frequency_warp == first.aligner.frequency_warp) {
+    choice.frequency_warp = first.aligner.frequency_warp;
+    return labels;
+  }
   LabelerOptions warped = first;  // as the line's first alignment, but for the warp
   warped.aligner.frequency_warp = *choice.frequency_warp;
   try {
-    AudioReader reader = audio();
+    AudioReader reader(media, 16000);
     return frame_labels(Labeler(warped).label(reader, source, media.name()), labels.size());
   } catch (const InputError& e) {
     media.warn(fmt::format("its phones could not be aligned with the frequency warp {:.2f} ({}): aligned without",

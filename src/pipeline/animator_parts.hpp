@@ -40,12 +40,13 @@ MethodChoice choose_method(const TalkingHeadModel& model, const std::string& ask
                            const WarpedAudio& judged_audio_at, bool choose_warp);
 
 // The line's labels aligned again with `choice`'s frequency warp, when it has one other than
-// that of `first` (the options of the line's first alignment), from `audio` (16 kHz, read from
-// its start); `labels` as they are otherwise, or when the warped alignment fails (with a
-// warning; choice's warp is then first's, and its chosen_by says so).
+// that of `first` (the options of the line's first alignment), the media's audio read from its
+// start; `labels` as they are otherwise, or when the warped alignment fails (with a warning;
+// chosen_by then says so). Sets choice.frequency_warp to the warp the returned labels were
+// aligned with, and leaves it unset for labels the aligner did not make (aligned_by_the_aligner).
 std::vector<FrameLabel> labels_for_choice(MethodChoice& choice, std::vector<FrameLabel> labels,
-                                          const std::function<AudioReader()>& audio, const LabelSource& source,
-                                          const LabelerOptions& first, const MediaSource& media);
+                                          const LabelSource& source, const LabelerOptions& first,
+                                          const MediaSource& media);
 
 // Whether the line's phones come from the aligner (a transcript or word timings), which a
 // frequency warp changes; phones read from a file or recognised are not aligned.
