@@ -18,7 +18,8 @@
 // instead, as browsers cannot set its headers); the constructor refuses (InputError "--host")
 // a host that is not loopback without one. Static files come from web_root only. On SIGINT or
 // SIGTERM (or stop()) the server stops accepting, lets the requests in flight finish within
-// grace_s, closes live streams with 1001 (going away), and run() returns; a second signal
+// grace_s, closes live streams with 1001 (going away; a peer not answering within 2 s is
+// disconnected), and run() returns; a second signal
 // stops at once.
 #pragma once
 #include <filesystem>

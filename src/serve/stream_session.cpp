@@ -17,7 +17,7 @@ namespace talkhead::serve {
 class StreamSession : public std::enable_shared_from_this<StreamSession> {
  public:
   StreamSession(std::shared_ptr<ServerState> state, beast::tcp_stream stream)
-      : state_(std::move(state)), ws_(std::move(stream)) {}
+      : state_(std::move(state)), ws_(std::move(stream)), give_up_(ws_.get_executor()) {}
   ~StreamSession() { --state_->streams; }
 
   void start(Request upgrade) {
@@ -47,9 +47,21 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
     });
   }
 
-  // From any thread: a close frame with `code` (when the server stops).
+  // From any thread: a close frame with `code` (when the server stops). A peer that does not
+  // answer it within kCloseWait (or a handshake still under way) is not waited for: its socket
+  // is closed, which ends every operation pending on it. Without this, the close handshake's
+  // own timeout (the handshake's 10 s) held a stop for as long as its whole grace period.
   void close_from_outside(websocket::close_code code, const std::string& reason) {
-    net::post(ws_.get_executor(), [self = shared_from_this(), code, reason] { self->close(code, reason); });
+    net::post(ws_.get_executor(), [self = shared_from_this(), code, reason] {
+      self->close(code, reason);
+      self->give_up_.expires_after(kCloseWait);
+      self->give_up_.async_wait([weak = self->weak_from_this()](beast::error_code ec) {
+        if (auto session = weak.lock(); session && !ec) {
+          beast::error_code ignored;
+          beast::get_lowest_layer(session->ws_).socket().close(ignored);
+        }
+      });
+    });
   }
 
  private:
@@ -153,9 +165,11 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
   }
 
   static constexpr std::size_t kMaxOutbox = 2000;  // 80 s of frames
+  static constexpr std::chrono::seconds kCloseWait{2};
 
   std::shared_ptr<ServerState> state_;
   websocket::stream<beast::tcp_stream> ws_;
+  net::steady_timer give_up_;  // a stop's close: how long the peer has to answer
   beast::flat_buffer buffer_;
   std::unique_ptr<StreamAnimator> animator_;
   std::vector<float> pcm_;

@@ -408,5 +408,14 @@ TEST(ServeStop, SigtermLetsTheRequestInFlightFinish) {
     EXPECT_NE(e.path().filename().string().find("answer-" + std::to_string(server.pid()) + "-"), 0u) << e.path();
 }
 
+// A stream's client that never reads (so never answers the close frame) has 2 s to do so when
+// the server stops, not the whole grace period: the stop still ends cleanly (exit 0).
+TEST(ServeStop, AStreamThatNeverAnswersTheCloseDoesNotHoldTheStop) {
+  const auto log = temp_dir("serve-stop-stream") / "server.log";
+  ServerProcess server(fixture().model, {"--grace", "6"}, log);
+  StreamClient deaf("127.0.0.1", server.port(), "/v1/stream");  // the handshake, then nothing
+  EXPECT_EQ(server.stop(), 0) << slurp(log);
+}
+
 }  // namespace
 }  // namespace talkhead::test
