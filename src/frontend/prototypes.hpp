@@ -26,12 +26,11 @@ struct PrototypeOptions {
   int silence = 4;          // prototypes of silence
   std::uint64_t seed = 1;
   int unlabelled = 184;     // prototypes when there are no labels
-  // Candidate frames drawn at random per prototype, of which cover_mouth_shapes keeps the
-  // prototypes. 1 (the default, the paper's draw): the random frames themselves. Measured on
-  // GRID s1 (docs/recordings.md#the-prototype-draw): 3 candidates brought one-minute takes'
-  // ACC within 0.01 of the files' but no draw better than the random one for the files, and
-  // the takes' lips a little worse; so it is an option.
-  int candidates = 1;
+  // Candidate frames drawn at random per prototype; the prototypes are the candidates that
+  // cover the mouth's shapes best (cover_mouth_shapes). 1: the plain random draw. Why: 136
+  // random frames are a thin sample of a face; a take and the same frames as sentence files
+  // drew AAMs 0.04 of ACC apart by the draw's luck alone.
+  int candidates = 3;
   // Throws InputError("options", ...) unless per_phone >= 1, silence >= 0, unlabelled >= 3,
   // 1 <= candidates <= 20.
   void validate() const;

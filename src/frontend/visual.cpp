@@ -66,26 +66,15 @@ AppearanceModel build_appearance_model(const std::vector<std::filesystem::path>&
     for (const auto& f : groups[g].candidates) candidates.push_back(f), group.push_back(g);
     keep.push_back(groups[g].keep);
   }
-  // One pass when there is nothing to choose (one candidate per prototype): the pictures are
-  // kept as they are marked up. Else the candidates' shapes first, then the kept pictures.
-  const bool choose = std::any_of(groups.begin(), groups.end(),
-                                  [](const PrototypeGroup& g) { return g.candidates.size() > g.keep; });
   std::vector<std::optional<Shape>> shapes(candidates.size());
-  std::vector<RgbImage> pictures(choose ? 0 : candidates.size());
-  for_each_frame_of(media, candidates, choose ? "AAM prototype candidates" : "AAM prototypes", true,
-                    [&](std::size_t p, const VideoFrame& f, LandmarkDetector* d) {
-                      shapes[p] = d->detect(f.image);
-                      if (!choose && shapes[p]) pictures[p] = f.image;
-                    });
+  for_each_frame_of(media, candidates, "AAM prototype candidates", true,
+                    [&](std::size_t p, const VideoFrame& f, LandmarkDetector* d) { shapes[p] = d->detect(f.image); });
   const std::vector<std::size_t> kept = cover_mouth_shapes(shapes, group, keep);
   std::vector<FrameRef> frames;
   for (std::size_t i : kept) frames.push_back(candidates[i]);
   std::vector<RgbImage> images(frames.size());
-  if (choose)
-    for_each_frame_of(media, frames, "AAM prototypes", false,
-                      [&](std::size_t p, const VideoFrame& f, LandmarkDetector*) { images[p] = f.image; });
-  else
-    for (std::size_t k = 0; k < kept.size(); ++k) images[k] = std::move(pictures[kept[k]]);
+  for_each_frame_of(media, frames, "AAM prototypes", false,
+                    [&](std::size_t p, const VideoFrame& f, LandmarkDetector*) { images[p] = f.image; });
   std::vector<Shape> kept_shapes;
   for (std::size_t i : kept) kept_shapes.push_back(*shapes[i]);
   if (report) {

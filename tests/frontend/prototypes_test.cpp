@@ -8,7 +8,6 @@
 #include "core/error.hpp"
 #include "face/procrustes.hpp"
 #include "frontend/prototypes.hpp"
-#include "frontend/visual.hpp"
 #include "test_paths.hpp"
 
 using namespace talkhead;
@@ -49,12 +48,10 @@ TEST(Prototypes, CandidatesPerPhoneAreDeterministicForASeed) {
   Corpus c = scan_corpus(test::mini_corpus());
   std::vector<SentenceFiles> some(c.sentences.begin(), c.sentences.begin() + 5);
   auto data = prepare(some, {}, Cache(), false).sentences;
-  PrototypeOptions three;
-  three.candidates = 3;
-  const auto a = draw_prototype_candidates(data, three);
-  const auto again = draw_prototype_candidates(data, three);
+  const auto a = draw_prototype_candidates(data, {});
+  const auto again = draw_prototype_candidates(data, {});
   ASSERT_EQ(a.size(), again.size());
-  PrototypeOptions other = three;
+  PrototypeOptions other;
   other.seed = 2;
   const auto b = draw_prototype_candidates(data, other);
   bool differs = false;
@@ -71,12 +68,13 @@ TEST(Prototypes, CandidatesPerPhoneAreDeterministicForASeed) {
     }
   }
   EXPECT_TRUE(differs);
-  // One candidate per prototype (the default): the plain random draw.
+  // One candidate per prototype: the plain random draw.
   PrototypeOptions one;
+  one.candidates = 1;
   const auto plain = draw_prototype_candidates(data, one);
   for (const auto& g : plain) EXPECT_EQ(g.candidates.size(), g.keep) << g.phone;
   for (auto& d : data) d.labels.clear();
-  const auto unlabelled = draw_prototype_candidates(data, three);
+  const auto unlabelled = draw_prototype_candidates(data, {});
   ASSERT_EQ(unlabelled.size(), 1u);
   EXPECT_EQ(unlabelled[0].keep, 184u);
   std::size_t frames = 0;
@@ -136,29 +134,4 @@ TEST(Prototypes, TheCoverKeepsEachGroupsQuotaAndOnlyFacesFound) {
   // Fewer than two faces: nothing to compare, each is kept while its group has room.
   std::vector<std::optional<Shape>> lone{std::nullopt, face(1.0), std::nullopt};
   EXPECT_EQ(cover_mouth_shapes(lone, {0, 0, 0}, {3}), std::vector<std::size_t>{1});
-}
-
-// On real frames: every candidate is marked up, each phone keeps its one prototype, and the
-// AAM is built from the kept frames only.
-TEST(Prototypes, AnAamBuiltFromCoveredCandidatesKeepsTheQuota) {
-  Corpus c = scan_corpus(test::mini_corpus());
-  std::vector<SentenceFiles> some(c.sentences.begin(), c.sentences.begin() + 4);
-  const auto data = prepare(some, {}, Cache(), false).sentences;
-  std::vector<std::filesystem::path> media;
-  for (const auto& s : some) media.push_back(s.media);
-  PrototypeOptions o;
-  o.per_phone = 1;
-  o.silence = 2;
-  o.candidates = 3;
-  const auto groups = draw_prototype_candidates(data, o);
-  std::size_t quota = 0, candidates = 0;
-  for (const auto& g : groups) quota += g.keep, candidates += g.candidates.size();
-  ASSERT_GT(candidates, quota);
-  AamBuildReport report;
-  const AppearanceModel aam = build_appearance_model(media, groups, {}, &report);
-  EXPECT_EQ(report.candidates, candidates);
-  EXPECT_EQ(report.no_face, 0u);
-  EXPECT_EQ(report.prototypes, quota);
-  EXPECT_GT(aam.params(), 3);
-  EXPECT_LT(aam.params(), static_cast<Eigen::Index>(quota));
 }

@@ -14,7 +14,7 @@ using test::mini_aam;
 TEST(AppearanceModel, BuildsFitsAndReconstructsGridFrames) {
   const auto& m = mini_aam();
   EXPECT_GE(m.report.prototypes, 40u);
-  EXPECT_EQ(m.report.candidates, m.report.prototypes + m.report.no_face);  // the random draw: one candidate each
+  EXPECT_GT(m.report.candidates, m.report.prototypes);
   EXPECT_EQ(m.report.no_face, 0u);
   EXPECT_GT(m.aam.params(), 5);
   EXPECT_LT(m.aam.params(), static_cast<Eigen::Index>(m.report.prototypes));
