@@ -14,7 +14,7 @@ const std::string kCorpus = TALKHEAD_SOURCE_DIR "/data/grid-s1-mini";
 struct Fixture {
   std::vector<SentenceFiles> train, test;
   std::vector<std::filesystem::path> train_media;
-  std::vector<PrototypeGroup> prototypes;
+  std::vector<FrameRef> prototypes;
   AppearanceModel aam;
 };
 
@@ -26,7 +26,7 @@ const Fixture& fixture() {
     x.test = read_split(kCorpus + "/splits/test.txt", c);
     for (const auto& s : x.train) x.train_media.push_back(s.media);
     auto data = prepare(x.train, {}, Cache(), false).sentences;
-    x.prototypes = draw_prototype_candidates(data, {});
+    x.prototypes = select_prototypes(data, {});
     x.aam = build_appearance_model(x.train_media, x.prototypes, {});
     return x;
   }();
@@ -57,9 +57,7 @@ BENCHMARK(BM_AamFitSentences)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_AamBuild(benchmark::State& state) {
   const auto& f = fixture();
   for (auto _ : state) benchmark::DoNotOptimize(build_appearance_model(f.train_media, f.prototypes, {}));
-  std::size_t candidates = 0;
-  for (const auto& g : f.prototypes) candidates += g.candidates.size();
-  state.counters["candidates"] = static_cast<double>(candidates);
+  state.counters["prototypes"] = static_cast<double>(f.prototypes.size());
 }
 BENCHMARK(BM_AamBuild)->Unit(benchmark::kMillisecond)->UseRealTime();
 

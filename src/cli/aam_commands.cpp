@@ -47,13 +47,12 @@ int build(AamCommand& c) {
   for (const auto& d : prepared.sentences)
     for (const auto& s : sentences)
       if (s.name == d.name) media.push_back(s.media);
-  auto prototypes = draw_prototype_candidates(prepared.sentences, c.prototypes);
+  auto prototypes = select_prototypes(prepared.sentences, c.prototypes);
   AamBuildReport report;
   AppearanceModel aam = build_appearance_model(media, prototypes, c.aam, &report);
   aam.save(c.output);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json j = {{"candidates", report.candidates}, {"prototypes", report.prototypes},
-                      {"candidates_without_face", report.no_face},
+  nlohmann::json j = {{"prototypes", report.prototypes}, {"prototypes_without_face", report.no_face},
                       {"points", aam.points().size()},  {"shape_modes", aam.shape_modes()},
                       {"texture_modes", aam.texture_modes()}, {"params", aam.params()},
                       {"texture_pixels", aam.warp().pixel_count()}, {"seconds", seconds}};
@@ -153,10 +152,6 @@ void add_aam_commands(CLI::App& app, Actions& actions) {
   b->add_option("--per-phone", c->prototypes.per_phone, "Prototype frames per phone")->capture_default_str();
   b->add_option("--silence", c->prototypes.silence, "Prototype frames of silence")->capture_default_str();
   b->add_option("--seed", c->prototypes.seed, "Seed of the prototype draw")->capture_default_str();
-  b->add_option("--candidates", c->prototypes.candidates,
-                "Frames drawn per prototype, which keeps those covering the mouth's shapes (1: at random)")
-      ->check(CLI::Range(1, 20))
-      ->capture_default_str();
   b->add_option("--texture-scale", c->aam.texture_scale, "Reference frame size relative to the faces")
       ->capture_default_str();
   b->add_flag("--json", c->json, "Print a JSON summary");

@@ -544,10 +544,6 @@ void add_model_commands(CLI::App& app, Actions& actions) {
       ->capture_default_str();
   train->add_option("--prototype-seed", t->request.options.prototypes.seed, "Seed of the AAM prototype draw")
       ->capture_default_str();
-  train->add_option("--prototype-candidates", t->request.options.prototypes.candidates,
-                    "Frames drawn per AAM prototype, which keeps those covering the mouth's shapes (1: at random)")
-      ->check(CLI::Range(1, 20))
-      ->capture_default_str();
   train->add_flag("!--no-pose-normalise", t->request.options.pose_normalise, "Keep per-sentence parameter means");
   train->add_option("--audio-context", t->request.options.audio_context,
                     "State models see MFCC frames t-K..t+K (0: one frame, as the paper)")
@@ -570,11 +566,11 @@ void add_model_commands(CLI::App& app, Actions& actions) {
                     "(0: exact, as the paper; with --max-frames, all of a state's data)")
       ->capture_default_str();
   auto* paper = train->add_flag("--paper", t->request.paper,
-                                "The paper's configuration of the SSGPDM-VLMM (SCG, 4+1 random prototypes per phone/silence, "
+                                "The paper's configuration of the SSGPDM-VLMM (SCG, 4+1 prototypes per phone/silence, "
                                 "d = 6, SNR 100, one MFCC frame per state; docs/methods.md)");
   for (const char* name : {"--switching", "--latent-dim", "--dynamics-snr", "--back-constraints", "--inducing",
                            "--audio-context", "--label-context", "--label-step", "--prototypes-per-phone",
-                           "--prototypes-silence", "--prototype-candidates"})
+                           "--prototypes-silence"})
     paper->excludes(train->get_option(name));
   add_network_options(train, t->request.options.methods);
   add_sparse_options(train, t->request.options.methods);

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <map>
 #include <memory>
+#include <random>
 
 #include <omp.h>
 
@@ -15,19 +15,51 @@
 
 namespace talkhead {
 
-namespace {
+void PrototypeOptions::validate() const {
+  if (per_phone < 1) throw InputError("options", "prototype frames per phone must be >= 1");
+  if (silence < 0) throw InputError("options", "prototype frames of silence must be >= 0");
+  if (unlabelled < 3) throw InputError("options", "unlabelled prototype frames must be >= 3");
+}
 
-// Visits frame frames[p].frame of media[frames[p].sentence] for every p, in parallel over
-// sentences, with the thread's own detector when `detect` (else null). A video is read a frame
-// at a time, up to its last wanted frame: a long take's frames are never all in memory.
-void for_each_frame_of(const std::vector<std::filesystem::path>& media, const std::vector<FrameRef>& frames,
-                       const std::string& what, bool detect,
-                       const std::function<void(std::size_t p, const VideoFrame& f, LandmarkDetector* d)>& visit) {
-  std::map<std::size_t, std::vector<std::size_t>> wanted;  // sentence -> indices into frames
-  for (std::size_t p = 0; p < frames.size(); ++p) wanted[frames[p].sentence].push_back(p);
+std::vector<FrameRef> select_prototypes(const std::vector<SentenceData>& sentences, const PrototypeOptions& options) {
+  options.validate();
+  std::map<std::string, std::vector<FrameRef>> by_phone;
+  std::vector<FrameRef> all;
+  for (std::size_t s = 0; s < sentences.size(); ++s)
+    for (std::size_t f = 0; f < sentences[s].frames; ++f) {
+      all.push_back({s, f});
+      if (f < sentences[s].labels.size()) by_phone[sentences[s].labels[f].phone].push_back({s, f});
+    }
+  // std::mt19937_64 with std::shuffle's implementation-defined use is avoided: draw indices
+  // with a fixed-width generator and partial Fisher-Yates, identical on every platform.
+  std::mt19937_64 rng(options.seed);
+  auto draw = [&](std::vector<FrameRef> pool, int n, std::vector<FrameRef>& out) {
+    for (int i = 0; i < n && i < static_cast<int>(pool.size()); ++i) {
+      std::size_t j = i + rng() % (pool.size() - i);
+      std::swap(pool[i], pool[j]);
+      out.push_back(pool[i]);
+    }
+  };
+  std::vector<FrameRef> out;
+  bool labelled = false;
+  for (const auto& s : sentences) labelled |= !s.labels.empty();
+  if (!labelled) {
+    draw(all, options.unlabelled, out);
+    return out;
+  }
+  for (const auto& [phone, frames] : by_phone) draw(frames, phone == "SIL" ? options.silence : options.per_phone, out);
+  return out;
+}
+
+AppearanceModel build_appearance_model(const std::vector<std::filesystem::path>& media,
+                                       const std::vector<FrameRef>& prototypes, const AamOptions& options,
+                                       AamBuildReport* report) {
+  std::map<std::size_t, std::vector<std::size_t>> wanted;  // sentence -> prototype indices
+  for (std::size_t p = 0; p < prototypes.size(); ++p) wanted[prototypes[p].sentence].push_back(p);
   std::vector<std::pair<std::size_t, std::vector<std::size_t>>> jobs(wanted.begin(), wanted.end());
+  std::vector<std::optional<std::pair<RgbImage, Shape>>> found(prototypes.size());
   std::exception_ptr error;
-  Progress progress(what, jobs.size());
+  Progress progress("AAM prototypes", jobs.size());
   SerialBlas serial;
 #pragma omp parallel
   {
@@ -35,13 +67,16 @@ void for_each_frame_of(const std::vector<std::filesystem::path>& media, const st
 #pragma omp for schedule(dynamic)
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       try {
-        if (detect && !detector) detector = std::make_unique<LandmarkDetector>();
+        if (!detector) detector = std::make_unique<LandmarkDetector>();
+        // The video is read a frame at a time, up to its last prototype: a long take's frames
+        // are never all in memory.
         const auto& wanted_here = jobs[j].second;
         std::size_t last = 0;
-        for (std::size_t p : wanted_here) last = std::max(last, frames[p].frame);
+        for (std::size_t p : wanted_here) last = std::max(last, prototypes[p].frame);
         for_each_video_frame(media.at(jobs[j].first), [&](std::size_t k, VideoFrame& f) {
           for (std::size_t p : wanted_here)
-            if (frames[p].frame == k) visit(p, f, detector.get());
+            if (prototypes[p].frame == k)
+              if (auto shape = detector->detect(f.image)) found[p] = std::make_pair(f.image, *shape);
           return k < last;
         });
       } catch (...) {
@@ -53,36 +88,18 @@ void for_each_frame_of(const std::vector<std::filesystem::path>& media, const st
     }
   }
   if (error) std::rethrow_exception(error);
-}
-
-}  // namespace
-
-AppearanceModel build_appearance_model(const std::vector<std::filesystem::path>& media,
-                                       const std::vector<PrototypeGroup>& groups, const AamOptions& options,
-                                       AamBuildReport* report) {
-  std::vector<FrameRef> candidates;
-  std::vector<std::size_t> group, keep;
-  for (std::size_t g = 0; g < groups.size(); ++g) {
-    for (const auto& f : groups[g].candidates) candidates.push_back(f), group.push_back(g);
-    keep.push_back(groups[g].keep);
-  }
-  std::vector<std::optional<Shape>> shapes(candidates.size());
-  for_each_frame_of(media, candidates, "AAM prototype candidates", true,
-                    [&](std::size_t p, const VideoFrame& f, LandmarkDetector* d) { shapes[p] = d->detect(f.image); });
-  const std::vector<std::size_t> kept = cover_mouth_shapes(shapes, group, keep);
-  std::vector<FrameRef> frames;
-  for (std::size_t i : kept) frames.push_back(candidates[i]);
-  std::vector<RgbImage> images(frames.size());
-  for_each_frame_of(media, frames, "AAM prototypes", false,
-                    [&](std::size_t p, const VideoFrame& f, LandmarkDetector*) { images[p] = f.image; });
-  std::vector<Shape> kept_shapes;
-  for (std::size_t i : kept) kept_shapes.push_back(*shapes[i]);
+  std::vector<RgbImage> images;
+  std::vector<Shape> shapes;
+  for (auto& f : found)
+    if (f) {
+      images.push_back(std::move(f->first));
+      shapes.push_back(std::move(f->second));
+    }
   if (report) {
-    report->candidates = candidates.size();
-    report->prototypes = frames.size();
-    report->no_face = static_cast<std::size_t>(std::count(shapes.begin(), shapes.end(), std::nullopt));
+    report->prototypes = images.size();
+    report->no_face = prototypes.size() - images.size();
   }
-  return AppearanceModel::build(images, kept_shapes, options);
+  return AppearanceModel::build(images, shapes, options);
 }
 
 void trim_to_frames(SentenceFit& fit, std::size_t frames, const std::string& origin) {

@@ -1,7 +1,7 @@
 // The visual side of a corpus: prototype selection, AAM building on automatic markup, and the
 // AAM fit of every frame of a sentence.
 //
-// Contract: fit_sentence tracks the face
+// Contract: select_prototypes is deterministic for a seed. fit_sentence tracks the face
 // (dlib detection on the first frame where one is found, then the shape predictor inside the
 // previous frame's box, re-detecting when the fit degrades), refines each frame by AAM search,
 // and fills frames with no face from their nearest fitted neighbour (flagged in `failed`).
@@ -18,21 +18,36 @@
 #include "face/aam.hpp"
 #include "face/landmarks.hpp"
 #include "frontend/frontend.hpp"
-#include "frontend/prototypes.hpp"
 
 namespace talkhead {
 
-struct AamBuildReport {
-  std::size_t candidates = 0;  // frames marked up
-  std::size_t prototypes = 0;  // of them, the AAM's
-  std::size_t no_face = 0;     // candidates skipped: the detector found no face
+struct FrameRef {
+  std::size_t sentence = 0;  // index into the sentence list
+  std::size_t frame = 0;
+  bool operator==(const FrameRef&) const = default;
 };
 
-// Builds the AAM from prototype frames of `media[i]`: marks up every candidate (dlib, in
-// parallel over sentences), keeps each group's `keep` by cover_mouth_shapes, then reads the
-// kept frames' pixels (a second pass: the candidates' pictures are never all in memory).
+struct PrototypeOptions {
+  int per_phone = 4;        // frames drawn per phone class
+  int silence = 4;          // frames drawn from silence
+  std::uint64_t seed = 1;
+  int unlabelled = 184;     // frames drawn at random when there are no labels
+  // Throws InputError("options", ...) unless per_phone >= 1, silence >= 0, unlabelled >= 3.
+  void validate() const;
+};
+
+// Draws prototype frames: `per_phone` of each phone seen in the labels (fewer if a phone has
+// fewer frames), `silence` of SIL; with no labels at all, `unlabelled` frames at random.
+std::vector<FrameRef> select_prototypes(const std::vector<SentenceData>& sentences, const PrototypeOptions& options);
+
+struct AamBuildReport {
+  std::size_t prototypes = 0;
+  std::size_t no_face = 0;  // prototype frames skipped: the detector found no face
+};
+
+// Builds the AAM from the prototype frames of `media[i]` (parallel over sentences).
 AppearanceModel build_appearance_model(const std::vector<std::filesystem::path>& media,
-                                       const std::vector<PrototypeGroup>& groups, const AamOptions& options,
+                                       const std::vector<FrameRef>& prototypes, const AamOptions& options,
                                        AamBuildReport* report = nullptr);
 
 struct SentenceFit {

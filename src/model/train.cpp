@@ -19,7 +19,6 @@ void TrainOptions::use_paper_configuration() {
   o.sgpdm.inducing = 0;
   o.prototypes.per_phone = 4;
   o.prototypes.silence = 1;
-  o.prototypes.candidates = 1;  // "randomly choosing 4 frames from each of the 45 phonemes"
   o.audio_context = 0;
   o.label_context = 0;
 }

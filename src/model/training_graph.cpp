@@ -351,9 +351,8 @@ class TrainingSteps {
     logger().info("building the appearance model");
     AamBuildReport report;
     const AppearanceModel aam =
-        build_appearance_model(train.media, draw_prototype_candidates(train.sentences, options.prototypes), options.aam, &report);
-    logger().info("AAM: {} prototypes (of {} candidates), {} parameters", report.prototypes, report.candidates,
-                  aam.params());
+        build_appearance_model(train.media, select_prototypes(train.sentences, options.prototypes), options.aam, &report);
+    logger().info("AAM: {} prototypes, {} parameters", report.prototypes, aam.params());
     std::string out;
     aam.write(out);
     return out;

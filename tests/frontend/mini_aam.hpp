@@ -22,7 +22,7 @@ inline const MiniAam& mini_aam() {
     for (const auto& s : train) media.push_back(s.media);
     PrototypeOptions po;
     po.per_phone = 2;
-    out.aam = build_appearance_model(media, draw_prototype_candidates(out.data, po), {}, &out.report);
+    out.aam = build_appearance_model(media, select_prototypes(out.data, po), {}, &out.report);
     return out;
   }();
   return m;

@@ -11,10 +11,26 @@ using namespace talkhead;
 using test::mini_aam;
 
 
+TEST(Prototypes, FourPerPhoneDeterministicForASeed) {
+  Corpus c = scan_corpus(test::mini_corpus());
+  std::vector<SentenceFiles> some(c.sentences.begin(), c.sentences.begin() + 5);
+  auto data = prepare(some, {}, Cache(), false).sentences;
+  auto a = select_prototypes(data, {});
+  EXPECT_EQ(a, select_prototypes(data, {}));
+  PrototypeOptions other;
+  other.seed = 2;
+  EXPECT_NE(a, select_prototypes(data, other));
+  std::map<std::string, int> per_phone;
+  for (const auto& f : a) per_phone[data[f.sentence].labels[f.frame].phone]++;
+  for (const auto& [phone, n] : per_phone) EXPECT_LE(n, 4) << phone;
+  EXPECT_EQ(per_phone["SIL"], 4);
+  for (auto& d : data) d.labels.clear();
+  EXPECT_EQ(select_prototypes(data, {}).size(), 184u);  // no labels: random frames
+}
+
 TEST(AppearanceModel, BuildsFitsAndReconstructsGridFrames) {
   const auto& m = mini_aam();
   EXPECT_GE(m.report.prototypes, 40u);
-  EXPECT_GT(m.report.candidates, m.report.prototypes);
   EXPECT_EQ(m.report.no_face, 0u);
   EXPECT_GT(m.aam.params(), 5);
   EXPECT_LT(m.aam.params(), static_cast<Eigen::Index>(m.report.prototypes));
