@@ -386,7 +386,8 @@ class TrainingSteps {
     const auto& sentences = train.sentences;
     if (sentences.size() < 2) throw InputError("training data", kTooFewUtterances);
     const AppearanceModel aam = aam_of(aam_bytes);
-    Features f{skeleton(options)};
+    Features f;
+    f.base = skeleton(options);
     f.held_out = std::move(held_out);
     f.files = std::move(speech);
     f.coverage = data_coverage(sentences);

@@ -353,7 +353,8 @@ TalkingHeadModel trained_model_of(const std::map<std::string, std::string>& resu
     if (it == results.end()) continue;
     BinaryReader r(it->second, 0, it->second.size(), "training task", "scores");
     while (!r.at_end()) {
-      MethodScore s{method};
+      MethodScore s;
+      s.method = method;
       s.labels = r.get<std::uint8_t>() == 0 ? LabelOrigin::aligned : LabelOrigin::recognised;
       s.acc = r.get<double>();
       s.amse = r.get<double>();

@@ -276,7 +276,12 @@ PYBIND11_MODULE(_talkhead, m) {
       "Phone segments (start s, end s, phone, word); media is a path or a media file's bytes");
 
   m.def(
-      "train_options", [](py::dict options) { return from_json(train_options_json(resolved_train_options({.options = train_options_of(options)}))); },
+      "train_options",
+      [](py::dict options) {
+        TrainRequest request;
+        request.options = train_options_of(options);
+        return from_json(train_options_json(resolved_train_options(request)));
+      },
       py::arg("options") = py::dict(),
       "The options train() would run with (what `talkhead train --print-options` prints for the same flags)");
 

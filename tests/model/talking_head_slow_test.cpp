@@ -50,7 +50,9 @@ TEST(TalkingHead, EvaluationReportsBothMethods) {
     // and the linear and HMM methods reach 0.20-0.37; the networks, 32 units trained for 4
     // epochs on 10 sentences, 0.06-0.12 (their AMSE against the constant face is checked above).
     const bool network = m.name.rfind("dnn-", 0) == 0;
-    if (m.name != "mean-face") EXPECT_GT(m.acc, network ? 0.0 : 0.15) << m.name;
+    if (m.name != "mean-face") {
+      EXPECT_GT(m.acc, network ? 0.0 : 0.15) << m.name;
+    }
   }
   EXPECT_EQ(e.methods[2].acc, 0.0);  // a constant prediction
   EXPECT_THROW(evaluate({&t.model}, t.test, t.test_media, {"ssgpdm-phoneme-optimise"}, {}, Cache()), InputError);

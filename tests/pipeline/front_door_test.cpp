@@ -26,7 +26,7 @@ TEST(HeldOutValidation, ATenthOfTwentyOrMoreSentencesByNameAndSeed) {
   const auto twenty = held_out_validation(names, 1);
   EXPECT_EQ(twenty.size(), 2u);
   EXPECT_TRUE(std::is_sorted(twenty.begin(), twenty.end()));
-  for (int k = 20; k < 250; ++k) names.push_back("s" + std::to_string(k));
+  for (int k = 20; k < 250; ++k) names.push_back(std::string("s").append(std::to_string(k)));
   const auto held = held_out_validation(names, 1);
   ASSERT_EQ(held.size(), 25u);
   EXPECT_EQ(held, held_out_validation(names, 1));
@@ -92,7 +92,9 @@ void sixty_eight_points_follow_the_pose() {
   std::vector<bool> aam(68, false);
   for (int i : ids) aam[i] = true;
   for (int p = 0; p < 68; ++p)
-    if (!aam[p]) EXPECT_EQ(at_background.row(p), m.background_landmarks().row(p)) << p;
+    if (!aam[p]) {
+      EXPECT_EQ(at_background.row(p), m.background_landmarks().row(p)) << p;
+    }
   // Shifted by (10, -4) and scaled by 1.5 about the origin after the background pose.
   const Similarity shift{1.5, 0, 10, -4};
   const Similarity pose = m.background_pose().then(shift);

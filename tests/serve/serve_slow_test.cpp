@@ -75,7 +75,9 @@ class Serve : public ::testing::Test {
     return client().request("POST", "/v1/animate?" + query, body);
   }
   void TearDown() override {  // whatever a test did, the server still answers
-    if (server_) EXPECT_EQ(client().request("GET", "/v1/health").status, 200u) << slurp(log_);
+    if (server_) {
+      EXPECT_EQ(client().request("GET", "/v1/health").status, 200u) << slurp(log_);
+    }
   }
   static inline ServerProcess* server_ = nullptr;
   static inline std::string setup_error_;
