@@ -49,17 +49,14 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
 
   // From any thread: a close frame with `code` (when the server stops). A peer that does not
   // answer it within kCloseWait (or a handshake still under way) is not waited for: its socket
-  // is closed, which ends every operation pending on it. Without this, the close handshake's
-  // own timeout (the handshake's 10 s) held a stop for as long as its whole grace period.
+  // is closed, which ends every operation pending on it. The close handshake's own timeout is
+  // the handshake's 10 s, as long as the default grace period a stop has for everything.
   void close_from_outside(websocket::close_code code, const std::string& reason) {
     net::post(ws_.get_executor(), [self = shared_from_this(), code, reason] {
       self->close(code, reason);
       self->give_up_.expires_after(kCloseWait);
       self->give_up_.async_wait([weak = self->weak_from_this()](beast::error_code ec) {
-        if (auto session = weak.lock(); session && !ec) {
-          beast::error_code ignored;
-          beast::get_lowest_layer(session->ws_).socket().close(ignored);
-        }
+        if (auto session = weak.lock(); session && !ec) beast::get_lowest_layer(session->ws_).close();
       });
     });
   }
