@@ -461,6 +461,12 @@ void add_network_options(CLI::App* train, MethodOptions& b) {
           "The networks also learn each utterance in one of these voices of the speaker: PITCH:FORMANTS "
           "in semitones from the original voice (e.g. 7:3,-3:-2)")
       ->delimiter(',');
+  auto& c = b.conv_network;
+  train->add_option("--conv-channels", c.channels, "dnn-conv: filters per hidden layer")->capture_default_str();
+  train->add_option("--conv-depth", c.depth, "dnn-conv: hidden convolution layers (1..6)")->capture_default_str();
+  train->add_option("--conv-dropout", c.dropout, "dnn-conv: dropout rate after each hidden layer")->capture_default_str();
+  train->add_option("--conv-batch", c.batch, "dnn-conv: utterances per step")->capture_default_str();
+  train->add_option("--conv-epochs", c.max_epochs, "dnn-conv: most epochs")->capture_default_str();
   train->add_flag("!--no-stream-network", b.stream_network_on, "Skip dnn-stream, the network for live audio");
   train->add_flag("!--no-phones-network", b.phones_network_on,
                   "Skip dnn-window-phones, the network from the phones alone that synth chooses for a voice far "

@@ -104,6 +104,17 @@ std::vector<MethodType> make_table() {
   dp.own_core = true;
   rows.push_back(dp);
 
+  MethodType dc = trained_row("dnn-conv", "temporal convolutional network over the utterance from the phones and the MFCC",
+                              true, true);
+  dc.wanted = [](const MethodOptions&) { return false; };
+  dc.train = [](const MethodTrainingData& t, const MethodTrainingData& v, const MethodOptions& o) {
+    return train_conv_network(t, v, o.conv_network, o.network_coefficients);
+  };
+  dc.read = read_conv_network;
+  dc.own_core = true;
+  dc.learns_other_voices = true;
+  rows.push_back(dc);
+
   MethodType ds = trained_row("dnn-stream", "causal network for live audio (120 ms of look-ahead)", true, false);
   ds.wanted = [](const MethodOptions& o) { return o.networks && o.stream_network_on; };
   ds.train = [](const MethodTrainingData& t, const MethodTrainingData& v, const MethodOptions& o) {
@@ -164,6 +175,7 @@ void MethodOptions::share_network_options(std::uint64_t seed) {
   stream_network.max_epochs = shared.max_epochs;
   stream_network.patience = shared.patience;
   stream_network.seed = shared.seed;
+  conv_network.seed = shared.seed;
 }
 
 bool MethodOptions::trains(const MethodType& row) const {
@@ -180,6 +192,7 @@ void MethodOptions::validate() const {
   phone_network.validate();
   audio_network.validate();
   stream_network.validate();
+  conv_network.validate();
   sparse_sgpdm.validate();
   if (stream_network.output_context != 0 || stream_lookahead < 0 || stream_lookahead > stream_network.input_context)
     throw InputError("options", "the stream network needs no output context and a look-ahead within its input context");

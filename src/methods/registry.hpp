@@ -26,6 +26,7 @@
 
 #include "methods/method.hpp"
 #include "methods/sparse_sgpdm.hpp"
+#include "nn/conv_network.hpp"
 #include "nn/window_network.hpp"
 
 namespace talkhead {
@@ -58,6 +59,9 @@ struct MethodOptions {
     return o;
   }();
   int stream_lookahead = 3;                // frames (120 ms)
+  // dnn-conv: a temporal convolutional network over the utterance from dnn-window's inputs
+  // (the phones and the MFCC); trained only when `train --methods` names it.
+  nn::ConvNetworkOptions conv_network;
   // The three networks read the first N MFCC coefficients of each frame (c0, the log energy,
   // first; 0: all 20). The higher cepstra resolve the voice's harmonics, so with all 20 a
   // voice higher or deeper than the speaker's moves the mouth much less like the speaker's

@@ -1,5 +1,7 @@
 #include "methods/window_networks.hpp"
 
+#include <algorithm>
+
 #include "core/error.hpp"
 
 namespace talkhead {
@@ -74,30 +76,98 @@ std::vector<Eigen::MatrixXd> inputs_of(const MethodTrainingData& d, const std::v
 
 }  // namespace
 
+namespace {
+
+// What a network learns from and stops early on: the validation utterances, or when there are
+// none the last tenth of the training ones (which it then does not learn from).
+struct NetworkSplit {
+  MethodTrainingData learn;
+  const MethodTrainingData* heldout = nullptr;
+  std::size_t held_first = 0, held_end = 0;
+  std::vector<Eigen::MatrixXd> held_targets;
+};
+
+NetworkSplit split_for_network(const MethodTrainingData& train, const MethodTrainingData& validation) {
+  const std::size_t n = train.audio.size();
+  if (n == 0) throw InputError("network training", "no training sentences");
+  NetworkSplit s;
+  std::size_t used = n;
+  s.heldout = &validation;
+  if (validation.audio.empty()) {
+    if (n < 2) throw InputError("network training", "needs validation sentences or two training sentences");
+    used = n - std::max<std::size_t>(1, n / 10);
+    s.heldout = &train;
+    s.held_first = used;
+  }
+  s.held_end = s.heldout == &train ? n : validation.audio.size();
+  s.learn = with_other_voices(train, 0, used);
+  s.held_targets.assign(s.heldout->visual.begin() + s.held_first, s.heldout->visual.begin() + s.held_end);
+  return s;
+}
+
+class ConvNetworkMethod : public Method {
+ public:
+  ConvNetworkMethod(std::vector<std::string> alphabet, int coefficients, nn::ConvNetwork net)
+      : alphabet_(std::move(alphabet)), coefficients_(coefficients), net_(std::move(net)) {}
+  std::string name() const override { return "dnn-conv"; }
+  std::string settings() const override {
+    return net_.settings() + (coefficients_ ? " mfcc=" + std::to_string(coefficients_) : "");
+  }
+  bool fits(Eigen::Index audio_dims, Eigen::Index params) const override {
+    const Eigen::Index A = coefficients_ ? coefficients_ : audio_dims;
+    return A <= audio_dims && net_.input_dims() == static_cast<Eigen::Index>(alphabet_.size()) + 1 + A &&
+           net_.output_dims() == params;
+  }
+  Eigen::MatrixXd predict(const Eigen::MatrixXd& audio, const std::vector<std::string>& phones,
+                          const SynthesisOptions&) const override {
+    return net_.predict(network_inputs(audio, phones, alphabet_, true, true, coefficients_));
+  }
+  int context_frames() const override { return nn::receptive_radius(net_.options().depth); }
+  void write(BinaryWriter& w) const override {
+    w.put_string(name());
+    write_alphabet(w, alphabet_);
+    w.put<std::int32_t>(coefficients_);
+    net_.write(w);
+  }
+
+ private:
+  std::vector<std::string> alphabet_;
+  int coefficients_;  // the first N MFCC coefficients it reads; 0: all
+  nn::ConvNetwork net_;
+};
+
+}  // namespace
+
 MethodPtr train_window_network(const std::string& name, const MethodTrainingData& train, const MethodTrainingData& validation,
                                  const nn::WindowNetworkOptions& options, bool phones_with_audio, int coefficients) {
   const bool one_hot = name != "dnn-window-audio";
   const bool with_audio = name == "dnn-window-audio" || (name == "dnn-window" && phones_with_audio);
   const std::vector<std::string> alphabet = one_hot ? phone_alphabet(train) : std::vector<std::string>{};
-  const std::size_t n = train.audio.size();
-  if (n == 0) throw InputError("network training", "no training sentences");
+  NetworkSplit s = split_for_network(train, validation);
   if (with_audio) check_coefficients(coefficients, train.audio[0].cols());
-  std::size_t used = n;
-  const MethodTrainingData* heldout = &validation;
-  std::size_t held_first = 0;
-  if (validation.audio.empty()) {
-    if (n < 2) throw InputError("network training", "needs validation sentences or two training sentences");
-    used = n - std::max<std::size_t>(1, n / 10);
-    heldout = &train;
-    held_first = used;
-  }
-  const std::size_t held_end = heldout == &train ? n : validation.audio.size();
-  const MethodTrainingData learn = with_other_voices(train, 0, used);
-  std::vector<Eigen::MatrixXd> held_targets(heldout->visual.begin() + held_first, heldout->visual.begin() + held_end);
   nn::WindowNetwork net = nn::WindowNetwork::train(
-      inputs_of(learn, alphabet, one_hot, with_audio, coefficients, 0, learn.audio.size()), learn.visual,
-      inputs_of(*heldout, alphabet, one_hot, with_audio, coefficients, held_first, held_end), held_targets, options);
+      inputs_of(s.learn, alphabet, one_hot, with_audio, coefficients, 0, s.learn.audio.size()), s.learn.visual,
+      inputs_of(*s.heldout, alphabet, one_hot, with_audio, coefficients, s.held_first, s.held_end), s.held_targets,
+      options);
   return std::make_shared<WindowNetworkMethod>(name, alphabet, with_audio, with_audio ? coefficients : 0, std::move(net));
+}
+
+MethodPtr train_conv_network(const MethodTrainingData& train, const MethodTrainingData& validation,
+                             const nn::ConvNetworkOptions& options, int coefficients) {
+  const std::vector<std::string> alphabet = phone_alphabet(train);
+  NetworkSplit s = split_for_network(train, validation);
+  check_coefficients(coefficients, train.audio[0].cols());
+  nn::ConvNetwork net = nn::ConvNetwork::train(
+      inputs_of(s.learn, alphabet, true, true, coefficients, 0, s.learn.audio.size()), s.learn.visual,
+      inputs_of(*s.heldout, alphabet, true, true, coefficients, s.held_first, s.held_end), s.held_targets, options);
+  return std::make_shared<ConvNetworkMethod>(alphabet, coefficients, std::move(net));
+}
+
+MethodPtr read_conv_network(BinaryReader& r) {
+  std::vector<std::string> alphabet = read_alphabet(r);
+  const auto coefficients = r.get<std::int32_t>();
+  if (coefficients < 0 || coefficients > 1000) r.fail("has a bad network coefficient count");
+  return std::make_shared<ConvNetworkMethod>(std::move(alphabet), coefficients, nn::ConvNetwork::read(r));
 }
 
 MethodPtr read_window_network(const std::string& name, BinaryReader& r) {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "methods/method.hpp"
+#include "nn/conv_network.hpp"
 #include "nn/window_network.hpp"
 
 namespace talkhead {
@@ -24,5 +25,12 @@ MethodPtr train_window_network(const std::string& name, const MethodTrainingData
                                  int coefficients = 0);
 // Reads the record write() made after the name (already read by read_method).
 MethodPtr read_window_network(const std::string& name, BinaryReader& r);
+
+// dnn-conv: a temporal convolutional network (nn/conv_network.hpp) from dnn-window's inputs,
+// the phones and the first `coefficients` MFCC coefficients (0: all); held-out utterances as
+// for the window networks.
+MethodPtr train_conv_network(const MethodTrainingData& train, const MethodTrainingData& validation,
+                             const nn::ConvNetworkOptions& options, int coefficients = 0);
+MethodPtr read_conv_network(BinaryReader& r);
 
 }  // namespace talkhead

@@ -15,6 +15,7 @@
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "nn/network_parts.hpp"
 
 namespace talkhead::nn {
 namespace {
@@ -41,8 +42,6 @@ using AnyInferNet = std::variant<InferNet<1>, InferNet<2>, InferNet<3>, InferNet
 constexpr int kMaxDepth = 4;
 
 using Sample = dlib::matrix<float>;
-
-std::mutex std_rand_mutex;
 
 // Sets the fc sizes (dlib visits from the output down) and the dropout rate.
 template <typename Net>
@@ -158,51 +157,24 @@ Eigen::MatrixXd run(Net& net, const Eigen::MatrixXd& x, const WindowNetworkOptio
 struct WindowNetwork::Impl {
   WindowNetworkOptions options;
   Eigen::Index input_dims = 0, output_dims = 0;
-  Eigen::RowVectorXd target_mean, target_sd;
+  detail::TargetScale scale;
   AnyInferNet net;
-  // dlib's forward pass writes into the net's layers: concurrent predict() calls each take a
-  // copy from this pool (made on demand) and give it back.
-  mutable std::mutex pool_mutex;
-  mutable std::vector<std::unique_ptr<AnyInferNet>> pool;
+  detail::NetworkPool<AnyInferNet> pool;
 
-  Eigen::MatrixXd standardise(const Eigen::MatrixXd& z) const {
-    return (z.rowwise() - target_mean).array().rowwise() / target_sd.array();
-  }
-  Eigen::MatrixXd unstandardise(const Eigen::MatrixXd& z) const {
-    return (z.array().rowwise() * target_sd.array()).rowwise() + target_mean.array();
-  }
   Eigen::MatrixXd predict(const Eigen::MatrixXd& x) const {
-    std::unique_ptr<AnyInferNet> local;
-    {
-      std::lock_guard lock(pool_mutex);
-      if (!pool.empty()) {
-        local = std::move(pool.back());
-        pool.pop_back();
-      }
-    }
-    if (!local) local = std::make_unique<AnyInferNet>(net);
-    Eigen::MatrixXd z = std::visit([&](auto& n) { return run(n, x, options, output_dims); }, *local);
-    std::lock_guard lock(pool_mutex);
-    pool.push_back(std::move(local));
-    return unstandardise(z);
+    return scale.unstandardise(pool.with_copy(
+        net, [&](AnyInferNet& copy) { return std::visit([&](auto& n) { return run(n, x, options, output_dims); }, copy); }));
   }
 };
 
 namespace {
-
-void check_pairs(const std::vector<Eigen::MatrixXd>& x, const std::vector<Eigen::MatrixXd>& z, const std::string& what) {
-  if (x.empty() || x.size() != z.size()) throw InputError("network training", "no " + what + " sentences");
-  for (std::size_t i = 0; i < x.size(); ++i)
-    if (x[i].rows() == 0 || x[i].rows() != z[i].rows() || x[i].cols() != x[0].cols() || z[i].cols() != z[0].cols())
-      throw InputError("network training", what + " inputs and targets do not match");
-}
 
 // Frame samples of every sentence: input windows, and standardised target windows.
 void samples_of(const WindowNetwork::Impl& impl, const std::vector<Eigen::MatrixXd>& inputs,
                 const std::vector<Eigen::MatrixXd>& targets, std::vector<Sample>& X, std::vector<Sample>& Y) {
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     for (auto& s : input_windows(inputs[i], impl.options.input_context)) X.push_back(std::move(s));
-    for (auto& s : input_windows(impl.standardise(targets[i]), impl.options.output_context)) Y.push_back(std::move(s));
+    for (auto& s : input_windows(impl.scale.standardise(targets[i]), impl.options.output_context)) Y.push_back(std::move(s));
   }
 }
 
@@ -216,7 +188,7 @@ void train_depth(WindowNetwork::Impl& impl, const std::vector<Sample>& X, const 
   // the network a function of the seed alone even when networks train side by side.
   std::unique_ptr<TrainNet<D>> holder;
   {
-    std::lock_guard lock(std_rand_mutex);
+    std::lock_guard lock(detail::dlib_rand_mutex());
     std::srand(static_cast<unsigned>(o.seed));
     holder = std::make_unique<TrainNet<D>>();
     configure(*holder, static_cast<long>(Y[0].size()), o.hidden, o.dropout);
@@ -230,7 +202,7 @@ void train_depth(WindowNetwork::Impl& impl, const std::vector<Sample>& X, const 
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::vector<Sample> bx, by;
   dlib::resizable_tensor x;
-  double best = std::numeric_limits<double>::infinity();
+  detail::EarlyStopping early(o.patience, report);
   for (int epoch = 1; epoch <= o.max_epochs; ++epoch) {
     for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[rng() % (i + 1)]);
     const double rate = o.learning_rate_at(epoch);
@@ -247,22 +219,13 @@ void train_depth(WindowNetwork::Impl& impl, const std::vector<Sample>& X, const 
       net.update_parameters(solvers, rate);
     }
     InferNet<D> candidate(net);
-    double sq = 0, n = 0;
-    for (std::size_t i = 0; i < hx.size(); ++i) {
-      const Eigen::MatrixXd p = impl.unstandardise(run(candidate, hx[i], o, impl.output_dims));
-      sq += (p - hz[i]).squaredNorm();
-      n += static_cast<double>(p.size());
-    }
-    report.epochs = epoch;
-    logger().debug("network epoch {}: held-out mse {:.6g}", epoch, sq / n);
-    if (sq / n < best) {
-      best = sq / n;
-      report.best_epoch = epoch;
-      report.best_heldout_mse = best;
+    const bool better = early.improved(epoch, hx, hz, [&](const Eigen::MatrixXd& input) {
+      return impl.scale.unstandardise(run(candidate, input, o, impl.output_dims));
+    });
+    if (better)
       impl.net = std::move(candidate);
-    } else if (epoch - report.best_epoch >= o.patience) {
+    else if (early.stop(epoch))
       break;
-    }
   }
 }
 
@@ -306,10 +269,7 @@ WindowNetwork WindowNetwork::train(const std::vector<Eigen::MatrixXd>& inputs,
                                    const std::vector<Eigen::MatrixXd>& heldout_targets,
                                    const WindowNetworkOptions& options, WindowTrainReport* report) {
   options.validate();
-  check_pairs(inputs, targets, "training");
-  check_pairs(heldout_inputs, heldout_targets, "held-out");
-  if (heldout_inputs[0].cols() != inputs[0].cols() || heldout_targets[0].cols() != targets[0].cols())
-    throw InputError("network training", "held-out and training widths differ");
+  detail::check_training_sets(inputs, targets, heldout_inputs, heldout_targets);
   const auto t0 = std::chrono::steady_clock::now();
   // OpenBLAS rounds a product differently for another thread count: single-threaded BLAS
   // keeps the network independent of it (callers train several networks side by side).
@@ -319,19 +279,7 @@ WindowNetwork WindowNetwork::train(const std::vector<Eigen::MatrixXd>& inputs,
   impl.options = options;
   impl.input_dims = inputs[0].cols();
   impl.output_dims = targets[0].cols();
-  Eigen::Index frames = 0;
-  impl.target_mean = Eigen::RowVectorXd::Zero(impl.output_dims);
-  for (const auto& z : targets) {
-    impl.target_mean += z.colwise().sum();
-    frames += z.rows();
-  }
-  impl.target_mean /= static_cast<double>(frames);
-  Eigen::RowVectorXd var = Eigen::RowVectorXd::Zero(impl.output_dims);
-  for (const auto& z : targets) var += (z.rowwise() - impl.target_mean).array().square().colwise().sum().matrix();
-  // A constant column stays constant: unit scale keeps it finite.
-  impl.target_sd = (var / static_cast<double>(frames)).array().sqrt().max(1e-12);
-  for (Eigen::Index c = 0; c < impl.output_dims; ++c)
-    if (impl.target_sd(c) <= 1e-12) impl.target_sd(c) = 1;
+  impl.scale = detail::TargetScale::of(targets);
   std::vector<Sample> X, Y;
   samples_of(impl, inputs, targets, X, Y);
   WindowTrainReport r;
@@ -370,17 +318,8 @@ void WindowNetwork::write(BinaryWriter& w) const {
   w.put<double>(o.dropout);
   w.put<std::uint64_t>(impl_->input_dims);
   w.put<std::uint64_t>(impl_->output_dims);
-  w.put_matrix(impl_->target_mean);
-  w.put_matrix(impl_->target_sd);
-  AnyInferNet copy = impl_->net;
-  std::visit(
-      [&](auto& net) {
-        dlib::visit_layer_parameters(net, [&](dlib::tensor& t) {
-          w.put<std::uint64_t>(t.size());
-          w.put_bytes(std::string_view(reinterpret_cast<const char*>(t.host()), t.size() * sizeof(float)));
-        });
-      },
-      copy);
+  impl_->scale.write(w);
+  std::visit([&](const auto& net) { detail::write_parameters(net, w); }, impl_->net);
 }
 
 WindowNetwork WindowNetwork::read(BinaryReader& r) {
@@ -400,28 +339,13 @@ WindowNetwork WindowNetwork::read(BinaryReader& r) {
   impl.input_dims = static_cast<Eigen::Index>(r.count(100000));
   impl.output_dims = static_cast<Eigen::Index>(r.count(100000));
   if (impl.input_dims < 1 || impl.output_dims < 1) r.fail("has a network without inputs or outputs");
-  r.matrix_into(impl.target_mean);
-  r.matrix_into(impl.target_sd);
-  if (impl.target_mean.size() != impl.output_dims || impl.target_sd.size() != impl.output_dims ||
-      (impl.target_sd.array() <= 0).any())
-    r.fail("has a bad network output scale");
+  impl.scale = detail::TargetScale::read(r, impl.output_dims);
   // The parameters the architecture needs must be there before anything is allocated.
   const std::uint64_t in = impl.input_dims * (2 * o.input_context + 1);
   const std::uint64_t needed = parameter_count(in, impl.output_dims * (2 * o.output_context + 1), o.hidden, o.depth);
   if (needed > r.remaining() / sizeof(float)) r.fail("is truncated (network parameters)");
   impl.net = dispatch_build<1>(o.depth, o, impl.input_dims, impl.output_dims);
-  std::visit(
-      [&](auto& net) {
-        dlib::visit_layer_parameters(net, [&](dlib::tensor& t) {
-          if (r.get<std::uint64_t>() != t.size()) r.fail("has network parameters of the wrong size");
-          float* p = t.host();
-          for (std::size_t k = 0; k < t.size(); ++k) {
-            p[k] = r.get<float>();
-            if (!std::isfinite(p[k])) r.fail("holds a non-finite network parameter");
-          }
-        });
-      },
-      impl.net);
+  std::visit([&](auto& net) { detail::read_parameters(net, r); }, impl.net);
   return out;
 }
 

@@ -133,6 +133,41 @@ TEST(CliTrainMethods, AModelWithoutTheSsgpdmSynthesisesEvaluatesAndLists) {
     EXPECT_EQ(run_talkhead("train " + quote(mini_corpus().string()) + " -o x.thm " + args).exit_code, 2) << args;
 }
 
+// dnn-conv is trained only when --methods names it; its record reads back, and synth uses it
+// with its context (a frame depends on R frames either side) as any method.
+TEST(CliTrainMethods, TheConvolutionalNetworkIsTrainedWhenAskedForAndSynthesises) {
+  const auto& t = trainings();
+  for (const auto& m : t.full["methods"]) EXPECT_NE(m["name"], "dnn-conv") << "trained unasked";
+  const auto dir = temp_dir("train-conv");
+  std::ifstream in(mini_corpus() / "splits/train.txt");
+  std::string name, train, validation;
+  for (int k = 0; k < 11 && in >> name; ++k) (k < 8 ? train : validation) += name + "\n";
+  put(dir / "train.txt", train);
+  put(dir / "validation.txt", validation);
+  const auto model = dir / "conv.thm";
+  const auto r = run_talkhead("-q train " + quote(mini_corpus().string()) + " --split " + quote((dir / "train.txt").string()) +
+                              " --validation " + quote((dir / "validation.txt").string()) + " --cache " +
+                              quote((t.dir / "cache").string()) +
+                              " --texture-scale 0.25 --methods dnn-conv --conv-channels 16 --conv-depth 2 --conv-epochs 3"
+                              " --json -o " + quote(model.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["methods"].size(), 1u);
+  EXPECT_EQ(j["methods"][0]["name"], "dnn-conv");
+  EXPECT_NE(j["methods"][0]["settings"].get<std::string>().find("conv 16x2"), std::string::npos) << j["methods"][0];
+  EXPECT_EQ(j["default_aligned"], "dnn-conv");
+  const auto synth = run_talkhead("-q synth --model " + quote(model.string()) + " " + quote(mini_video("bbaf3s").string()) +
+                                  " --transcript 'bin blue at f three soon' --method dnn-conv -o " +
+                                  quote((dir / "s").string()));
+  ASSERT_EQ(synth.exit_code, 0) << synth.err;
+  const auto out = nlohmann::json::parse(synth.out);
+  EXPECT_EQ(out["method"], "dnn-conv");
+  EXPECT_GT(out["frames"].get<int>(), 50) << out;
+  for (const std::string bad : {"--conv-depth 7", "--conv-channels 0", "--conv-dropout 1"})
+    EXPECT_NE(run_talkhead("train " + quote(mini_corpus().string()) + " -o x.thm --methods dnn-conv " + bad).exit_code, 0)
+        << bad;
+}
+
 // Without --validation, 10 % of 20 or more training sentences are held out, scored and chosen
 // by; --no-validation holds none out.
 TEST(CliTrainMethods, WithoutAValidationSplitTrainingHoldsOutAndScores) {
