@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/parallel.hpp"
+#include "nn/conv_crop.hpp"
 #include "nn/network_parts.hpp"
 
 namespace talkhead::nn {
@@ -103,10 +104,8 @@ template <int D>
 using InferNet = dlib::add_loss_layer<loss_frame_mse_, OutputConv<typename ConvStack<D, Multiply>::type>>;
 using AnyInferNet = std::variant<InferNet<1>, InferNet<2>, InferNet<3>, InferNet<4>, InferNet<5>, InferNet<6>>;
 constexpr int kMaxDepth = 6;
-// A training step's utterances are cropped to at most this many frames.
-constexpr long kMaxCrop = 400;
 
-using Sample = dlib::matrix<float>;  // values x frames (inputs) or channels x frames (targets)
+using detail::Sample;
 
 template <typename L>
 struct IsConv : std::false_type {};
@@ -152,6 +151,28 @@ std::uint64_t parameter_count(Eigen::Index inputs, Eigen::Index outputs, int cha
 
 }  // namespace
 
+namespace detail {
+
+void crop_batch(const std::vector<Sample>& X, const std::vector<Sample>& Y, const std::vector<std::size_t>& members,
+                int radius, std::mt19937_64& rng, std::vector<Sample>& bx, std::vector<Sample>& by) {
+  long L = kMaxCrop;
+  for (std::size_t i : members) L = std::min(L, X[i].nc());
+  bx.clear();
+  by.clear();
+  for (std::size_t i : members) {
+    const long T = X[i].nc();
+    const long first = T > L ? static_cast<long>(rng() % static_cast<std::uint64_t>(T - L + 1)) : 0;
+    bx.push_back(dlib::colm(X[i], dlib::range(first, first + L - 1)));
+    Sample y = dlib::colm(Y[i], dlib::range(first, first + L - 1));
+    for (long c = 0; c < L; ++c)
+      if ((first > 0 && c < radius) || (first + L < T && c >= L - radius))
+        dlib::set_colm(y, c) = std::numeric_limits<float>::quiet_NaN();
+    by.push_back(std::move(y));
+  }
+}
+
+}  // namespace detail
+
 int receptive_radius(int depth) { return kConvFirstKernel / 2 + (depth - 1) * (kConvKernel / 2); }
 
 void ConvNetworkOptions::validate() const {
@@ -180,27 +201,6 @@ struct ConvNetwork::Impl {
 };
 
 namespace {
-
-// One step's utterances, of about one length: each cropped at random to the shortest of them
-// (at most kMaxCrop frames). A frame within the receptive radius of a crop's cut sees zeros
-// where the utterance has frames, so it has no target there.
-void crop_batch(const std::vector<Sample>& X, const std::vector<Sample>& Y, const std::vector<std::size_t>& members,
-                int radius, std::mt19937_64& rng, std::vector<Sample>& bx, std::vector<Sample>& by) {
-  long L = kMaxCrop;
-  for (std::size_t i : members) L = std::min(L, X[i].nc());
-  bx.clear();
-  by.clear();
-  for (std::size_t i : members) {
-    const long T = X[i].nc();
-    const long first = T > L ? static_cast<long>(rng() % static_cast<std::uint64_t>(T - L + 1)) : 0;
-    bx.push_back(dlib::colm(X[i], dlib::range(first, first + L - 1)));
-    Sample y = dlib::colm(Y[i], dlib::range(first, first + L - 1));
-    for (long c = 0; c < L; ++c)
-      if ((first > 0 && c < radius) || (first + L < T && c >= L - radius))
-        dlib::set_colm(y, c) = std::numeric_limits<float>::quiet_NaN();
-    by.push_back(std::move(y));
-  }
-}
 
 template <int D>
 void train_depth(ConvNetwork::Impl& impl, const std::vector<Sample>& X, const std::vector<Sample>& Y,
@@ -233,7 +233,7 @@ void train_depth(ConvNetwork::Impl& impl, const std::vector<Sample>& X, const st
       batches.emplace_back(order.begin() + b, order.begin() + std::min(order.size(), b + o.batch));
     for (std::size_t i = batches.size() - 1; i > 0; --i) std::swap(batches[i], batches[rng() % (i + 1)]);
     for (const auto& members : batches) {
-      crop_batch(X, Y, members, radius, rng, bx, by);
+      detail::crop_batch(X, Y, members, radius, rng, bx, by);
       net.to_tensor(bx.begin(), bx.end(), x);
       net.compute_parameter_gradients(x, by.begin());
       net.update_parameters(solvers, o.learning_rate);

@@ -3,10 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 
 #include "core/error.hpp"
+#include "nn/conv_crop.hpp"
 
 using talkhead::BinaryReader;
 using talkhead::BinaryWriter;
@@ -26,7 +28,7 @@ Problem lookahead_problem(int ahead) {
   std::normal_distribution<double> n(0, 1);
   Problem p;
   for (int s = 0; s < 56; ++s) {
-    const int T = 30 + 7 * (s % 4);
+    const int T = 30 + 7 * (s % 5);  // steps mix lengths: crops and their masks are exercised
     Eigen::MatrixXd x(T, 2), z(T, 1);
     for (int t = 0; t < T; ++t) x.row(t) << n(rng), n(rng);
     for (int t = 0; t < T; ++t) {
@@ -106,6 +108,47 @@ TEST(ConvNetwork, AFrameDependsOnItsReceptiveFieldAloneAndTheNetworkRoundTrips) 
   const Eigen::MatrixXd whole = net.predict(line);
   const Eigen::MatrixXd piece = net.predict(line.middleRows(100 - R, 100 + 2 * R));
   EXPECT_LT((piece.middleRows(R, 100) - whole.middleRows(100, 100)).cwiseAbs().maxCoeff(), 1e-5);
+}
+
+// A step of a 10- and a 30-frame utterance: both become 10 frames; the long one's crop keeps its
+// own columns, and the frames within the radius of a cut, and only those, lose their target.
+TEST(ConvNetwork, AStepCropsToItsShortestUtteranceAndMasksTheCuts) {
+  using detail::Sample;
+  auto numbered = [](long rows, long cols, float base) {
+    Sample m(rows, cols);
+    for (long r = 0; r < rows; ++r)
+      for (long c = 0; c < cols; ++c) m(r, c) = base + 100 * r + c;
+    return m;
+  };
+  const std::vector<Sample> X = {numbered(2, 10, 0), numbered(2, 30, 1000)};
+  const std::vector<Sample> Y = {numbered(3, 10, 5000), numbered(3, 30, 9000)};
+  const int radius = 3;
+  std::mt19937_64 rng(1);
+  std::vector<Sample> bx, by;
+  bool saw_start = false, saw_middle = false, saw_end = false;
+  for (int step = 0; step < 200; ++step) {
+    detail::crop_batch(X, Y, {0, 1}, radius, rng, bx, by);
+    ASSERT_EQ(bx.size(), 2u);
+    for (const auto& m : bx) ASSERT_EQ(m.nc(), 10);
+    EXPECT_TRUE(dlib::equal(bx[0], X[0]));
+    EXPECT_TRUE(dlib::equal(by[0], Y[0])) << "the short utterance is whole: every target kept";
+    const long first = static_cast<long>(bx[1](0, 0)) - 1000;
+    ASSERT_GE(first, 0);
+    ASSERT_LE(first, 20);
+    saw_start |= first == 0;
+    saw_end |= first == 20;
+    saw_middle |= first > 0 && first < 20;
+    for (long c = 0; c < 10; ++c) {
+      EXPECT_EQ(bx[1](1, c), X[1](1, first + c));
+      const bool cut = (first > 0 && c < radius) || (first + 10 < 30 && c >= 10 - radius);
+      for (long k = 0; k < 3; ++k)
+        if (cut)
+          EXPECT_TRUE(std::isnan(by[1](k, c))) << "first " << first << " column " << c;
+        else
+          EXPECT_EQ(by[1](k, c), Y[1](k, first + c)) << "first " << first << " column " << c;
+    }
+  }
+  EXPECT_TRUE(saw_start && saw_middle && saw_end);
 }
 
 TEST(ConvNetwork, SameSeedSameNetworkOtherSeedAnother) {
