@@ -87,9 +87,13 @@ struct NetworkSplit {
   std::vector<Eigen::MatrixXd> held_targets;
 };
 
+void check_sentences(const MethodTrainingData& train) {
+  if (train.audio.empty()) throw InputError("network training", "no training sentences");
+}
+
+// Requires training sentences (check_sentences).
 NetworkSplit split_for_network(const MethodTrainingData& train, const MethodTrainingData& validation) {
   const std::size_t n = train.audio.size();
-  if (n == 0) throw InputError("network training", "no training sentences");
   NetworkSplit s;
   std::size_t used = n;
   s.heldout = &validation;
@@ -143,8 +147,9 @@ MethodPtr train_window_network(const std::string& name, const MethodTrainingData
   const bool one_hot = name != "dnn-window-audio";
   const bool with_audio = name == "dnn-window-audio" || (name == "dnn-window" && phones_with_audio);
   const std::vector<std::string> alphabet = one_hot ? phone_alphabet(train) : std::vector<std::string>{};
-  NetworkSplit s = split_for_network(train, validation);
+  check_sentences(train);
   if (with_audio) check_coefficients(coefficients, train.audio[0].cols());
+  NetworkSplit s = split_for_network(train, validation);
   nn::WindowNetwork net = nn::WindowNetwork::train(
       inputs_of(s.learn, alphabet, one_hot, with_audio, coefficients, 0, s.learn.audio.size()), s.learn.visual,
       inputs_of(*s.heldout, alphabet, one_hot, with_audio, coefficients, s.held_first, s.held_end), s.held_targets,
@@ -155,8 +160,9 @@ MethodPtr train_window_network(const std::string& name, const MethodTrainingData
 MethodPtr train_conv_network(const MethodTrainingData& train, const MethodTrainingData& validation,
                              const nn::ConvNetworkOptions& options, int coefficients) {
   const std::vector<std::string> alphabet = phone_alphabet(train);
-  NetworkSplit s = split_for_network(train, validation);
+  check_sentences(train);
   check_coefficients(coefficients, train.audio[0].cols());
+  NetworkSplit s = split_for_network(train, validation);
   nn::ConvNetwork net = nn::ConvNetwork::train(
       inputs_of(s.learn, alphabet, true, true, coefficients, 0, s.learn.audio.size()), s.learn.visual,
       inputs_of(*s.heldout, alphabet, true, true, coefficients, s.held_first, s.held_end), s.held_targets, options);

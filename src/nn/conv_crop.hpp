@@ -14,6 +14,7 @@ using Sample = dlib::matrix<float>;  // values x frames (inputs) or channels x f
 // A step's utterances are cropped to at most this many frames.
 constexpr long kMaxCrop = 400;
 
+// Requires `members` non-empty, X[i].nc() == Y[i].nc() >= 1 for each, radius >= 0.
 // X[i], Y[i] for i in `members`, each cropped at a random start to the shortest of them (at
 // most kMaxCrop frames), into bx, by. A frame within `radius` of a cut the crop made sees
 // zeros where the utterance has frames, so its target column is NaN (no target); a crop's

@@ -261,6 +261,9 @@ void dispatch_train(int depth, ConvNetwork::Impl& impl, const std::vector<Sample
 
 template <int D>
 AnyInferNet build_depth(const ConvNetworkOptions& o, Eigen::Index inputs, Eigen::Index outputs) {
+  // dlib draws from std::rand as it builds layers: under the lock, a model read while another
+  // network trains does not move that training's draws.
+  std::lock_guard lock(detail::dlib_rand_mutex());
   TrainNet<D> train;
   configure(train, static_cast<long>(outputs), o.channels, o.dropout);
   InferNet<D> net(train);
@@ -303,6 +306,7 @@ ConvNetwork ConvNetwork::train(const std::vector<Eigen::MatrixXd>& inputs, const
   }
   WindowTrainReport r;
   dispatch_train<1>(options.depth, impl, X, Y, heldout_inputs, heldout_targets, r);
+  if (r.best_epoch == 0) throw InputError("network training", "the held-out error was never finite");
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (report) *report = r;
   return out;

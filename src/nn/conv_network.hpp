@@ -6,7 +6,8 @@
 // dropout, Adam, whole utterances as samples, early stopping on held-out utterances.
 //
 // Contract: train() requires inputs[i].rows() == targets[i].rows() >= 1 for every utterance,
-// equal widths across utterances and at least one utterance in each set; InputError
+// equal widths (>= 1) across utterances and at least one utterance in each set, and a
+// held-out error that is finite in some epoch; InputError
 // ("options" | "network training", ...) otherwise. For one seed it gives the same network
 // whatever the number of OpenMP or OpenBLAS threads (one core, single-threaded BLAS, std::rand
 // seeded under the window networks' lock). A trained or read network is immutable; predict()
@@ -65,10 +66,13 @@ class ConvNetwork {
   Eigen::Index input_dims() const;
   Eigen::Index output_dims() const;
   const ConvNetworkOptions& options() const;
-  std::string settings() const;  // "conv 256x4 k=9 dropout=0.3"
+  std::string settings() const;  // "conv 256x4 k=9,9 dropout=0.5"
 
   void write(BinaryWriter& w) const;
   // Sizes are checked against the bytes left and the architecture, as WindowNetwork::read.
+  // The record holds the architecture (channels, depth, kernels, dropout), not the training
+  // schedule: a read network's options() have the default learning rate, batch, epochs,
+  // patience and seed.
   static ConvNetwork read(BinaryReader& r);
 
   struct Impl;

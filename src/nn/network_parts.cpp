@@ -64,6 +64,7 @@ namespace {
 
 void check_pairs(const std::vector<Eigen::MatrixXd>& x, const std::vector<Eigen::MatrixXd>& z, const std::string& what) {
   if (x.empty() || x.size() != z.size()) throw InputError("network training", "no " + what + " sentences");
+  if (x[0].cols() == 0 || z[0].cols() == 0) throw InputError("network training", what + " sentences have no values");
   for (std::size_t i = 0; i < x.size(); ++i)
     if (x[i].rows() == 0 || x[i].rows() != z[i].rows() || x[i].cols() != x[0].cols() || z[i].cols() != z[0].cols())
       throw InputError("network training", what + " inputs and targets do not match");

@@ -39,7 +39,8 @@ struct TargetScale {
 };
 
 // InputError("network training", ...) unless both sets have sentences, each sentence's inputs
-// and targets have the same frames (>= 1), and the widths agree within and across the sets.
+// and targets have the same frames (>= 1), and the widths (>= 1) agree within and across the
+// sets.
 void check_training_sets(const std::vector<Eigen::MatrixXd>& inputs, const std::vector<Eigen::MatrixXd>& targets,
                          const std::vector<Eigen::MatrixXd>& heldout_inputs,
                          const std::vector<Eigen::MatrixXd>& heldout_targets);

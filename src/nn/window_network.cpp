@@ -242,6 +242,9 @@ void dispatch_train(int depth, WindowNetwork::Impl& impl, const std::vector<Samp
 // A network of the stored architecture, set up (parameters allocated) for `inputs` values.
 template <int D>
 AnyInferNet build_depth(const WindowNetworkOptions& o, Eigen::Index inputs, Eigen::Index outputs) {
+  // dlib draws from std::rand as it builds layers: under the lock, a model read while another
+  // network trains does not move that training's draws.
+  std::lock_guard lock(detail::dlib_rand_mutex());
   TrainNet<D> train;
   configure(train, static_cast<long>(outputs * (2 * o.output_context + 1)), o.hidden, o.dropout);
   InferNet<D> net(train);
@@ -284,6 +287,7 @@ WindowNetwork WindowNetwork::train(const std::vector<Eigen::MatrixXd>& inputs,
   samples_of(impl, inputs, targets, X, Y);
   WindowTrainReport r;
   dispatch_train<1>(options.depth, impl, X, Y, heldout_inputs, heldout_targets, r);
+  if (r.best_epoch == 0) throw InputError("network training", "the held-out error was never finite");
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (report) *report = r;
   return out;

@@ -5,8 +5,9 @@
 // stopping on held-out sentences.
 //
 // Contract: train() requires inputs[i].rows() == targets[i].rows() >= 1 for every sentence,
-// equal widths across sentences, and at least one sentence in each of the two sets; it
-// throws InputError("options" | "network training", ...) otherwise. For one seed, training
+// equal widths (>= 1) across sentences, at least one sentence in each of the two sets, and a
+// held-out error that is finite in some epoch; it throws InputError("options" | "network
+// training", ...) otherwise. For one seed, training
 // gives the same network whatever the number of OpenMP or OpenBLAS threads: it runs on one
 // core with single-threaded BLAS (train several networks side by side to use more), and
 // seeds std::rand, from which dlib draws initial weights and dropout masks, under a lock.

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include "core/error.hpp"
@@ -184,6 +185,11 @@ TEST(ConvNetwork, RejectsBadInputsOptionsAndRecords) {
   ConvNetworkOptions deep = o;
   deep.depth = 7;
   EXPECT_THROW(deep.validate(), InputError);
+  // Held-out targets that make every epoch's error NaN: no network to keep, an error not a
+  // half-made network.
+  std::vector<Eigen::MatrixXd> nan_z = p.hz;
+  nan_z[0](0, 0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(ConvNetwork::train(p.x, p.z, p.hx, nan_z, o), InputError);
 
   BinaryWriter w;
   net.write(w);

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "core/error.hpp"
@@ -143,6 +144,9 @@ TEST(WindowNetwork, RejectsBadInputsOptionsAndRecords) {
   WindowNetworkOptions b = o;
   b.dropout = 1;
   EXPECT_THROW(b.validate(), InputError);
+  std::vector<Eigen::MatrixXd> nan_z = p.hz;  // every epoch's held-out error NaN
+  nan_z[0](0, 0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(WindowNetwork::train(p.x, p.z, p.hx, nan_z, o), InputError);
 
   BinaryWriter w;
   net.write(w);
