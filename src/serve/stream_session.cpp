@@ -41,8 +41,11 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
     ws_.async_accept(upgrade, [self = shared_from_this()](beast::error_code ec) {
       if (ec) return;
       self->accepted_ = true;
-      if (self->closed_ || self->state_->stopping)  // asked to close during the handshake
-        return self->send_close(websocket::close_code::going_away, "the server is stopping");
+      // Asked to close during the handshake (a stop's close, whose give-up is running): its
+      // close frame goes now. A stop that began without this stream among the live ones
+      // closes it here, with the same give-up.
+      if (self->closed_) return self->send_close(websocket::close_code::going_away, "the server is stopping");
+      if (self->state_->stopping) return self->close_and_give_up(websocket::close_code::going_away, "the server is stopping");
       self->read();
     });
   }
@@ -52,16 +55,20 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
   // is closed, which ends every operation pending on it. The close handshake's own timeout is
   // the handshake's 10 s, as long as the default grace period a stop has for everything.
   void close_from_outside(websocket::close_code code, const std::string& reason) {
-    net::post(ws_.get_executor(), [self = shared_from_this(), code, reason] {
-      self->close(code, reason);
-      self->give_up_.expires_after(kCloseWait);
-      self->give_up_.async_wait([weak = self->weak_from_this()](beast::error_code ec) {
-        if (auto session = weak.lock(); session && !ec) beast::get_lowest_layer(session->ws_).close();
-      });
-    });
+    net::post(ws_.get_executor(), [self = shared_from_this(), code, reason] { self->close_and_give_up(code, reason); });
   }
 
  private:
+  // close() once (a second close frame would leave its operation waiting for ever), and the
+  // socket closed if the peer has not answered within kCloseWait.
+  void close_and_give_up(websocket::close_code code, const std::string& reason) {
+    close(code, reason);
+    give_up_.expires_after(kCloseWait);
+    give_up_.async_wait([weak = weak_from_this()](beast::error_code ec) {
+      if (auto session = weak.lock(); session && !ec) beast::get_lowest_layer(session->ws_).close();
+    });
+  }
+
   void read() {
     ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
   }

@@ -178,6 +178,21 @@ const std::filesystem::path& phoneme_model() {
   return m;
 }
 
+// A model of the method no other option trains: dnn-conv, small (seconds).
+const std::filesystem::path& conv_model() {
+  static const std::filesystem::path m = [] {
+    const auto& t = trained();
+    const auto path = t.dir / "conv.thm";
+    auto r = run_talkhead("-q train " + quote(mini_corpus().string()) + " --split " +
+                          quote((t.dir / "train.txt").string()) + " -o " + quote(path.string()) + " --cache " +
+                          quote((t.dir / "cache").string()) +
+                          " --texture-scale 0.25 --methods dnn-conv --conv-channels 8 --conv-depth 1 --conv-epochs 2");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return path;
+  }();
+  return m;
+}
+
 std::vector<std::string> json_methods(const std::filesystem::path& model) {
   auto r = run_talkhead("methods --json --model " + quote(model.string()));
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -195,7 +210,7 @@ std::vector<std::string> python_methods(const std::filesystem::path& model) {
   return nlohmann::json::parse(slurp(out));
 }
 
-// Every row of the registry is held by one of the two models, named alike by `methods --json`,
+// Every row of the registry is held by one of the three models, named alike by `methods --json`,
 // Python's Model.methods and `synth --method` (which also takes the rows' aliases).
 TEST(CliMethods, EveryRegistryNameRoundTripsThroughMethodsPythonAndSynth) {
   const auto& t = trained();
@@ -204,7 +219,7 @@ TEST(CliMethods, EveryRegistryNameRoundTripsThroughMethodsPythonAndSynth) {
   std::vector<std::string> names;
   for (const auto& row : nlohmann::json::parse(registry.out)) names.push_back(row["name"]);
   ASSERT_GE(names.size(), 4u);
-  const std::filesystem::path models[] = {t.model, phoneme_model()};
+  const std::filesystem::path models[] = {t.model, phoneme_model(), conv_model()};
   std::vector<std::string> held;
   for (const auto& m : models) {
     const auto listed = json_methods(m);
@@ -224,6 +239,7 @@ TEST(CliMethods, EveryRegistryNameRoundTripsThroughMethodsPythonAndSynth) {
     return r.exit_code == 0 ? nlohmann::json::parse(r.out)["method"].get<std::string>() : std::string();
   };
   for (const auto& method : json_methods(phoneme_model())) EXPECT_EQ(synth(phoneme_model(), method), method);
+  EXPECT_EQ(synth(conv_model(), "dnn-conv"), "dnn-conv");
   // The aliases resolve to the row the model holds.
   EXPECT_EQ(synth(phoneme_model(), "optimise"), "ssgpdm-phoneme-optimise");
   EXPECT_EQ(synth(t.model, "predict"), "ssgpdm-vlmm-predict");
