@@ -28,6 +28,8 @@ struct AudioReader::Impl {
   PacketPtr pkt;
   FramePtr frame;
   int stream = -1;
+  // What the resampler was set up for: it reads a frame's planes as these say.
+  int in_rate = 0, in_format = -1, in_channels = 0;
   bool demuxed = false, flushed = false, drained = false;
   std::vector<float> pending;  // converted samples not yet handed out
   std::size_t pending_at = 0;
@@ -60,12 +62,43 @@ struct AudioReader::Impl {
       if (!std::isfinite(pending[k])) throw InputError(path, "audio decodes to non-finite samples");
   }
 
+  // A resampler from `layout` (an unspecified or empty one: the default layout of its channel
+  // count, at least one), `format` and `rate` to mono floats at sample_rate.
+  void set_up_resampler(const AVChannelLayout& layout, int format, int rate) {
+    // A rate of a few hertz would be resampled up by thousands: megabytes a packet from bytes.
+    if (rate < kMinAudioRate || rate > kMaxAudioRate)
+      throw InputError(path, "audio at " + std::to_string(rate) + " Hz (talkhead reads " +
+                                 std::to_string(kMinAudioRate) + " to " + std::to_string(kMaxAudioRate) + " Hz)");
+    AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
+    AVChannelLayout in_layout{};  // zeroed: av_channel_layout_copy first frees what the target holds
+    if (layout.order == AV_CHANNEL_ORDER_UNSPEC || layout.nb_channels == 0)
+      ffmpeg::lib().av_channel_layout_default(&in_layout, std::max(1, layout.nb_channels));
+    else
+      ffmpeg::lib().av_channel_layout_copy(&in_layout, &layout);
+    in_rate = rate;
+    in_format = format;
+    in_channels = in_layout.nb_channels;
+    SwrContext* raw = nullptr;
+    const int err = ffmpeg::lib().swr_alloc_set_opts2(&raw, &mono, AV_SAMPLE_FMT_FLT, sample_rate, &in_layout,
+                                                      static_cast<AVSampleFormat>(format), rate, 0, nullptr);
+    ffmpeg::lib().av_channel_layout_uninit(&in_layout);
+    swr.reset(raw);
+    if (err < 0 || ffmpeg::lib().swr_init(swr.get()) < 0) throw InputError(path, "unsupported audio format");
+  }
+
   // Every frame the decoder has ready, converted.
   void receive() {
     while (true) {
       const int err = ffmpeg::lib().avcodec_receive_frame(dec.get(), frame.get());
       if (err == AVERROR(EAGAIN) || err == AVERROR_EOF) return;
       if (err < 0) throw InputError(path, "corrupt stream (" + error_text(err) + ")");
+      // A frame of another rate, sample format or channel count than the resampler was set up
+      // for would be read past its planes: what it holds goes out, and a resampler for the
+      // frame's format takes over.
+      if (frame->sample_rate != in_rate || frame->format != in_format || frame->ch_layout.nb_channels != in_channels) {
+        convert(nullptr, 0);
+        set_up_resampler(frame->ch_layout, frame->format, frame->sample_rate);
+      }
       convert(const_cast<const uint8_t**>(frame->extended_data), frame->nb_samples);
       ffmpeg::lib().av_frame_unref(frame.get());
     }
@@ -117,22 +150,7 @@ AudioReader::AudioReader(const MediaSource& source, int sample_rate) : impl_(std
   d.max_samples = static_cast<std::size_t>(std::min(source.max_seconds() * sample_rate, 1e15));
   d.fmt = open_input(source);
   d.dec = open_decoder(d.fmt.get(), AVMEDIA_TYPE_AUDIO, d.path, &d.stream);
-  // A rate of a few hertz would be resampled up by thousands: megabytes a packet from bytes.
-  if (d.dec->sample_rate < kMinAudioRate || d.dec->sample_rate > kMaxAudioRate)
-    throw InputError(d.path, "audio at " + std::to_string(d.dec->sample_rate) + " Hz (talkhead reads " +
-                                 std::to_string(kMinAudioRate) + " to " + std::to_string(kMaxAudioRate) + " Hz)");
-  AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
-  AVChannelLayout in_layout{};  // zeroed: av_channel_layout_copy first frees what the target holds
-  if (d.dec->ch_layout.order == AV_CHANNEL_ORDER_UNSPEC || d.dec->ch_layout.nb_channels == 0)
-    ffmpeg::lib().av_channel_layout_default(&in_layout, std::max(1, d.dec->ch_layout.nb_channels));
-  else
-    ffmpeg::lib().av_channel_layout_copy(&in_layout, &d.dec->ch_layout);
-  SwrContext* raw = nullptr;
-  const int err = ffmpeg::lib().swr_alloc_set_opts2(&raw, &mono, AV_SAMPLE_FMT_FLT, sample_rate, &in_layout,
-                                                    d.dec->sample_fmt, d.dec->sample_rate, 0, nullptr);
-  ffmpeg::lib().av_channel_layout_uninit(&in_layout);
-  d.swr.reset(raw);
-  if (err < 0 || ffmpeg::lib().swr_init(d.swr.get()) < 0) throw InputError(d.path, "unsupported audio format");
+  d.set_up_resampler(d.dec->ch_layout, d.dec->sample_fmt, d.dec->sample_rate);
   d.pkt.reset(ffmpeg::lib().av_packet_alloc());
   d.frame.reset(ffmpeg::lib().av_frame_alloc());
 }

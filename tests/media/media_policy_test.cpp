@@ -197,6 +197,29 @@ TEST(MediaPolicy, AFuzzedChannelLayoutIsReadCleanly) {
   EXPECT_TRUE(e.empty() || e.rfind(path.string() + ": ", 0) == 0) << e;
 }
 
+// Another of fuzz_media's findings (a SEGV inside libswresample under ASan): decoded frames of
+// another format than the stream's header gave were handed to the resampler set up for the
+// header's, which read planes the frames did not have.
+TEST(MediaPolicy, AFuzzedFormatChangeIsReadCleanly) {
+  const auto path = std::filesystem::path(TALKHEAD_SOURCE_DIR) / "tests/media/data/fuzz-format-change.bin";
+  ASSERT_TRUE(std::filesystem::exists(path));
+  const std::string e = input_error([&] { decode_audio(path); });
+  EXPECT_TRUE(e.empty() || e.rfind(path.string() + ": ", 0) == 0) << e;
+}
+
+// An MP2 stream of 1 s of a mono tone, then 1 s of the same tone in stereo (two streams
+// concatenated, as an edit might leave them): the resampler follows the change, all 2 s read.
+TEST(MediaPolicy, AudioWhoseChannelsChangeMidStreamIsReadWhole) {
+  const auto path = std::filesystem::path(TALKHEAD_SOURCE_DIR) / "tests/media/data/mono-then-stereo.mp2";
+  ASSERT_TRUE(std::filesystem::exists(path));
+  const Audio a = decode_audio(path, 16000);
+  EXPECT_NEAR(a.duration(), 2.0, 0.1);
+  double first = 0, second = 0;  // the tone's energy in each half: both sound
+  for (std::size_t k = 0; k < a.samples.size(); ++k) (k < a.samples.size() / 2 ? first : second) += a.samples[k] * a.samples[k];
+  EXPECT_GT(first, 0.1 * second);
+  EXPECT_GT(second, 0.1 * first);
+}
+
 TEST(MediaPolicy, AudioAtAFewHertzIsRefusedBeforeItIsResampled) {
   std::string wav = wav_claiming(0.5, 0.5);
   const std::uint32_t rate = 1, byte_rate = 2;
