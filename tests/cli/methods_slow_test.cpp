@@ -163,33 +163,29 @@ TEST(CliMethods, AVoiceUnlikeTheSpeakersIsAnimatedByAMethodThatHearsNoVoice) {
   EXPECT_TRUE(asked["voice_ratio"].is_null());
 }
 
+// A model of the mini corpus' training split beside the trained one (its cache shared), trained
+// with `flags`.
+std::filesystem::path model_trained_with(const std::string& name, const std::string& flags) {
+  const auto& t = trained();
+  const auto path = t.dir / name;
+  auto r = run_talkhead("-q train " + quote(mini_corpus().string()) + " --split " + quote((t.dir / "train.txt").string()) +
+                        " -o " + quote(path.string()) + " --cache " + quote((t.dir / "cache").string()) +
+                        " --texture-scale 0.25 " + flags);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return path;
+}
+
 // A model with phoneme switching (the registry's other SSGPDM rows), no networks.
 const std::filesystem::path& phoneme_model() {
-  static const std::filesystem::path m = [] {
-    const auto& t = trained();
-    const auto path = t.dir / "phoneme.thm";
-    auto r = run_talkhead("-q train " + quote(mini_corpus().string()) + " --split " +
-                          quote((t.dir / "train.txt").string()) + " -o " + quote(path.string()) + " --cache " +
-                          quote((t.dir / "cache").string()) +
-                          " --switching phoneme --max-frames 20 --texture-scale 0.25 --train-iterations 10 --no-networks");
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return path;
-  }();
+  static const std::filesystem::path m =
+      model_trained_with("phoneme.thm", "--switching phoneme --max-frames 20 --train-iterations 10 --no-networks");
   return m;
 }
 
 // A model of the method no other option trains: dnn-conv, small (seconds).
 const std::filesystem::path& conv_model() {
-  static const std::filesystem::path m = [] {
-    const auto& t = trained();
-    const auto path = t.dir / "conv.thm";
-    auto r = run_talkhead("-q train " + quote(mini_corpus().string()) + " --split " +
-                          quote((t.dir / "train.txt").string()) + " -o " + quote(path.string()) + " --cache " +
-                          quote((t.dir / "cache").string()) +
-                          " --texture-scale 0.25 --methods dnn-conv --conv-channels 8 --conv-depth 1 --conv-epochs 2");
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return path;
-  }();
+  static const std::filesystem::path m =
+      model_trained_with("conv.thm", "--methods dnn-conv --conv-channels 8 --conv-depth 1 --conv-epochs 2");
   return m;
 }
 
