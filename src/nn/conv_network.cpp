@@ -250,16 +250,6 @@ void train_depth(ConvNetwork::Impl& impl, const std::vector<Sample>& X, const st
 }
 
 template <int D>
-void dispatch_train(int depth, ConvNetwork::Impl& impl, const std::vector<Sample>& X, const std::vector<Sample>& Y,
-                    const std::vector<Eigen::MatrixXd>& hx, const std::vector<Eigen::MatrixXd>& hz,
-                    WindowTrainReport& report) {
-  if constexpr (D <= kMaxDepth) {
-    if (depth == D) return train_depth<D>(impl, X, Y, hx, hz, report);
-    dispatch_train<D + 1>(depth, impl, X, Y, hx, hz, report);
-  }
-}
-
-template <int D>
 AnyInferNet build_depth(const ConvNetworkOptions& o, Eigen::Index inputs, Eigen::Index outputs) {
   // dlib draws from std::rand as it builds layers: under the lock, a model read while another
   // network trains does not move that training's draws.
@@ -269,13 +259,6 @@ AnyInferNet build_depth(const ConvNetworkOptions& o, Eigen::Index inputs, Eigen:
   InferNet<D> net(train);
   net(Sample(dlib::zeros_matrix<float>(inputs, kConvFirstKernel)));
   return AnyInferNet(std::in_place_index<D - 1>, std::move(net));
-}
-
-template <int D>
-AnyInferNet dispatch_build(int depth, const ConvNetworkOptions& o, Eigen::Index inputs, Eigen::Index outputs) {
-  if constexpr (D < kMaxDepth)
-    if (depth != D) return dispatch_build<D + 1>(depth, o, inputs, outputs);
-  return build_depth<D>(o, inputs, outputs);
 }
 
 }  // namespace
@@ -305,7 +288,9 @@ ConvNetwork ConvNetwork::train(const std::vector<Eigen::MatrixXd>& inputs, const
     Y.push_back(transposed(impl.scale.standardise(targets[i])));
   }
   WindowTrainReport r;
-  dispatch_train<1>(options.depth, impl, X, Y, heldout_inputs, heldout_targets, r);
+  detail::with_depth<kMaxDepth>(options.depth, [&](auto d) {
+    train_depth<decltype(d)::value>(impl, X, Y, heldout_inputs, heldout_targets, r);
+  });
   if (r.best_epoch == 0) throw InputError("network training", "the held-out error was never finite");
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (report) *report = r;
@@ -366,7 +351,8 @@ ConvNetwork ConvNetwork::read(BinaryReader& r) {
   impl.scale = detail::TargetScale::read(r, impl.output_dims);
   const std::uint64_t needed = parameter_count(impl.input_dims, impl.output_dims, o.channels, o.depth);
   if (needed > r.remaining() / sizeof(float)) r.fail("is truncated (network parameters)");
-  impl.net = dispatch_build<1>(o.depth, o, impl.input_dims, impl.output_dims);
+  impl.net = detail::with_depth<kMaxDepth>(
+      o.depth, [&](auto d) { return build_depth<decltype(d)::value>(o, impl.input_dims, impl.output_dims); });
   std::visit([&](auto& net) { detail::read_parameters(net, r); }, impl.net);
   return out;
 }

@@ -14,6 +14,8 @@
 #include <mutex>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "core/binary.hpp"
@@ -71,6 +73,15 @@ class EarlyStopping {
   WindowTrainReport& report_;
   double best_ = std::numeric_limits<double>::infinity();
 };
+
+// f(std::integral_constant<int, D>{}) for the compile-time depth D in 1..Max that is `depth`
+// (a network's type fixes its depth); a validated depth is in range, one beyond it gets Max.
+template <int Max, int D = 1, typename F>
+auto with_depth(int depth, F&& f) {
+  if constexpr (D < Max)
+    if (depth != D) return with_depth<Max, D + 1>(depth, std::forward<F>(f));
+  return f(std::integral_constant<int, D>{});
+}
 
 // dlib's forward pass writes into the network's layers: each concurrent prediction takes a
 // copy of the network from the pool (made on demand) and gives it back.

@@ -229,16 +229,6 @@ void train_depth(WindowNetwork::Impl& impl, const std::vector<Sample>& X, const 
   }
 }
 
-template <int D>
-void dispatch_train(int depth, WindowNetwork::Impl& impl, const std::vector<Sample>& X, const std::vector<Sample>& Y,
-                    const std::vector<Eigen::MatrixXd>& hx, const std::vector<Eigen::MatrixXd>& hz,
-                    WindowTrainReport& report) {
-  if constexpr (D <= kMaxDepth) {
-    if (depth == D) return train_depth<D>(impl, X, Y, hx, hz, report);
-    dispatch_train<D + 1>(depth, impl, X, Y, hx, hz, report);
-  }
-}
-
 // A network of the stored architecture, set up (parameters allocated) for `inputs` values.
 template <int D>
 AnyInferNet build_depth(const WindowNetworkOptions& o, Eigen::Index inputs, Eigen::Index outputs) {
@@ -250,13 +240,6 @@ AnyInferNet build_depth(const WindowNetworkOptions& o, Eigen::Index inputs, Eige
   InferNet<D> net(train);
   net(Sample(dlib::zeros_matrix<float>((2 * o.input_context + 1) * inputs, 1)));
   return AnyInferNet(std::in_place_index<D - 1>, std::move(net));
-}
-
-template <int D>
-AnyInferNet dispatch_build(int depth, const WindowNetworkOptions& o, Eigen::Index inputs, Eigen::Index outputs) {
-  if constexpr (D < kMaxDepth)
-    if (depth != D) return dispatch_build<D + 1>(depth, o, inputs, outputs);
-  return build_depth<D>(o, inputs, outputs);
 }
 
 }  // namespace
@@ -286,7 +269,9 @@ WindowNetwork WindowNetwork::train(const std::vector<Eigen::MatrixXd>& inputs,
   std::vector<Sample> X, Y;
   samples_of(impl, inputs, targets, X, Y);
   WindowTrainReport r;
-  dispatch_train<1>(options.depth, impl, X, Y, heldout_inputs, heldout_targets, r);
+  detail::with_depth<kMaxDepth>(options.depth, [&](auto d) {
+    train_depth<decltype(d)::value>(impl, X, Y, heldout_inputs, heldout_targets, r);
+  });
   if (r.best_epoch == 0) throw InputError("network training", "the held-out error was never finite");
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (report) *report = r;
@@ -348,7 +333,8 @@ WindowNetwork WindowNetwork::read(BinaryReader& r) {
   const std::uint64_t in = impl.input_dims * (2 * o.input_context + 1);
   const std::uint64_t needed = parameter_count(in, impl.output_dims * (2 * o.output_context + 1), o.hidden, o.depth);
   if (needed > r.remaining() / sizeof(float)) r.fail("is truncated (network parameters)");
-  impl.net = dispatch_build<1>(o.depth, o, impl.input_dims, impl.output_dims);
+  impl.net = detail::with_depth<kMaxDepth>(
+      o.depth, [&](auto d) { return build_depth<decltype(d)::value>(o, impl.input_dims, impl.output_dims); });
   std::visit([&](auto& net) { detail::read_parameters(net, r); }, impl.net);
   return out;
 }
