@@ -68,14 +68,8 @@ class loss_frame_mse_ {
         }
     return loss;
   }
-
-  friend void serialize(const loss_frame_mse_&, std::ostream& out) { dlib::serialize("loss_frame_mse_", out); }
-  friend void deserialize(loss_frame_mse_&, std::istream& in) {
-    std::string version;
-    dlib::deserialize(version, in);
-  }
-  friend std::ostream& operator<<(std::ostream& out, const loss_frame_mse_&) { return out << "loss_frame_mse"; }
-  friend void to_xml(const loss_frame_mse_&, std::ostream& out) { out << "<loss_frame_mse/>"; }
+  // No dlib serialize, printing or XML: the network's parameters go into talkhead's own
+  // records (network_parts.hpp), and nothing prints it.
 };
 
 // Filter counts are set at run time (configure); the template's 1 is a placeholder.
